@@ -1,0 +1,67 @@
+//! The flags, as clap sees them. Validation beyond types lives in `load`.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// marsim: the multi-agent robot simulator of Maeda (FLAIRS 1999).
+#[derive(Debug, Parser)]
+#[command(name = "marsim", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one simulation headless.
+    Run(RunArgs),
+    /// List the presets (Table 1's initial conditions).
+    Presets,
+    /// Print the complete resolved configuration as TOML.
+    Config(ConfigArgs),
+}
+
+/// Where the configuration comes from, and what overrides it.
+#[derive(Debug, Args)]
+pub struct Source {
+    /// A preset: 1, 2, 3 (or individual, balanced, cooperative). Default 2.
+    #[arg(long, value_name = "NAME", conflicts_with = "config")]
+    pub preset: Option<String>,
+    /// A TOML configuration file, or - for standard input.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Override one key, e.g. --set learning.e_low=0.3 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub source: Source,
+    /// Master seed (overrides run.seed).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Number of steps (overrides run.steps; default 3000).
+    #[arg(long, value_name = "N")]
+    pub steps: Option<u64>,
+    /// Number of agents (overrides agents.count).
+    #[arg(long, value_name = "N")]
+    pub agents: Option<usize>,
+    /// Write timeseries.csv, agents.csv, events.csv and summary.json here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Write agents.csv rows every N steps (0: no agents.csv).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub agents_every: u64,
+    /// Worker threads for sensing (results are identical for any number).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct ConfigArgs {
+    #[command(flatten)]
+    pub source: Source,
+}

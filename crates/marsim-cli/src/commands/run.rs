@@ -1,0 +1,244 @@
+//! `marsim run`: one headless simulation, its files and its summary.
+
+use std::io::Write;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use marsim_core::{Config, STEP_COLUMNS, StepStats, World};
+use serde::Serialize;
+
+use crate::args::RunArgs;
+use crate::error::input;
+use crate::load::resolve;
+use crate::output::{Staging, check_target, csv_row};
+
+/// Most agents.csv rows one run may write (about 20 GB).
+const MAX_AGENT_ROWS: f64 = 2.0e8;
+/// Most worker threads.
+const MAX_THREADS: usize = 1024;
+
+const AGENT_COLUMNS: &str = "step,agent,x,y,heading,energy,g_fp,g_col,fitness,parent\n";
+const EVENT_COLUMNS: &str = "step,event,agent,parent,parent_fitness,g_fp,g_col\n";
+
+pub fn run(a: &RunArgs) -> Result<()> {
+    let cfg = configure(a)?;
+    if let Some(n) = a.threads {
+        if !(1..=MAX_THREADS).contains(&n) {
+            return Err(input(format!(
+                "invalid value for `--threads`: {n} (allowed: 1 to {MAX_THREADS})"
+            )));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .context("starting worker threads")?;
+    }
+    if a.out.is_some() && a.agents_every > 0 {
+        let rows = cfg.agents.count as f64 * (cfg.run.steps / a.agents_every) as f64;
+        if rows > MAX_AGENT_ROWS {
+            return Err(input(format!(
+                "invalid value for `--agents-every`: {} (allowed: 0, or large enough that agents × steps / N ≤ {MAX_AGENT_ROWS:e} rows; here {rows:e})",
+                a.agents_every
+            )));
+        }
+    }
+    if let Some(dir) = &a.out {
+        check_target(dir)?;
+    }
+    let mut world = World::new(cfg.clone())?;
+    let staging = a.out.as_deref().map(Staging::new).transpose()?;
+    let summary = simulate(&mut world, &cfg, staging.as_ref(), a.agents_every)?;
+    let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
+    match staging {
+        Some(s) => {
+            s.write("summary.json", json.as_bytes())?;
+            let dir = s.commit()?;
+            eprintln!("marsim: wrote {}", dir.display());
+        }
+        None => println!("{json}"),
+    }
+    Ok(())
+}
+
+/// The resolved configuration with the dedicated flags applied.
+fn configure(a: &RunArgs) -> Result<Config> {
+    let mut cfg = resolve(&a.source)?;
+    if let Some(s) = a.seed {
+        cfg.run.seed = s;
+    }
+    if let Some(s) = a.steps {
+        cfg.run.steps = s;
+    }
+    if let Some(n) = a.agents {
+        cfg.agents.count = n;
+    }
+    cfg.validate()?;
+    Ok(cfg)
+}
+
+/// Totals over the run.
+#[derive(Default, Serialize)]
+struct Totals {
+    deaths: u64,
+    collisions: u64,
+    blocked_wall: u64,
+    blocked_agent: u64,
+    food_visits: u64,
+}
+
+/// The first step at which the map creation rate reached each level.
+#[derive(Default, Serialize)]
+struct Milestones {
+    map_rate_0_5: Option<u64>,
+    map_rate_0_9: Option<u64>,
+    map_rate_0_99: Option<u64>,
+    map_rate_1: Option<u64>,
+}
+
+impl Milestones {
+    fn update(&mut self, s: &StepStats) {
+        for (level, slot) in [
+            (0.5, &mut self.map_rate_0_5),
+            (0.9, &mut self.map_rate_0_9),
+            (0.99, &mut self.map_rate_0_99),
+            (1.0, &mut self.map_rate_1),
+        ] {
+            if slot.is_none() && s.map_rate >= level {
+                *slot = Some(s.step);
+            }
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Final {
+    map_rate: f64,
+    mean_energy: f64,
+    mean_fitness: f64,
+    min_fitness: f64,
+    max_fitness: f64,
+    mean_g_fp: f64,
+    mean_g_col: f64,
+}
+
+#[derive(Serialize)]
+struct Summary {
+    marsim_version: &'static str,
+    seed: u64,
+    steps: u64,
+    agents: usize,
+    #[serde(rename = "final")]
+    final_metrics: Final,
+    totals: Totals,
+    first_step_reaching: Milestones,
+    /// SHA-256 of the final state: equal digests, equal runs.
+    digest: String,
+    wall_time_s: f64,
+    agent_steps_per_s: f64,
+    config: Config,
+}
+
+fn simulate(
+    world: &mut World,
+    cfg: &Config,
+    out: Option<&Staging>,
+    agents_every: u64,
+) -> Result<Summary> {
+    let steps = cfg.run.steps;
+    let mut series = out.map(|s| s.create("timeseries.csv")).transpose()?;
+    let mut agents = out
+        .filter(|_| agents_every > 0)
+        .map(|s| s.create("agents.csv"))
+        .transpose()?;
+    let mut events = out.map(|s| s.create("events.csv")).transpose()?;
+    if let Some(w) = &mut series {
+        writeln!(w, "{}", STEP_COLUMNS.join(","))?;
+    }
+    if let Some(w) = &mut agents {
+        w.write_all(AGENT_COLUMNS.as_bytes())?;
+    }
+    if let Some(w) = &mut events {
+        w.write_all(EVENT_COLUMNS.as_bytes())?;
+    }
+    let bar = ProgressBar::new(steps).with_style(
+        ProgressStyle::with_template("{spinner} step {pos}/{len} [{bar:30}] {per_sec} ETA {eta}")
+            .map(|s| s.progress_chars("=> "))
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let (mut totals, mut milestones) = (Totals::default(), Milestones::default());
+    let start = Instant::now();
+    let mut last = StepStats::default();
+    for _ in 0..steps {
+        last = world.step();
+        totals.deaths += last.deaths as u64;
+        totals.collisions += last.collisions as u64;
+        totals.blocked_wall += last.blocked_wall as u64;
+        totals.blocked_agent += last.blocked_agent as u64;
+        totals.food_visits += last.food_visits as u64;
+        milestones.update(&last);
+        if let Some(w) = &mut series {
+            csv_row(w, &[], &last.row())?;
+        }
+        if let Some(w) = &mut agents
+            && last.step % agents_every == 0
+        {
+            write_agents(w, world)?;
+        }
+        if let Some(w) = &mut events {
+            for d in world.deaths() {
+                let parent = d.parent.map_or(String::new(), |p| p.to_string());
+                writeln!(
+                    w,
+                    "{},death,{},{},{},{},{}",
+                    d.step, d.agent, parent, d.parent_fitness, d.g_fp, d.g_col
+                )?;
+            }
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    for w in [series, agents, events].into_iter().flatten() {
+        w.into_inner()
+            .map_err(|e| e.into_error())
+            .context("writing output")?
+            .sync_all()?;
+    }
+    Ok(Summary {
+        marsim_version: env!("CARGO_PKG_VERSION"),
+        seed: cfg.run.seed,
+        steps,
+        agents: cfg.agents.count,
+        final_metrics: Final {
+            map_rate: last.map_rate,
+            mean_energy: last.mean_energy,
+            mean_fitness: last.mean_fitness,
+            min_fitness: last.min_fitness,
+            max_fitness: last.max_fitness,
+            mean_g_fp: last.mean_g_fp,
+            mean_g_col: last.mean_g_col,
+        },
+        totals,
+        first_step_reaching: milestones,
+        digest: world.digest(),
+        wall_time_s: wall,
+        agent_steps_per_s: (steps as f64 * cfg.agents.count as f64) / wall.max(1e-9),
+        config: cfg.clone(),
+    })
+}
+
+fn write_agents(w: &mut impl Write, world: &World) -> std::io::Result<()> {
+    let a = world.agents();
+    let step = world.step_count();
+    for i in 0..a.len() {
+        let p = a.pos[i];
+        let parent = a.parent[i].map_or(String::new(), |p| p.to_string());
+        writeln!(
+            w,
+            "{step},{i},{},{},{},{},{},{},{},{parent}",
+            p.x, p.y, a.heading[i], a.energy[i], a.g_fp[i], a.g_col[i], a.fitness[i]
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,23 @@
+//! `marsim`: the command line over `marsim-core`. Thin glue: it parses flags,
+//! loads and validates a configuration, runs the model and writes files.
+
+mod args;
+mod commands;
+mod error;
+mod load;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    match commands::dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("marsim: error: {e:#}");
+            ExitCode::from(error::exit_code(&e))
+        }
+    }
+}

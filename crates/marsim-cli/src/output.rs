@@ -1,0 +1,125 @@
+//! Output directories that appear whole or not at all: files are written
+//! into a hidden sibling directory, which is renamed into place at the end.
+
+use std::fs;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+
+use crate::error::input;
+
+/// A directory being written; it becomes `target` on [`Staging::commit`]
+/// and vanishes if dropped before.
+pub struct Staging {
+    target: PathBuf,
+    tmp: PathBuf,
+    committed: bool,
+}
+
+/// Files that mark a directory as a marsim output we may replace.
+const MARKER: &str = "summary.json";
+
+/// Checks that `target` can be written (absent, empty, or an earlier marsim
+/// output) before any work is done.
+pub fn check_target(target: &Path) -> Result<()> {
+    if !target.exists() {
+        return Ok(());
+    }
+    if !target.is_dir() {
+        return Err(input(format!(
+            "invalid value for `--out`: {} (allowed: a directory path; this is a file)",
+            target.display()
+        )));
+    }
+    let empty = fs::read_dir(target)?.next().is_none();
+    if empty || target.join(MARKER).is_file() {
+        return Ok(());
+    }
+    Err(input(format!(
+        "invalid value for `--out`: {} (allowed: a new or empty directory, or an earlier marsim output to replace)",
+        target.display()
+    )))
+}
+
+impl Staging {
+    /// Starts writing the output that will become `target`.
+    pub fn new(target: &Path) -> Result<Self> {
+        check_target(target)?;
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
+        let parent = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        fs::create_dir_all(parent).with_context(|| format!("creating {}", parent.display()))?;
+        let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+        if tmp.exists() {
+            fs::remove_dir_all(&tmp)?;
+        }
+        fs::create_dir(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+        Ok(Self {
+            target: target.to_path_buf(),
+            tmp,
+            committed: false,
+        })
+    }
+
+    /// A buffered writer for `name` inside the directory.
+    pub fn create(&self, name: &str) -> Result<BufWriter<fs::File>> {
+        let path = self.tmp.join(name);
+        let f = fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
+        Ok(BufWriter::with_capacity(1 << 20, f))
+    }
+
+    /// Writes `name` whole.
+    pub fn write(&self, name: &str, bytes: &[u8]) -> Result<()> {
+        let mut w = self.create(name)?;
+        w.write_all(bytes)?;
+        w.flush()?;
+        Ok(())
+    }
+
+    /// Moves the finished directory into place, replacing an earlier output.
+    pub fn commit(mut self) -> Result<PathBuf> {
+        check_target(&self.target)?;
+        if self.target.exists() {
+            fs::remove_dir_all(&self.target)
+                .with_context(|| format!("replacing {}", self.target.display()))?;
+        }
+        fs::rename(&self.tmp, &self.target)
+            .with_context(|| format!("moving output to {}", self.target.display()))?;
+        self.committed = true;
+        Ok(self.target.clone())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_dir_all(&self.tmp);
+        }
+    }
+}
+
+/// Writes one CSV row of numbers (shortest round-trip form) after `lead`.
+pub fn csv_row(w: &mut impl Write, lead: &[u64], values: &[f64]) -> std::io::Result<()> {
+    let mut first = true;
+    for v in lead {
+        if !first {
+            w.write_all(b",")?;
+        }
+        write!(w, "{v}")?;
+        first = false;
+    }
+    for v in values {
+        if !first {
+            w.write_all(b",")?;
+        }
+        write!(w, "{v}")?;
+        first = false;
+    }
+    w.write_all(b"\n")
+}

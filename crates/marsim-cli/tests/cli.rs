@@ -1,0 +1,318 @@
+//! End-to-end tests of the `marsim` binary: outputs, determinism, and the
+//! exit status and message of every kind of bad input.
+
+#![allow(clippy::unwrap_used)] // helpers of tests: a failed unwrap is a failed test
+
+use std::fs;
+use std::io::Write;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn marsim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_marsim"))
+        .args(args)
+        .output()
+        .expect("marsim runs")
+}
+
+fn marsim_stdin(args: &[&str], input: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_marsim"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("marsim runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Asserts exit status 2, a message naming `key`, no panic, and no `out` dir.
+fn assert_rejected(o: &Output, key: &str, out: Option<&Path>) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "status for {key}: {err}");
+    assert!(err.contains(key), "message should name `{key}`: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    if let Some(out) = out {
+        assert!(!out.exists(), "no output may be left for {key}");
+        let parent = out.parent().unwrap();
+        let leftovers: Vec<_> = fs::read_dir(parent)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+            .collect();
+        assert!(
+            leftovers.is_empty(),
+            "temporary dirs left behind: {leftovers:?}"
+        );
+    }
+}
+
+fn read(dir: &Path, name: &str) -> Vec<u8> {
+    fs::read(dir.join(name)).unwrap()
+}
+
+#[test]
+fn run_writes_all_outputs_with_the_documented_columns() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("demo");
+    let o = marsim(&[
+        "run",
+        "--preset",
+        "2",
+        "--steps",
+        "120",
+        "--seed",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let series = String::from_utf8(read(&out, "timeseries.csv")).unwrap();
+    let mut lines = series.lines();
+    let header = lines.next().unwrap();
+    for col in [
+        "step",
+        "map_rate",
+        "mean_energy",
+        "mean_fitness",
+        "deaths",
+        "collisions",
+    ] {
+        assert!(
+            header.split(',').any(|c| c == col),
+            "timeseries.csv lacks {col}"
+        );
+    }
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 120);
+    assert!(rows[119].starts_with("120,"));
+    let agents = String::from_utf8(read(&out, "agents.csv")).unwrap();
+    assert_eq!(
+        agents.lines().next().unwrap(),
+        "step,agent,x,y,heading,energy,g_fp,g_col,fitness,parent"
+    );
+    assert_eq!(agents.lines().count(), 1 + 120 * 20);
+    let events = String::from_utf8(read(&out, "events.csv")).unwrap();
+    assert!(events.starts_with("step,event,agent,parent"));
+    let summary: serde_json::Value = serde_json::from_slice(&read(&out, "summary.json")).unwrap();
+    assert_eq!(summary["seed"], 4);
+    assert_eq!(summary["steps"], 120);
+    assert_eq!(summary["config"]["learning"]["e_low"], 0.35);
+    assert!(summary["wall_time_s"].as_f64().unwrap() >= 0.0);
+    assert_eq!(summary["marsim_version"], env!("CARGO_PKG_VERSION"));
+    // The final row of the time series is the summary's final state.
+    let last: Vec<f64> = rows[119].split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(last[1], summary["final"]["map_rate"].as_f64().unwrap());
+}
+
+#[test]
+fn same_seed_same_bytes_at_any_thread_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("a");
+    let b = tmp.path().join("b");
+    let wide = [
+        "--set",
+        "field.width=200",
+        "--set",
+        "field.height=200",
+        "--set",
+        "field.start_region.max=[190.0, 30.0]",
+    ];
+    let common = [
+        &[
+            "run", "--preset", "3", "--steps", "150", "--seed", "9", "--agents", "300",
+        ][..],
+        &wide,
+    ]
+    .concat();
+    let oa = marsim(
+        &[
+            &common[..],
+            &["--threads", "1", "--out", a.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    let ob = marsim(
+        &[
+            &common[..],
+            &["--threads", "3", "--out", b.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(
+        oa.status.success() && ob.status.success(),
+        "{} {}",
+        stderr(&oa),
+        stderr(&ob)
+    );
+    for f in ["timeseries.csv", "agents.csv", "events.csv"] {
+        assert!(
+            read(&a, f) == read(&b, f),
+            "{f} differs between thread counts"
+        );
+    }
+    let sa: serde_json::Value = serde_json::from_slice(&read(&a, "summary.json")).unwrap();
+    let sb: serde_json::Value = serde_json::from_slice(&read(&b, "summary.json")).unwrap();
+    assert_eq!(sa["digest"], sb["digest"]);
+    // Another seed gives another run.
+    let oc = marsim(
+        &[
+            &[
+                "run", "--preset", "3", "--steps", "150", "--seed", "10", "--agents", "300",
+            ][..],
+            &wide,
+        ]
+        .concat(),
+    );
+    let sc: serde_json::Value = serde_json::from_slice(&oc.stdout).unwrap();
+    assert_ne!(sa["digest"], sc["digest"]);
+}
+
+#[test]
+fn printed_config_runs_unchanged_and_identically() {
+    let printed = marsim(&["config", "--preset", "1"]);
+    assert!(printed.status.success());
+    let text = String::from_utf8(printed.stdout).unwrap();
+    let from_file = marsim_stdin(&["run", "--config", "-", "--steps", "80"], &text);
+    let from_preset = marsim(&["run", "--preset", "1", "--steps", "80"]);
+    assert!(from_file.status.success(), "{}", stderr(&from_file));
+    let a: serde_json::Value = serde_json::from_slice(&from_file.stdout).unwrap();
+    let b: serde_json::Value = serde_json::from_slice(&from_preset.stdout).unwrap();
+    assert_eq!(a["digest"], b["digest"]);
+    assert_eq!(a["config"], b["config"]);
+}
+
+#[test]
+fn presets_lists_the_three_conditions() {
+    let o = marsim(&["presets"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    for alias in ["individual", "balanced", "cooperative"] {
+        assert!(text.contains(alias));
+    }
+}
+
+#[test]
+fn bad_keys_values_and_types_exit_2_naming_the_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
+    let o = out.to_str().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--set", "learning.nope=1"], "learning.nope"),
+        (&["--set", "agents.count=\"many\""], "agents.count"),
+        (&["--set", "energy.g_p=nan"], "energy.g_p"),
+        (&["--set", "energy.e_max=inf"], "energy.e_max"),
+        (&["--set", "field.width=-5"], "field.width"),
+        (&["--set", "field.width=1e12"], "field.width"),
+        (&["--agents", "0"], "agents.count"),
+        (&["--agents", "1000000000000"], "agents.count"),
+        (&["--steps", "0"], "run.steps"),
+        (&["--set", "learning.e_low=0.99"], "learning.e_low"),
+        (
+            &["--set", "field.obstacles[0].vertices=[[1.0,1.0],[2.0,2.0]]"],
+            "field.obstacles",
+        ),
+        (
+            &["--set", "food.positions=[[30.0, 66.0]]"],
+            "food.positions[0]",
+        ),
+        (&["--agents", "2000"], "agents.count"),
+        (&["--threads", "0"], "--threads"),
+        (&["--preset", "7"], "preset"),
+        (&["--set", "novalue"], "--set"),
+        (&["--config", "/definitely/not/here.toml"], "--config"),
+    ];
+    for (extra, key) in cases {
+        let steps: &[&str] = if extra.contains(&"--steps") {
+            &[]
+        } else {
+            &["--steps", "5"]
+        };
+        let args = [&["run"][..], steps, extra, &["--out", o]].concat();
+        assert_rejected(&marsim(&args), key, Some(&out));
+    }
+}
+
+#[test]
+fn bad_config_files_exit_2() {
+    let cases = [
+        ("[agents]\ncount = 20\nfoo = 1\n", "foo"),
+        ("[agents]\ncount = \"twenty\"\n", "agents.count"),
+        ("[field]\nwidth = nan\n", "field.width"),
+        (
+            "[field]\n[[field.obstacles]]\nvertices = [[10.0, 10.0], [20.0, 20.0], [20.0, 10.0], [10.0, 20.0]]\n",
+            "field.obstacles[0].vertices",
+        ),
+        (
+            "[[field.obstacles]]\nvertices = [[90.0, 90.0], [120.0, 90.0], [100.0, 95.0]]\n",
+            "field.obstacles[0].vertices[1]",
+        ),
+        ("[learning]\ne_low = 0.9\ne_high = 0.5\n", "learning.e_low"),
+        ("this is not toml", "."),
+    ];
+    for (text, key) in cases {
+        let o = marsim_stdin(&["run", "--config", "-", "--steps", "5"], text);
+        assert_rejected(&o, key, None);
+    }
+}
+
+#[test]
+fn existing_foreign_directory_is_never_replaced() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("mine");
+    fs::create_dir(&out).unwrap();
+    fs::write(out.join("thesis.tex"), "precious").unwrap();
+    let o = marsim(&["run", "--steps", "5", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--out"));
+    assert_eq!(
+        fs::read_to_string(out.join("thesis.tex")).unwrap(),
+        "precious"
+    );
+    // An earlier marsim output is replaced whole.
+    let ours = tmp.path().join("ours");
+    assert!(
+        marsim(&["run", "--steps", "5", "--out", ours.to_str().unwrap()])
+            .status
+            .success()
+    );
+    fs::write(ours.join("stale.txt"), "old").unwrap();
+    assert!(
+        marsim(&["run", "--steps", "6", "--out", ours.to_str().unwrap()])
+            .status
+            .success()
+    );
+    assert!(!ours.join("stale.txt").exists());
+    assert_eq!(
+        String::from_utf8(read(&ours, "timeseries.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        7
+    );
+}
+
+#[test]
+fn too_many_agent_rows_are_refused_before_running() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("big");
+    let o = marsim(&[
+        "run",
+        "--steps",
+        "100000000",
+        "--agents",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_rejected(&o, "--agents-every", Some(&out));
+}

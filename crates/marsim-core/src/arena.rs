@@ -1,0 +1,224 @@
+//! The field: a rectangle of outer walls with polygonal obstacles (section 2.2,
+//! section 4.1), its wall segments and their spatial index.
+//!
+//! Walls are segments; each knows which boundary it belongs to (the outer wall
+//! or obstacle k). A point is free for a body of radius r when it lies inside
+//! the field, outside every obstacle, and at least r from every wall.
+
+use crate::config::{FieldConfig, Rect};
+use crate::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
+use crate::spatial::Grid;
+
+/// Which boundary a wall segment belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Boundary {
+    /// The field's outer wall.
+    Outer,
+    /// Obstacle number k of the configuration.
+    Obstacle(u32),
+}
+
+/// The static geometry of the field.
+#[derive(Clone, Debug)]
+pub struct Arena {
+    width: f64,
+    height: f64,
+    obstacles: Vec<Vec<Vec2>>,
+    obstacle_boxes: Vec<(Vec2, Vec2)>,
+    segments: Vec<Segment>,
+    owners: Vec<Boundary>,
+    index: Grid,
+}
+
+impl Arena {
+    /// The field of `cfg`, its walls indexed in cells of about `cell` units.
+    pub fn new(cfg: &FieldConfig, cell: f64) -> Self {
+        let (w, h) = (cfg.width, cfg.height);
+        let corners = [
+            Vec2::ZERO,
+            Vec2::new(w, 0.0),
+            Vec2::new(w, h),
+            Vec2::new(0.0, h),
+        ];
+        let mut segments: Vec<Segment> = polygon_edges(&corners).collect();
+        let mut owners = vec![Boundary::Outer; segments.len()];
+        let obstacles: Vec<Vec<Vec2>> = cfg
+            .obstacles
+            .iter()
+            .map(|o| o.vertices.iter().map(|v| Vec2::new(v[0], v[1])).collect())
+            .collect();
+        for (k, poly) in obstacles.iter().enumerate() {
+            for e in polygon_edges(poly) {
+                segments.push(e);
+                owners.push(Boundary::Obstacle(k as u32));
+            }
+        }
+        let obstacle_boxes = obstacles.iter().map(|p| bounding_box(p)).collect();
+        let boxes: Vec<(Vec2, Vec2)> = segments
+            .iter()
+            .map(|s| (s.a.min(s.b), s.a.max(s.b)))
+            .collect();
+        let mut index = Grid::new(w, h, cell);
+        index.rebuild_boxes(&boxes);
+        Self {
+            width: w,
+            height: h,
+            obstacles,
+            obstacle_boxes,
+            segments,
+            owners,
+            index,
+        }
+    }
+
+    /// Width of the field.
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    /// Height of the field.
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+
+    /// Every wall segment: the four outer walls first, then each obstacle's edges.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// The boundary of segment `i`.
+    pub fn owner(&self, i: u32) -> Boundary {
+        self.owners[i as usize]
+    }
+
+    /// The obstacles' vertices.
+    pub fn obstacles(&self) -> &[Vec<Vec2>] {
+        &self.obstacles
+    }
+
+    /// Fills `out` with the ids of the segments that may come within `r` of
+    /// `p`, each once, in increasing order.
+    pub fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
+        out.clear();
+        self.index.for_each_near(p, r, |i| out.push(i));
+        out.sort_unstable();
+        out.dedup();
+    }
+
+    /// Whether a body of radius `clearance` centred on `p` lies inside the
+    /// field, outside every obstacle, and touches no wall.
+    pub fn is_free(&self, p: Vec2, clearance: f64, scratch: &mut Vec<u32>) -> bool {
+        let inside = p.x >= clearance
+            && p.y >= clearance
+            && p.x <= self.width - clearance
+            && p.y <= self.height - clearance;
+        if !inside {
+            return false;
+        }
+        let in_obstacle =
+            self.obstacles
+                .iter()
+                .zip(&self.obstacle_boxes)
+                .any(|(poly, (lo, hi))| {
+                    p.x >= lo.x
+                        && p.x <= hi.x
+                        && p.y >= lo.y
+                        && p.y <= hi.y
+                        && point_in_polygon(p, poly)
+                });
+        if in_obstacle {
+            return false;
+        }
+        self.segments_near(p, clearance, scratch);
+        scratch
+            .iter()
+            .all(|&i| self.segments[i as usize].distance_to(p) >= clearance)
+    }
+
+    /// Whether a body of radius `clearance` can move straight from `from`
+    /// (assumed free) to `to`: the end is clear of every wall and the path
+    /// crosses none. `near` must hold the segments near the path.
+    pub fn move_is_clear(&self, from: Vec2, to: Vec2, clearance: f64, near: &[u32]) -> bool {
+        self.blocking_wall(from, to, clearance, near).is_none()
+    }
+
+    /// The wall that stops the move from `from` to `to`, if any: of the
+    /// segments the move would touch or cross, the one nearest to `from`.
+    pub fn blocking_wall(
+        &self,
+        from: Vec2,
+        to: Vec2,
+        clearance: f64,
+        near: &[u32],
+    ) -> Option<Segment> {
+        let path = Segment::new(from, to);
+        near.iter()
+            .map(|&i| self.segments[i as usize])
+            .filter(|s| s.distance_to(to) < clearance || s.intersects(&path))
+            .min_by(|a, b| a.distance_to(from).total_cmp(&b.distance_to(from)))
+    }
+
+    /// A rectangle clipped to the field.
+    pub fn clip(&self, r: &Rect) -> (Vec2, Vec2) {
+        let lo = Vec2::new(r.min[0].max(0.0), r.min[1].max(0.0));
+        let hi = Vec2::new(r.max[0].min(self.width), r.max[1].min(self.height));
+        (lo, hi)
+    }
+}
+
+/// The smallest axis-aligned box holding all `points`.
+pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
+    points.iter().fold(
+        (Vec2::splat(f64::INFINITY), Vec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+
+    #[test]
+    fn free_space_respects_walls_and_obstacles() {
+        let cfg = Config::default();
+        let arena = Arena::new(&cfg.field, 10.0);
+        let mut s = Vec::new();
+        assert_eq!(
+            arena.segments().len(),
+            4 + cfg
+                .field
+                .obstacles
+                .iter()
+                .map(|o| o.vertices.len())
+                .sum::<usize>()
+        );
+        assert!(arena.is_free(Vec2::new(10.0, 10.0), 1.0, &mut s));
+        assert!(
+            !arena.is_free(Vec2::new(0.5, 10.0), 1.0, &mut s),
+            "too near the outer wall"
+        );
+        assert!(
+            !arena.is_free(Vec2::new(30.0, 66.0), 1.0, &mut s),
+            "inside obstacle 0"
+        );
+        assert!(
+            !arena.is_free(Vec2::new(21.5, 66.0), 1.0, &mut s),
+            "touching obstacle 0"
+        );
+        assert_eq!(arena.owner(0), Boundary::Outer);
+        assert_eq!(arena.owner(4), Boundary::Obstacle(0));
+    }
+
+    #[test]
+    fn moves_never_cross_walls() {
+        let cfg = Config::default();
+        let arena = Arena::new(&cfg.field, 10.0);
+        let mut near = Vec::new();
+        let from = Vec2::new(20.0, 66.0);
+        let to = Vec2::new(24.0, 66.0);
+        arena.segments_near(from, 5.0, &mut near);
+        assert!(!arena.move_is_clear(from, to, 1.0, &near));
+        assert!(arena.move_is_clear(from, Vec2::new(20.0, 67.0), 1.0, &near));
+    }
+}

@@ -1,0 +1,151 @@
+//! Collision avoidance by simplified fuzzy reasoning (section 3.1, Figure 3).
+//!
+//! The paper's rule table (Figure 3) is lost; `MODEL.md` documents ours, kept
+//! as data in the configuration (`[collision]`). Inputs: the distance D_r to
+//! the nearest agent, in units of D_c, and its bearing. Each input has a
+//! triangular partition (memberships sum to one). Simplified fuzzy reasoning:
+//! singleton consequents, rule strength = product of the memberships, output =
+//! strength-weighted average of the singletons.
+
+use crate::config::CollisionConfig;
+use std::f64::consts::{PI, TAU};
+
+/// The rule base in radians, ready for inference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuleBase {
+    distance_peaks: Vec<f64>,
+    direction_peaks: Vec<f64>,
+    /// Row-major `[distance term][direction term]`, radians.
+    rules: Vec<f64>,
+}
+
+/// A rule that fired: (distance term, direction term, strength).
+pub type Firing = (u8, u8, f64);
+
+/// The output of one inference.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inference {
+    /// ΔS_col, radians (positive = turn left).
+    pub angle: f64,
+    /// Up to four rules with non-zero strength (a partition fires at most
+    /// two terms per input); unused slots have strength 0.
+    pub fired: [Firing; 4],
+}
+
+impl RuleBase {
+    /// The rule base of a validated `[collision]` table.
+    pub fn new(c: &CollisionConfig) -> Self {
+        Self {
+            distance_peaks: c.distance_peaks.clone(),
+            direction_peaks: c
+                .direction_peaks_deg
+                .iter()
+                .map(|d| d.to_radians())
+                .collect(),
+            rules: c.rules.iter().flatten().map(|d| d.to_radians()).collect(),
+        }
+    }
+
+    /// ΔS_col for the nearest agent at `distance` (units of D_c) and
+    /// `bearing` (radians in (−π, π], positive to the left).
+    pub fn infer(&self, distance: f64, bearing: f64) -> Inference {
+        let d = linear_memberships(&self.distance_peaks, distance);
+        let k = circular_memberships(&self.direction_peaks, bearing);
+        let cols = self.direction_peaks.len();
+        let mut out = Inference::default();
+        let (mut num, mut den, mut n) = (0.0, 0.0, 0);
+        for (di, dm) in d.iter().filter(|x| x.1 > 0.0) {
+            for (ki, km) in k.iter().filter(|x| x.1 > 0.0) {
+                let w = dm * km;
+                num += w * self.rules[di * cols + ki];
+                den += w;
+                out.fired[n] = (*di as u8, *ki as u8, w);
+                n += 1;
+            }
+        }
+        out.angle = if den > 0.0 { num / den } else { 0.0 };
+        out
+    }
+}
+
+/// Memberships of `x` in triangles peaking at `peaks` (increasing), with
+/// shoulders below the first and above the last: at most two are non-zero.
+pub fn linear_memberships(peaks: &[f64], x: f64) -> [(usize, f64); 2] {
+    let last = peaks.len() - 1;
+    if x <= peaks[0] {
+        return [(0, 1.0), (0, 0.0)];
+    }
+    if x >= peaks[last] {
+        return [(last, 1.0), (last, 0.0)];
+    }
+    let i = peaks.windows(2).position(|w| x < w[1]).unwrap_or(last - 1);
+    let mu = (peaks[i + 1] - x) / (peaks[i + 1] - peaks[i]);
+    [(i, mu), (i + 1, 1.0 - mu)]
+}
+
+/// Memberships of angle `a` in triangles on the circle peaking at `peaks`
+/// (radians, increasing, in (−π, π]); neighbours wrap around.
+pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
+    let n = peaks.len();
+    if n == 1 {
+        return [(0, 1.0), (0, 0.0)];
+    }
+    // The peak at or before `a`, going round the circle.
+    let i = peaks.iter().rposition(|&p| p <= a).unwrap_or(n - 1);
+    let j = (i + 1) % n;
+    let lo = peaks[i];
+    let mut hi = peaks[j];
+    let mut x = a;
+    if hi <= lo {
+        hi += TAU;
+    }
+    if x < lo {
+        x += TAU;
+    }
+    let mu = ((hi - x) / (hi - lo)).clamp(0.0, 1.0);
+    debug_assert!(x - lo <= TAU + PI);
+    [(i, mu), (j, 1.0 - mu)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::CollisionConfig;
+
+    fn deg(x: f64) -> f64 {
+        x.to_radians()
+    }
+
+    #[test]
+    fn memberships_partition() {
+        assert_eq!(
+            linear_memberships(&[0.0, 1.0, 2.0], 0.25),
+            [(0, 0.75), (1, 0.25)]
+        );
+        assert_eq!(linear_memberships(&[0.0, 1.0, 2.0], 5.0)[0], (2, 1.0));
+        let peaks = [deg(-90.0), 0.0, deg(90.0), deg(180.0)];
+        let m = circular_memberships(&peaks, deg(30.0));
+        assert_eq!((m[0].0, m[1].0), (1, 2));
+        assert!((m[0].1 - 2.0 / 3.0).abs() < 1e-12);
+        // Between 180° and −90° (through the back, wrapping).
+        let m = circular_memberships(&peaks, deg(-135.0));
+        assert_eq!((m[0].0, m[1].0), (3, 0));
+        assert!((m[0].1 - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn default_rules_turn_away() {
+        let rb = RuleBase::new(&CollisionConfig::default());
+        // Nearest agent at 0.5·D_c, 30° to the left: near 0.5 / mid 0.5,
+        // front 2/3 / left 1/3. Output = Σ w·y with the default table:
+        // near: front −60, left −45; mid: front −30, left −20 (degrees).
+        let inf = rb.infer(0.5, deg(30.0));
+        let expect = 0.5 * (2.0 / 3.0 * -60.0 + 1.0 / 3.0 * -45.0)
+            + 0.5 * (2.0 / 3.0 * -30.0 + 1.0 / 3.0 * -20.0);
+        assert!((inf.angle - deg(expect)).abs() < 1e-12);
+        assert_eq!(inf.fired.iter().filter(|f| f.2 > 0.0).count(), 4);
+        // On the right: turn left. Far away: no turn.
+        assert!(rb.infer(0.5, deg(-60.0)).angle > 0.0);
+        assert_eq!(rb.infer(2.5, deg(10.0)).angle, 0.0);
+    }
+}

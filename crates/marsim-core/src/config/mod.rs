@@ -1,0 +1,15 @@
+//! The run's configuration: schema, Table 1 presets, TOML text and validation.
+//!
+//! One schema, validated in one place ([`Config::validate`]), printed by
+//! `marsim config` and accepted back by `--config`.
+
+mod error;
+mod presets;
+mod schema;
+mod text;
+mod validate;
+
+pub use error::ConfigError;
+pub use presets::{PRESETS, Preset, preset};
+pub use schema::*;
+pub use validate::limits;

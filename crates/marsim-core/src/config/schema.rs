@@ -1,0 +1,483 @@
+//! The configuration schema: every constant of the model, grouped as in the paper.
+//!
+//! One struct per mechanism (sections 2–3 of the paper), serialised as TOML
+//! tables with the same names. Every field has a default, the default being
+//! initial condition #2 of Table 1 on our default field; `MODEL.md` gives each
+//! one's unit and source. A partial file is completed from these defaults.
+
+use serde::{Deserialize, Serialize};
+
+/// The whole configuration of one simulation run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// Seed and length of the run.
+    pub run: RunConfig,
+    /// The field: size, obstacles and the agents' start region.
+    pub field: FieldConfig,
+    /// The robots' bodies.
+    pub agents: AgentConfig,
+    /// The eight front sonars.
+    pub sonar: SonarConfig,
+    /// Eq (1) and (2): wall avoidance and the gain-weighted steering.
+    pub steering: SteeringConfig,
+    /// The fuzzy collision avoidance (Figure 3) and the dangerous area D_c.
+    pub collision: CollisionConfig,
+    /// Eqs (3)–(7): self-energy.
+    pub energy: EnergyConfig,
+    /// Food points and eq (4).
+    pub food: FoodConfig,
+    /// Eqs (8)–(9): online learning of the gains.
+    pub learning: LearningConfig,
+    /// Eq (10) and group evolution.
+    pub evolution: EvolutionConfig,
+    /// Map creation (section 2.2).
+    pub map: MapConfig,
+}
+
+/// Seed and length of the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunConfig {
+    /// Master seed of the run's random numbers.
+    pub seed: u64,
+    /// Number of steps ("generations" in the paper).
+    pub steps: u64,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            steps: 3000,
+        }
+    }
+}
+
+/// An axis-aligned rectangle in field units.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rect {
+    /// Lower-left corner `[x, y]`.
+    pub min: [f64; 2],
+    /// Upper-right corner `[x, y]`.
+    pub max: [f64; 2],
+}
+
+/// A polygonal obstacle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    /// Its vertices `[x, y]` in order, convex or not; the last joins the first.
+    pub vertices: Vec<[f64; 2]>,
+}
+
+/// The field of section 4.1: a rectangle with outer walls and obstacles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FieldConfig {
+    /// Width of the field (x), in field units.
+    pub width: f64,
+    /// Height of the field (y), in field units.
+    pub height: f64,
+    /// The polygonal obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// Where the agents start.
+    pub start_region: Rect,
+}
+
+impl Default for FieldConfig {
+    fn default() -> Self {
+        let poly = |v: &[[f64; 2]]| Obstacle {
+            vertices: v.to_vec(),
+        };
+        Self {
+            width: 100.0,
+            height: 100.0,
+            obstacles: vec![
+                poly(&[[22.0, 58.0], [40.0, 58.0], [40.0, 76.0], [22.0, 76.0]]),
+                poly(&[[58.0, 16.0], [82.0, 16.0], [70.0, 36.0]]),
+                poly(&[
+                    [44.0, 40.0],
+                    [62.0, 40.0],
+                    [62.0, 46.0],
+                    [50.0, 46.0],
+                    [50.0, 58.0],
+                    [44.0, 58.0],
+                ]),
+                poly(&[[6.0, 38.0], [20.0, 35.0], [23.0, 47.0], [9.0, 51.0]]),
+                poly(&[[76.0, 48.0], [94.0, 48.0], [94.0, 54.0], [76.0, 54.0]]),
+            ],
+            start_region: Rect {
+                min: [3.0, 3.0],
+                max: [28.0, 28.0],
+            },
+        }
+    }
+}
+
+/// The robots' bodies and their start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AgentConfig {
+    /// Number of agents (Table 1: 20).
+    pub count: usize,
+    /// Body radius, in field units.
+    pub radius: f64,
+    /// Distance moved per step, in field units per step.
+    pub speed: f64,
+    /// Self-energy at the start and after a death (Table 1 "Energy").
+    pub initial_energy: f64,
+    /// What a blocked move does.
+    pub on_block: OnBlock,
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        Self {
+            count: 20,
+            radius: 1.0,
+            speed: 1.0,
+            initial_energy: 100.0,
+            on_block: OnBlock::Slide,
+        }
+    }
+}
+
+/// What an agent does when its move would hit a wall or another agent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OnBlock {
+    /// Move along the obstacle instead: the part of the step toward it is
+    /// removed, as a bumper-guided robot slides along a wall.
+    Slide,
+    /// Stay in place, only turning.
+    Stop,
+}
+
+/// The eight front sonars (section 3.2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SonarConfig {
+    /// Angle between neighbouring sonars, in degrees (paper: 15).
+    pub spacing_deg: f64,
+    /// Detection range S_lim, in field units.
+    pub range: f64,
+}
+
+impl Default for SonarConfig {
+    fn default() -> Self {
+        Self {
+            spacing_deg: 15.0,
+            range: 10.0,
+        }
+    }
+}
+
+/// Which sonar returns eq (1) steers away from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallSense {
+    /// The nearest wall or obstacle seen by any sonar (the name "ΔS_wall").
+    Walls,
+    /// The nearest object of any kind, agents included (the text "El_min:
+    /// Sonar number detected the nearest object").
+    Objects,
+}
+
+/// Eq (1) and (2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SteeringConfig {
+    /// Steering gain G_s of eq (2), dimensionless.
+    pub g_s: f64,
+    /// Wall avoidance gain G_wall (Table 1: 5.0).
+    pub g_wall: f64,
+    /// Map search gain G_sp (Table 1: 0, 5 or 10).
+    pub g_sp: f64,
+    /// The factor r of eq (1), in radians.
+    pub wall_r: f64,
+    /// Which sonar returns eq (1) uses.
+    pub wall_sense: WallSense,
+}
+
+impl Default for SteeringConfig {
+    fn default() -> Self {
+        Self {
+            g_s: 1.0,
+            g_wall: 5.0,
+            g_sp: 5.0,
+            wall_r: std::f64::consts::PI,
+            wall_sense: WallSense::Walls,
+        }
+    }
+}
+
+/// The simplified fuzzy rule base for collision avoidance (Figure 3, lost).
+///
+/// Distance terms are triangles peaking at `distance_peaks` (in units of
+/// D_c), with shoulders at both ends. Direction terms are triangles on the
+/// circle peaking at `direction_peaks_deg` (bearing of the nearest agent,
+/// positive to the left). `rules[d][k]` is the singleton turn, in degrees
+/// (positive = left), for distance term `d` and direction term `k`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CollisionConfig {
+    /// Radius D_c of the dangerous area, in field units (centre distance).
+    pub danger_radius: f64,
+    /// How far an agent perceives the nearest other agent, in field units.
+    pub perception_range: f64,
+    /// Peaks of the distance terms (near, middle, far), in units of D_c.
+    pub distance_peaks: Vec<f64>,
+    /// Peaks of the direction terms (right, front, left, behind), in degrees.
+    pub direction_peaks_deg: Vec<f64>,
+    /// Consequent turn per (distance term, direction term), in degrees.
+    pub rules: Vec<Vec<f64>>,
+}
+
+impl Default for CollisionConfig {
+    fn default() -> Self {
+        Self {
+            danger_radius: 3.0,
+            perception_range: 10.0,
+            distance_peaks: vec![0.0, 1.0, 2.0],
+            direction_peaks_deg: vec![-90.0, 0.0, 90.0, 180.0],
+            rules: vec![
+                vec![45.0, -60.0, -45.0, 0.0],
+                vec![20.0, -30.0, -20.0, 0.0],
+                vec![0.0, 0.0, 0.0, 0.0],
+            ],
+        }
+    }
+}
+
+/// When eq (5) pays its reward for D_c < D_r < 2·D_c.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CaReward {
+    /// Every step the nearest agent is in the band, as the formula reads.
+    Band,
+    /// Only in the step the agent leaves the dangerous area into the band
+    /// ("only when he could avoid the agent B out of the dangerous area").
+    OnEscape,
+    /// Never: punishment only.
+    None,
+}
+
+/// How eq (6) counts a success of map creation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpReward {
+    /// One reward of up to E_spmax per step in which new points were sensed.
+    PerStep,
+    /// Up to E_spmax for each newly sensed point, capped as eq (6).
+    PerPoint,
+}
+
+/// Eqs (3)–(7).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EnergyConfig {
+    /// Maximum self-energy E_max (Table 1: 200).
+    pub e_max: f64,
+    /// ΔE_loss of eq (3), energy per step.
+    pub loss_per_step: f64,
+    /// Punishment/reward gain G_p of eq (5), dimensionless.
+    pub g_p: f64,
+    /// When eq (5) rewards.
+    pub ca_reward: CaReward,
+    /// Maximum map creation reward E_spmax of eq (6), energy.
+    pub e_spmax: f64,
+    /// How eq (6) counts.
+    pub sp_reward: SpReward,
+}
+
+impl Default for EnergyConfig {
+    fn default() -> Self {
+        Self {
+            e_max: 200.0,
+            loss_per_step: 0.5,
+            g_p: 0.005,
+            ca_reward: CaReward::Band,
+            e_spmax: 2.0,
+            sp_reward: SpReward::PerStep,
+        }
+    }
+}
+
+/// Food points and eq (4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FoodConfig {
+    /// Initial food points `[x, y]`.
+    pub positions: Vec<[f64; 2]>,
+    /// Energy each food point holds when it appears.
+    pub energy: f64,
+    /// Maximum reward E_reumax of eq (4), energy.
+    pub e_reumax: f64,
+    /// Radius of a food point: an agent reaches it when the centre distance
+    /// is at most the agent's radius plus this, in field units.
+    pub radius: f64,
+    /// Where an emptied food point reappears; absent means the whole field.
+    pub respawn_region: Option<Rect>,
+}
+
+impl Default for FoodConfig {
+    fn default() -> Self {
+        Self {
+            positions: vec![[82.0, 86.0], [92.0, 72.0], [68.0, 92.0], [90.0, 93.0]],
+            energy: 400.0,
+            e_reumax: 50.0,
+            radius: 1.0,
+            respawn_region: None,
+        }
+    }
+}
+
+/// How eq (8) reads the thresholds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FpRule {
+    /// Raise below E_low, lower at or above E_high, hold in between.
+    ThreeBand,
+    /// As printed: raise below E_low, lower at or above E_low.
+    TwoBand,
+}
+
+/// Eqs (8) and (9): the learnt gains and their bounds (Table 1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LearningConfig {
+    /// Initial food point gain G_fp.
+    pub g_fp: f64,
+    /// Upper bound G_fpmax.
+    pub g_fpmax: f64,
+    /// Initial collision avoidance gain G_col.
+    pub g_col: f64,
+    /// Upper bound G_colmax.
+    pub g_colmax: f64,
+    /// G_fpup of eq (8), per step.
+    pub g_fpup: f64,
+    /// G_fpdown of eq (8), per step.
+    pub g_fpdown: f64,
+    /// G_colup of eq (9), per step.
+    pub g_colup: f64,
+    /// G_coldown of eq (9), per step.
+    pub g_coldown: f64,
+    /// E_low as a fraction of E_max.
+    pub e_low: f64,
+    /// E_high as a fraction of E_max.
+    pub e_high: f64,
+    /// How eq (8) reads the thresholds.
+    pub fp_rule: FpRule,
+}
+
+impl Default for LearningConfig {
+    fn default() -> Self {
+        Self {
+            g_fp: 5.0,
+            g_fpmax: 10.0,
+            g_col: 5.0,
+            g_colmax: 10.0,
+            g_fpup: 0.40,
+            g_fpdown: 0.02,
+            g_colup: 0.50,
+            g_coldown: 0.20,
+            e_low: 0.35,
+            e_high: 0.95,
+            fp_rule: FpRule::ThreeBand,
+        }
+    }
+}
+
+/// Whose parameters a dead agent takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Selection {
+    /// The living agent with the highest fitness, eq (10) (section 3.4).
+    Fitness,
+    /// The living agent with the largest self-energy (the rule as first stated).
+    Energy,
+}
+
+/// Where a dead agent restarts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Restart {
+    /// Where it died: only its parameters change.
+    InPlace,
+    /// At a random free place in the start region.
+    StartRegion,
+    /// At a random free place anywhere in the field.
+    Anywhere,
+}
+
+/// Weights of the averages in eq (10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FitnessWeights {
+    /// Weight k for the k-th oldest of the last n steps (newest weighs n).
+    Linear,
+    /// Equal weights.
+    Uniform,
+}
+
+/// Eq (10) and group evolution (section 3.4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EvolutionConfig {
+    /// Whose parameters a dead agent takes.
+    pub select: Selection,
+    /// Where a dead agent restarts.
+    pub restart: Restart,
+    /// Number of past steps averaged in eq (10) (paper: 10).
+    pub fitness_window: usize,
+    /// Weights of the averages in eq (10).
+    pub fitness_weights: FitnessWeights,
+}
+
+impl Default for EvolutionConfig {
+    fn default() -> Self {
+        Self {
+            select: Selection::Fitness,
+            restart: Restart::InPlace,
+            fitness_window: 10,
+            fitness_weights: FitnessWeights::Linear,
+        }
+    }
+}
+
+/// What the map search steers to once the agent is inside the best area.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpTarget {
+    /// Always the centre of the area, as section 2.2 reads.
+    Centre,
+    /// The centre from outside; inside, the nearest unsearched point.
+    CentreThenNearest,
+}
+
+/// Map creation (section 2.2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MapConfig {
+    /// Length of wall each search point stands for, in field units.
+    pub spacing: f64,
+    /// Number of areas across the field (paper: 3).
+    pub areas_x: usize,
+    /// Number of areas up the field (paper: 3).
+    pub areas_y: usize,
+    /// What ΔS_sp steers to inside the best area.
+    pub sp_target: SpTarget,
+}
+
+impl Default for MapConfig {
+    fn default() -> Self {
+        Self {
+            spacing: 2.0,
+            areas_x: 3,
+            areas_y: 3,
+            sp_target: SpTarget::CentreThenNearest,
+        }
+    }
+}

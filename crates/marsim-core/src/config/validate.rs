@@ -1,0 +1,477 @@
+//! Validation of a whole configuration, in one place, before any run.
+//!
+//! Each check names the key, the value and the allowed range. The limits keep
+//! a run within memory and time: see [`limits`].
+
+use super::{Config, ConfigError, Rect};
+use crate::geometry::{
+    Segment, Vec2, point_in_polygon, polygon_area, polygon_edges, polygon_self_intersects,
+};
+
+/// The largest inputs accepted, chosen so that one run fits in a few GiB.
+pub mod limits {
+    /// Largest field side, in field units.
+    pub const FIELD_SIDE: f64 = 1.0e5;
+    /// Most agents in one run.
+    pub const AGENTS: usize = 1_000_000;
+    /// Most steps in one run.
+    pub const STEPS: u64 = 100_000_000;
+    /// Most agent-steps (agents × steps) in one run: about a day of compute.
+    pub const AGENT_STEPS: f64 = 1.0e11;
+    /// Most obstacles.
+    pub const OBSTACLES: usize = 1_000;
+    /// Most vertices of all obstacles together.
+    pub const VERTICES: usize = 10_000;
+    /// Most food points.
+    pub const FOOD_POINTS: usize = 100_000;
+    /// Most search points on all walls together.
+    pub const SEARCH_POINTS: f64 = 1.0e7;
+    /// Most fuzzy terms per input.
+    pub const FUZZY_TERMS: usize = 16;
+    /// Largest energy-like quantity.
+    pub const ENERGY: f64 = 1.0e9;
+    /// Largest gain.
+    pub const GAIN: f64 = 1.0e6;
+    /// Most map areas per axis.
+    pub const AREAS: usize = 256;
+    /// Longest fitness window, in steps.
+    pub const FITNESS_WINDOW: usize = 10_000;
+    /// Largest seed: TOML integers are signed 64-bit.
+    pub const SEED: u64 = i64::MAX as u64;
+}
+
+/// A number check: finite and within `[lo, hi]`, ends open as asked.
+fn num(
+    key: &str,
+    v: f64,
+    lo: f64,
+    lo_open: bool,
+    hi: f64,
+    hi_open: bool,
+) -> Result<(), ConfigError> {
+    let ok = v.is_finite()
+        && (if lo_open { v > lo } else { v >= lo })
+        && (if hi_open { v < hi } else { v <= hi });
+    if ok {
+        return Ok(());
+    }
+    let l = if lo_open { ">" } else { "≥" };
+    let h = if hi_open { "<" } else { "≤" };
+    Err(ConfigError::invalid(
+        key,
+        v,
+        format!("a finite number {l} {lo} and {h} {hi}"),
+    ))
+}
+
+fn positive(key: &str, v: f64, hi: f64) -> Result<(), ConfigError> {
+    num(key, v, 0.0, true, hi, false)
+}
+
+fn non_negative(key: &str, v: f64, hi: f64) -> Result<(), ConfigError> {
+    num(key, v, 0.0, false, hi, false)
+}
+
+fn count(key: &str, v: usize, lo: usize, hi: usize) -> Result<(), ConfigError> {
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(ConfigError::invalid(
+            key,
+            v,
+            format!("a whole number from {lo} to {hi}"),
+        ))
+    }
+}
+
+fn point_in_field(key: &str, p: [f64; 2], w: f64, h: f64) -> Result<(), ConfigError> {
+    let inside =
+        p.iter().all(|c| c.is_finite()) && p[0] > 0.0 && p[0] < w && p[1] > 0.0 && p[1] < h;
+    if inside {
+        Ok(())
+    } else {
+        Err(ConfigError::invalid(
+            key,
+            format!("{p:?}"),
+            format!("a point strictly inside the field (0, {w}) × (0, {h})"),
+        ))
+    }
+}
+
+fn rect_in_field(key: &str, r: &Rect, w: f64, h: f64) -> Result<(), ConfigError> {
+    let ok = r.min.iter().chain(&r.max).all(|c| c.is_finite())
+        && r.min[0] >= 0.0
+        && r.min[1] >= 0.0
+        && r.max[0] <= w
+        && r.max[1] <= h
+        && r.min[0] < r.max[0]
+        && r.min[1] < r.max[1];
+    if ok {
+        Ok(())
+    } else {
+        Err(ConfigError::invalid(
+            key,
+            format!("min = {:?}, max = {:?}", r.min, r.max),
+            format!("min < max, both within [0, {w}] × [0, {h}]"),
+        ))
+    }
+}
+
+impl Config {
+    /// Checks every key; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.validate_scalars()?;
+        self.validate_fuzzy()?;
+        self.validate_layout()
+    }
+
+    fn validate_scalars(&self) -> Result<(), ConfigError> {
+        use limits::*;
+        if self.run.seed > SEED {
+            return Err(ConfigError::invalid(
+                "run.seed",
+                self.run.seed,
+                format!("a whole number from 0 to {SEED}"),
+            ));
+        }
+        if !(1..=STEPS).contains(&self.run.steps) {
+            return Err(ConfigError::invalid(
+                "run.steps",
+                self.run.steps,
+                format!("a whole number from 1 to {STEPS}"),
+            ));
+        }
+        let f = &self.field;
+        positive("field.width", f.width, FIELD_SIDE)?;
+        positive("field.height", f.height, FIELD_SIDE)?;
+        let a = &self.agents;
+        count("agents.count", a.count, 1, AGENTS)?;
+        let agent_steps = a.count as f64 * self.run.steps as f64;
+        if agent_steps > AGENT_STEPS {
+            return Err(ConfigError::invalid(
+                "run.steps",
+                self.run.steps,
+                format!("agents.count × run.steps ≤ {AGENT_STEPS:e} (here {agent_steps:e})"),
+            ));
+        }
+        let side = f.width.min(f.height);
+        positive("agents.radius", a.radius, side / 4.0)?;
+        positive("agents.speed", a.speed, side / 2.0)?;
+        let e = &self.energy;
+        positive("energy.e_max", e.e_max, ENERGY)?;
+        num(
+            "agents.initial_energy",
+            a.initial_energy,
+            0.0,
+            true,
+            e.e_max,
+            false,
+        )?;
+        num(
+            "sonar.spacing_deg",
+            self.sonar.spacing_deg,
+            0.0,
+            true,
+            45.0,
+            false,
+        )?;
+        positive("sonar.range", self.sonar.range, FIELD_SIDE)?;
+        let s = &self.steering;
+        non_negative("steering.g_s", s.g_s, GAIN)?;
+        non_negative("steering.g_wall", s.g_wall, GAIN)?;
+        non_negative("steering.g_sp", s.g_sp, GAIN)?;
+        non_negative("steering.wall_r", s.wall_r, 100.0)?;
+        let c = &self.collision;
+        positive("collision.danger_radius", c.danger_radius, FIELD_SIDE)?;
+        positive("collision.perception_range", c.perception_range, FIELD_SIDE)?;
+        non_negative("energy.loss_per_step", e.loss_per_step, ENERGY)?;
+        non_negative("energy.g_p", e.g_p, GAIN)?;
+        non_negative("energy.e_spmax", e.e_spmax, ENERGY)?;
+        let fd = &self.food;
+        positive("food.energy", fd.energy, ENERGY)?;
+        non_negative("food.e_reumax", fd.e_reumax, ENERGY)?;
+        non_negative("food.radius", fd.radius, side / 4.0)?;
+        let l = &self.learning;
+        non_negative("learning.g_fpmax", l.g_fpmax, GAIN)?;
+        non_negative("learning.g_colmax", l.g_colmax, GAIN)?;
+        non_negative("learning.g_fp", l.g_fp, l.g_fpmax)?;
+        non_negative("learning.g_col", l.g_col, l.g_colmax)?;
+        for (k, v) in [
+            ("learning.g_fpup", l.g_fpup),
+            ("learning.g_fpdown", l.g_fpdown),
+            ("learning.g_colup", l.g_colup),
+            ("learning.g_coldown", l.g_coldown),
+        ] {
+            non_negative(k, v, GAIN)?;
+        }
+        num("learning.e_low", l.e_low, 0.0, false, 1.0, false)?;
+        num("learning.e_high", l.e_high, 0.0, false, 1.0, false)?;
+        if l.e_low > l.e_high {
+            return Err(ConfigError::invalid(
+                "learning.e_low",
+                l.e_low,
+                format!("at most learning.e_high = {}", l.e_high),
+            ));
+        }
+        count(
+            "evolution.fitness_window",
+            self.evolution.fitness_window,
+            1,
+            FITNESS_WINDOW,
+        )?;
+        let m = &self.map;
+        positive("map.spacing", m.spacing, FIELD_SIDE)?;
+        count("map.areas_x", m.areas_x, 1, AREAS)?;
+        count("map.areas_y", m.areas_y, 1, AREAS)?;
+        Ok(())
+    }
+
+    fn validate_fuzzy(&self) -> Result<(), ConfigError> {
+        let c = &self.collision;
+        let increasing =
+            |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]) && v.iter().all(|x| x.is_finite());
+        count(
+            "collision.distance_peaks",
+            c.distance_peaks.len(),
+            1,
+            limits::FUZZY_TERMS,
+        )?;
+        if !increasing(&c.distance_peaks) || c.distance_peaks[0] < 0.0 {
+            return Err(ConfigError::invalid(
+                "collision.distance_peaks",
+                format!("{:?}", c.distance_peaks),
+                "finite, non-negative and strictly increasing",
+            ));
+        }
+        count(
+            "collision.direction_peaks_deg",
+            c.direction_peaks_deg.len(),
+            1,
+            limits::FUZZY_TERMS,
+        )?;
+        let d = &c.direction_peaks_deg;
+        if !increasing(d) || d[0] <= -180.0 || d[d.len() - 1] > 180.0 {
+            return Err(ConfigError::invalid(
+                "collision.direction_peaks_deg",
+                format!("{d:?}"),
+                "strictly increasing degrees in (−180, 180]",
+            ));
+        }
+        let shape = format!("{} rows of {} numbers", c.distance_peaks.len(), d.len());
+        if c.rules.len() != c.distance_peaks.len() {
+            return Err(ConfigError::invalid(
+                "collision.rules",
+                format!("{} rows", c.rules.len()),
+                shape,
+            ));
+        }
+        for (i, row) in c.rules.iter().enumerate() {
+            let key = format!("collision.rules[{i}]");
+            if row.len() != d.len() {
+                return Err(ConfigError::invalid(
+                    key,
+                    format!("{} numbers", row.len()),
+                    shape,
+                ));
+            }
+            for (j, v) in row.iter().enumerate() {
+                num(
+                    &format!("collision.rules[{i}][{j}]"),
+                    *v,
+                    -180.0,
+                    false,
+                    180.0,
+                    false,
+                )?;
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_layout(&self) -> Result<(), ConfigError> {
+        let f = &self.field;
+        let (w, h) = (f.width, f.height);
+        rect_in_field("field.start_region", &f.start_region, w, h)?;
+        if let Some(r) = &self.food.respawn_region {
+            rect_in_field("food.respawn_region", r, w, h)?;
+        }
+        count("field.obstacles", f.obstacles.len(), 0, limits::OBSTACLES)?;
+        let total: usize = f.obstacles.iter().map(|o| o.vertices.len()).sum();
+        if total > limits::VERTICES {
+            return Err(ConfigError::invalid(
+                "field.obstacles",
+                format!("{total} vertices"),
+                format!("at most {} vertices in all", limits::VERTICES),
+            ));
+        }
+        let mut polys: Vec<Vec<Vec2>> = Vec::with_capacity(f.obstacles.len());
+        let mut perimeter = 2.0 * (w + h);
+        for (i, o) in f.obstacles.iter().enumerate() {
+            let key = format!("field.obstacles[{i}].vertices");
+            if o.vertices.len() < 3 {
+                return Err(ConfigError::invalid(
+                    key,
+                    format!("{} vertices", o.vertices.len()),
+                    "at least 3 vertices",
+                ));
+            }
+            for (j, v) in o.vertices.iter().enumerate() {
+                point_in_field(&format!("{key}[{j}]"), *v, w, h)?;
+            }
+            let poly: Vec<Vec2> = o.vertices.iter().map(|v| Vec2::new(v[0], v[1])).collect();
+            if polygon_self_intersects(&poly) || polygon_area(&poly).abs() <= 0.0 {
+                return Err(ConfigError::invalid(
+                    key,
+                    format!("{:?}", o.vertices),
+                    "a simple polygon: no edge may cross or touch another",
+                ));
+            }
+            for (k, other) in polys.iter().enumerate() {
+                if polygons_overlap(&poly, other) {
+                    return Err(ConfigError::invalid(
+                        format!("field.obstacles[{i}]"),
+                        format!("{:?}", o.vertices),
+                        format!("an obstacle that does not touch or overlap field.obstacles[{k}]"),
+                    ));
+                }
+            }
+            perimeter += polygon_edges(&poly).map(|e| e.length()).sum::<f64>();
+            polys.push(poly);
+        }
+        let points = perimeter / self.map.spacing;
+        if points > limits::SEARCH_POINTS {
+            return Err(ConfigError::invalid(
+                "map.spacing",
+                self.map.spacing,
+                format!(
+                    "at least {} here: wall length / spacing must stay ≤ {:e} search points",
+                    perimeter / limits::SEARCH_POINTS,
+                    limits::SEARCH_POINTS
+                ),
+            ));
+        }
+        count(
+            "food.positions",
+            self.food.positions.len(),
+            1,
+            limits::FOOD_POINTS,
+        )?;
+        for (i, p) in self.food.positions.iter().enumerate() {
+            let key = format!("food.positions[{i}]");
+            point_in_field(&key, *p, w, h)?;
+            let v = Vec2::new(p[0], p[1]);
+            if let Some(k) = polys.iter().position(|poly| {
+                point_in_polygon(v, poly) || polygon_edges(poly).any(|e| e.distance_to(v) == 0.0)
+            }) {
+                return Err(ConfigError::invalid(
+                    key,
+                    format!("{p:?}"),
+                    format!("a point outside every obstacle; it lies in field.obstacles[{k}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether two simple polygons touch or one contains the other.
+fn polygons_overlap(a: &[Vec2], b: &[Vec2]) -> bool {
+    let bbox = |p: &[Vec2]| {
+        p.iter().fold(
+            (Vec2::splat(f64::INFINITY), Vec2::splat(f64::NEG_INFINITY)),
+            |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+        )
+    };
+    let (alo, ahi) = bbox(a);
+    let (blo, bhi) = bbox(b);
+    if alo.x > bhi.x || blo.x > ahi.x || alo.y > bhi.y || blo.y > ahi.y {
+        return false;
+    }
+    let edges_b: Vec<Segment> = polygon_edges(b).collect();
+    polygon_edges(a).any(|e| edges_b.iter().any(|f| e.intersects(f)))
+        || point_in_polygon(a[0], b)
+        || point_in_polygon(b[0], a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Obstacle;
+
+    fn key_of(c: &Config) -> String {
+        c.validate().unwrap_err().key().to_string()
+    }
+
+    #[test]
+    fn defaults_and_presets_are_valid() {
+        for p in crate::config::PRESETS {
+            p.config().validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn rejects_bad_scalars_naming_the_key() {
+        let mut c = Config::default();
+        c.agents.count = 0;
+        assert_eq!(key_of(&c), "agents.count");
+        let mut c = Config::default();
+        c.field.width = f64::NAN;
+        assert_eq!(key_of(&c), "field.width");
+        let mut c = Config::default();
+        c.energy.g_p = f64::INFINITY;
+        assert_eq!(key_of(&c), "energy.g_p");
+        let mut c = Config::default();
+        c.run.steps = 0;
+        assert_eq!(key_of(&c), "run.steps");
+        let mut c = Config::default();
+        c.learning.e_low = 0.97;
+        assert_eq!(key_of(&c), "learning.e_low");
+        let mut c = Config::default();
+        c.field.width = 1e12;
+        let msg = c.validate().unwrap_err().to_string();
+        assert!(
+            msg.contains("field.width") && msg.contains("100000"),
+            "{msg}"
+        );
+        let mut c = Config::default();
+        c.agents.count = 1_000_000_000_000;
+        assert_eq!(key_of(&c), "agents.count");
+        let mut c = Config::default();
+        c.agents.count = 1_000_000;
+        c.run.steps = 10_000_000;
+        assert_eq!(key_of(&c), "run.steps");
+    }
+
+    #[test]
+    fn rejects_bad_geometry() {
+        let mut c = Config::default();
+        c.field.obstacles.push(Obstacle {
+            vertices: vec![[1.0, 1.0], [2.0, 2.0]],
+        });
+        assert_eq!(key_of(&c), "field.obstacles[5].vertices");
+        let mut c = Config::default();
+        c.field.obstacles[0].vertices[0] = [150.0, 50.0];
+        assert_eq!(key_of(&c), "field.obstacles[0].vertices[0]");
+        let mut c = Config::default();
+        c.field.obstacles[0].vertices =
+            vec![[10.0, 10.0], [20.0, 20.0], [20.0, 10.0], [10.0, 20.0]];
+        assert_eq!(key_of(&c), "field.obstacles[0].vertices");
+        let mut c = Config::default();
+        c.food.positions[1] = [30.0, 60.0];
+        let e = c.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("food.positions[1]") && e.contains("obstacles[0]"),
+            "{e}"
+        );
+        let mut c = Config::default();
+        let o = c.field.obstacles[0].clone();
+        c.field.obstacles.push(o);
+        assert_eq!(key_of(&c), "field.obstacles[5]");
+        let mut c = Config::default();
+        c.collision.rules.pop();
+        assert_eq!(key_of(&c), "collision.rules");
+        let mut c = Config::default();
+        c.map.spacing = 1e-6;
+        assert_eq!(key_of(&c), "map.spacing");
+    }
+}

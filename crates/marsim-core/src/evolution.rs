@@ -1,0 +1,172 @@
+//! Group evolution (section 3.4): fitness by eq (10), and the copying of the
+//! fittest living agent's parameters into an agent whose energy ran out.
+//!
+//! "If E_all < 0, then the agent dies" and "parameters of the agent with the
+//! highest fitness value" are copied to it. The parameters are the learnt
+//! gains G_fp and G_col; G_s, G_wall and G_sp are the same for all agents.
+
+use crate::config::{FitnessWeights, Selection};
+
+/// Each agent's last `window` energies and payoffs, in one contiguous block.
+#[derive(Clone, Debug)]
+pub struct History {
+    window: usize,
+    energy: Vec<f64>,
+    payoff: Vec<f64>,
+    len: Vec<u32>,
+    head: Vec<u32>,
+}
+
+impl History {
+    /// Empty histories for `n` agents over `window` steps.
+    pub fn new(n: usize, window: usize) -> Self {
+        Self {
+            window,
+            energy: vec![0.0; n * window],
+            payoff: vec![0.0; n * window],
+            len: vec![0; n],
+            head: vec![0; n],
+        }
+    }
+
+    /// Records agent `i`'s energy and payoff (rewards + punishments) of a step.
+    pub fn push(&mut self, i: usize, energy: f64, payoff: f64) {
+        let slot = i * self.window + self.head[i] as usize;
+        self.energy[slot] = energy;
+        self.payoff[slot] = payoff;
+        self.head[i] = ((self.head[i] as usize + 1) % self.window) as u32;
+        self.len[i] = (self.len[i] + 1).min(self.window as u32);
+    }
+
+    /// Forgets agent `i`'s past (a new life).
+    pub fn clear(&mut self, i: usize) {
+        self.len[i] = 0;
+        self.head[i] = 0;
+    }
+
+    /// Agent `i`'s recorded (energy, payoff) pairs, oldest first.
+    pub fn records(&self, i: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let (w, len, head) = (self.window, self.len[i] as usize, self.head[i] as usize);
+        (0..len).map(move |k| {
+            let slot = i * w + (head + w - len + k) % w;
+            (self.energy[slot], self.payoff[slot])
+        })
+    }
+
+    /// Eq (10) for agent `i` (0 with no record).
+    pub fn fitness(&self, i: usize, weights: FitnessWeights) -> f64 {
+        let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
+        for (k, (e, p)) in self.records(i).enumerate() {
+            let w = weight(weights, k);
+            we += w * e;
+            wp += w * p;
+            sw += w;
+        }
+        if sw > 0.0 {
+            fitness(we / sw, wp / sw)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The weight of the `k`-th oldest record (k = 0 is the oldest kept).
+fn weight(weights: FitnessWeights, k: usize) -> f64 {
+    match weights {
+        FitnessWeights::Linear => (k + 1) as f64,
+        FitnessWeights::Uniform => 1.0,
+    }
+}
+
+/// Eq (10), the fitness value of an agent:
+///
+/// ```text
+/// F_fit = E_ave + P_ave
+/// ```
+///
+/// with E_ave the weighted average of the self-energy over the last 10 steps
+/// and P_ave that of the rewards plus punishments (E_tr + E_ca + E_sp), both
+/// in energy units. The weights are `[evolution] fitness_weights`.
+pub fn fitness(e_ave: f64, p_ave: f64) -> f64 {
+    e_ave + p_ave
+}
+
+/// The living agent whose parameters a dead one takes: the highest fitness
+/// (or energy) among those with `alive[i]`, the lowest index on a tie.
+pub fn select_parent(
+    select: Selection,
+    alive: &[bool],
+    fitness: &[f64],
+    energy: &[f64],
+) -> Option<usize> {
+    let score = match select {
+        Selection::Fitness => fitness,
+        Selection::Energy => energy,
+    };
+    (0..alive.len())
+        .filter(|&i| alive[i])
+        .fold(None, |best, i| match best {
+            Some(b) if score[b] >= score[i] => Some(b),
+            _ => Some(i),
+        })
+}
+
+/// One death and copy: "the agent dies and the agent with the largest …
+/// in the group is multiplied".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Death {
+    /// Step at which it happened (1-based: the step just completed).
+    pub step: u64,
+    /// The agent that died.
+    pub agent: u32,
+    /// The agent whose gains it took; `None` if every agent died at once
+    /// (then it restarts with the initial gains).
+    pub parent: Option<u32>,
+    /// The parent's fitness when copied.
+    pub parent_fitness: f64,
+    /// G_fp taken.
+    pub g_fp: f64,
+    /// G_col taken.
+    pub g_col: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq10_linear_weights_hand_value() {
+        let mut h = History::new(2, 3);
+        for (e, p) in [(10.0, 1.0), (20.0, 0.0), (30.0, -1.0), (40.0, 2.0)] {
+            h.push(1, e, p);
+        }
+        // Kept: (20, 0), (30, −1), (40, 2) with weights 1, 2, 3:
+        // E_ave = (20 + 60 + 120)/6 = 33.33…, P_ave = (0 − 2 + 6)/6 = 0.66…
+        let f = h.fitness(1, FitnessWeights::Linear);
+        assert!((f - (200.0 / 6.0 + 4.0 / 6.0)).abs() < 1e-12);
+        assert_eq!(h.fitness(1, FitnessWeights::Uniform), 30.0 + 1.0 / 3.0);
+        assert_eq!(h.fitness(0, FitnessWeights::Linear), 0.0);
+        h.clear(1);
+        h.push(1, 100.0, 0.0);
+        assert_eq!(h.fitness(1, FitnessWeights::Linear), 100.0);
+    }
+
+    #[test]
+    fn parent_is_fittest_living_lowest_index_on_tie() {
+        let alive = [true, false, true, true];
+        let fit = [5.0, 99.0, 7.0, 7.0];
+        let energy = [50.0, 0.0, 10.0, 20.0];
+        assert_eq!(
+            select_parent(Selection::Fitness, &alive, &fit, &energy),
+            Some(2)
+        );
+        assert_eq!(
+            select_parent(Selection::Energy, &alive, &fit, &energy),
+            Some(0)
+        );
+        assert_eq!(
+            select_parent(Selection::Fitness, &[false; 4], &fit, &energy),
+            None
+        );
+    }
+}

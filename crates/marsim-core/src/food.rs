@@ -1,0 +1,195 @@
+//! Food points (section 3.3): energy supplies whose absolute positions every
+//! agent knows. Reaching one pays eq (4) and drains the point by as much; an
+//! emptied point vanishes and a new one appears at a random free place.
+
+use rand::Rng;
+
+use crate::arena::Arena;
+use crate::config::FoodConfig;
+use crate::geometry::Vec2;
+use crate::spatial::Grid;
+
+/// Identity of a food point; a respawned point gets a new one.
+pub type FoodId = u32;
+
+/// One food point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FoodPoint {
+    /// Its identity.
+    pub id: FoodId,
+    /// Its position.
+    pub pos: Vec2,
+    /// Energy left in it.
+    pub energy: f64,
+}
+
+/// All food points, indexed for nearest queries.
+#[derive(Clone, Debug)]
+pub struct Food {
+    points: Vec<FoodPoint>,
+    next_id: FoodId,
+    grid: Grid,
+}
+
+/// Attempts at finding a free place before giving up.
+const PLACE_ATTEMPTS: usize = 10_000;
+
+impl Food {
+    /// The initial food points of `cfg` on a field of the given size.
+    pub fn new(cfg: &FoodConfig, width: f64, height: f64) -> Self {
+        let points: Vec<FoodPoint> = cfg
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| FoodPoint {
+                id: i as FoodId,
+                pos: Vec2::new(p[0], p[1]),
+                energy: cfg.energy,
+            })
+            .collect();
+        let cell = (width * height / points.len().max(1) as f64).sqrt();
+        let mut food = Self {
+            next_id: points.len() as FoodId,
+            points,
+            grid: Grid::new(width, height, cell),
+        };
+        food.reindex();
+        food
+    }
+
+    fn reindex(&mut self) {
+        let pos: Vec<Vec2> = self.points.iter().map(|f| f.pos).collect();
+        self.grid.rebuild_points(&pos);
+    }
+
+    /// The food points, in a stable order.
+    pub fn points(&self) -> &[FoodPoint] {
+        &self.points
+    }
+
+    /// The nearest food point to `p` other than the one with id `except`
+    /// ("Agent robot never go toward the previous food point"), as an index.
+    pub fn nearest_except(&self, p: Vec2, except: Option<FoodId>) -> Option<usize> {
+        self.grid
+            .nearest(p, None, |i| {
+                let f = &self.points[i as usize];
+                (Some(f.id) != except && f.energy > 0.0).then(|| (f.pos - p).length())
+            })
+            .map(|(i, _)| i as usize)
+    }
+
+    /// The nearest food point within `reach` of `p` that still holds energy
+    /// and is not `except`.
+    pub fn reached(&self, p: Vec2, reach: f64, except: Option<FoodId>) -> Option<usize> {
+        let mut best: Option<(usize, f64)> = None;
+        self.grid.for_each_near(p, reach, |i| {
+            let f = &self.points[i as usize];
+            let d = (f.pos - p).length();
+            if d <= reach
+                && f.energy > 0.0
+                && Some(f.id) != except
+                && best.is_none_or(|(b, bd)| d < bd || (d == bd && (i as usize) < b))
+            {
+                best = Some((i as usize, d));
+            }
+        });
+        best.map(|(i, _)| i)
+    }
+
+    /// Takes up to `amount` of energy from point `i`; returns what it gave.
+    pub fn take(&mut self, i: usize, amount: f64) -> f64 {
+        let f = &mut self.points[i];
+        let given = amount.min(f.energy).max(0.0);
+        f.energy -= given;
+        given
+    }
+
+    /// Replaces every emptied point by a new one (new id, full energy) at a
+    /// random place in `region` where a disc of `clearance` is free. If no
+    /// such place is found, the new point appears where the old one was.
+    pub fn respawn(
+        &mut self,
+        arena: &Arena,
+        region: (Vec2, Vec2),
+        clearance: f64,
+        energy: f64,
+        rng: &mut impl Rng,
+    ) {
+        let mut changed = false;
+        let mut scratch = Vec::new();
+        for k in 0..self.points.len() {
+            if self.points[k].energy > 0.0 {
+                continue;
+            }
+            let pos = random_free_place(arena, region, clearance, rng, &mut scratch, |_| true)
+                .unwrap_or(self.points[k].pos);
+            self.points[k] = FoodPoint {
+                id: self.next_id,
+                pos,
+                energy,
+            };
+            self.next_id = self.next_id.wrapping_add(1);
+            changed = true;
+        }
+        if changed {
+            self.reindex();
+        }
+    }
+}
+
+/// A uniformly random point of `region` where a disc of `clearance` is free
+/// of walls and satisfies `accept`, or `None` after many attempts.
+pub fn random_free_place(
+    arena: &Arena,
+    (lo, hi): (Vec2, Vec2),
+    clearance: f64,
+    rng: &mut impl Rng,
+    scratch: &mut Vec<u32>,
+    mut accept: impl FnMut(Vec2) -> bool,
+) -> Option<Vec2> {
+    for _ in 0..PLACE_ATTEMPTS {
+        let p = Vec2::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y));
+        if arena.is_free(p, clearance, scratch) && accept(p) {
+            return Some(p);
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use rand::SeedableRng;
+
+    #[test]
+    fn nearest_skips_the_last_visited_and_respawn_gives_new_ids() {
+        let cfg = Config::default();
+        let arena = Arena::new(&cfg.field, 10.0);
+        let mut food = Food::new(&cfg.food, 100.0, 100.0);
+        let p = Vec2::new(80.0, 80.0);
+        let first = food.nearest_except(p, None).unwrap();
+        assert_eq!(food.points()[first].pos, Vec2::new(82.0, 86.0));
+        let second = food
+            .nearest_except(p, Some(food.points()[first].id))
+            .unwrap();
+        assert_ne!(first, second);
+        // Drain it: it gives at most what it holds, then respawns with a new id.
+        assert_eq!(food.take(first, 1000.0), cfg.food.energy);
+        assert_eq!(food.take(first, 1.0), 0.0);
+        assert_eq!(food.reached(Vec2::new(82.0, 85.0), 2.0, None), None);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        food.respawn(
+            &arena,
+            (Vec2::ZERO, Vec2::splat(100.0)),
+            1.0,
+            400.0,
+            &mut rng,
+        );
+        let new = food.points()[first];
+        assert_eq!(new.id, cfg.food.positions.len() as u32);
+        assert_eq!(new.energy, 400.0);
+        let mut s = Vec::new();
+        assert!(arena.is_free(new.pos, 1.0, &mut s));
+    }
+}

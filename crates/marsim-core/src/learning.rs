@@ -1,0 +1,110 @@
+//! Online behaviour learning (section 3.3): the self-energy tunes the food
+//! point gain, eq (8), and the distance to the nearest agent tunes the
+//! collision avoidance gain, eq (9). Gains are dimensionless, per step.
+
+use crate::config::FpRule;
+
+/// The step sizes and bounds of eq (8), with thresholds in energy units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FpLearning {
+    /// G_fpup.
+    pub up: f64,
+    /// G_fpdown.
+    pub down: f64,
+    /// E_low in energy units (fraction × E_max).
+    pub e_low: f64,
+    /// E_high in energy units (fraction × E_max).
+    pub e_high: f64,
+    /// G_fpmax.
+    pub max: f64,
+    /// How the thresholds are read.
+    pub rule: FpRule,
+}
+
+/// Eq (8), the new food point gain, clamped to [0, G_fpmax]:
+///
+/// ```text
+/// G_fp = G_fp0 + G_fpup     (E_all < E_low)
+///      = G_fp0 − G_fpdown   (E_all ≥ E_low)          [two_band, as printed]
+/// ```
+///
+/// With `three_band` (the default) the decrease applies only at
+/// `E_all ≥ E_high`, and E_low ≤ E_all < E_high leaves G_fp unchanged.
+pub fn food_point_gain(g_fp0: f64, e_all: f64, p: &FpLearning) -> f64 {
+    let g = if e_all < p.e_low {
+        g_fp0 + p.up
+    } else {
+        match p.rule {
+            FpRule::TwoBand => g_fp0 - p.down,
+            FpRule::ThreeBand if e_all >= p.e_high => g_fp0 - p.down,
+            FpRule::ThreeBand => g_fp0,
+        }
+    };
+    g.clamp(0.0, p.max)
+}
+
+/// Eq (9), the new collision avoidance gain, clamped to [0, G_colmax]:
+///
+/// ```text
+/// G_col = G_col0 − (D_c − D_r)/D_c × G_coldown     (D_c > D_r)
+///       = G_col0 + (2·D_c − D_r)/D_c × G_colup     (D_c < D_r < 2·D_c)
+/// ```
+///
+/// exactly as printed, and unchanged otherwise (no agent within 2·D_c).
+pub fn collision_gain(g_col0: f64, d_c: f64, d_r: f64, up: f64, down: f64, max: f64) -> f64 {
+    let g = if d_r < d_c {
+        g_col0 - (d_c - d_r) / d_c * down
+    } else if d_r > d_c && d_r < 2.0 * d_c {
+        g_col0 + (2.0 * d_c - d_r) / d_c * up
+    } else {
+        g_col0
+    };
+    g.clamp(0.0, max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fp(rule: FpRule) -> FpLearning {
+        FpLearning {
+            up: 0.4,
+            down: 0.02,
+            e_low: 70.0,
+            e_high: 190.0,
+            max: 10.0,
+            rule,
+        }
+    }
+
+    #[test]
+    fn eq8_three_band() {
+        let p = fp(FpRule::ThreeBand);
+        assert_eq!(food_point_gain(5.0, 69.9, &p), 5.4);
+        assert_eq!(food_point_gain(5.0, 70.0, &p), 5.0);
+        assert_eq!(food_point_gain(5.0, 189.0, &p), 5.0);
+        assert_eq!(food_point_gain(5.0, 190.0, &p), 4.98);
+        assert_eq!(food_point_gain(9.8, 10.0, &p), 10.0, "clamped at G_fpmax");
+        assert_eq!(food_point_gain(0.01, 200.0, &p), 0.0, "clamped at 0");
+    }
+
+    #[test]
+    fn eq8_two_band_as_printed() {
+        let p = fp(FpRule::TwoBand);
+        assert_eq!(food_point_gain(5.0, 69.9, &p), 5.4);
+        assert_eq!(food_point_gain(5.0, 70.0, &p), 4.98);
+        assert_eq!(food_point_gain(5.0, 120.0, &p), 4.98);
+    }
+
+    #[test]
+    fn eq9_as_printed() {
+        // D_c = 3, D_r = 1.5: 5 − 0.5·0.2 = 4.9.
+        assert!((collision_gain(5.0, 3.0, 1.5, 0.5, 0.2, 10.0) - 4.9).abs() < 1e-15);
+        // D_r = 4.5: 5 + (6 − 4.5)/3·0.5 = 5.25.
+        assert_eq!(collision_gain(5.0, 3.0, 4.5, 0.5, 0.2, 10.0), 5.25);
+        assert_eq!(collision_gain(5.0, 3.0, 7.0, 0.5, 0.2, 10.0), 5.0);
+        assert_eq!(collision_gain(5.0, 3.0, 3.0, 0.5, 0.2, 10.0), 5.0);
+        assert_eq!(collision_gain(9.9, 3.0, 3.1, 0.5, 0.2, 10.0), 10.0);
+        assert_eq!(collision_gain(0.05, 3.0, 0.0, 0.5, 0.2, 10.0), 0.0);
+    }
+}

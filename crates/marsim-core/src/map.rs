@@ -1,0 +1,258 @@
+//! Map creation, the agents' cooperative task (section 2.2, Figure 2).
+//!
+//! The environmental map is the boundary of the obstacles and of the outer
+//! walls, cut into search points: each wall segment of length L holds
+//! ⌈L / spacing⌉ equal pieces, each piece one point at its middle. A point
+//! becomes searched when a sonar echo lands on its piece. The field is cut
+//! into `areas_x × areas_y` equal areas (3 × 3 in the paper); an area's
+//! non-search rate is the fraction of its points not yet searched, and the
+//! map creation rate is searched / total over the whole map.
+
+use crate::arena::Arena;
+use crate::config::{MapConfig, SpTarget};
+use crate::geometry::Vec2;
+use crate::spatial::Grid;
+
+/// The shared map of searched wall points.
+#[derive(Clone, Debug)]
+pub struct SearchMap {
+    points: Vec<Vec2>,
+    /// First point of each segment, plus one past the end.
+    offsets: Vec<u32>,
+    searched: Vec<bool>,
+    area_of: Vec<u16>,
+    area_total: Vec<u32>,
+    area_unsearched: Vec<u32>,
+    area_size: Vec2,
+    areas_x: usize,
+    areas_y: usize,
+    searched_count: usize,
+    grid: Grid,
+    target_mode: SpTarget,
+}
+
+impl SearchMap {
+    /// Cuts the walls of `arena` into search points.
+    pub fn new(arena: &Arena, cfg: &MapConfig) -> Self {
+        let (w, h) = (arena.width(), arena.height());
+        let mut points = Vec::new();
+        let mut offsets = vec![0u32];
+        for s in arena.segments() {
+            let n = ((s.length() / cfg.spacing).ceil() as usize).max(1);
+            for k in 0..n {
+                points.push(s.at((k as f64 + 0.5) / n as f64));
+            }
+            offsets.push(points.len() as u32);
+        }
+        let area_size = Vec2::new(w / cfg.areas_x as f64, h / cfg.areas_y as f64);
+        let n_areas = cfg.areas_x * cfg.areas_y;
+        let area_index = |p: Vec2| {
+            let ax = ((p.x / area_size.x) as usize).min(cfg.areas_x - 1);
+            let ay = ((p.y / area_size.y) as usize).min(cfg.areas_y - 1);
+            (ay * cfg.areas_x + ax) as u16
+        };
+        let area_of: Vec<u16> = points.iter().map(|p| area_index(*p)).collect();
+        let mut area_total = vec![0u32; n_areas];
+        for &a in &area_of {
+            area_total[a as usize] += 1;
+        }
+        // Cells of about four pieces a side keep nearest-point searches short.
+        let mut grid = Grid::new(w, h, 4.0 * cfg.spacing);
+        grid.rebuild_points(&points);
+        Self {
+            searched: vec![false; points.len()],
+            points,
+            offsets,
+            area_of,
+            area_unsearched: area_total.clone(),
+            area_total,
+            area_size,
+            areas_x: cfg.areas_x,
+            areas_y: cfg.areas_y,
+            searched_count: 0,
+            grid,
+            target_mode: cfg.sp_target,
+        }
+    }
+
+    /// Number of search points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Whether the map has no points (never, for a valid field).
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Position of every search point.
+    pub fn points(&self) -> &[Vec2] {
+        &self.points
+    }
+
+    /// Whether each point has been searched.
+    pub fn searched(&self) -> &[bool] {
+        &self.searched
+    }
+
+    /// The points of wall segment `segment`.
+    pub fn segment_points(&self, segment: u32) -> std::ops::Range<usize> {
+        self.offsets[segment as usize] as usize..self.offsets[segment as usize + 1] as usize
+    }
+
+    /// The point whose piece holds position `t ∈ [0, 1]` of `segment`.
+    pub fn point_at(&self, segment: u32, t: f64) -> u32 {
+        let r = self.segment_points(segment);
+        let n = r.len();
+        let k = ((t * n as f64) as usize).min(n - 1);
+        (r.start + k) as u32
+    }
+
+    /// Marks point `i` searched; true if it was not yet.
+    pub fn mark(&mut self, i: u32) -> bool {
+        let i = i as usize;
+        if self.searched[i] {
+            return false;
+        }
+        self.searched[i] = true;
+        self.searched_count += 1;
+        self.area_unsearched[self.area_of[i] as usize] -= 1;
+        true
+    }
+
+    /// Map creation rate = searched points / all points, in [0, 1].
+    pub fn rate(&self) -> f64 {
+        self.searched_count as f64 / self.points.len().max(1) as f64
+    }
+
+    /// Number of searched points.
+    pub fn searched_count(&self) -> usize {
+        self.searched_count
+    }
+
+    /// Areas across and up.
+    pub fn areas(&self) -> (usize, usize) {
+        (self.areas_x, self.areas_y)
+    }
+
+    /// Non-search rate of area `a` = unsearched / points in the area (0 for
+    /// an area without walls). The paper prints "non-search area / searched
+    /// area"; both orders rank areas alike, see `MODEL.md`.
+    pub fn area_rate(&self, a: usize) -> f64 {
+        match self.area_total[a] {
+            0 => 0.0,
+            t => self.area_unsearched[a] as f64 / t as f64,
+        }
+    }
+
+    /// Centre of area `a`.
+    pub fn area_centre(&self, a: usize) -> Vec2 {
+        let (ax, ay) = (a % self.areas_x, a / self.areas_x);
+        Vec2::new(
+            (ax as f64 + 0.5) * self.area_size.x,
+            (ay as f64 + 0.5) * self.area_size.y,
+        )
+    }
+
+    /// The areas sharing the highest non-search rate, if it is above zero.
+    pub fn best_areas(&self) -> Vec<usize> {
+        let n = self.area_total.len();
+        let best = (0..n).map(|a| self.area_rate(a)).fold(0.0, f64::max);
+        if best <= 0.0 {
+            return Vec::new();
+        }
+        (0..n).filter(|&a| self.area_rate(a) == best).collect()
+    }
+
+    /// Whether `p` lies in area `a`.
+    pub fn in_area(&self, p: Vec2, a: usize) -> bool {
+        let c = self.area_centre(a);
+        let half = self.area_size * 0.5;
+        (p.x - c.x).abs() <= half.x && (p.y - c.y).abs() <= half.y
+    }
+
+    /// The nearest unsearched point of area `a` to `p`.
+    pub fn nearest_unsearched(&self, p: Vec2, a: usize) -> Option<Vec2> {
+        let c = self.area_centre(a);
+        let half = self.area_size * 0.5;
+        let bounds = self.grid.cell_range(c - half, c + half);
+        self.grid
+            .nearest(p, Some(bounds), |i| {
+                let i = i as usize;
+                (!self.searched[i] && self.area_of[i] as usize == a)
+                    .then(|| (self.points[i] - p).length())
+            })
+            .map(|(i, _)| self.points[i as usize])
+    }
+
+    /// The Search Point that ΔS_sp steers to from `p`, given the best areas:
+    /// the centre of the nearest best area, or, once inside it and with
+    /// `centre_then_nearest`, its nearest unsearched point. `None` once the
+    /// map is complete.
+    pub fn search_target(&self, p: Vec2, best: &[usize]) -> Option<Vec2> {
+        let a = best.iter().copied().min_by(|&x, &y| {
+            let dx = (self.area_centre(x) - p).length_squared();
+            let dy = (self.area_centre(y) - p).length_squared();
+            dx.total_cmp(&dy).then(x.cmp(&y))
+        })?;
+        match self.target_mode {
+            SpTarget::CentreThenNearest if self.in_area(p, a) => self.nearest_unsearched(p, a),
+            _ => Some(self.area_centre(a)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+
+    fn map() -> SearchMap {
+        let cfg = Config::default();
+        SearchMap::new(&Arena::new(&cfg.field, 10.0), &cfg.map)
+    }
+
+    #[test]
+    fn walls_are_cut_into_pieces_of_at_most_spacing() {
+        let m = map();
+        // The bottom wall (segment 0) is 100 long: 50 pieces of 2.
+        assert_eq!(m.segment_points(0).len(), 50);
+        assert_eq!(m.points()[0], Vec2::new(1.0, 0.0));
+        assert_eq!(m.point_at(0, 0.0), 0);
+        assert_eq!(m.point_at(0, 0.999), 49);
+        assert_eq!(m.point_at(0, 1.0), 49);
+        assert_eq!(m.point_at(1, 0.0), 50);
+    }
+
+    #[test]
+    fn rates_follow_marks() {
+        let mut m = map();
+        assert_eq!(m.rate(), 0.0);
+        let n = m.len();
+        assert!(m.mark(0));
+        assert!(!m.mark(0), "marking twice counts once");
+        assert_eq!(m.rate(), 1.0 / n as f64);
+        // Point 0 at (1, 0) is in area 0 (bottom left).
+        assert!(m.area_rate(0) < 1.0);
+        assert_eq!(m.area_rate(1), 1.0);
+        assert_eq!(m.area_unsearched.iter().sum::<u32>() as usize, n - 1);
+        let best = m.best_areas();
+        assert!(!best.contains(&0) && best.len() == 8);
+        for i in 0..n as u32 {
+            m.mark(i);
+        }
+        assert_eq!(m.rate(), 1.0);
+        assert!(m.best_areas().is_empty());
+        assert_eq!(m.search_target(Vec2::new(50.0, 50.0), &[]), None);
+    }
+
+    #[test]
+    fn target_is_centre_outside_and_nearest_point_inside() {
+        let m = map();
+        let from_outside = m.search_target(Vec2::new(50.0, 50.0), &[0]).unwrap();
+        assert_eq!(from_outside, m.area_centre(0));
+        // Inside area 0 at (5, 3): the nearest point is on the bottom wall at (5, 0).
+        let inside = m.search_target(Vec2::new(5.0, 3.0), &[0]).unwrap();
+        assert_eq!(inside, Vec2::new(5.0, 0.0));
+    }
+}

@@ -1,0 +1,230 @@
+//! Locomotion (Figure 4, "move"): each agent turns to its chosen heading θ
+//! and advances at constant speed, unless the move is blocked.
+//!
+//! A move is blocked when its end would come within one radius of a wall or
+//! obstacle, when its path would cross a wall, or when its end would overlap
+//! another agent. Then, with `on_block = "slide"` (the default), the part of
+//! the step pointing into the obstacle is removed and the remainder, along
+//! the obstacle, is tried once; with `"stop"`, or if the slide is blocked too,
+//! the agent stays where it is. Either way it keeps its new heading and the
+//! block is counted. Moves are applied one agent at a time, so that no two
+//! bodies ever overlap, starting each step at a different agent
+//! (`step mod n`) so that no agent always moves first.
+
+use crate::arena::Arena;
+use crate::config::OnBlock;
+use crate::geometry::{Vec2, unit};
+use crate::spatial::Grid;
+
+/// How many moves a step blocked, by cause.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Blocked {
+    /// Moves stopped by a wall or obstacle.
+    pub wall: u32,
+    /// Moves stopped by another agent.
+    pub agent: u32,
+}
+
+/// The body parameters of a move.
+#[derive(Clone, Copy, Debug)]
+pub struct Stride {
+    /// Distance per step.
+    pub speed: f64,
+    /// Body radius.
+    pub radius: f64,
+    /// What a blocked move does.
+    pub on_block: OnBlock,
+}
+
+/// What stopped a move, and the unit normal pointing away from it.
+enum Block {
+    Wall(Vec2),
+    Agent(Vec2),
+}
+
+/// Turns every agent to `theta[i]` and moves it if it can. `grid` indexes
+/// the positions as they were before any move, in cells of at least
+/// `2·radius + speed`.
+#[allow(clippy::too_many_arguments)]
+pub fn apply_moves(
+    first: usize,
+    pos: &mut [Vec2],
+    heading: &mut [f64],
+    theta: &[f64],
+    arena: &Arena,
+    grid: &Grid,
+    stride: Stride,
+    near: &mut Vec<u32>,
+) -> Blocked {
+    let n = pos.len();
+    let mut blocked = Blocked::default();
+    for k in 0..n {
+        let i = (first + k) % n;
+        heading[i] = theta[i];
+        let from = pos[i];
+        arena.segments_near(from, stride.speed + stride.radius, near);
+        let step = unit(theta[i]) * stride.speed;
+        let normal = match check(i, from, step, pos, arena, grid, stride, near) {
+            None => {
+                pos[i] = from + step;
+                continue;
+            }
+            Some(Block::Wall(n)) => {
+                blocked.wall += 1;
+                n
+            }
+            Some(Block::Agent(n)) => {
+                blocked.agent += 1;
+                n
+            }
+        };
+        if stride.on_block == OnBlock::Slide {
+            let slide = step - normal * step.dot(normal).min(0.0);
+            if slide.length_squared() > 1e-18
+                && check(i, from, slide, pos, arena, grid, stride, near).is_none()
+            {
+                pos[i] = from + slide;
+            }
+        }
+    }
+    blocked
+}
+
+/// What, if anything, blocks agent `i` moving by `step` from `from`.
+#[allow(clippy::too_many_arguments)]
+fn check(
+    i: usize,
+    from: Vec2,
+    step: Vec2,
+    pos: &[Vec2],
+    arena: &Arena,
+    grid: &Grid,
+    stride: Stride,
+    near: &[u32],
+) -> Option<Block> {
+    let to = from + step;
+    if let Some(wall) = arena.blocking_wall(from, to, stride.radius, near) {
+        return Some(Block::Wall(
+            (from - wall.closest_point(from)).normalize_or_zero(),
+        ));
+    }
+    let min = 2.0 * stride.radius;
+    let mut nearest: Option<(f64, usize)> = None;
+    // Agents moved at most `speed` since the grid was built.
+    grid.for_each_near(to, min + stride.speed, |j| {
+        let j = j as usize;
+        let d = (pos[j] - to).length();
+        if j != i && d < min && nearest.is_none_or(|(bd, bj)| d < bd || (d == bd && j < bj)) {
+            nearest = Some((d, j));
+        }
+    });
+    nearest.map(|(_, j)| Block::Agent((from - pos[j]).normalize_or_zero()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    fn setup(pos: &[Vec2]) -> (Arena, Grid) {
+        let cfg = Config::default();
+        let arena = Arena::new(&cfg.field, 10.0);
+        let mut grid = Grid::new(100.0, 100.0, 3.0);
+        grid.rebuild_points(pos);
+        (arena, grid)
+    }
+
+    fn stride(on_block: OnBlock) -> Stride {
+        Stride {
+            speed: 1.0,
+            radius: 1.0,
+            on_block,
+        }
+    }
+
+    #[test]
+    fn free_move_advances_by_speed() {
+        let mut pos = vec![Vec2::new(10.0, 10.0)];
+        let (arena, grid) = setup(&pos);
+        let mut heading = vec![0.0];
+        let b = apply_moves(
+            0,
+            &mut pos,
+            &mut heading,
+            &[FRAC_PI_2],
+            &arena,
+            &grid,
+            stride(OnBlock::Stop),
+            &mut Vec::new(),
+        );
+        assert_eq!(b, Blocked::default());
+        assert!((pos[0] - Vec2::new(10.0, 11.0)).length() < 1e-12);
+        assert_eq!(heading[0], FRAC_PI_2);
+    }
+
+    #[test]
+    fn walls_and_agents_stop() {
+        // Agent 0 faces the outer wall at x = 0 from x = 1.5; agent 1 faces agent 2.
+        let mut pos = vec![
+            Vec2::new(1.5, 10.0),
+            Vec2::new(10.0, 20.0),
+            Vec2::new(12.5, 20.0),
+        ];
+        let (arena, grid) = setup(&pos);
+        let mut heading = vec![0.0; 3];
+        let theta = [PI, 0.0, 0.0];
+        let before = pos.clone();
+        let b = apply_moves(
+            1,
+            &mut pos,
+            &mut heading,
+            &theta,
+            &arena,
+            &grid,
+            stride(OnBlock::Stop),
+            &mut Vec::new(),
+        );
+        // Order 1, 2, 0: agent 1 would come to 11.0, 1.5 from agent 2 → blocked;
+        // agent 2 moves to 13.5; agent 0 is blocked by the wall.
+        assert_eq!(b, Blocked { wall: 1, agent: 1 });
+        assert_eq!(pos[0], before[0]);
+        assert_eq!(pos[1], before[1]);
+        assert!((pos[2] - Vec2::new(13.5, 20.0)).length() < 1e-12);
+        assert_eq!(heading[0], PI);
+    }
+
+    #[test]
+    fn blocked_moves_slide_along_the_wall() {
+        // Heading 135° into the wall x = 0 from x = 1.5: the x part is removed,
+        // the y part, sin 45°, remains.
+        let mut pos = vec![Vec2::new(1.5, 10.0)];
+        let (arena, grid) = setup(&pos);
+        let mut heading = vec![0.0];
+        let b = apply_moves(
+            0,
+            &mut pos,
+            &mut heading,
+            &[0.75 * PI],
+            &arena,
+            &grid,
+            stride(OnBlock::Slide),
+            &mut Vec::new(),
+        );
+        assert_eq!(b.wall, 1);
+        assert!((pos[0] - Vec2::new(1.5, 10.0 + 0.5f64.sqrt())).length() < 1e-12);
+        // Straight into the wall leaves nothing to slide on.
+        let b = apply_moves(
+            0,
+            &mut pos,
+            &mut heading,
+            &[PI],
+            &arena,
+            &grid,
+            stride(OnBlock::Slide),
+            &mut Vec::new(),
+        );
+        assert_eq!(b.wall, 1);
+        assert!((pos[0].x - 1.5).abs() < 1e-12);
+    }
+}

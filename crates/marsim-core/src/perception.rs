@@ -1,0 +1,209 @@
+//! Sense and decide (section 3.2, the first boxes of Figure 4): what each
+//! agent senses from the step's snapshot, and the heading it chooses.
+//!
+//! Every agent reads the same snapshot (positions, gains, map and food as they
+//! were when the step began), so the order in which agents are processed
+//! cannot bias the result, and the agents can be processed in parallel.
+
+use crate::arena::Arena;
+use crate::collision::{Inference, RuleBase};
+use crate::config::{Config, WallSense};
+use crate::food::Food;
+use crate::geometry::{Vec2, relative_angle};
+use crate::map::SearchMap;
+use crate::sonar::{Body, Echo, SONARS, Scan, scan};
+use crate::spatial::Grid;
+use crate::steering::{
+    Angles, Gains, food_point_angle, map_search_angle, steering_angle, wall_avoidance_angle,
+};
+
+/// The nearest other agent, as perceived.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbour {
+    /// Its index.
+    pub id: u32,
+    /// Centre distance D_r, field units.
+    pub distance: f64,
+    /// Bearing from the heading, radians, positive to the left.
+    pub bearing: f64,
+}
+
+/// Everything one agent sensed and decided in a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Perception {
+    /// The eight sonar readings.
+    pub scan: Scan,
+    /// The nearest other agent within `collision.perception_range`.
+    pub nearest: Option<Neighbour>,
+    /// Index of the food point steered to.
+    pub food_target: Option<usize>,
+    /// The Search Point steered to.
+    pub sp_target: Option<Vec2>,
+    /// The four steering angles.
+    pub angles: Angles,
+    /// The fuzzy inference behind ΔS_col.
+    pub fuzzy: Inference,
+    /// The chosen heading θ, eq (2).
+    pub theta: f64,
+    /// Search points sensed this step that were unsearched at the snapshot,
+    /// each once; `u32::MAX` fills the unused slots.
+    pub new_points: [u32; SONARS],
+}
+
+impl Perception {
+    /// The newly sensed points.
+    pub fn new_points(&self) -> impl Iterator<Item = u32> + '_ {
+        self.new_points.iter().copied().filter(|&p| p != u32::MAX)
+    }
+}
+
+/// The read-only world an agent perceives.
+pub struct Snapshot<'a> {
+    /// The run's configuration.
+    pub cfg: &'a Config,
+    /// Walls.
+    pub arena: &'a Arena,
+    /// The map as it was when the step began.
+    pub map: &'a SearchMap,
+    /// The food points.
+    pub food: &'a Food,
+    /// The fuzzy rules.
+    pub rules: &'a RuleBase,
+    /// Agent positions.
+    pub pos: &'a [Vec2],
+    /// Agent headings.
+    pub heading: &'a [f64],
+    /// Food point gains.
+    pub g_fp: &'a [f64],
+    /// Collision avoidance gains.
+    pub g_col: &'a [f64],
+    /// The food point each agent visited last.
+    pub last_food: &'a [Option<u32>],
+    /// Agents indexed by position.
+    pub agent_grid: &'a Grid,
+    /// The areas with the highest non-search rate.
+    pub best_areas: &'a [usize],
+    /// Sonar angles from the heading.
+    pub sonar_offsets: &'a [f64; SONARS],
+}
+
+/// Reusable buffers for one worker.
+#[derive(Default)]
+pub struct Scratch {
+    walls: Vec<u32>,
+    agents: Vec<(u32, Vec2)>,
+}
+
+/// Sense, then decide, for agent `i`.
+pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
+    let cfg = s.cfg;
+    let (p, heading) = (s.pos[i], s.heading[i]);
+    let r = cfg.agents.radius;
+    let range = cfg.sonar.range;
+
+    // Sense: walls and agents near enough to matter, then the sonars.
+    s.arena.segments_near(p, range + r, &mut scratch.walls);
+    let reach = (range + 2.0 * r).max(cfg.collision.perception_range);
+    scratch.agents.clear();
+    s.agent_grid.for_each_near(p, reach, |j| {
+        let q = s.pos[j as usize];
+        if j as usize != i && (q - p).length() <= reach {
+            scratch.agents.push((j, q));
+        }
+    });
+    let body = Body {
+        pos: p,
+        heading,
+        radius: r,
+    };
+    let sc = scan(
+        body,
+        s.sonar_offsets,
+        range,
+        s.arena.segments(),
+        &scratch.walls,
+        &scratch.agents,
+        r,
+    );
+    let nearest = nearest_neighbour(p, heading, &scratch.agents, cfg.collision.perception_range);
+
+    // Decide: the four steering angles, then eq (2).
+    let food_target = s.food.nearest_except(p, s.last_food[i]);
+    let fp = food_target.map_or(0.0, |k| {
+        food_point_angle(p, heading, s.food.points()[k].pos)
+    });
+    let fuzzy = nearest
+        .map(|n| {
+            s.rules
+                .infer(n.distance / cfg.collision.danger_radius, n.bearing)
+        })
+        .unwrap_or_default();
+    let wall = match cfg.steering.wall_sense {
+        WallSense::Walls => sc.nearest(|e| matches!(e, Echo::Wall { .. })),
+        WallSense::Objects => sc.nearest(|e| !matches!(e, Echo::Nothing)),
+    }
+    .map_or(0.0, |(el, d)| {
+        wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
+    });
+    let sp_target = s.map.search_target(p, s.best_areas);
+    let sp = sp_target.map_or(0.0, |t| map_search_angle(p, heading, t));
+    let angles = Angles {
+        fp,
+        col: fuzzy.angle,
+        wall,
+        sp,
+    };
+    let gains = Gains {
+        fp: s.g_fp[i],
+        col: s.g_col[i],
+        wall: cfg.steering.g_wall,
+        sp: cfg.steering.g_sp,
+    };
+    let theta = steering_angle(heading, cfg.steering.g_s, angles, gains);
+
+    Perception {
+        scan: sc,
+        nearest,
+        food_target,
+        sp_target,
+        angles,
+        fuzzy,
+        theta,
+        new_points: new_points(&sc, s.map),
+    }
+}
+
+/// The nearest of `agents` within `range` of `p`; the lower id on a tie.
+fn nearest_neighbour(
+    p: Vec2,
+    heading: f64,
+    agents: &[(u32, Vec2)],
+    range: f64,
+) -> Option<Neighbour> {
+    agents
+        .iter()
+        .map(|&(j, q)| (j, q, (q - p).length()))
+        .filter(|&(_, _, d)| d <= range)
+        .min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)))
+        .map(|(id, q, distance)| Neighbour {
+            id,
+            distance,
+            bearing: relative_angle(heading, q - p),
+        })
+}
+
+/// The unsearched points the scan's wall echoes land on, each once.
+fn new_points(sc: &Scan, map: &SearchMap) -> [u32; SONARS] {
+    let mut out = [u32::MAX; SONARS];
+    let mut n = 0;
+    for e in &sc.echo {
+        if let Echo::Wall { segment, t } = *e {
+            let k = map.point_at(segment, t);
+            if !map.searched()[k as usize] && !out[..n].contains(&k) {
+                out[n] = k;
+                n += 1;
+            }
+        }
+    }
+    out
+}

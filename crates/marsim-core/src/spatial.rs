@@ -1,0 +1,223 @@
+//! Uniform grids: the spatial indexes that keep every query of a step local.
+//!
+//! Agents, wall segments, search points and food points are each filed in a
+//! grid of square cells stored as one contiguous CSR array (`starts`,
+//! `items`), so a neighbourhood query touches a few cells, never all items.
+//! Not a mechanism of the paper: it is what lets the paper's model scale.
+
+use crate::geometry::Vec2;
+
+/// Most cells a grid may have; larger fields get coarser cells.
+pub const MAX_CELLS: usize = 4_000_000;
+
+/// A uniform grid over `[0, width] × [0, height]` whose cells list item ids.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    /// An empty grid with cells of at least `cell` units (coarser if the
+    /// field would otherwise need more than [`MAX_CELLS`] cells).
+    pub fn new(width: f64, height: f64, cell: f64) -> Self {
+        let min_cell = (width * height / MAX_CELLS as f64).sqrt();
+        let cell = cell.max(min_cell).max(f64::MIN_POSITIVE);
+        let nx = ((width / cell).ceil() as usize).max(1);
+        let ny = ((height / cell).ceil() as usize).max(1);
+        Self {
+            cell,
+            nx,
+            ny,
+            starts: vec![0; nx * ny + 1],
+            items: Vec::new(),
+        }
+    }
+
+    /// The side of one cell.
+    pub fn cell_size(&self) -> f64 {
+        self.cell
+    }
+
+    /// The cell holding `p`, clamped to the grid.
+    #[inline]
+    pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
+        let cx = (p.x / self.cell).floor().clamp(0.0, (self.nx - 1) as f64) as usize;
+        let cy = (p.y / self.cell).floor().clamp(0.0, (self.ny - 1) as f64) as usize;
+        (cx, cy)
+    }
+
+    /// Files point `i` in the cell of `points[i]` (counting sort, O(n + cells)).
+    pub fn rebuild_points(&mut self, points: &[Vec2]) {
+        self.starts.iter_mut().for_each(|s| *s = 0);
+        let cells: Vec<usize> = points
+            .iter()
+            .map(|p| {
+                let (cx, cy) = self.cell_of(*p);
+                cy * self.nx + cx
+            })
+            .collect();
+        for &c in &cells {
+            self.starts[c + 1] += 1;
+        }
+        for i in 1..self.starts.len() {
+            self.starts[i] += self.starts[i - 1];
+        }
+        self.items.resize(points.len(), 0);
+        let mut next = self.starts.clone();
+        for (i, &c) in cells.iter().enumerate() {
+            self.items[next[c] as usize] = i as u32;
+            next[c] += 1;
+        }
+    }
+
+    /// Files item `i` in every cell its box `(lo, hi)` overlaps.
+    pub fn rebuild_boxes(&mut self, boxes: &[(Vec2, Vec2)]) {
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); self.nx * self.ny];
+        for (i, (lo, hi)) in boxes.iter().enumerate() {
+            let (x0, y0) = self.cell_of(*lo);
+            let (x1, y1) = self.cell_of(*hi);
+            for cy in y0..=y1 {
+                for cx in x0..=x1 {
+                    lists[cy * self.nx + cx].push(i as u32);
+                }
+            }
+        }
+        self.starts[0] = 0;
+        self.items.clear();
+        for (c, list) in lists.iter().enumerate() {
+            self.items.extend_from_slice(list);
+            self.starts[c + 1] = self.items.len() as u32;
+        }
+    }
+
+    /// The ids filed in cell `(cx, cy)`.
+    #[inline]
+    pub fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
+        let c = cy * self.nx + cx;
+        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+
+    /// Calls `f` with every id filed in a cell that meets the square of
+    /// half-side `r` around `p`. An id filed in several cells comes several times.
+    #[inline]
+    pub fn for_each_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32)) {
+        let (x0, y0) = self.cell_of(p - Vec2::splat(r));
+        let (x1, y1) = self.cell_of(p + Vec2::splat(r));
+        for cy in y0..=y1 {
+            for cx in x0..=x1 {
+                for &i in self.cell_items(cx, cy) {
+                    f(i);
+                }
+            }
+        }
+    }
+
+    /// The id minimising `dist(id)` over ids for which it is `Some`, searched
+    /// ring by ring around `p` within the cell range `bounds` (inclusive
+    /// `(x0, y0, x1, y1)`, or the whole grid). Ties go to the lower id.
+    /// `dist` must return a true distance from `p`, so that a ring whose cells
+    /// are all farther than the best so far ends the search.
+    pub fn nearest(
+        &self,
+        p: Vec2,
+        bounds: Option<(usize, usize, usize, usize)>,
+        mut dist: impl FnMut(u32) -> Option<f64>,
+    ) -> Option<(u32, f64)> {
+        let (bx0, by0, bx1, by1) = bounds.unwrap_or((0, 0, self.nx - 1, self.ny - 1));
+        let (cx, cy) = self.cell_of(p);
+        let (cx, cy) = (cx.clamp(bx0, bx1), cy.clamp(by0, by1));
+        let max_ring = (cx - bx0).max(bx1 - cx).max(cy - by0).max(by1 - cy);
+        let mut best: Option<(u32, f64)> = None;
+        let mut consider = |i: u32, best: &mut Option<(u32, f64)>| {
+            if let Some(d) = dist(i) {
+                let better = match *best {
+                    None => true,
+                    Some((bi, bd)) => d < bd || (d == bd && i < bi),
+                };
+                if better {
+                    *best = Some((i, d));
+                }
+            }
+        };
+        for ring in 0..=max_ring {
+            if let Some((_, bd)) = best {
+                // Every cell of this ring is at least (ring − 1) cells away.
+                if (ring as f64 - 1.0) * self.cell > bd {
+                    break;
+                }
+            }
+            let (x0, x1) = (cx.saturating_sub(ring).max(bx0), (cx + ring).min(bx1));
+            let (y0, y1) = (cy.saturating_sub(ring).max(by0), (cy + ring).min(by1));
+            for y in y0..=y1 {
+                if y.abs_diff(cy) == ring {
+                    for x in x0..=x1 {
+                        self.cell_items(x, y)
+                            .iter()
+                            .for_each(|&i| consider(i, &mut best));
+                    }
+                } else {
+                    // Inside the ring's box only its left and right columns are new.
+                    if cx >= bx0 + ring {
+                        self.cell_items(cx - ring, y)
+                            .iter()
+                            .for_each(|&i| consider(i, &mut best));
+                    }
+                    if cx + ring <= bx1 {
+                        self.cell_items(cx + ring, y)
+                            .iter()
+                            .for_each(|&i| consider(i, &mut best));
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// The inclusive cell range covering the box `(lo, hi)`.
+    pub fn cell_range(&self, lo: Vec2, hi: Vec2) -> (usize, usize, usize, usize) {
+        let (x0, y0) = self.cell_of(lo);
+        let (x1, y1) = self.cell_of(hi);
+        (x0, y0, x1, y1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn points_are_filed_in_their_cells() {
+        let mut g = Grid::new(10.0, 10.0, 5.0);
+        g.rebuild_points(&[
+            Vec2::new(1.0, 1.0),
+            Vec2::new(6.0, 1.0),
+            Vec2::new(2.0, 2.0),
+        ]);
+        assert_eq!(g.cell_items(0, 0), &[0, 2]);
+        assert_eq!(g.cell_items(1, 0), &[1]);
+        assert!(g.cell_items(1, 1).is_empty());
+    }
+
+    proptest! {
+        #[test]
+        fn nearest_matches_brute_force(
+            pts in prop::collection::vec((0.0f64..50.0, 0.0f64..30.0), 1..60),
+            q in (0.0f64..50.0, 0.0f64..30.0),
+            cell in 0.5f64..20.0,
+        ) {
+            let pts: Vec<Vec2> = pts.into_iter().map(|(x, y)| Vec2::new(x, y)).collect();
+            let q = Vec2::new(q.0, q.1);
+            let mut g = Grid::new(50.0, 30.0, cell);
+            g.rebuild_points(&pts);
+            let (id, d) = g.nearest(q, None, |i| Some((pts[i as usize] - q).length())).unwrap();
+            let brute = pts.iter().map(|p| (*p - q).length()).fold(f64::INFINITY, f64::min);
+            prop_assert_eq!(d, brute);
+            prop_assert_eq!((pts[id as usize] - q).length(), brute);
+        }
+    }
+}

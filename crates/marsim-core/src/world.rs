@@ -1,0 +1,443 @@
+//! The world and its step: the paper's Figure 4 flowchart.
+//!
+//! [`World::step`] runs, in order: index → sense → decide → move → map →
+//! energy → learn → evolve → record. Sense and decide read one snapshot for
+//! every agent (in parallel when there are many); the later phases apply
+//! their effects in documented orders, so a run is a pure function of its
+//! configuration and seed.
+
+use rayon::prelude::*;
+
+use crate::agents::Agents;
+use crate::arena::Arena;
+use crate::collision::RuleBase;
+use crate::config::{Config, ConfigError, Restart, SpReward};
+use crate::energy::{
+    collision_avoidance_energy, locomotion_loss, map_creation_reward, target_reaching_reward,
+    total_energy,
+};
+use crate::evolution::{Death, select_parent};
+use crate::food::{Food, random_free_place};
+use crate::geometry::Vec2;
+use crate::learning::{FpLearning, collision_gain, food_point_gain};
+use crate::map::SearchMap;
+use crate::motion::{Blocked, Stride, apply_moves};
+use crate::perception::{Perception, Scratch, Snapshot, perceive};
+use crate::record::{StateHasher, StepStats};
+use crate::rng::{ModelRng, run_rng};
+use crate::sonar::{SONARS, sonar_offsets};
+use crate::spatial::Grid;
+
+/// Agents per parallel work item: below this, sensing stays on one thread.
+const PAR_CHUNK: usize = 256;
+
+/// A running simulation.
+pub struct World {
+    cfg: Config,
+    arena: Arena,
+    map: SearchMap,
+    food: Food,
+    rules: RuleBase,
+    agents: Agents,
+    rng: ModelRng,
+    step: u64,
+    agent_grid: Grid,
+    offsets: [f64; SONARS],
+    perceptions: Vec<Perception>,
+    theta: Vec<f64>,
+    payoff: Vec<f64>,
+    new_points: Vec<u32>,
+    deaths: Vec<Death>,
+    near: Vec<u32>,
+}
+
+impl World {
+    /// Validates `cfg` and lays out run 0 of seed `cfg.run.seed`.
+    pub fn new(cfg: Config) -> Result<Self, ConfigError> {
+        Self::with_run_index(cfg, 0)
+    }
+
+    /// Validates `cfg` and lays out run `run_index` of seed `cfg.run.seed`.
+    pub fn with_run_index(cfg: Config, run_index: u64) -> Result<Self, ConfigError> {
+        cfg.validate()?;
+        let mut rng = run_rng(cfg.run.seed, run_index);
+        let r = cfg.agents.radius;
+        let arena = Arena::new(&cfg.field, cfg.sonar.range + r);
+        let map = SearchMap::new(&arena, &cfg.map);
+        let food = Food::new(&cfg.food, cfg.field.width, cfg.field.height);
+        let agents = Agents::place(&cfg, &arena, &mut rng)?;
+        let cell = (cfg.sonar.range + 2.0 * r)
+            .max(cfg.collision.perception_range)
+            .max(2.0 * r + cfg.agents.speed);
+        let n = agents.len();
+        Ok(Self {
+            rules: RuleBase::new(&cfg.collision),
+            offsets: sonar_offsets(cfg.sonar.spacing_deg),
+            agent_grid: Grid::new(cfg.field.width, cfg.field.height, cell),
+            cfg,
+            arena,
+            map,
+            food,
+            agents,
+            rng,
+            step: 0,
+            perceptions: Vec::with_capacity(n),
+            theta: vec![0.0; n],
+            payoff: vec![0.0; n],
+            new_points: vec![0; n],
+            deaths: Vec::new(),
+            near: Vec::new(),
+        })
+    }
+
+    /// One step of Figure 4's flowchart for every agent.
+    pub fn step(&mut self) -> StepStats {
+        self.agent_grid.rebuild_points(&self.agents.pos); // index the snapshot
+        self.sense_and_decide(); // sense → decide, all from the snapshot
+        let blocked = self.move_agents(); // move
+        self.create_map(); // map: mark what the sonars sensed
+        let visits = self.update_energy(); // energy: eqs (3)–(7)
+        self.learn(); // learn: eqs (8), (9)
+        self.evolve(); // evolve: eq (10), the fittest's gains to the dead
+        self.step += 1;
+        self.record(blocked, visits) // record
+    }
+
+    fn sense_and_decide(&mut self) {
+        let best_areas = self.map.best_areas();
+        let snap = Snapshot {
+            cfg: &self.cfg,
+            arena: &self.arena,
+            map: &self.map,
+            food: &self.food,
+            rules: &self.rules,
+            pos: &self.agents.pos,
+            heading: &self.agents.heading,
+            g_fp: &self.agents.g_fp,
+            g_col: &self.agents.g_col,
+            last_food: &self.agents.last_food,
+            agent_grid: &self.agent_grid,
+            best_areas: &best_areas,
+            sonar_offsets: &self.offsets,
+        };
+        (0..self.agents.len())
+            .into_par_iter()
+            .with_min_len(PAR_CHUNK)
+            .map_init(Scratch::default, |s, i| perceive(&snap, i, s))
+            .collect_into_vec(&mut self.perceptions);
+        for (t, p) in self.theta.iter_mut().zip(&self.perceptions) {
+            *t = p.theta;
+        }
+    }
+
+    fn first_mover(&self) -> usize {
+        (self.step % self.agents.len() as u64) as usize
+    }
+
+    fn move_agents(&mut self) -> Blocked {
+        let ag = &self.cfg.agents;
+        let stride = Stride {
+            speed: ag.speed,
+            radius: ag.radius,
+            on_block: ag.on_block,
+        };
+        let first = self.first_mover();
+        let a = &mut self.agents;
+        apply_moves(
+            first,
+            &mut a.pos,
+            &mut a.heading,
+            &self.theta,
+            &self.arena,
+            &self.agent_grid,
+            stride,
+            &mut self.near,
+        )
+    }
+
+    /// Marks every point sensed this step. Each agent is credited with the
+    /// points that were unsearched at the snapshot, even if another agent
+    /// sensed the same point in the same step.
+    fn create_map(&mut self) {
+        for (count, p) in self.new_points.iter_mut().zip(&self.perceptions) {
+            *count = 0;
+            for k in p.new_points() {
+                self.map.mark(k);
+                *count += 1;
+            }
+        }
+    }
+
+    /// Eqs (3)–(7) in the order of eq (7), each capped reward computed on
+    /// the energy reached so far; food points are visited in move order.
+    fn update_energy(&mut self) -> u32 {
+        let (cfg, n) = (&self.cfg, self.agents.len());
+        let e = &cfg.energy;
+        let reach = cfg.agents.radius + cfg.food.radius;
+        let mut visits = 0;
+        for k in 0..n {
+            let i = (self.first_mover() + k) % n;
+            let a = &mut self.agents;
+            let e_o = a.energy[i];
+            let loss = locomotion_loss(e.loss_per_step, 1.0);
+            let mut tr = 0.0;
+            if let Some(f) = self.food.reached(a.pos[i], reach, a.last_food[i]) {
+                let want = target_reaching_reward(e_o + loss, cfg.food.e_reumax, e.e_max);
+                tr = self.food.take(f, want);
+                a.last_food[i] = Some(self.food.points()[f].id);
+                visits += 1;
+            }
+            let (ca, danger) = match self.perceptions[i].nearest {
+                Some(nb) => {
+                    let escaped = a.in_danger[i];
+                    let ca = collision_avoidance_energy(
+                        e.g_p,
+                        e.e_max,
+                        cfg.collision.danger_radius,
+                        nb.distance,
+                        e.ca_reward,
+                        escaped,
+                    );
+                    (ca, nb.distance < cfg.collision.danger_radius)
+                }
+                None => (0.0, false),
+            };
+            a.in_danger[i] = danger;
+            let new = self.new_points[i];
+            let sp = match (new, e.sp_reward) {
+                (0, _) => 0.0,
+                (_, SpReward::PerStep) => {
+                    map_creation_reward(e_o + loss + tr + ca, e.e_spmax, e.e_max)
+                }
+                (m, SpReward::PerPoint) => {
+                    map_creation_reward(e_o + loss + tr + ca, m as f64 * e.e_spmax, e.e_max)
+                }
+            };
+            // A band reward of eq (5) can exceed E_max: energy is capped there.
+            a.energy[i] = total_energy(e_o, loss, tr, ca, sp).min(e.e_max);
+            self.payoff[i] = tr + ca + sp;
+        }
+        let region = match &cfg.food.respawn_region {
+            Some(r) => self.arena.clip(r),
+            None => (Vec2::ZERO, Vec2::new(cfg.field.width, cfg.field.height)),
+        };
+        self.food.respawn(
+            &self.arena,
+            region,
+            cfg.food.radius,
+            cfg.food.energy,
+            &mut self.rng,
+        );
+        visits
+    }
+
+    /// "An agent without its self-energy evolves and that with some
+    /// self-energy learns": eqs (8) and (9) for the living.
+    fn learn(&mut self) {
+        let (cfg, a) = (&self.cfg, &mut self.agents);
+        let l = &cfg.learning;
+        let fp = FpLearning {
+            up: l.g_fpup,
+            down: l.g_fpdown,
+            e_low: l.e_low * cfg.energy.e_max,
+            e_high: l.e_high * cfg.energy.e_max,
+            max: l.g_fpmax,
+            rule: l.fp_rule,
+        };
+        for i in 0..a.len() {
+            if a.energy[i] < 0.0 {
+                continue;
+            }
+            a.g_fp[i] = food_point_gain(a.g_fp[i], a.energy[i], &fp);
+            if let Some(nb) = self.perceptions[i].nearest {
+                let d_c = cfg.collision.danger_radius;
+                a.g_col[i] = collision_gain(
+                    a.g_col[i],
+                    d_c,
+                    nb.distance,
+                    l.g_colup,
+                    l.g_coldown,
+                    l.g_colmax,
+                );
+            }
+        }
+    }
+
+    /// Fitness by eq (10) for all, then every agent with E_all < 0 takes the
+    /// gains of the fittest living agent and restarts with the initial energy.
+    fn evolve(&mut self) {
+        let (cfg, a) = (&self.cfg, &mut self.agents);
+        for i in 0..a.len() {
+            a.history.push(i, a.energy[i], self.payoff[i]);
+            a.fitness[i] = a.history.fitness(i, cfg.evolution.fitness_weights);
+        }
+        self.deaths.clear();
+        let alive: Vec<bool> = a.energy.iter().map(|&e| e >= 0.0).collect();
+        if alive.iter().all(|&x| x) {
+            return;
+        }
+        let parent = select_parent(cfg.evolution.select, &alive, &a.fitness, &a.energy);
+        let mut moved: Vec<usize> = Vec::new();
+        for i in (0..a.len()).filter(|&i| !alive[i]) {
+            let (g_fp, g_col, parent_fitness) = match parent {
+                Some(p) => (a.g_fp[p], a.g_col[p], a.fitness[p]),
+                None => (cfg.learning.g_fp, cfg.learning.g_col, f64::NAN),
+            };
+            a.g_fp[i] = g_fp;
+            a.g_col[i] = g_col;
+            a.energy[i] = cfg.agents.initial_energy;
+            a.history.clear(i);
+            a.history.push(i, cfg.agents.initial_energy, 0.0);
+            a.fitness[i] = cfg.agents.initial_energy;
+            a.in_danger[i] = false;
+            a.parent[i] = parent.map(|p| p as u32);
+            a.deaths[i] += 1;
+            if let Some(p) = restart_place(
+                cfg,
+                &self.arena,
+                &self.agent_grid,
+                &a.pos,
+                i,
+                &moved,
+                &mut self.rng,
+            ) {
+                a.pos[i] = p;
+                moved.push(i);
+            }
+            let parent_fitness = if parent_fitness.is_nan() {
+                0.0
+            } else {
+                parent_fitness
+            };
+            self.deaths.push(Death {
+                step: self.step + 1,
+                agent: i as u32,
+                parent: parent.map(|p| p as u32),
+                parent_fitness,
+                g_fp,
+                g_col,
+            });
+        }
+    }
+
+    fn record(&self, blocked: Blocked, food_visits: u32) -> StepStats {
+        let a = &self.agents;
+        let n = a.len() as f64;
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / n;
+        StepStats {
+            step: self.step,
+            map_rate: self.map.rate(),
+            mean_energy: mean(&a.energy),
+            mean_fitness: mean(&a.fitness),
+            min_fitness: a.fitness.iter().copied().fold(f64::INFINITY, f64::min),
+            max_fitness: a.fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            mean_g_fp: mean(&a.g_fp),
+            mean_g_col: mean(&a.g_col),
+            deaths: self.deaths.len() as u32,
+            collisions: blocked.wall + blocked.agent,
+            blocked_wall: blocked.wall,
+            blocked_agent: blocked.agent,
+            in_danger: a.in_danger.iter().filter(|&&d| d).count() as u32,
+            food_visits,
+            new_points: self.new_points.iter().sum(),
+        }
+    }
+
+    /// The configuration in force.
+    pub fn config(&self) -> &Config {
+        &self.cfg
+    }
+
+    /// Steps completed.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// The agents.
+    pub fn agents(&self) -> &Agents {
+        &self.agents
+    }
+
+    /// The field.
+    pub fn arena(&self) -> &Arena {
+        &self.arena
+    }
+
+    /// The map.
+    pub fn map(&self) -> &SearchMap {
+        &self.map
+    }
+
+    /// The food points.
+    pub fn food(&self) -> &Food {
+        &self.food
+    }
+
+    /// What each agent sensed and decided in the last step (empty before
+    /// the first).
+    pub fn perceptions(&self) -> &[Perception] {
+        &self.perceptions
+    }
+
+    /// Deaths of the last step.
+    pub fn deaths(&self) -> &[Death] {
+        &self.deaths
+    }
+
+    /// SHA-256 of the whole state: step, agents, map, food and the RNG's
+    /// position. Equal digests mean equal trajectories so far.
+    pub fn digest(&self) -> String {
+        let a = &self.agents;
+        let mut h = StateHasher::default();
+        h.ints([self.step, a.len() as u64]);
+        h.floats(a.pos.iter().flat_map(|p| [p.x, p.y]));
+        h.floats(
+            a.heading
+                .iter()
+                .chain(&a.energy)
+                .chain(&a.g_fp)
+                .chain(&a.g_col)
+                .chain(&a.fitness)
+                .copied(),
+        );
+        h.ints(a.last_food.iter().map(|f| f.map_or(u64::MAX, u64::from)));
+        h.ints(a.parent.iter().map(|p| p.map_or(u64::MAX, u64::from)));
+        h.ints(self.map.searched().iter().map(|&s| s as u64));
+        for f in self.food.points() {
+            h.ints([f.id as u64]);
+            h.floats([f.pos.x, f.pos.y, f.energy]);
+        }
+        let word = self.rng.get_word_pos();
+        h.ints([word as u64, (word >> 64) as u64]);
+        h.hex()
+    }
+}
+
+/// Where dead agent `i` restarts, if it moves (see [`Restart`]): a free
+/// place apart from every other agent; `None` keeps it where it died.
+fn restart_place(
+    cfg: &Config,
+    arena: &Arena,
+    grid: &Grid,
+    pos: &[Vec2],
+    i: usize,
+    moved: &[usize],
+    rng: &mut ModelRng,
+) -> Option<Vec2> {
+    let region = match cfg.evolution.restart {
+        Restart::InPlace => return None,
+        Restart::StartRegion => arena.clip(&cfg.field.start_region),
+        Restart::Anywhere => (Vec2::ZERO, Vec2::new(arena.width(), arena.height())),
+    };
+    let r = cfg.agents.radius;
+    let min = 2.0 * r;
+    let apart = |p: Vec2| {
+        let mut clear = moved.iter().all(|&j| (pos[j] - p).length() >= min);
+        // The grid holds positions from before this step's moves.
+        grid.for_each_near(p, min + cfg.agents.speed, |j| {
+            clear &= j as usize == i || (pos[j as usize] - p).length() >= min;
+        });
+        clear
+    };
+    random_free_place(arena, region, r, rng, &mut Vec::new(), apart)
+}
