@@ -36,11 +36,15 @@ impl Config {
         let parsed = parse_value(value);
         let mut slot = &mut root;
         for part in key.split('.') {
+            let (name, index) = split_index(part).ok_or_else(|| unknown(key))?;
             let table = slot.as_table_mut().ok_or_else(|| unknown(key))?;
-            if !table.contains_key(part) && !optional_key(key) {
+            if !table.contains_key(name) && !optional_key(key) {
                 return Err(unknown(key));
             }
-            slot = table.entry(part).or_insert(toml::Value::Boolean(false));
+            slot = table.entry(name).or_insert(toml::Value::Boolean(false));
+            for i in index {
+                slot = slot.as_array_mut().and_then(|a| a.get_mut(i)).ok_or_else(|| unknown(key))?;
+            }
         }
         *slot = parsed;
         *self = serde_path_to_error::deserialize(root).map_err(|e| ConfigError::Parse {
@@ -49,6 +53,16 @@ impl Config {
         })?;
         Ok(())
     }
+}
+
+/// `name`, `name[i]` or `name[i][j]…` as the name and its indices; `None`
+/// if malformed.
+fn split_index(part: &str) -> Option<(&str, Vec<usize>)> {
+    let Some((name, rest)) = part.split_once('[') else {
+        return Some((part, Vec::new()));
+    };
+    let indices = rest.strip_suffix(']')?.split("][").map(|i| i.parse().ok()).collect::<Option<Vec<usize>>>()?;
+    Some((name, indices))
 }
 
 /// Keys that serialise to nothing while unset.
@@ -126,5 +140,10 @@ mod tests {
             "agents.count"
         );
         assert!(c.set("energy.ca_reward", "sometimes").is_err());
+        c.set("field.obstacles[1].vertices", "[[1.0, 1.0], [3.0, 1.0], [2.0, 2.0]]").unwrap();
+        assert_eq!(c.field.obstacles[1].vertices[2], [2.0, 2.0]);
+        c.set("collision.rules[0][1]", "-50.0").unwrap();
+        assert_eq!(c.collision.rules[0][1], -50.0);
+        assert_eq!(c.set("field.obstacles[9].vertices", "[]").unwrap_err().key(), "field.obstacles[9].vertices");
     }
 }
