@@ -101,8 +101,10 @@ impl Arena {
     pub fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
         self.index.for_each_near(p, r, |i| out.push(i));
-        out.sort_unstable();
-        out.dedup();
+        if out.len() > 1 {
+            out.sort_unstable();
+            out.dedup();
+        }
     }
 
     /// Whether a body of radius `clearance` centred on `p` lies inside the

@@ -62,6 +62,11 @@ impl Food {
         self.grid.rebuild_points(&pos);
     }
 
+    /// The identity the next respawned point will get.
+    pub fn next_id(&self) -> FoodId {
+        self.next_id
+    }
+
     /// The food points, in a stable order.
     pub fn points(&self) -> &[FoodPoint] {
         &self.points

@@ -11,7 +11,9 @@ use crate::config::{Config, WallSense};
 use crate::food::Food;
 use crate::geometry::{Vec2, relative_angle};
 use crate::map::SearchMap;
-use crate::sonar::{Body, Echo, SONARS, Scan, scan};
+use crate::sonar::{
+    AgentTarget, Body, Echo, Offset, SONARS, Scan, WallTarget, prepare, scan_prepared,
+};
 use crate::spatial::Grid;
 use crate::steering::{
     Angles, Gains, food_point_angle, map_search_angle, steering_angle, wall_avoidance_angle,
@@ -84,7 +86,7 @@ pub struct Snapshot<'a> {
     /// The areas with the highest non-search rate.
     pub best_areas: &'a [usize],
     /// Sonar angles from the heading.
-    pub sonar_offsets: &'a [f64; SONARS],
+    pub sonar_offsets: &'a [Offset; SONARS],
 }
 
 /// Reusable buffers for one worker.
@@ -92,6 +94,8 @@ pub struct Snapshot<'a> {
 pub struct Scratch {
     walls: Vec<u32>,
     agents: Vec<(u32, Vec2)>,
+    wall_targets: Vec<WallTarget>,
+    agent_targets: Vec<AgentTarget>,
 }
 
 /// Sense, then decide, for agent `i`.
@@ -107,7 +111,7 @@ pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
     scratch.agents.clear();
     s.agent_grid.for_each_near(p, reach, |j| {
         let q = s.pos[j as usize];
-        if j as usize != i && (q - p).length() <= reach {
+        if j as usize != i && (q - p).length_squared() <= reach * reach {
             scratch.agents.push((j, q));
         }
     });
@@ -116,15 +120,17 @@ pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
         heading,
         radius: r,
     };
-    let sc = scan(
+    let (wt, at) = (&mut scratch.wall_targets, &mut scratch.agent_targets);
+    prepare(
         body,
-        s.sonar_offsets,
-        range,
         s.arena.segments(),
         &scratch.walls,
         &scratch.agents,
         r,
+        wt,
+        at,
     );
+    let sc = scan_prepared(body, s.sonar_offsets, range, wt, at);
     let nearest = nearest_neighbour(p, heading, &scratch.agents, cfg.collision.perception_range);
 
     // Decide: the four steering angles, then eq (2).
@@ -182,9 +188,10 @@ fn nearest_neighbour(
 ) -> Option<Neighbour> {
     agents
         .iter()
-        .map(|&(j, q)| (j, q, (q - p).length()))
-        .filter(|&(_, _, d)| d <= range)
+        .map(|&(j, q)| (j, q, (q - p).length_squared()))
+        .filter(|&(_, _, d2)| d2 <= range * range)
         .min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)))
+        .map(|(id, q, d2)| (id, q, d2.sqrt()))
         .map(|(id, q, distance)| Neighbour {
             id,
             distance,

@@ -8,7 +8,7 @@
 //! Each sonar is a ray from the body's centre; its reading is the distance
 //! from the body's surface to the first wall or agent on the ray.
 
-use crate::geometry::{Segment, Vec2, ray_circle, unit};
+use crate::geometry::{Segment, Vec2, unit};
 
 /// Number of sonars (the paper's eight; eq (1) is written for them).
 pub const SONARS: usize = 8;
@@ -51,9 +51,30 @@ impl Scan {
     }
 }
 
-/// The sonars' angles from the heading, in radians: `(3.5 − i) × spacing`.
-pub fn sonar_offsets(spacing_deg: f64) -> [f64; SONARS] {
-    std::array::from_fn(|i| (3.5 - i as f64) * spacing_deg.to_radians())
+/// One sonar's direction relative to the heading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Offset {
+    /// The angle from the heading, radians: `(3.5 − i) × spacing`.
+    pub angle: f64,
+    /// `(cos, sin)` of the angle, to rotate the heading without trigonometry.
+    pub cos_sin: Vec2,
+}
+
+/// The sonars' directions relative to the heading.
+pub fn sonar_offsets(spacing_deg: f64) -> [Offset; SONARS] {
+    std::array::from_fn(|i| {
+        let angle = (3.5 - i as f64) * spacing_deg.to_radians();
+        Offset {
+            angle,
+            cos_sin: unit(angle),
+        }
+    })
+}
+
+/// `v` rotated by the angle whose `(cos, sin)` is `cs`.
+#[inline]
+fn rotate(v: Vec2, cs: Vec2) -> Vec2 {
+    Vec2::new(v.x * cs.x - v.y * cs.y, v.x * cs.y + v.y * cs.x)
 }
 
 /// The body the scan starts from.
@@ -67,41 +88,134 @@ pub struct Body {
     pub radius: f64,
 }
 
+/// A wall candidate prepared for many rays from one origin.
+#[derive(Clone, Copy, Debug)]
+pub struct WallTarget {
+    id: u32,
+    /// Segment start minus the ray origin.
+    w: Vec2,
+    /// Segment direction `b − a`.
+    e: Vec2,
+    /// `w × e`.
+    w_cross_e: f64,
+}
+
+/// An agent candidate prepared for many rays from one origin.
+#[derive(Clone, Copy, Debug)]
+pub struct AgentTarget {
+    id: u32,
+    /// Ray origin minus the agent's centre.
+    m: Vec2,
+    /// `|m|² − radius²`.
+    c: f64,
+}
+
+/// Prepares the candidate walls and agents (id, centre) for [`scan_prepared`],
+/// dropping agents wholly behind the body, which no front ray can meet.
+pub fn prepare(
+    body: Body,
+    segments: &[Segment],
+    walls: &[u32],
+    agents: &[(u32, Vec2)],
+    agent_radius: f64,
+    wall_out: &mut Vec<WallTarget>,
+    agent_out: &mut Vec<AgentTarget>,
+) {
+    wall_out.clear();
+    wall_out.extend(walls.iter().map(|&id| {
+        let s = &segments[id as usize];
+        let (w, e) = (s.a - body.pos, s.b - s.a);
+        WallTarget {
+            id,
+            w,
+            e,
+            w_cross_e: w.perp_dot(e),
+        }
+    }));
+    let forward = unit(body.heading);
+    agent_out.clear();
+    agent_out.extend(
+        agents
+            .iter()
+            .filter(|(_, c)| (*c - body.pos).dot(forward) > -agent_radius)
+            .map(|&(id, c)| {
+                let m = body.pos - c;
+                AgentTarget {
+                    id,
+                    m,
+                    c: m.length_squared() - agent_radius * agent_radius,
+                }
+            }),
+    );
+}
+
 /// Casts the eight rays of `body` up to `range` beyond its surface against
 /// the candidate `walls` (ids into `segments`) and the candidate `agents`
 /// (id, centre), each of radius `agent_radius`.
 pub fn scan(
     body: Body,
-    offsets: &[f64; SONARS],
+    offsets: &[Offset; SONARS],
     range: f64,
     segments: &[Segment],
     walls: &[u32],
     agents: &[(u32, Vec2)],
     agent_radius: f64,
 ) -> Scan {
+    let (mut w, mut a) = (Vec::new(), Vec::new());
+    prepare(body, segments, walls, agents, agent_radius, &mut w, &mut a);
+    scan_prepared(body, offsets, range, &w, &a)
+}
+
+/// [`scan`] over prepared candidates: the same ray–segment and ray–circle
+/// tests as [`Segment::ray_hit`] and [`crate::geometry::ray_circle`], with
+/// the per-candidate parts computed once instead of once per ray.
+pub fn scan_prepared(
+    body: Body,
+    offsets: &[Offset; SONARS],
+    range: f64,
+    walls: &[WallTarget],
+    agents: &[AgentTarget],
+) -> Scan {
     let reach = range + body.radius;
     let mut out = Scan {
         dist: [range; SONARS],
         echo: [Echo::Nothing; SONARS],
     };
+    let forward = unit(body.heading);
     for (k, off) in offsets.iter().enumerate() {
-        let dir = unit(body.heading + off);
+        let dir = rotate(forward, off.cos_sin);
         let mut best = reach;
         let mut echo = Echo::Nothing;
-        for &i in walls {
-            if let Some((s, t)) = segments[i as usize].ray_hit(body.pos, dir)
-                && s < best
-            {
+        for wt in walls {
+            let denom = dir.perp_dot(wt.e);
+            if denom == 0.0 {
+                continue;
+            }
+            let s = wt.w_cross_e / denom;
+            if s < 0.0 || s >= best {
+                continue;
+            }
+            let t = wt.w.perp_dot(dir) / denom;
+            if (0.0..=1.0).contains(&t) {
                 best = s;
-                echo = Echo::Wall { segment: i, t };
+                echo = Echo::Wall { segment: wt.id, t };
             }
         }
-        for &(j, c) in agents {
-            if let Some(s) = ray_circle(body.pos, dir, c, agent_radius)
-                && s < best
-            {
+        for at in agents {
+            let b = at.m.dot(dir);
+            if at.c <= 0.0 {
+                best = 0.0;
+                echo = Echo::Agent(at.id);
+                continue;
+            }
+            let disc = b * b - at.c;
+            if b > 0.0 || disc < 0.0 {
+                continue;
+            }
+            let s = -b - disc.sqrt();
+            if s < best {
                 best = s;
-                echo = Echo::Agent(j);
+                echo = Echo::Agent(at.id);
             }
         }
         if !matches!(echo, Echo::Nothing) {

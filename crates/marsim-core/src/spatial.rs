@@ -45,8 +45,10 @@ impl Grid {
     /// The cell holding `p`, clamped to the grid.
     #[inline]
     pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
-        let cx = (p.x / self.cell).floor().clamp(0.0, (self.nx - 1) as f64) as usize;
-        let cy = (p.y / self.cell).floor().clamp(0.0, (self.ny - 1) as f64) as usize;
+        // `as usize` truncates toward zero (floor for x ≥ 0) and saturates,
+        // so negatives and NaN land in cell 0.
+        let cx = ((p.x / self.cell) as usize).min(self.nx - 1);
+        let cy = ((p.y / self.cell) as usize).min(self.ny - 1);
         (cx, cy)
     }
 

@@ -25,7 +25,7 @@ use crate::motion::{Blocked, Stride, apply_moves};
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
 use crate::record::{StateHasher, StepStats};
 use crate::rng::{ModelRng, run_rng};
-use crate::sonar::{SONARS, sonar_offsets};
+use crate::sonar::{Offset, SONARS, sonar_offsets};
 use crate::spatial::Grid;
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
@@ -42,7 +42,7 @@ pub struct World {
     rng: ModelRng,
     step: u64,
     agent_grid: Grid,
-    offsets: [f64; SONARS],
+    offsets: [Offset; SONARS],
     perceptions: Vec<Perception>,
     theta: Vec<f64>,
     payoff: Vec<f64>,
@@ -384,8 +384,8 @@ impl World {
         &self.deaths
     }
 
-    /// SHA-256 of the whole state: step, agents, map, food and the RNG's
-    /// position. Equal digests mean equal trajectories so far.
+    /// SHA-256 of the whole state: step, agents (fitness histories
+    /// included), map, food and the RNG's position. Equal digests mean equal trajectories so far.
     pub fn digest(&self) -> String {
         let a = &self.agents;
         let mut h = StateHasher::default();
@@ -402,7 +402,15 @@ impl World {
         );
         h.ints(a.last_food.iter().map(|f| f.map_or(u64::MAX, u64::from)));
         h.ints(a.parent.iter().map(|p| p.map_or(u64::MAX, u64::from)));
+        h.ints(a.in_danger.iter().map(|&d| d as u64));
+        h.ints(a.deaths.iter().map(|&d| d as u64));
+        for i in 0..a.len() {
+            let records: Vec<(f64, f64)> = a.history.records(i).collect();
+            h.ints([records.len() as u64]);
+            h.floats(records.into_iter().flat_map(|(e, p)| [e, p]));
+        }
         h.ints(self.map.searched().iter().map(|&s| s as u64));
+        h.ints([self.food.next_id() as u64]);
         for f in self.food.points() {
             h.ints([f.id as u64]);
             h.floats([f.pos.x, f.pos.y, f.energy]);

@@ -43,7 +43,10 @@ impl Config {
             }
             slot = table.entry(name).or_insert(toml::Value::Boolean(false));
             for i in index {
-                slot = slot.as_array_mut().and_then(|a| a.get_mut(i)).ok_or_else(|| unknown(key))?;
+                slot = slot
+                    .as_array_mut()
+                    .and_then(|a| a.get_mut(i))
+                    .ok_or_else(|| unknown(key))?;
             }
         }
         *slot = parsed;
@@ -61,7 +64,11 @@ fn split_index(part: &str) -> Option<(&str, Vec<usize>)> {
     let Some((name, rest)) = part.split_once('[') else {
         return Some((part, Vec::new()));
     };
-    let indices = rest.strip_suffix(']')?.split("][").map(|i| i.parse().ok()).collect::<Option<Vec<usize>>>()?;
+    let indices = rest
+        .strip_suffix(']')?
+        .split("][")
+        .map(|i| i.parse().ok())
+        .collect::<Option<Vec<usize>>>()?;
     Some((name, indices))
 }
 
@@ -140,10 +147,19 @@ mod tests {
             "agents.count"
         );
         assert!(c.set("energy.ca_reward", "sometimes").is_err());
-        c.set("field.obstacles[1].vertices", "[[1.0, 1.0], [3.0, 1.0], [2.0, 2.0]]").unwrap();
+        c.set(
+            "field.obstacles[1].vertices",
+            "[[1.0, 1.0], [3.0, 1.0], [2.0, 2.0]]",
+        )
+        .unwrap();
         assert_eq!(c.field.obstacles[1].vertices[2], [2.0, 2.0]);
         c.set("collision.rules[0][1]", "-50.0").unwrap();
         assert_eq!(c.collision.rules[0][1], -50.0);
-        assert_eq!(c.set("field.obstacles[9].vertices", "[]").unwrap_err().key(), "field.obstacles[9].vertices");
+        assert_eq!(
+            c.set("field.obstacles[9].vertices", "[]")
+                .unwrap_err()
+                .key(),
+            "field.obstacles[9].vertices"
+        );
     }
 }

@@ -1,0 +1,185 @@
+//! Determinism: a configuration and a seed fix a run to the bit, whatever the
+//! number of threads, and the digests of three short runs are pinned.
+
+use marsim_core::config::{CaReward, Config, Rect, Restart, SpReward, preset};
+use marsim_core::{StepStats, World};
+
+/// Runs `cfg` for `steps` steps: the final digest and every step's statistics.
+fn run(cfg: &Config, steps: u64) -> (String, Vec<StepStats>) {
+    let mut world = World::new(cfg.clone()).expect("a valid configuration");
+    let stats = (0..steps).map(|_| world.step()).collect();
+    (world.digest(), stats)
+}
+
+/// The statistics as raw bits, so that `-0.0 ≠ 0.0` and NaN = NaN.
+fn bits(stats: &[StepStats]) -> Vec<[u64; 15]> {
+    stats.iter().map(|s| s.row().map(f64::to_bits)).collect()
+}
+
+fn preset_run(name: &str, seed: u64, steps: u64) -> Config {
+    let mut cfg = preset(name).expect("presets 1, 2 and 3 exist");
+    cfg.run.seed = seed;
+    cfg.run.steps = steps;
+    cfg
+}
+
+#[test]
+fn same_config_and_seed_repeat_to_the_bit() {
+    for (name, seed) in [("1", 7), ("2", 1), ("3", 12_345)] {
+        let mut cfg = preset_run(name, seed, 400);
+        // Deaths and restarts exercise the RNG after the layout.
+        cfg.energy.loss_per_step = 1.5;
+        cfg.evolution.restart = Restart::Anywhere;
+        let (d1, s1) = run(&cfg, 400);
+        let (d2, s2) = run(&cfg, 400);
+        assert_eq!(d1, d2, "preset {name}, seed {seed}");
+        assert_eq!(bits(&s1), bits(&s2), "preset {name}, seed {seed}");
+        assert!(
+            s1.iter().map(|s| s.deaths).sum::<u32>() > 0,
+            "the run should exercise deaths"
+        );
+    }
+}
+
+#[test]
+fn digest_tracks_the_state() {
+    let cfg = preset_run("2", 3, 50);
+    let mut a = World::new(cfg.clone()).unwrap();
+    let mut b = World::new(cfg).unwrap();
+    assert_eq!(a.digest(), b.digest());
+    a.step();
+    assert_ne!(a.digest(), b.digest(), "a step changes the digest");
+    b.step();
+    assert_eq!(a.digest(), b.digest());
+}
+
+#[test]
+fn different_seeds_give_different_runs() {
+    let digests: Vec<String> = [0, 1, 2, 3, 1 << 40, i64::MAX as u64]
+        .iter()
+        .map(|&seed| run(&preset_run("2", seed, 100), 100).0)
+        .collect();
+    for i in 0..digests.len() {
+        for j in i + 1..digests.len() {
+            assert_ne!(digests[i], digests[j], "seeds #{i} and #{j}");
+        }
+    }
+    // Run indices of one seed are different runs too.
+    let cfg = preset_run("2", 1, 100);
+    let mut w0 = World::with_run_index(cfg.clone(), 0).unwrap();
+    let mut w1 = World::with_run_index(cfg.clone(), 1).unwrap();
+    let mut w = World::new(cfg).unwrap();
+    for _ in 0..100 {
+        w0.step();
+        w1.step();
+        w.step();
+    }
+    assert_ne!(w0.digest(), w1.digest());
+    assert_eq!(w0.digest(), w.digest(), "World::new is run index 0");
+}
+
+/// More agents than one parallel chunk (256) several times over, on a field
+/// three times the default's side.
+fn parallel_config() -> Config {
+    let mut cfg = preset_run("2", 99, 30);
+    cfg.field.width = 300.0;
+    cfg.field.height = 300.0;
+    cfg.field.start_region = Rect {
+        min: [3.0, 3.0],
+        max: [297.0, 297.0],
+    };
+    cfg.agents.count = 1100;
+    cfg.energy.loss_per_step = 2.0;
+    cfg
+}
+
+#[test]
+fn thread_count_does_not_change_the_run() {
+    let cfg = parallel_config();
+    let steps = 30;
+    let runs: Vec<(usize, String, Vec<[u64; 15]>)> = [1, 2, 4]
+        .into_iter()
+        .map(|k| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(k)
+                .build()
+                .unwrap();
+            let (digest, stats) = pool.install(|| run(&cfg, steps));
+            (k, digest, bits(&stats))
+        })
+        .collect();
+    for (k, digest, stats) in &runs[1..] {
+        assert_eq!(digest, &runs[0].1, "{k} threads vs 1");
+        assert_eq!(stats, &runs[0].2, "{k} threads vs 1");
+    }
+}
+
+/// Golden digests of preset 1, 2 and 3, seed 1, after 300 steps.
+///
+/// These pin the model's behaviour bit for bit: any change to the model's
+/// arithmetic, order of updates or use of the RNG changes them. A deliberate
+/// model change must update them (and say so in its description); to print
+/// the new values, run
+///
+/// ```text
+/// MARSIM_PRINT_DIGEST=1 cargo test -p marsim-core --test determinism golden -- --nocapture
+/// ```
+const GOLDEN: [(&str, &str); 3] = [
+    (
+        "1",
+        "33b7d3e7cc8bd927d1087b14db085fdcad8650355cbcbc3976e78edd4dc74c8e",
+    ),
+    (
+        "2",
+        "d233c97107970775122dd2e507a4f9073227377bbddb22dcabf8e71c20578ae8",
+    ),
+    (
+        "3",
+        "519df8664256b64f039276c3f7f11297edd6e54d3ee2c35e5abbfbe1d9386bd0",
+    ),
+];
+
+#[test]
+fn golden_digests() {
+    let print = std::env::var_os("MARSIM_PRINT_DIGEST").is_some();
+    let mut wrong = Vec::new();
+    for (name, want) in GOLDEN {
+        let (got, _) = run(&preset_run(name, 1, 300), 300);
+        if print {
+            println!("preset {name}, seed 1, 300 steps: {got}");
+        }
+        if got != want {
+            wrong.push(format!("preset {name}: got {got}, pinned {want}"));
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "golden digests changed (see the comment on GOLDEN):\n{}",
+        wrong.join("\n")
+    );
+}
+
+#[test]
+fn toml_round_trip_runs_the_same() {
+    let mut cfg = preset_run("3", i64::MAX as u64, 200);
+    // Values whose shortest decimal form matters, and every optional key.
+    cfg.energy.g_p = 0.1 + 0.2;
+    cfg.energy.loss_per_step = 1.0 / 3.0;
+    cfg.steering.wall_r = std::f64::consts::PI * 0.9;
+    cfg.learning.e_low = 0.123_456_789_012_345_67;
+    cfg.energy.ca_reward = CaReward::OnEscape;
+    cfg.energy.sp_reward = SpReward::PerPoint;
+    cfg.evolution.restart = Restart::StartRegion;
+    cfg.food.respawn_region = Some(Rect {
+        min: [50.0, 60.0],
+        max: [99.0, 99.0],
+    });
+    cfg.agents.count = 17;
+    let text = cfg.to_toml();
+    let back = Config::from_toml(&text).unwrap();
+    assert_eq!(back, cfg, "{text}");
+    let (d1, s1) = run(&cfg, 200);
+    let (d2, s2) = run(&back, 200);
+    assert_eq!(d1, d2);
+    assert_eq!(bits(&s1), bits(&s2));
+}
