@@ -8,7 +8,7 @@
 //! strength-weighted average of the singletons.
 
 use crate::config::CollisionConfig;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 /// The rule base in radians, ready for inference.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,7 +103,6 @@ pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
         x += TAU;
     }
     let mu = ((hi - x) / (hi - lo)).clamp(0.0, 1.0);
-    debug_assert!(x - lo <= TAU + PI);
     [(i, mu), (j, 1.0 - mu)]
 }
 

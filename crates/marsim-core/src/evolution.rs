@@ -122,7 +122,7 @@ pub struct Death {
     /// The agent whose gains it took; `None` if every agent died at once
     /// (then it restarts with the initial gains).
     pub parent: Option<u32>,
-    /// The parent's fitness when copied.
+    /// The parent's fitness when copied (0 without a parent).
     pub parent_fitness: f64,
     /// G_fp taken.
     pub g_fp: f64,

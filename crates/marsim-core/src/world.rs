@@ -281,7 +281,7 @@ impl World {
         for i in (0..a.len()).filter(|&i| !alive[i]) {
             let (g_fp, g_col, parent_fitness) = match parent {
                 Some(p) => (a.g_fp[p], a.g_col[p], a.fitness[p]),
-                None => (cfg.learning.g_fp, cfg.learning.g_col, f64::NAN),
+                None => (cfg.learning.g_fp, cfg.learning.g_col, 0.0),
             };
             a.g_fp[i] = g_fp;
             a.g_col[i] = g_col;
@@ -304,11 +304,6 @@ impl World {
                 a.pos[i] = p;
                 moved.push(i);
             }
-            let parent_fitness = if parent_fitness.is_nan() {
-                0.0
-            } else {
-                parent_fitness
-            };
             self.deaths.push(Death {
                 step: self.step + 1,
                 agent: i as u32,
