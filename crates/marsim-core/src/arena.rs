@@ -28,6 +28,10 @@ pub struct Arena {
     segments: Vec<Segment>,
     owners: Vec<Boundary>,
     index: Grid,
+    /// Per cell, the segments filed in it and its eight neighbours, each
+    /// once (CSR: `block_starts`, `block_items`).
+    block_starts: Vec<u32>,
+    block_items: Vec<u32>,
 }
 
 impl Arena {
@@ -60,6 +64,7 @@ impl Arena {
             .collect();
         let mut index = Grid::new(w, h, cell);
         index.rebuild_boxes(&boxes);
+        let (block_starts, block_items) = neighbourhoods(&index);
         Self {
             width: w,
             height: h,
@@ -68,6 +73,8 @@ impl Arena {
             segments,
             owners,
             index,
+            block_starts,
+            block_items,
         }
     }
 
@@ -101,10 +108,22 @@ impl Arena {
     pub fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
         self.index.for_each_near(p, r, |i| out.push(i));
-        if out.len() > 1 {
-            out.sort_unstable();
-            out.dedup();
+        // Cells list a long segment several times; short lists are the rule.
+        out.sort_unstable();
+        out.dedup();
+    }
+
+    /// The segments that may come within `r` of `p`, each once, without
+    /// copying: those of the 3 × 3 cells around `p`. `None` if `r` exceeds a
+    /// cell, when [`Arena::segments_near`] must be used.
+    #[inline]
+    pub fn walls_around(&self, p: Vec2, r: f64) -> Option<&[u32]> {
+        if r > self.index.cell_size() {
+            return None;
         }
+        let (cx, cy) = self.index.cell_of(p);
+        let c = cy * self.index.columns() + cx;
+        Some(&self.block_items[self.block_starts[c] as usize..self.block_starts[c + 1] as usize])
     }
 
     /// Whether a body of radius `clearance` centred on `p` lies inside the
@@ -154,9 +173,15 @@ impl Arena {
         near: &[u32],
     ) -> Option<Segment> {
         let path = Segment::new(from, to);
+        // From a free start, a path shorter than 2·clearance whose end is
+        // clear cannot have crossed a wall: only longer paths need the test.
+        let long = (to - from).length_squared() >= 4.0 * clearance * clearance;
         near.iter()
             .map(|&i| self.segments[i as usize])
-            .filter(|s| s.distance_to(to) < clearance || s.intersects(&path))
+            .filter(|s| {
+                (to - s.closest_point(to)).length_squared() < clearance * clearance
+                    || (long && s.intersects(&path))
+            })
             .min_by(|a, b| a.distance_to(from).total_cmp(&b.distance_to(from)))
     }
 
@@ -166,6 +191,31 @@ impl Arena {
         let hi = Vec2::new(r.max[0].min(self.width), r.max[1].min(self.height));
         (lo, hi)
     }
+}
+
+/// For every cell of `index`, the sorted, deduplicated ids of its 3 × 3
+/// neighbourhood, as CSR arrays.
+fn neighbourhoods(index: &Grid) -> (Vec<u32>, Vec<u32>) {
+    let (nx, ny) = (index.columns(), index.rows());
+    let mut starts = Vec::with_capacity(nx * ny + 1);
+    let mut items = Vec::new();
+    let mut block = Vec::new();
+    starts.push(0);
+    for cy in 0..ny {
+        for cx in 0..nx {
+            block.clear();
+            for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                for x in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
+                    block.extend_from_slice(index.cell_items(x, y));
+                }
+            }
+            block.sort_unstable();
+            block.dedup();
+            items.extend_from_slice(&block);
+            starts.push(items.len() as u32);
+        }
+    }
+    (starts, items)
 }
 
 /// The smallest axis-aligned box holding all `points`.

@@ -55,12 +55,20 @@ impl History {
 
     /// Eq (10) for agent `i` (0 with no record).
     pub fn fitness(&self, i: usize, weights: FitnessWeights) -> f64 {
+        let (w, len) = (self.window, self.len[i] as usize);
+        let (e, p) = (
+            &self.energy[i * w..(i + 1) * w],
+            &self.payoff[i * w..(i + 1) * w],
+        );
+        // Oldest first: from slot `head − len` (mod w) round to `head`.
+        let mut slot = (self.head[i] as usize + w - len) % w;
         let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
-        for (k, (e, p)) in self.records(i).enumerate() {
-            let w = weight(weights, k);
-            we += w * e;
-            wp += w * p;
-            sw += w;
+        for k in 0..len {
+            let wk = weight(weights, k);
+            we += wk * e[slot];
+            wp += wk * p[slot];
+            sw += wk;
+            slot = if slot + 1 == w { 0 } else { slot + 1 };
         }
         if sw > 0.0 {
             fitness(we / sw, wp / sw)
@@ -71,6 +79,7 @@ impl History {
 }
 
 /// The weight of the `k`-th oldest record (k = 0 is the oldest kept).
+#[inline]
 fn weight(weights: FitnessWeights, k: usize) -> f64 {
     match weights {
         FitnessWeights::Linear => (k + 1) as f64,

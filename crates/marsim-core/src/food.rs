@@ -76,10 +76,15 @@ impl Food {
     /// ("Agent robot never go toward the previous food point"), as an index.
     pub fn nearest_except(&self, p: Vec2, except: Option<FoodId>) -> Option<usize> {
         self.grid
-            .nearest(p, None, |i| {
-                let f = &self.points[i as usize];
-                (Some(f.id) != except && f.energy > 0.0).then(|| (f.pos - p).length())
-            })
+            .nearest(
+                p,
+                None,
+                |_| true,
+                |i| {
+                    let f = &self.points[i as usize];
+                    (Some(f.id) != except && f.energy > 0.0).then(|| (f.pos - p).length())
+                },
+            )
             .map(|(i, _)| i as usize)
     }
 

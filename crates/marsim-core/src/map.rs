@@ -28,6 +28,8 @@ pub struct SearchMap {
     areas_y: usize,
     searched_count: usize,
     grid: Grid,
+    /// Unsearched points per grid cell, so that searches skip finished cells.
+    cell_unsearched: Vec<u32>,
     target_mode: SpTarget,
 }
 
@@ -56,9 +58,16 @@ impl SearchMap {
         for &a in &area_of {
             area_total[a as usize] += 1;
         }
-        // Cells of about four pieces a side keep nearest-point searches short.
-        let mut grid = Grid::new(w, h, 4.0 * cfg.spacing);
+        // Cells of eight pieces a side: measured best for nearest-point
+        // searches (smaller cells leave them walking empty cells, larger ones
+        // scanning searched points).
+        let mut grid = Grid::new(w, h, 8.0 * cfg.spacing);
         grid.rebuild_points(&points);
+        let mut cell_unsearched = vec![0u32; grid.columns() * grid.rows()];
+        for p in &points {
+            let (cx, cy) = grid.cell_of(*p);
+            cell_unsearched[cy * grid.columns() + cx] += 1;
+        }
         Self {
             searched: vec![false; points.len()],
             points,
@@ -71,6 +80,7 @@ impl SearchMap {
             areas_y: cfg.areas_y,
             searched_count: 0,
             grid,
+            cell_unsearched,
             target_mode: cfg.sp_target,
         }
     }
@@ -117,6 +127,8 @@ impl SearchMap {
         self.searched[i] = true;
         self.searched_count += 1;
         self.area_unsearched[self.area_of[i] as usize] -= 1;
+        let (cx, cy) = self.grid.cell_of(self.points[i]);
+        self.cell_unsearched[cy * self.grid.columns() + cx] -= 1;
         true
     }
 
@@ -177,11 +189,16 @@ impl SearchMap {
         let half = self.area_size * 0.5;
         let bounds = self.grid.cell_range(c - half, c + half);
         self.grid
-            .nearest(p, Some(bounds), |i| {
-                let i = i as usize;
-                (!self.searched[i] && self.area_of[i] as usize == a)
-                    .then(|| (self.points[i] - p).length())
-            })
+            .nearest(
+                p,
+                Some(bounds),
+                |c| self.cell_unsearched[c] > 0,
+                |i| {
+                    let i = i as usize;
+                    (!self.searched[i] && self.area_of[i] as usize == a)
+                        .then(|| (self.points[i] - p).length())
+                },
+            )
             .map(|(i, _)| self.points[i as usize])
     }
 
@@ -236,6 +253,7 @@ mod tests {
         assert!(m.area_rate(0) < 1.0);
         assert_eq!(m.area_rate(1), 1.0);
         assert_eq!(m.area_unsearched.iter().sum::<u32>() as usize, n - 1);
+        assert_eq!(m.cell_unsearched.iter().sum::<u32>() as usize, n - 1);
         let best = m.best_areas();
         assert!(!best.contains(&0) && best.len() == 8);
         for i in 0..n as u32 {

@@ -113,9 +113,12 @@ fn check(
     // Agents moved at most `speed` since the grid was built.
     grid.for_each_near(to, min + stride.speed, |j| {
         let j = j as usize;
-        let d = (pos[j] - to).length();
-        if j != i && d < min && nearest.is_none_or(|(bd, bj)| d < bd || (d == bd && j < bj)) {
-            nearest = Some((d, j));
+        let d2 = (pos[j] - to).length_squared();
+        if j != i
+            && d2 < min * min
+            && nearest.is_none_or(|(bd, bj)| d2 < bd || (d2 == bd && j < bj))
+        {
+            nearest = Some((d2, j));
         }
     });
     nearest.map(|(_, j)| Block::Agent((from - pos[j]).normalize_or_zero()))

@@ -11,9 +11,7 @@ use crate::config::{Config, WallSense};
 use crate::food::Food;
 use crate::geometry::{Vec2, relative_angle};
 use crate::map::SearchMap;
-use crate::sonar::{
-    AgentTarget, Body, Echo, Offset, SONARS, Scan, WallTarget, prepare, scan_prepared,
-};
+use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
 use crate::spatial::Grid;
 use crate::steering::{
     Angles, Gains, food_point_angle, map_search_angle, steering_angle, wall_avoidance_angle,
@@ -86,7 +84,7 @@ pub struct Snapshot<'a> {
     /// The areas with the highest non-search rate.
     pub best_areas: &'a [usize],
     /// Sonar angles from the heading.
-    pub sonar_offsets: &'a [Offset; SONARS],
+    pub sonars: &'a Sonars,
 }
 
 /// Reusable buffers for one worker.
@@ -94,8 +92,7 @@ pub struct Snapshot<'a> {
 pub struct Scratch {
     walls: Vec<u32>,
     agents: Vec<(u32, Vec2)>,
-    wall_targets: Vec<WallTarget>,
-    agent_targets: Vec<AgentTarget>,
+    targets: Targets,
 }
 
 /// Sense, then decide, for agent `i`.
@@ -106,7 +103,13 @@ pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
     let range = cfg.sonar.range;
 
     // Sense: walls and agents near enough to matter, then the sonars.
-    s.arena.segments_near(p, range + r, &mut scratch.walls);
+    let walls: &[u32] = match s.arena.walls_around(p, range + r) {
+        Some(w) => w,
+        None => {
+            s.arena.segments_near(p, range + r, &mut scratch.walls);
+            &scratch.walls
+        }
+    };
     let reach = (range + 2.0 * r).max(cfg.collision.perception_range);
     scratch.agents.clear();
     s.agent_grid.for_each_near(p, reach, |j| {
@@ -120,17 +123,10 @@ pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
         heading,
         radius: r,
     };
-    let (wt, at) = (&mut scratch.wall_targets, &mut scratch.agent_targets);
-    prepare(
-        body,
-        s.arena.segments(),
-        &scratch.walls,
-        &scratch.agents,
-        r,
-        wt,
-        at,
-    );
-    let sc = scan_prepared(body, s.sonar_offsets, range, wt, at);
+    let targets = &mut scratch.targets;
+    let segments = s.arena.segments();
+    prepare(body, s.sonars, segments, walls, &scratch.agents, r, targets);
+    let sc = scan_prepared(body, s.sonars, targets);
     let nearest = nearest_neighbour(p, heading, &scratch.agents, cfg.collision.perception_range);
 
     // Decide: the four steering angles, then eq (2).

@@ -60,6 +60,25 @@ pub struct Offset {
     pub cos_sin: Vec2,
 }
 
+/// The eight sonars of every agent: their directions and range S_lim.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sonars {
+    /// Each sonar's direction relative to the heading.
+    pub offsets: [Offset; SONARS],
+    /// Detection range S_lim beyond the body's surface, field units.
+    pub range: f64,
+}
+
+impl Sonars {
+    /// Sonars `spacing_deg` apart with range `range`.
+    pub fn new(spacing_deg: f64, range: f64) -> Self {
+        Self {
+            offsets: sonar_offsets(spacing_deg),
+            range,
+        }
+    }
+}
+
 /// The sonars' directions relative to the heading.
 pub fn sonar_offsets(spacing_deg: f64) -> [Offset; SONARS] {
     std::array::from_fn(|i| {
@@ -110,118 +129,166 @@ pub struct AgentTarget {
     c: f64,
 }
 
+/// Candidates prepared for one scan; reused between scans.
+#[derive(Clone, Debug, Default)]
+pub struct Targets {
+    forward: Vec2,
+    walls: Vec<WallTarget>,
+    agents: Vec<AgentTarget>,
+}
+
 /// Prepares the candidate walls and agents (id, centre) for [`scan_prepared`],
-/// dropping agents wholly behind the body, which no front ray can meet.
+/// dropping agents that no ray of the fan can meet.
 pub fn prepare(
     body: Body,
+    sonars: &Sonars,
     segments: &[Segment],
     walls: &[u32],
     agents: &[(u32, Vec2)],
     agent_radius: f64,
-    wall_out: &mut Vec<WallTarget>,
-    agent_out: &mut Vec<AgentTarget>,
+    out: &mut Targets,
 ) {
-    wall_out.clear();
-    wall_out.extend(walls.iter().map(|&id| {
-        let s = &segments[id as usize];
-        let (w, e) = (s.a - body.pos, s.b - s.a);
-        WallTarget {
-            id,
-            w,
-            e,
-            w_cross_e: w.perp_dot(e),
-        }
-    }));
+    let (wall_out, agent_out) = (&mut out.walls, &mut out.agents);
+    let offsets = &sonars.offsets;
+    let reach = sonars.range + body.radius;
+    // The rays span a fan from sonar 7 (right) to sonar 0 (left). When it is
+    // at most a half-turn wide it is convex, so a segment with both ends
+    // beyond one edge of the fan, or a disc wholly beyond an edge by more
+    // than its radius, cannot meet a ray.
     let forward = unit(body.heading);
+    out.forward = forward;
+    let (left, right) = (
+        rotate(forward, offsets[0].cos_sin),
+        rotate(forward, offsets[SONARS - 1].cos_sin),
+    );
+    let narrow = offsets[0].angle <= std::f64::consts::FRAC_PI_2;
+    let in_fan = |s: &Segment| {
+        let (a, b) = (s.a - body.pos, s.b - body.pos);
+        let beyond_left = left.perp_dot(a) > 0.0 && left.perp_dot(b) > 0.0;
+        let beyond_right = right.perp_dot(a) < 0.0 && right.perp_dot(b) < 0.0;
+        !narrow || !(beyond_left || beyond_right)
+    };
+    wall_out.clear();
+    for &id in walls {
+        let s = &segments[id as usize];
+        if in_fan(s) && s.distance_to(body.pos) <= reach {
+            let (w, e) = (s.a - body.pos, s.b - s.a);
+            wall_out.push(WallTarget {
+                id,
+                w,
+                e,
+                w_cross_e: w.perp_dot(e),
+            });
+        }
+    }
+    let r = agent_radius;
     agent_out.clear();
     agent_out.extend(
         agents
             .iter()
-            .filter(|(_, c)| (*c - body.pos).dot(forward) > -agent_radius)
+            .filter(|(_, c)| {
+                let v = *c - body.pos;
+                !narrow || (left.perp_dot(v) <= r && right.perp_dot(v) >= -r)
+            })
             .map(|&(id, c)| {
                 let m = body.pos - c;
                 AgentTarget {
                     id,
                     m,
-                    c: m.length_squared() - agent_radius * agent_radius,
+                    c: m.length_squared() - r * r,
                 }
             }),
     );
 }
 
-/// Casts the eight rays of `body` up to `range` beyond its surface against
+/// Casts the eight rays of `body` up to the range beyond its surface against
 /// the candidate `walls` (ids into `segments`) and the candidate `agents`
 /// (id, centre), each of radius `agent_radius`.
 pub fn scan(
     body: Body,
-    offsets: &[Offset; SONARS],
-    range: f64,
+    sonars: &Sonars,
     segments: &[Segment],
     walls: &[u32],
     agents: &[(u32, Vec2)],
     agent_radius: f64,
 ) -> Scan {
-    let (mut w, mut a) = (Vec::new(), Vec::new());
-    prepare(body, segments, walls, agents, agent_radius, &mut w, &mut a);
-    scan_prepared(body, offsets, range, &w, &a)
+    let mut targets = Targets::default();
+    prepare(
+        body,
+        sonars,
+        segments,
+        walls,
+        agents,
+        agent_radius,
+        &mut targets,
+    );
+    scan_prepared(body, sonars, &targets)
 }
 
 /// [`scan`] over prepared candidates: the same ray–segment and ray–circle
-/// tests as [`Segment::ray_hit`] and [`crate::geometry::ray_circle`], with
-/// the per-candidate parts computed once instead of once per ray.
-pub fn scan_prepared(
-    body: Body,
-    offsets: &[Offset; SONARS],
-    range: f64,
-    walls: &[WallTarget],
-    agents: &[AgentTarget],
-) -> Scan {
-    let reach = range + body.radius;
+/// tests as [`Segment::ray_hit`] and [`crate::geometry::ray_circle`], laid
+/// out candidate by candidate over the eight rays, without branches, so that
+/// the compiler can keep the rays in vector registers.
+pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets) -> Scan {
+    let range = sonars.range;
+    let forward = targets.forward;
+    let mut dx = [0.0; SONARS];
+    let mut dy = [0.0; SONARS];
+    for (k, off) in sonars.offsets.iter().enumerate() {
+        let d = rotate(forward, off.cos_sin);
+        dx[k] = d.x;
+        dy[k] = d.y;
+    }
+    let mut best = [range + body.radius; SONARS];
+    // 0: nothing, 1: wall, 2: agent; `id` and `t` say which and where.
+    let mut kind = [0u8; SONARS];
+    let mut id = [0u32; SONARS];
+    let mut at_t = [0.0; SONARS];
+    for wt in &targets.walls {
+        for k in 0..SONARS {
+            // s = (w × e)/(dir × e), t = (w × dir)/(dir × e); a parallel ray
+            // divides by zero, and the comparisons below reject ±∞ and NaN.
+            let denom = dx[k] * wt.e.y - dy[k] * wt.e.x;
+            let s = wt.w_cross_e / denom;
+            let t = (wt.w.x * dy[k] - wt.w.y * dx[k]) / denom;
+            let hit = s >= 0.0 && s < best[k] && (0.0..=1.0).contains(&t);
+            best[k] = if hit { s } else { best[k] };
+            kind[k] = if hit { 1 } else { kind[k] };
+            id[k] = if hit { wt.id } else { id[k] };
+            at_t[k] = if hit { t } else { at_t[k] };
+        }
+    }
+    for a in &targets.agents {
+        for k in 0..SONARS {
+            // `m` runs from the centre to the origin: b > 0 points away.
+            let b = a.m.x * dx[k] + a.m.y * dy[k];
+            let disc = b * b - a.c;
+            let s = if a.c <= 0.0 {
+                0.0
+            } else {
+                -b - disc.max(0.0).sqrt()
+            };
+            let meets = a.c <= 0.0 || (b <= 0.0 && disc >= 0.0);
+            let hit = meets && s < best[k];
+            best[k] = if hit { s } else { best[k] };
+            kind[k] = if hit { 2 } else { kind[k] };
+            id[k] = if hit { a.id } else { id[k] };
+        }
+    }
     let mut out = Scan {
         dist: [range; SONARS],
         echo: [Echo::Nothing; SONARS],
     };
-    let forward = unit(body.heading);
-    for (k, off) in offsets.iter().enumerate() {
-        let dir = rotate(forward, off.cos_sin);
-        let mut best = reach;
-        let mut echo = Echo::Nothing;
-        for wt in walls {
-            let denom = dir.perp_dot(wt.e);
-            if denom == 0.0 {
-                continue;
-            }
-            let s = wt.w_cross_e / denom;
-            if s < 0.0 || s >= best {
-                continue;
-            }
-            let t = wt.w.perp_dot(dir) / denom;
-            if (0.0..=1.0).contains(&t) {
-                best = s;
-                echo = Echo::Wall { segment: wt.id, t };
-            }
-        }
-        for at in agents {
-            let b = at.m.dot(dir);
-            if at.c <= 0.0 {
-                best = 0.0;
-                echo = Echo::Agent(at.id);
-                continue;
-            }
-            let disc = b * b - at.c;
-            if b > 0.0 || disc < 0.0 {
-                continue;
-            }
-            let s = -b - disc.sqrt();
-            if s < best {
-                best = s;
-                echo = Echo::Agent(at.id);
-            }
-        }
-        if !matches!(echo, Echo::Nothing) {
-            out.dist[k] = (best - body.radius).max(0.0);
-            out.echo[k] = echo;
-        }
+    for k in 0..SONARS {
+        out.echo[k] = match kind[k] {
+            1 => Echo::Wall {
+                segment: id[k],
+                t: at_t[k],
+            },
+            2 => Echo::Agent(id[k]),
+            _ => continue,
+        };
+        out.dist[k] = (best[k] - body.radius).max(0.0);
     }
     out
 }
@@ -229,6 +296,92 @@ pub fn scan_prepared(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::ray_circle;
+    use proptest::prelude::*;
+
+    /// The scan written plainly: every ray against every candidate with
+    /// [`Segment::ray_hit`] and [`ray_circle`], no culling.
+    fn naive_scan(
+        body: Body,
+        sonars: &Sonars,
+        segs: &[Segment],
+        agents: &[(u32, Vec2)],
+        r: f64,
+    ) -> Scan {
+        let forward = unit(body.heading);
+        let mut out = Scan {
+            dist: [sonars.range; SONARS],
+            echo: [Echo::Nothing; SONARS],
+        };
+        for (k, off) in sonars.offsets.iter().enumerate() {
+            let dir = rotate(forward, off.cos_sin);
+            let mut best = sonars.range + body.radius;
+            let mut echo = Echo::Nothing;
+            for (i, sg) in segs.iter().enumerate() {
+                if let Some((s, t)) = sg.ray_hit(body.pos, dir)
+                    && s < best
+                {
+                    (best, echo) = (
+                        s,
+                        Echo::Wall {
+                            segment: i as u32,
+                            t,
+                        },
+                    );
+                }
+            }
+            for &(j, c) in agents {
+                if let Some(s) = ray_circle(body.pos, dir, c, r)
+                    && s < best
+                {
+                    (best, echo) = (s, Echo::Agent(j));
+                }
+            }
+            if echo != Echo::Nothing {
+                out.dist[k] = (best - body.radius).max(0.0);
+                out.echo[k] = echo;
+            }
+        }
+        out
+    }
+
+    proptest! {
+        /// Culling and the branch-free layout change nothing, to the bit,
+        /// for any fan width (culling is off beyond a half-turn).
+        #[test]
+        fn prepared_scan_equals_naive_scan(
+            heading in -3.2f64..3.2,
+            spacing in 1.0f64..45.0,
+            walls in prop::collection::vec(((-15.0f64..15.0, -15.0f64..15.0), (-15.0f64..15.0, -15.0f64..15.0)), 0..8),
+            agents in prop::collection::vec((-14.0f64..14.0, -14.0f64..14.0), 0..8),
+        ) {
+            let segs: Vec<Segment> = walls.iter().map(|&((ax, ay), (bx, by))| Segment::new(Vec2::new(ax, ay), Vec2::new(bx, by))).collect();
+            let ids: Vec<u32> = (0..segs.len() as u32).collect();
+            let others: Vec<(u32, Vec2)> = agents.iter().enumerate()
+                .map(|(j, &(x, y))| (j as u32, Vec2::new(x, y)))
+                .filter(|(_, c)| c.length() >= 2.0)
+                .collect();
+            let body = Body { pos: Vec2::ZERO, heading, radius: 1.0 };
+            let sonars = Sonars::new(spacing, 10.0);
+            let fast = scan(body, &sonars, &segs, &ids, &others, 1.0);
+            let slow = naive_scan(body, &sonars, &segs, &others, 1.0);
+            prop_assert_eq!(fast, slow);
+        }
+    }
+
+    #[test]
+    fn a_wide_fan_sees_behind() {
+        // Sonars 40° apart reach ±140°: an agent at bearing +135° is seen by
+        // sonar 0, which a front-only cull would miss.
+        let body = Body {
+            pos: Vec2::ZERO,
+            heading: 0.0,
+            radius: 1.0,
+        };
+        let c = 5.0 * Vec2::new(135f64.to_radians().cos(), 135f64.to_radians().sin());
+        let s = scan(body, &Sonars::new(40.0, 10.0), &[], &[], &[(3, c)], 1.0);
+        assert_eq!(s.echo[0], Echo::Agent(3));
+    }
 
     /// A wall across the field 6 units ahead of an agent at the origin
     /// facing +x. Picture (agent `>`, wall `|`):
@@ -248,7 +401,7 @@ mod tests {
             heading: 0.0,
             radius: 1.0,
         };
-        let s = scan(body, &sonar_offsets(15.0), 10.0, &segs, &[0], &[], 1.0);
+        let s = scan(body, &Sonars::new(15.0, 10.0), &segs, &[0], &[], 1.0);
         // Sonar at angle a meets x = 6 at 6 / cos a from the centre.
         let expect = |deg: f64| 6.0 / deg.to_radians().cos() - 1.0;
         assert!((s.dist[3] - expect(7.5)).abs() < 1e-12);
@@ -274,7 +427,7 @@ mod tests {
         };
         // An agent at bearing 45°, distance 5: sonar 0 (+52.5°) and 1 (+37.5°).
         let c = 5.0 * Vec2::new(45f64.to_radians().cos(), 45f64.to_radians().sin());
-        let s = scan(body, &sonar_offsets(15.0), 10.0, &[], &[], &[(7, c)], 1.0);
+        let s = scan(body, &Sonars::new(15.0, 10.0), &[], &[], &[(7, c)], 1.0);
         assert_eq!(s.echo[0], Echo::Agent(7));
         assert_eq!(s.echo[1], Echo::Agent(7));
         for k in 2..SONARS {
@@ -291,7 +444,7 @@ mod tests {
             heading: 0.0,
             radius: 1.0,
         };
-        let s = scan(body, &sonar_offsets(15.0), 10.0, &segs, &[0], &[], 1.0);
+        let s = scan(body, &Sonars::new(15.0, 10.0), &segs, &[0], &[], 1.0);
         // 12 / cos 7.5° − 1 > 10: nothing at all.
         assert!(s.echo.iter().all(|e| *e == Echo::Nothing));
     }

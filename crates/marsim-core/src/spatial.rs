@@ -14,6 +14,10 @@ pub const MAX_CELLS: usize = 4_000_000;
 #[derive(Clone, Debug)]
 pub struct Grid {
     cell: f64,
+    /// 1 / `cell`, and the largest cell coordinates as floats, for `cell_of`.
+    inv_cell: f64,
+    max_x: f64,
+    max_y: f64,
     nx: usize,
     ny: usize,
     starts: Vec<u32>,
@@ -30,11 +34,24 @@ impl Grid {
         let ny = ((height / cell).ceil() as usize).max(1);
         Self {
             cell,
+            inv_cell: 1.0 / cell,
+            max_x: (nx - 1) as f64,
+            max_y: (ny - 1) as f64,
             nx,
             ny,
             starts: vec![0; nx * ny + 1],
             items: Vec::new(),
         }
+    }
+
+    /// Number of cells across.
+    pub fn columns(&self) -> usize {
+        self.nx
+    }
+
+    /// Number of cells up.
+    pub fn rows(&self) -> usize {
+        self.ny
     }
 
     /// The side of one cell.
@@ -47,8 +64,8 @@ impl Grid {
     pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
         // `as usize` truncates toward zero (floor for x ≥ 0) and saturates,
         // so negatives and NaN land in cell 0.
-        let cx = ((p.x / self.cell) as usize).min(self.nx - 1);
-        let cy = ((p.y / self.cell) as usize).min(self.ny - 1);
+        let cx = (p.x * self.inv_cell).min(self.max_x) as usize;
+        let cy = (p.y * self.inv_cell).min(self.max_y) as usize;
         (cx, cy)
     }
 
@@ -121,15 +138,17 @@ impl Grid {
     /// The id minimising `dist(id)` over ids for which it is `Some`, searched
     /// ring by ring around `p` within the cell range `bounds` (inclusive
     /// `(x0, y0, x1, y1)`, or the whole grid). Ties go to the lower id.
+    /// Cells for which `cell_ok(cy · columns + cx)` is false are skipped.
     /// `dist` must return a true distance from `p`, so that a ring whose cells
     /// are all farther than the best so far ends the search.
     pub fn nearest(
         &self,
         p: Vec2,
         bounds: Option<(usize, usize, usize, usize)>,
+        cell_ok: impl Fn(usize) -> bool,
         mut dist: impl FnMut(u32) -> Option<f64>,
     ) -> Option<(u32, f64)> {
-        let (bx0, by0, bx1, by1) = bounds.unwrap_or((0, 0, self.nx - 1, self.ny - 1));
+        let (bx0, by0, bx1, by1) = bounds.unwrap_or(self.all_cells());
         let (cx, cy) = self.cell_of(p);
         let (cx, cy) = (cx.clamp(bx0, bx1), cy.clamp(by0, by1));
         let max_ring = (cx - bx0).max(bx1 - cx).max(cy - by0).max(by1 - cy);
@@ -152,31 +171,46 @@ impl Grid {
                     break;
                 }
             }
-            let (x0, x1) = (cx.saturating_sub(ring).max(bx0), (cx + ring).min(bx1));
-            let (y0, y1) = (cy.saturating_sub(ring).max(by0), (cy + ring).min(by1));
-            for y in y0..=y1 {
-                if y.abs_diff(cy) == ring {
-                    for x in x0..=x1 {
-                        self.cell_items(x, y)
-                            .iter()
-                            .for_each(|&i| consider(i, &mut best));
-                    }
-                } else {
-                    // Inside the ring's box only its left and right columns are new.
-                    if cx >= bx0 + ring {
-                        self.cell_items(cx - ring, y)
-                            .iter()
-                            .for_each(|&i| consider(i, &mut best));
-                    }
-                    if cx + ring <= bx1 {
-                        self.cell_items(cx + ring, y)
-                            .iter()
-                            .for_each(|&i| consider(i, &mut best));
-                    }
+            self.ring_cells((cx, cy), ring, (bx0, by0, bx1, by1), |x, y| {
+                if cell_ok(y * self.nx + x) {
+                    self.cell_items(x, y)
+                        .iter()
+                        .for_each(|&i| consider(i, &mut best));
+                }
+            });
+        }
+        best
+    }
+
+    /// Calls `f(x, y)` for every cell at Chebyshev distance `ring` from
+    /// `centre` within the inclusive cell range `bounds`, row by row.
+    pub fn ring_cells(
+        &self,
+        (cx, cy): (usize, usize),
+        ring: usize,
+        (bx0, by0, bx1, by1): (usize, usize, usize, usize),
+        mut f: impl FnMut(usize, usize),
+    ) {
+        let (x0, x1) = (cx.saturating_sub(ring).max(bx0), (cx + ring).min(bx1));
+        let (y0, y1) = (cy.saturating_sub(ring).max(by0), (cy + ring).min(by1));
+        for y in y0..=y1 {
+            if y.abs_diff(cy) == ring {
+                (x0..=x1).for_each(|x| f(x, y));
+            } else {
+                // Inside the ring's box only its left and right columns are new.
+                if cx >= bx0 + ring {
+                    f(cx - ring, y);
+                }
+                if cx + ring <= bx1 {
+                    f(cx + ring, y);
                 }
             }
         }
-        best
+    }
+
+    /// The whole grid as an inclusive cell range.
+    pub fn all_cells(&self) -> (usize, usize, usize, usize) {
+        (0, 0, self.nx - 1, self.ny - 1)
     }
 
     /// The inclusive cell range covering the box `(lo, hi)`.
@@ -216,7 +250,7 @@ mod tests {
             let q = Vec2::new(q.0, q.1);
             let mut g = Grid::new(50.0, 30.0, cell);
             g.rebuild_points(&pts);
-            let (id, d) = g.nearest(q, None, |i| Some((pts[i as usize] - q).length())).unwrap();
+            let (id, d) = g.nearest(q, None, |_| true, |i| Some((pts[i as usize] - q).length())).unwrap();
             let brute = pts.iter().map(|p| (*p - q).length()).fold(f64::INFINITY, f64::min);
             prop_assert_eq!(d, brute);
             prop_assert_eq!((pts[id as usize] - q).length(), brute);

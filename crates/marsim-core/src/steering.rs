@@ -3,7 +3,7 @@
 //! Angles are radians, positive counter-clockwise (to the agent's left),
 //! relative to the heading θ₀ unless said otherwise.
 
-use crate::geometry::{Vec2, relative_angle, unit, wrap_angle};
+use crate::geometry::{Vec2, relative_angle, wrap_angle};
 
 /// Eq (1), the steering angle for avoiding the nearest wall, in radians:
 ///
@@ -35,21 +35,18 @@ pub fn food_point_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
 /// the locomotive direction", both taken as unit vectors:
 ///
 /// ```text
-/// ΔS_sp = ∠( (target − pos)/|target − pos| + (cos θ₀, sin θ₀) ) − θ₀
+/// ΔS_sp = ∠( (target − pos)/|target − pos| + (cos θ₀, sin θ₀) ) − θ₀ = α / 2
 /// ```
 ///
-/// which is half the angle to the target. Zero at the target itself.
+/// where α ∈ (−π, π] is the angle from the heading to the target: the sum of
+/// two unit vectors bisects them. A target straight behind (α = π) gives
+/// +π/2, a left turn by a quarter. Zero at the target itself.
 pub fn map_search_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
-    let to = (target - pos).normalize_or_zero();
+    let to = target - pos;
     if to == Vec2::ZERO {
         return 0.0;
     }
-    let sum = to + unit(heading);
-    if sum.length_squared() < 1e-24 {
-        // Target straight behind: the sum vanishes; turn left by a quarter.
-        return std::f64::consts::FRAC_PI_2;
-    }
-    relative_angle(heading, sum)
+    relative_angle(heading, to) / 2.0
 }
 
 /// The four steering angles of eq (2), in radians.

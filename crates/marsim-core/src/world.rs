@@ -25,7 +25,7 @@ use crate::motion::{Blocked, Stride, apply_moves};
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
 use crate::record::{StateHasher, StepStats};
 use crate::rng::{ModelRng, run_rng};
-use crate::sonar::{Offset, SONARS, sonar_offsets};
+use crate::sonar::Sonars;
 use crate::spatial::Grid;
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
@@ -42,7 +42,7 @@ pub struct World {
     rng: ModelRng,
     step: u64,
     agent_grid: Grid,
-    offsets: [Offset; SONARS],
+    sonars: Sonars,
     perceptions: Vec<Perception>,
     theta: Vec<f64>,
     payoff: Vec<f64>,
@@ -72,7 +72,7 @@ impl World {
         let n = agents.len();
         Ok(Self {
             rules: RuleBase::new(&cfg.collision),
-            offsets: sonar_offsets(cfg.sonar.spacing_deg),
+            sonars: Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range),
             agent_grid: Grid::new(cfg.field.width, cfg.field.height, cell),
             cfg,
             arena,
@@ -118,7 +118,7 @@ impl World {
             last_food: &self.agents.last_food,
             agent_grid: &self.agent_grid,
             best_areas: &best_areas,
-            sonar_offsets: &self.offsets,
+            sonars: &self.sonars,
         };
         (0..self.agents.len())
             .into_par_iter()

@@ -131,11 +131,11 @@ const GOLDEN: [(&str, &str); 3] = [
     ),
     (
         "2",
-        "d233c97107970775122dd2e507a4f9073227377bbddb22dcabf8e71c20578ae8",
+        "710ec70dd9d1c55890a3c1c77df4ac54f016b983ff1d5b2bcc95d265a8a79512",
     ),
     (
         "3",
-        "519df8664256b64f039276c3f7f11297edd6e54d3ee2c35e5abbfbe1d9386bd0",
+        "7201f25beb1f1af5210dfd2ed0d7d29e598033f587a81a0b52f962f0e2f344a7",
     ),
 ];
 
