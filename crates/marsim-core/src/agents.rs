@@ -11,7 +11,7 @@ use crate::arena::Arena;
 use crate::config::{Config, ConfigError};
 use crate::evolution::History;
 use crate::food::{FoodId, random_free_place};
-use crate::geometry::Vec2;
+use crate::geometry::{Vec2, unit};
 use crate::spatial::Grid;
 
 /// The state of every agent, structure-of-arrays.
@@ -21,6 +21,9 @@ pub struct Agents {
     pub pos: Vec<Vec2>,
     /// Headings θ, radians in (−π, π].
     pub heading: Vec<f64>,
+    /// `(cos θ, sin θ)` of each heading, kept with it so that it is computed
+    /// once per turn rather than in every phase that needs it.
+    pub facing: Vec<Vec2>,
     /// Self-energy E_all.
     pub energy: Vec<f64>,
     /// Food point gain G_fp.
@@ -85,7 +88,7 @@ impl Agents {
             placed.insert(p, pos.len() as u32);
             pos.push(p);
         }
-        let heading = (0..n)
+        let heading: Vec<f64> = (0..n)
             .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
             .collect();
         let mut history = History::new(n, cfg.evolution.fitness_window);
@@ -94,6 +97,7 @@ impl Agents {
         }
         Ok(Self {
             pos,
+            facing: heading.iter().map(|&h| unit(h)).collect(),
             heading,
             energy: vec![cfg.agents.initial_energy; n],
             g_fp: vec![cfg.learning.g_fp; n],

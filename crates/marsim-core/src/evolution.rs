@@ -7,14 +7,14 @@
 
 use crate::config::{FitnessWeights, Selection};
 
-/// Each agent's last `window` energies and payoffs, in one contiguous block.
+/// Each agent's last `window` energies and payoffs, oldest first, in one
+/// contiguous block per quantity (a push shifts the window by one).
 #[derive(Clone, Debug)]
 pub struct History {
     window: usize,
     energy: Vec<f64>,
     payoff: Vec<f64>,
     len: Vec<u32>,
-    head: Vec<u32>,
 }
 
 impl History {
@@ -25,50 +25,53 @@ impl History {
             energy: vec![0.0; n * window],
             payoff: vec![0.0; n * window],
             len: vec![0; n],
-            head: vec![0; n],
         }
     }
 
     /// Records agent `i`'s energy and payoff (rewards + punishments) of a step.
     pub fn push(&mut self, i: usize, energy: f64, payoff: f64) {
-        let slot = i * self.window + self.head[i] as usize;
-        self.energy[slot] = energy;
-        self.payoff[slot] = payoff;
-        self.head[i] = ((self.head[i] as usize + 1) % self.window) as u32;
-        self.len[i] = (self.len[i] + 1).min(self.window as u32);
+        let (w, len) = (self.window, self.len[i] as usize);
+        let block = i * w..(i + 1) * w;
+        let at = if len < w {
+            self.len[i] += 1;
+            len
+        } else {
+            self.energy[block.clone()].copy_within(1.., 0);
+            self.payoff[block].copy_within(1.., 0);
+            w - 1
+        };
+        self.energy[i * w + at] = energy;
+        self.payoff[i * w + at] = payoff;
     }
 
     /// Forgets agent `i`'s past (a new life).
     pub fn clear(&mut self, i: usize) {
         self.len[i] = 0;
-        self.head[i] = 0;
     }
 
     /// Agent `i`'s recorded (energy, payoff) pairs, oldest first.
     pub fn records(&self, i: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
-        let (w, len, head) = (self.window, self.len[i] as usize, self.head[i] as usize);
-        (0..len).map(move |k| {
-            let slot = i * w + (head + w - len + k) % w;
-            (self.energy[slot], self.payoff[slot])
-        })
+        let (w, len) = (self.window, self.len[i] as usize);
+        let start = i * w;
+        self.energy[start..start + len]
+            .iter()
+            .copied()
+            .zip(self.payoff[start..start + len].iter().copied())
     }
 
     /// Eq (10) for agent `i` (0 with no record).
     pub fn fitness(&self, i: usize, weights: FitnessWeights) -> f64 {
         let (w, len) = (self.window, self.len[i] as usize);
         let (e, p) = (
-            &self.energy[i * w..(i + 1) * w],
-            &self.payoff[i * w..(i + 1) * w],
+            &self.energy[i * w..i * w + len],
+            &self.payoff[i * w..i * w + len],
         );
-        // Oldest first: from slot `head − len` (mod w) round to `head`.
-        let mut slot = (self.head[i] as usize + w - len) % w;
         let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
-        for k in 0..len {
+        for (k, (e, p)) in e.iter().zip(p).enumerate() {
             let wk = weight(weights, k);
-            we += wk * e[slot];
-            wp += wk * p[slot];
+            we += wk * e;
+            wp += wk * p;
             sw += wk;
-            slot = if slot + 1 == w { 0 } else { slot + 1 };
         }
         if sw > 0.0 {
             fitness(we / sw, wp / sw)

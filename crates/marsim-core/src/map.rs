@@ -24,6 +24,7 @@ pub struct SearchMap {
     area_total: Vec<u32>,
     area_unsearched: Vec<u32>,
     area_size: Vec2,
+    area_centres: Vec<Vec2>,
     areas_x: usize,
     areas_y: usize,
     searched_count: usize,
@@ -76,6 +77,15 @@ impl SearchMap {
             area_unsearched: area_total.clone(),
             area_total,
             area_size,
+            area_centres: (0..n_areas)
+                .map(|a| {
+                    let (ax, ay) = (a % cfg.areas_x, a / cfg.areas_x);
+                    Vec2::new(
+                        (ax as f64 + 0.5) * area_size.x,
+                        (ay as f64 + 0.5) * area_size.y,
+                    )
+                })
+                .collect(),
             areas_x: cfg.areas_x,
             areas_y: cfg.areas_y,
             searched_count: 0,
@@ -159,11 +169,7 @@ impl SearchMap {
 
     /// Centre of area `a`.
     pub fn area_centre(&self, a: usize) -> Vec2 {
-        let (ax, ay) = (a % self.areas_x, a / self.areas_x);
-        Vec2::new(
-            (ax as f64 + 0.5) * self.area_size.x,
-            (ay as f64 + 0.5) * self.area_size.y,
-        )
+        self.area_centres[a]
     }
 
     /// The areas sharing the highest non-search rate, if it is above zero.

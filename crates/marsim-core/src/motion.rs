@@ -42,7 +42,8 @@ enum Block {
     Agent(Vec2),
 }
 
-/// Turns every agent to `theta[i]` and moves it if it can. `grid` indexes
+/// Turns every agent to `theta[i]` (and `facing[i]` to its unit vector)
+/// and moves it if it can. `grid` indexes
 /// the positions as they were before any move, in cells of at least
 /// `2·radius + speed`.
 #[allow(clippy::too_many_arguments)]
@@ -50,6 +51,7 @@ pub fn apply_moves(
     first: usize,
     pos: &mut [Vec2],
     heading: &mut [f64],
+    facing: &mut [Vec2],
     theta: &[f64],
     arena: &Arena,
     grid: &Grid,
@@ -61,9 +63,10 @@ pub fn apply_moves(
     for k in 0..n {
         let i = (first + k) % n;
         heading[i] = theta[i];
+        facing[i] = unit(theta[i]);
         let from = pos[i];
         arena.segments_near(from, stride.speed + stride.radius, near);
-        let step = unit(theta[i]) * stride.speed;
+        let step = facing[i] * stride.speed;
         let normal = match check(i, from, step, pos, arena, grid, stride, near) {
             None => {
                 pos[i] = from + step;
@@ -110,8 +113,14 @@ fn check(
     }
     let min = 2.0 * stride.radius;
     let mut nearest: Option<(f64, usize)> = None;
-    // Agents moved at most `speed` since the grid was built.
-    grid.for_each_near(to, min + stride.speed, |j| {
+    // Agents moved at most `speed` since the grid was built: one filed
+    // farther than `min + speed` from `to` is not within `min` now (with a
+    // hair of slack for the rounding of a step's length).
+    let far = (min + stride.speed) * (1.0 + 1e-9);
+    grid.for_each_point_near(to, far, |j, filed| {
+        if (filed - to).length_squared() >= far * far {
+            return;
+        }
         let j = j as usize;
         let d2 = (pos[j] - to).length_squared();
         if j != i
@@ -151,10 +160,12 @@ mod tests {
         let mut pos = vec![Vec2::new(10.0, 10.0)];
         let (arena, grid) = setup(&pos);
         let mut heading = vec![0.0];
+        let mut facing = vec![Vec2::ZERO];
         let b = apply_moves(
             0,
             &mut pos,
             &mut heading,
+            &mut facing,
             &[FRAC_PI_2],
             &arena,
             &grid,
@@ -176,12 +187,14 @@ mod tests {
         ];
         let (arena, grid) = setup(&pos);
         let mut heading = vec![0.0; 3];
+        let mut facing = vec![Vec2::ZERO; 3];
         let theta = [PI, 0.0, 0.0];
         let before = pos.clone();
         let b = apply_moves(
             1,
             &mut pos,
             &mut heading,
+            &mut facing,
             &theta,
             &arena,
             &grid,
@@ -204,10 +217,12 @@ mod tests {
         let mut pos = vec![Vec2::new(1.5, 10.0)];
         let (arena, grid) = setup(&pos);
         let mut heading = vec![0.0];
+        let mut facing = vec![Vec2::ZERO];
         let b = apply_moves(
             0,
             &mut pos,
             &mut heading,
+            &mut facing,
             &[0.75 * PI],
             &arena,
             &grid,
@@ -221,6 +236,7 @@ mod tests {
             0,
             &mut pos,
             &mut heading,
+            &mut facing,
             &[PI],
             &arena,
             &grid,

@@ -37,6 +37,8 @@ pub struct Perception {
     pub nearest: Option<Neighbour>,
     /// Index of the food point steered to.
     pub food_target: Option<usize>,
+    /// Distance to that food point (infinite without one).
+    pub food_distance: f64,
     /// The Search Point steered to.
     pub sp_target: Option<Vec2>,
     /// The four steering angles.
@@ -73,6 +75,8 @@ pub struct Snapshot<'a> {
     pub pos: &'a [Vec2],
     /// Agent headings.
     pub heading: &'a [f64],
+    /// `(cos, sin)` of the headings.
+    pub facing: &'a [Vec2],
     /// Food point gains.
     pub g_fp: &'a [f64],
     /// Collision avoidance gains.
@@ -112,22 +116,34 @@ pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
     };
     let reach = (range + 2.0 * r).max(cfg.collision.perception_range);
     scratch.agents.clear();
-    s.agent_grid.for_each_near(p, reach, |j| {
-        let q = s.pos[j as usize];
-        if j as usize != i && (q - p).length_squared() <= reach * reach {
+    // The nearest within the perception range, found on the way: the lower
+    // id on a tie.
+    let range2 = cfg.collision.perception_range.powi(2);
+    let mut closest: Option<(u32, Vec2, f64)> = None;
+    s.agent_grid.for_each_point_near(p, reach, |j, q| {
+        let d2 = (q - p).length_squared();
+        if j as usize != i && d2 <= reach * reach {
             scratch.agents.push((j, q));
+            if d2 <= range2 && closest.is_none_or(|(bj, _, bd)| d2 < bd || (d2 == bd && j < bj)) {
+                closest = Some((j, q, d2));
+            }
         }
     });
     let body = Body {
         pos: p,
         heading,
+        facing: s.facing[i],
         radius: r,
     };
     let targets = &mut scratch.targets;
     let segments = s.arena.segments();
     prepare(body, s.sonars, segments, walls, &scratch.agents, r, targets);
     let sc = scan_prepared(body, s.sonars, targets);
-    let nearest = nearest_neighbour(p, heading, &scratch.agents, cfg.collision.perception_range);
+    let nearest = closest.map(|(id, q, d2)| Neighbour {
+        id,
+        distance: d2.sqrt(),
+        bearing: relative_angle(heading, q - p),
+    });
 
     // Decide: the four steering angles, then eq (2).
     let food_target = s.food.nearest_except(p, s.last_food[i]);
@@ -167,32 +183,13 @@ pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
         scan: sc,
         nearest,
         food_target,
+        food_distance: food_target.map_or(f64::INFINITY, |k| (s.food.points()[k].pos - p).length()),
         sp_target,
         angles,
         fuzzy,
         theta,
         new_points: new_points(&sc, s.map),
     }
-}
-
-/// The nearest of `agents` within `range` of `p`; the lower id on a tie.
-fn nearest_neighbour(
-    p: Vec2,
-    heading: f64,
-    agents: &[(u32, Vec2)],
-    range: f64,
-) -> Option<Neighbour> {
-    agents
-        .iter()
-        .map(|&(j, q)| (j, q, (q - p).length_squared()))
-        .filter(|&(_, _, d2)| d2 <= range * range)
-        .min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)))
-        .map(|(id, q, d2)| (id, q, d2.sqrt()))
-        .map(|(id, q, distance)| Neighbour {
-            id,
-            distance,
-            bearing: relative_angle(heading, q - p),
-        })
 }
 
 /// The unsearched points the scan's wall echoes land on, each once.

@@ -103,8 +103,22 @@ pub struct Body {
     pub pos: Vec2,
     /// Heading, radians.
     pub heading: f64,
+    /// `(cos, sin)` of the heading.
+    pub facing: Vec2,
     /// Radius.
     pub radius: f64,
+}
+
+impl Body {
+    /// A body at `pos` facing `heading`.
+    pub fn new(pos: Vec2, heading: f64, radius: f64) -> Self {
+        Self {
+            pos,
+            heading,
+            facing: unit(heading),
+            radius,
+        }
+    }
 }
 
 /// A wall candidate prepared for many rays from one origin.
@@ -155,7 +169,7 @@ pub fn prepare(
     // at most a half-turn wide it is convex, so a segment with both ends
     // beyond one edge of the fan, or a disc wholly beyond an edge by more
     // than its radius, cannot meet a ray.
-    let forward = unit(body.heading);
+    let forward = body.facing;
     out.forward = forward;
     let (left, right) = (
         rotate(forward, offsets[0].cos_sin),
@@ -361,7 +375,7 @@ mod tests {
                 .map(|(j, &(x, y))| (j as u32, Vec2::new(x, y)))
                 .filter(|(_, c)| c.length() >= 2.0)
                 .collect();
-            let body = Body { pos: Vec2::ZERO, heading, radius: 1.0 };
+            let body = Body::new(Vec2::ZERO, heading, 1.0);
             let sonars = Sonars::new(spacing, 10.0);
             let fast = scan(body, &sonars, &segs, &ids, &others, 1.0);
             let slow = naive_scan(body, &sonars, &segs, &others, 1.0);
@@ -373,11 +387,7 @@ mod tests {
     fn a_wide_fan_sees_behind() {
         // Sonars 40° apart reach ±140°: an agent at bearing +135° is seen by
         // sonar 0, which a front-only cull would miss.
-        let body = Body {
-            pos: Vec2::ZERO,
-            heading: 0.0,
-            radius: 1.0,
-        };
+        let body = Body::new(Vec2::ZERO, 0.0, 1.0);
         let c = 5.0 * Vec2::new(135f64.to_radians().cos(), 135f64.to_radians().sin());
         let s = scan(body, &Sonars::new(40.0, 10.0), &[], &[], &[(3, c)], 1.0);
         assert_eq!(s.echo[0], Echo::Agent(3));
@@ -396,11 +406,7 @@ mod tests {
     #[test]
     fn wall_ahead_seen_by_all_sonars_nearest_in_the_middle() {
         let segs = [Segment::new(Vec2::new(6.0, -20.0), Vec2::new(6.0, 20.0))];
-        let body = Body {
-            pos: Vec2::ZERO,
-            heading: 0.0,
-            radius: 1.0,
-        };
+        let body = Body::new(Vec2::ZERO, 0.0, 1.0);
         let s = scan(body, &Sonars::new(15.0, 10.0), &segs, &[0], &[], 1.0);
         // Sonar at angle a meets x = 6 at 6 / cos a from the centre.
         let expect = |deg: f64| 6.0 / deg.to_radians().cos() - 1.0;
@@ -420,11 +426,7 @@ mod tests {
 
     #[test]
     fn agent_on_the_left_is_seen_by_left_sonars_only() {
-        let body = Body {
-            pos: Vec2::ZERO,
-            heading: 0.0,
-            radius: 1.0,
-        };
+        let body = Body::new(Vec2::ZERO, 0.0, 1.0);
         // An agent at bearing 45°, distance 5: sonar 0 (+52.5°) and 1 (+37.5°).
         let c = 5.0 * Vec2::new(45f64.to_radians().cos(), 45f64.to_radians().sin());
         let s = scan(body, &Sonars::new(15.0, 10.0), &[], &[], &[(7, c)], 1.0);
@@ -439,11 +441,7 @@ mod tests {
     #[test]
     fn nothing_beyond_range() {
         let segs = [Segment::new(Vec2::new(12.0, -20.0), Vec2::new(12.0, 20.0))];
-        let body = Body {
-            pos: Vec2::ZERO,
-            heading: 0.0,
-            radius: 1.0,
-        };
+        let body = Body::new(Vec2::ZERO, 0.0, 1.0);
         let s = scan(body, &Sonars::new(15.0, 10.0), &segs, &[0], &[], 1.0);
         // 12 / cos 7.5° − 1 > 10: nothing at all.
         assert!(s.echo.iter().all(|e| *e == Echo::Nothing));

@@ -22,6 +22,9 @@ pub struct Grid {
     ny: usize,
     starts: Vec<u32>,
     items: Vec<u32>,
+    /// With [`Grid::rebuild_points`], each item's position, in item order,
+    /// so that neighbourhood scans read memory in sequence.
+    item_pos: Vec<Vec2>,
 }
 
 impl Grid {
@@ -41,6 +44,7 @@ impl Grid {
             ny,
             starts: vec![0; nx * ny + 1],
             items: Vec::new(),
+            item_pos: Vec::new(),
         }
     }
 
@@ -86,9 +90,11 @@ impl Grid {
             self.starts[i] += self.starts[i - 1];
         }
         self.items.resize(points.len(), 0);
+        self.item_pos.resize(points.len(), Vec2::ZERO);
         let mut next = self.starts.clone();
         for (i, &c) in cells.iter().enumerate() {
             self.items[next[c] as usize] = i as u32;
+            self.item_pos[next[c] as usize] = points[i];
             next[c] += 1;
         }
     }
@@ -120,6 +126,24 @@ impl Grid {
         &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
     }
 
+    /// Like [`Grid::for_each_near`] for a grid built by
+    /// [`Grid::rebuild_points`], passing each point's position as filed.
+    #[inline]
+    pub fn for_each_point_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
+        let (x0, y0) = self.cell_of(p - Vec2::splat(r));
+        let (x1, y1) = self.cell_of(p + Vec2::splat(r));
+        for cy in y0..=y1 {
+            // The cells of one row are consecutive in the CSR arrays.
+            let (a, b) = (
+                self.starts[cy * self.nx + x0] as usize,
+                self.starts[cy * self.nx + x1 + 1] as usize,
+            );
+            for (&i, &q) in self.items[a..b].iter().zip(&self.item_pos[a..b]) {
+                f(i, q);
+            }
+        }
+    }
+
     /// Calls `f` with every id filed in a cell that meets the square of
     /// half-side `r` around `p`. An id filed in several cells comes several times.
     #[inline]
@@ -127,11 +151,12 @@ impl Grid {
         let (x0, y0) = self.cell_of(p - Vec2::splat(r));
         let (x1, y1) = self.cell_of(p + Vec2::splat(r));
         for cy in y0..=y1 {
-            for cx in x0..=x1 {
-                for &i in self.cell_items(cx, cy) {
-                    f(i);
-                }
-            }
+            // The cells of one row are consecutive in the CSR arrays.
+            let (a, b) = (
+                self.starts[cy * self.nx + x0] as usize,
+                self.starts[cy * self.nx + x1 + 1] as usize,
+            );
+            self.items[a..b].iter().for_each(|&i| f(i));
         }
     }
 

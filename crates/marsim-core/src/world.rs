@@ -113,6 +113,7 @@ impl World {
             rules: &self.rules,
             pos: &self.agents.pos,
             heading: &self.agents.heading,
+            facing: &self.agents.facing,
             g_fp: &self.agents.g_fp,
             g_col: &self.agents.g_col,
             last_food: &self.agents.last_food,
@@ -147,6 +148,7 @@ impl World {
             first,
             &mut a.pos,
             &mut a.heading,
+            &mut a.facing,
             &self.theta,
             &self.arena,
             &self.agent_grid,
@@ -181,7 +183,14 @@ impl World {
             let e_o = a.energy[i];
             let loss = locomotion_loss(e.loss_per_step, 1.0);
             let mut tr = 0.0;
-            if let Some(f) = self.food.reached(a.pos[i], reach, a.last_food[i]) {
+            // A food point other than the last visited lay at least
+            // `food_distance` away when sensed, and the agent has moved at
+            // most `speed` since: nothing nearer than that can be reached.
+            let may_reach = self.perceptions[i].food_distance <= reach + cfg.agents.speed;
+            if let Some(f) = may_reach
+                .then(|| self.food.reached(a.pos[i], reach, a.last_food[i]))
+                .flatten()
+            {
                 let want = target_reaching_reward(e_o + loss, cfg.food.e_reumax, e.e_max);
                 tr = self.food.take(f, want);
                 a.last_food[i] = Some(self.food.points()[f].id);
