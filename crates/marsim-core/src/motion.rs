@@ -36,6 +36,12 @@ pub struct Stride {
     pub on_block: OnBlock,
 }
 
+/// The order in which moves (and food visits) are applied: agents
+/// `first, first + 1, …, n − 1, 0, …, first − 1`.
+pub fn move_order(first: usize, n: usize) -> impl Iterator<Item = usize> {
+    (first..n).chain(0..first.min(n))
+}
+
 /// What stopped a move, and the unit normal pointing away from it.
 enum Block {
     Wall(Vec2),
@@ -60,8 +66,7 @@ pub fn apply_moves(
 ) -> Blocked {
     let n = pos.len();
     let mut blocked = Blocked::default();
-    for k in 0..n {
-        let i = (first + k) % n;
+    for i in move_order(first, n) {
         heading[i] = theta[i];
         facing[i] = unit(theta[i]);
         let from = pos[i];

@@ -126,19 +126,24 @@ impl Grid {
         &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
     }
 
+    /// The ranges of `items` filed in the cells that meet the square of
+    /// half-side `r` around `p`: one range per row of cells, since the cells
+    /// of a row are consecutive in the CSR arrays.
+    #[inline]
+    fn rows_near(&self, p: Vec2, r: f64) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        let (x0, y0) = self.cell_of(p - Vec2::splat(r));
+        let (x1, y1) = self.cell_of(p + Vec2::splat(r));
+        (y0..=y1).map(move |cy| {
+            self.starts[cy * self.nx + x0] as usize..self.starts[cy * self.nx + x1 + 1] as usize
+        })
+    }
+
     /// Like [`Grid::for_each_near`] for a grid built by
     /// [`Grid::rebuild_points`], passing each point's position as filed.
     #[inline]
     pub fn for_each_point_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
-        let (x0, y0) = self.cell_of(p - Vec2::splat(r));
-        let (x1, y1) = self.cell_of(p + Vec2::splat(r));
-        for cy in y0..=y1 {
-            // The cells of one row are consecutive in the CSR arrays.
-            let (a, b) = (
-                self.starts[cy * self.nx + x0] as usize,
-                self.starts[cy * self.nx + x1 + 1] as usize,
-            );
-            for (&i, &q) in self.items[a..b].iter().zip(&self.item_pos[a..b]) {
+        for row in self.rows_near(p, r) {
+            for (&i, &q) in self.items[row.clone()].iter().zip(&self.item_pos[row]) {
                 f(i, q);
             }
         }
@@ -148,15 +153,8 @@ impl Grid {
     /// half-side `r` around `p`. An id filed in several cells comes several times.
     #[inline]
     pub fn for_each_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32)) {
-        let (x0, y0) = self.cell_of(p - Vec2::splat(r));
-        let (x1, y1) = self.cell_of(p + Vec2::splat(r));
-        for cy in y0..=y1 {
-            // The cells of one row are consecutive in the CSR arrays.
-            let (a, b) = (
-                self.starts[cy * self.nx + x0] as usize,
-                self.starts[cy * self.nx + x1 + 1] as usize,
-            );
-            self.items[a..b].iter().for_each(|&i| f(i));
+        for row in self.rows_near(p, r) {
+            self.items[row].iter().for_each(|&i| f(i));
         }
     }
 

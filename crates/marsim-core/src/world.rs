@@ -21,7 +21,7 @@ use crate::food::{Food, random_free_place};
 use crate::geometry::Vec2;
 use crate::learning::{FpLearning, collision_gain, food_point_gain};
 use crate::map::SearchMap;
-use crate::motion::{Blocked, Stride, apply_moves};
+use crate::motion::{Blocked, Stride, apply_moves, move_order};
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
 use crate::record::{StateHasher, StepStats};
 use crate::rng::{ModelRng, run_rng};
@@ -177,8 +177,7 @@ impl World {
         let e = &cfg.energy;
         let reach = cfg.agents.radius + cfg.food.radius;
         let mut visits = 0;
-        for k in 0..n {
-            let i = (self.first_mover() + k) % n;
+        for i in move_order(self.first_mover(), n) {
             let a = &mut self.agents;
             let e_o = a.energy[i];
             let loss = locomotion_loss(e.loss_per_step, 1.0);
