@@ -187,7 +187,16 @@ impl Grid {
                 }
             }
         };
-        for ring in 0..=max_ring {
+        // Rings 0 and 1 together, the 3 × 3 block, a row of cells at a time
+        // (consecutive in the CSR arrays; `cell_ok` only saves work, so it
+        // is not needed here).
+        let (x0, x1) = (cx.saturating_sub(1).max(bx0), (cx + 1).min(bx1));
+        for y in cy.saturating_sub(1).max(by0)..=(cy + 1).min(by1) {
+            let row =
+                self.starts[y * self.nx + x0] as usize..self.starts[y * self.nx + x1 + 1] as usize;
+            self.items[row].iter().for_each(|&i| consider(i, &mut best));
+        }
+        for ring in 2..=max_ring {
             if let Some((_, bd)) = best {
                 // Every cell of this ring is at least (ring − 1) cells away.
                 if (ring as f64 - 1.0) * self.cell > bd {
