@@ -184,6 +184,17 @@ impl Config {
         let c = &self.collision;
         positive("collision.danger_radius", c.danger_radius, FIELD_SIDE)?;
         positive("collision.perception_range", c.perception_range, FIELD_SIDE)?;
+        // Eqs (5) and (9) act on the nearest agent out to 2·D_c.
+        if c.perception_range < 2.0 * c.danger_radius {
+            return Err(ConfigError::invalid(
+                "collision.perception_range",
+                c.perception_range,
+                format!(
+                    "at least 2 × collision.danger_radius = {}",
+                    2.0 * c.danger_radius
+                ),
+            ));
+        }
         non_negative("energy.loss_per_step", e.loss_per_step, ENERGY)?;
         non_negative("energy.g_p", e.g_p, GAIN)?;
         non_negative("energy.e_spmax", e.e_spmax, ENERGY)?;
@@ -423,6 +434,9 @@ mod tests {
         let mut c = Config::default();
         c.run.steps = 0;
         assert_eq!(key_of(&c), "run.steps");
+        let mut c = Config::default();
+        c.collision.danger_radius = 6.0;
+        assert_eq!(key_of(&c), "collision.perception_range");
         let mut c = Config::default();
         c.learning.e_low = 0.97;
         assert_eq!(key_of(&c), "learning.e_low");
