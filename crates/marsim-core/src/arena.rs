@@ -156,15 +156,9 @@ impl Arena {
             .all(|&i| self.segments[i as usize].distance_to(p) >= clearance)
     }
 
-    /// Whether a body of radius `clearance` can move straight from `from`
-    /// (assumed free) to `to`: the end is clear of every wall and the path
-    /// crosses none. `near` must hold the segments near the path.
-    pub fn move_is_clear(&self, from: Vec2, to: Vec2, clearance: f64, near: &[u32]) -> bool {
-        self.blocking_wall(from, to, clearance, near).is_none()
-    }
-
     /// The wall that stops the move from `from` to `to`, if any: of the
-    /// segments the move would touch or cross, the one nearest to `from`.
+    /// segments the move would touch or cross, the one nearest to `from`,
+    /// which must itself be free (at least `clearance` from every wall).
     pub fn blocking_wall(
         &self,
         from: Vec2,
@@ -270,7 +264,11 @@ mod tests {
         let from = Vec2::new(20.0, 66.0);
         let to = Vec2::new(24.0, 66.0);
         arena.segments_near(from, 5.0, &mut near);
-        assert!(!arena.move_is_clear(from, to, 1.0, &near));
-        assert!(arena.move_is_clear(from, Vec2::new(20.0, 67.0), 1.0, &near));
+        assert!(arena.blocking_wall(from, to, 1.0, &near).is_some());
+        assert!(
+            arena
+                .blocking_wall(from, Vec2::new(20.0, 67.0), 1.0, &near)
+                .is_none()
+        );
     }
 }

@@ -388,7 +388,7 @@ mod tests {
         // Sonars 40° apart reach ±140°: an agent at bearing +135° is seen by
         // sonar 0, which a front-only cull would miss.
         let body = Body::new(Vec2::ZERO, 0.0, 1.0);
-        let c = 5.0 * Vec2::new(135f64.to_radians().cos(), 135f64.to_radians().sin());
+        let c = 5.0 * unit(135f64.to_radians());
         let s = scan(body, &Sonars::new(40.0, 10.0), &[], &[], &[(3, c)], 1.0);
         assert_eq!(s.echo[0], Echo::Agent(3));
     }
@@ -428,7 +428,7 @@ mod tests {
     fn agent_on_the_left_is_seen_by_left_sonars_only() {
         let body = Body::new(Vec2::ZERO, 0.0, 1.0);
         // An agent at bearing 45°, distance 5: sonar 0 (+52.5°) and 1 (+37.5°).
-        let c = 5.0 * Vec2::new(45f64.to_radians().cos(), 45f64.to_radians().sin());
+        let c = 5.0 * unit(45f64.to_radians());
         let s = scan(body, &Sonars::new(15.0, 10.0), &[], &[], &[(7, c)], 1.0);
         assert_eq!(s.echo[0], Echo::Agent(7));
         assert_eq!(s.echo[1], Echo::Agent(7));
