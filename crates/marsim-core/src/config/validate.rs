@@ -36,6 +36,8 @@ pub mod limits {
     pub const AREAS: usize = 256;
     /// Longest fitness window, in steps.
     pub const FITNESS_WINDOW: usize = 10_000;
+    /// Most fitness records kept (agents × window), about 1.6 GB.
+    pub const HISTORY_RECORDS: f64 = 1.0e8;
     /// Largest seed: TOML integers are signed 64-bit.
     pub const SEED: u64 = i64::MAX as u64;
 }
@@ -175,7 +177,9 @@ impl Config {
             45.0,
             false,
         )?;
-        positive("sonar.range", self.sonar.range, FIELD_SIDE)?;
+        // Beyond the field's longer side a range sees nothing more.
+        let side_max = f.width.max(f.height);
+        positive("sonar.range", self.sonar.range, side_max)?;
         let s = &self.steering;
         non_negative("steering.g_s", s.g_s, GAIN)?;
         non_negative("steering.g_wall", s.g_wall, GAIN)?;
@@ -183,7 +187,7 @@ impl Config {
         non_negative("steering.wall_r", s.wall_r, 100.0)?;
         let c = &self.collision;
         positive("collision.danger_radius", c.danger_radius, FIELD_SIDE)?;
-        positive("collision.perception_range", c.perception_range, FIELD_SIDE)?;
+        positive("collision.perception_range", c.perception_range, side_max)?;
         // Eqs (5) and (9) act on the nearest agent out to 2·D_c.
         if c.perception_range < 2.0 * c.danger_radius {
             return Err(ConfigError::invalid(
@@ -230,6 +234,16 @@ impl Config {
             1,
             FITNESS_WINDOW,
         )?;
+        let records = a.count as f64 * self.evolution.fitness_window as f64;
+        if records > HISTORY_RECORDS {
+            return Err(ConfigError::invalid(
+                "evolution.fitness_window",
+                self.evolution.fitness_window,
+                format!(
+                    "agents.count × evolution.fitness_window ≤ {HISTORY_RECORDS:e} (here {records:e})"
+                ),
+            ));
+        }
         let m = &self.map;
         positive("map.spacing", m.spacing, FIELD_SIDE)?;
         count("map.areas_x", m.areas_x, 1, AREAS)?;
@@ -434,6 +448,13 @@ mod tests {
         let mut c = Config::default();
         c.run.steps = 0;
         assert_eq!(key_of(&c), "run.steps");
+        let mut c = Config::default();
+        c.agents.count = 1_000_000;
+        c.evolution.fitness_window = 10_000;
+        assert_eq!(key_of(&c), "evolution.fitness_window");
+        let mut c = Config::default();
+        c.collision.perception_range = 1e5;
+        assert_eq!(key_of(&c), "collision.perception_range");
         let mut c = Config::default();
         c.collision.danger_radius = 6.0;
         assert_eq!(key_of(&c), "collision.perception_range");
