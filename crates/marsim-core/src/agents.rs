@@ -11,7 +11,7 @@ use crate::arena::Arena;
 use crate::config::{Config, ConfigError};
 use crate::evolution::History;
 use crate::food::{FoodId, random_free_place};
-use crate::geometry::{Vec2, unit};
+use crate::geometry::{Vec2, unit, wrap_angle};
 use crate::spatial::Grid;
 
 /// The state of every agent, structure-of-arrays.
@@ -89,7 +89,7 @@ impl Agents {
             pos.push(p);
         }
         let heading: Vec<f64> = (0..n)
-            .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+            .map(|_| wrap_angle(rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)))
             .collect();
         let mut history = History::new(n, cfg.evolution.fitness_window);
         for i in 0..n {

@@ -58,12 +58,8 @@ impl Arena {
             }
         }
         let obstacle_boxes = obstacles.iter().map(|p| bounding_box(p)).collect();
-        let boxes: Vec<(Vec2, Vec2)> = segments
-            .iter()
-            .map(|s| (s.a.min(s.b), s.a.max(s.b)))
-            .collect();
         let mut index = Grid::new(w, h, cell);
-        index.rebuild_boxes(&boxes);
+        index.rebuild_segments(&segments);
         let (block_starts, block_items) = neighbourhoods(&index);
         Self {
             width: w,

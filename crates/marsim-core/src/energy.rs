@@ -15,9 +15,11 @@ pub fn locomotion_loss(delta_e_loss: f64, t: f64) -> f64 {
 
 /// The shape shared by eqs (4) and (6): a reward of `cap`, or whatever is
 /// left below E_max if that is less: `E_max − E_now` when `E_now + cap > E_max`.
+/// Never negative: an agent already at or above E_max (which a band reward
+/// of eq (5) earlier in the same step can cause) gets nothing.
 fn capped_reward(e_now: f64, cap: f64, e_max: f64) -> f64 {
     if e_now + cap > e_max {
-        e_max - e_now
+        (e_max - e_now).max(0.0)
     } else {
         cap
     }
@@ -101,6 +103,11 @@ mod tests {
         assert_eq!(target_reaching_reward(170.0, 50.0, 200.0), 30.0);
         assert_eq!(map_creation_reward(199.0, 2.0, 200.0), 1.0);
         assert_eq!(map_creation_reward(10.0, 2.0, 200.0), 2.0);
+        assert_eq!(
+            map_creation_reward(200.8, 2.0, 200.0),
+            0.0,
+            "above E_max: nothing, never negative"
+        );
     }
 
     #[test]

@@ -10,7 +10,7 @@ use crate::geometry::Vec2;
 use crate::spatial::Grid;
 
 /// Identity of a food point; a respawned point gets a new one.
-pub type FoodId = u32;
+pub type FoodId = u64;
 
 /// One food point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -138,7 +138,7 @@ impl Food {
                 pos,
                 energy,
             };
-            self.next_id = self.next_id.wrapping_add(1);
+            self.next_id += 1;
             changed = true;
         }
         if changed {
@@ -197,7 +197,7 @@ mod tests {
             &mut rng,
         );
         let new = food.points()[first];
-        assert_eq!(new.id, cfg.food.positions.len() as u32);
+        assert_eq!(new.id, cfg.food.positions.len() as u64);
         assert_eq!(new.energy, 400.0);
         let mut s = Vec::new();
         assert!(arena.is_free(new.pos, 1.0, &mut s));

@@ -193,7 +193,10 @@ impl SearchMap {
     pub fn nearest_unsearched(&self, p: Vec2, a: usize) -> Option<Vec2> {
         let c = self.area_centre(a);
         let half = self.area_size * 0.5;
-        let bounds = self.grid.cell_range(c - half, c + half);
+        // One cell of slack on each side: a point on an area's edge is
+        // filed by rounding on either side (the area test below decides).
+        let cell = Vec2::splat(self.grid.cell_size());
+        let bounds = self.grid.cell_range(c - half - cell, c + half + cell);
         self.grid
             .nearest(
                 p,

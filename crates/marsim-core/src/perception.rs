@@ -8,7 +8,7 @@
 use crate::arena::Arena;
 use crate::collision::{Inference, RuleBase};
 use crate::config::{Config, WallSense};
-use crate::food::Food;
+use crate::food::{Food, FoodId};
 use crate::geometry::{Vec2, relative_angle};
 use crate::map::SearchMap;
 use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
@@ -82,7 +82,7 @@ pub struct Snapshot<'a> {
     /// Collision avoidance gains.
     pub g_col: &'a [f64],
     /// The food point each agent visited last.
-    pub last_food: &'a [Option<u32>],
+    pub last_food: &'a [Option<FoodId>],
     /// Agents indexed by position.
     pub agent_grid: &'a Grid,
     /// The areas with the highest non-search rate.

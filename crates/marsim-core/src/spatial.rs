@@ -5,7 +5,7 @@
 //! `items`), so a neighbourhood query touches a few cells, never all items.
 //! Not a mechanism of the paper: it is what lets the paper's model scale.
 
-use crate::geometry::Vec2;
+use crate::geometry::{Segment, Vec2};
 
 /// Most cells a grid may have; larger fields get coarser cells.
 pub const MAX_CELLS: usize = 4_000_000;
@@ -99,13 +99,31 @@ impl Grid {
         }
     }
 
-    /// Files item `i` in every cell its box `(lo, hi)` overlaps.
-    pub fn rebuild_boxes(&mut self, boxes: &[(Vec2, Vec2)]) {
+    /// Files segment `i` in every cell it passes through (and, for safety
+    /// against rounding, possibly a neighbour of such a cell). The work and
+    /// memory are proportional to the cells crossed, not to the segment's
+    /// bounding box.
+    pub fn rebuild_segments(&mut self, segments: &[Segment]) {
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); self.nx * self.ny];
-        for (i, (lo, hi)) in boxes.iter().enumerate() {
-            let (x0, y0) = self.cell_of(*lo);
-            let (x1, y1) = self.cell_of(*hi);
+        let eps = 1e-7 * self.cell;
+        for (i, sg) in segments.iter().enumerate() {
+            let (lo, hi) = (sg.a.min(sg.b), sg.a.max(sg.b));
+            let (_, y0) = self.cell_of(lo - Vec2::splat(eps));
+            let (_, y1) = self.cell_of(hi + Vec2::splat(eps));
+            let d = sg.b - sg.a;
             for cy in y0..=y1 {
+                // The part of the segment within this row's band of y.
+                let band_lo = (cy as f64 * self.cell - eps).max(lo.y);
+                let band_hi = ((cy + 1) as f64 * self.cell + eps).min(hi.y);
+                let (xa, xb) = if d.y == 0.0 {
+                    (lo.x, hi.x)
+                } else {
+                    let x_at = |y: f64| sg.a.x + d.x * ((y - sg.a.y) / d.y).clamp(0.0, 1.0);
+                    let (p, q) = (x_at(band_lo), x_at(band_hi));
+                    (p.min(q), p.max(q))
+                };
+                let (x0, _) = self.cell_of(Vec2::new(xa - eps, 0.0));
+                let (x1, _) = self.cell_of(Vec2::new(xb + eps, 0.0));
                 for cx in x0..=x1 {
                     lists[cy * self.nx + cx].push(i as u32);
                 }
@@ -271,7 +289,37 @@ mod tests {
         assert!(g.cell_items(1, 1).is_empty());
     }
 
+    #[test]
+    fn a_diagonal_is_filed_only_along_its_path() {
+        let mut g = Grid::new(100.0, 100.0, 1.0);
+        g.rebuild_segments(&[Segment::new(Vec2::new(0.5, 0.5), Vec2::new(99.5, 99.5))]);
+        let filed: usize = (0..100)
+            .flat_map(|y| (0..100).map(move |x| (x, y)))
+            .map(|(x, y)| g.cell_items(x, y).len())
+            .sum();
+        // The diagonal crosses the 100 cells (k, k) and, within rounding, may
+        // touch their neighbours; a bounding-box filing would use 10 000.
+        assert!((100..=300).contains(&filed), "{filed}");
+        assert!((0..100).all(|k| g.cell_items(k, k) == [0]));
+    }
+
     proptest! {
+        /// Every cell a segment passes through lists it.
+        #[test]
+        fn segments_are_filed_in_every_cell_they_cross(
+            a in (0.0f64..50.0, 0.0f64..30.0),
+            b in (0.0f64..50.0, 0.0f64..30.0),
+            cell in 0.5f64..10.0,
+        ) {
+            let sg = Segment::new(Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
+            let mut g = Grid::new(50.0, 30.0, cell);
+            g.rebuild_segments(&[sg]);
+            for k in 0..=200 {
+                let (cx, cy) = g.cell_of(sg.at(k as f64 / 200.0));
+                prop_assert_eq!(g.cell_items(cx, cy), &[0u32][..]);
+            }
+        }
+
         #[test]
         fn nearest_matches_brute_force(
             pts in prop::collection::vec((0.0f64..50.0, 0.0f64..30.0), 1..60),

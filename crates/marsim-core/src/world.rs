@@ -184,8 +184,10 @@ impl World {
             let mut tr = 0.0;
             // A food point other than the last visited lay at least
             // `food_distance` away when sensed, and the agent has moved at
-            // most `speed` since: nothing nearer than that can be reached.
-            let may_reach = self.perceptions[i].food_distance <= reach + cfg.agents.speed;
+            // most `speed` since: nothing nearer than that can be reached
+            // (with a hair of slack for rounding).
+            let may_reach =
+                self.perceptions[i].food_distance <= (reach + cfg.agents.speed) * (1.0 + 1e-9);
             if let Some(f) = may_reach
                 .then(|| self.food.reached(a.pos[i], reach, a.last_food[i]))
                 .flatten()
@@ -413,9 +415,9 @@ impl World {
             h.floats(records.into_iter().flat_map(|(e, p)| [e, p]));
         }
         h.ints(self.map.searched().iter().map(|&s| s as u64));
-        h.ints([self.food.next_id() as u64]);
+        h.ints([self.food.next_id()]);
         for f in self.food.points() {
-            h.ints([f.id as u64]);
+            h.ints([f.id]);
             h.floats([f.pos.x, f.pos.y, f.energy]);
         }
         let word = self.rng.get_word_pos();

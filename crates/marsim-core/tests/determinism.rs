@@ -175,7 +175,7 @@ fn toml_round_trip_runs_the_same() {
         max: [99.0, 99.0],
     });
     cfg.agents.count = 17;
-    let text = cfg.to_toml();
+    let text = cfg.to_toml().unwrap();
     let back = Config::from_toml(&text).unwrap();
     assert_eq!(back, cfg, "{text}");
     let (d1, s1) = run(&cfg, 200);

@@ -122,7 +122,7 @@ fn config() -> impl Strategy<Value = (Config, u64)> {
 struct Before {
     map_rate: f64,
     searched: usize,
-    last_food: Vec<Option<u32>>,
+    last_food: Vec<Option<marsim_core::food::FoodId>>,
 }
 
 impl Before {

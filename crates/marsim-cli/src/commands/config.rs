@@ -8,6 +8,6 @@ use crate::load::resolve;
 pub fn config(a: &ConfigArgs) -> Result<()> {
     let cfg = resolve(&a.source)?;
     cfg.validate()?;
-    print!("{}", cfg.to_toml());
+    print!("{}", cfg.to_toml()?);
     Ok(())
 }

@@ -18,11 +18,13 @@ impl Config {
         })
     }
 
-    /// The complete configuration as TOML.
-    pub fn to_toml(&self) -> String {
-        // Serialising plain structs of numbers, strings and arrays cannot fail;
-        // fall back to an empty document rather than panic if it ever did.
-        toml::to_string(self).unwrap_or_default()
+    /// The complete configuration as TOML. Fails only for values TOML
+    /// cannot hold (a seed above `i64::MAX`), which validation rejects.
+    pub fn to_toml(&self) -> Result<String, ConfigError> {
+        toml::to_string(self).map_err(|e| ConfigError::Parse {
+            key: ".".into(),
+            message: e.to_string(),
+        })
     }
 
     /// Sets the dotted `key` (e.g. `learning.e_low`) to `value`, written as
@@ -106,7 +108,7 @@ mod tests {
     #[test]
     fn toml_round_trip() {
         let c = crate::config::preset("3").unwrap();
-        let back = Config::from_toml(&c.to_toml()).unwrap();
+        let back = Config::from_toml(&c.to_toml().unwrap()).unwrap();
         assert_eq!(back, c);
     }
 

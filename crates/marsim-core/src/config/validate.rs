@@ -35,7 +35,7 @@ pub mod limits {
     /// Most map areas per axis.
     pub const AREAS: usize = 256;
     /// Longest fitness window, in steps.
-    pub const FITNESS_WINDOW: usize = 10_000;
+    pub const FITNESS_WINDOW: usize = 1_000;
     /// Most fitness records kept (agents × window), about 1.6 GB.
     pub const HISTORY_RECORDS: f64 = 1.0e8;
     /// Largest seed: TOML integers are signed 64-bit.
@@ -450,7 +450,7 @@ mod tests {
         assert_eq!(key_of(&c), "run.steps");
         let mut c = Config::default();
         c.agents.count = 1_000_000;
-        c.evolution.fitness_window = 10_000;
+        c.evolution.fitness_window = 1_000;
         assert_eq!(key_of(&c), "evolution.fitness_window");
         let mut c = Config::default();
         c.collision.perception_range = 1e5;
