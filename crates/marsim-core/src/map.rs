@@ -59,10 +59,12 @@ impl SearchMap {
         for &a in &area_of {
             area_total[a as usize] += 1;
         }
-        // Cells of eight pieces a side: measured best for nearest-point
-        // searches (smaller cells leave them walking empty cells, larger ones
-        // scanning searched points).
-        let mut grid = Grid::new(w, h, 8.0 * cfg.spacing);
+        // Cells of eight pieces a side (measured best on the default field:
+        // smaller cells leave nearest-point searches walking empty cells,
+        // larger ones scanning searched points), but coarser where walls are
+        // sparse, so that a search never walks more than a few cells per point.
+        let sparse = (w * h * 4.0 / points.len().max(1) as f64).sqrt();
+        let mut grid = Grid::new(w, h, (8.0 * cfg.spacing).max(sparse));
         grid.rebuild_points(&points);
         let mut cell_unsearched = vec![0u32; grid.columns() * grid.rows()];
         for p in &points {
