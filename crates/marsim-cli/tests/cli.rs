@@ -77,6 +77,11 @@ fn run_writes_all_outputs_with_the_documented_columns() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // Not a terminal: no progress bar, just the one line saying where.
+    assert_eq!(
+        stderr(&o).lines().collect::<Vec<_>>(),
+        [format!("marsim: wrote {}", out.display())]
+    );
     let series = String::from_utf8(read(&out, "timeseries.csv")).unwrap();
     let mut lines = series.lines();
     let header = lines.next().unwrap();

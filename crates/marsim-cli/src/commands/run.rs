@@ -162,9 +162,11 @@ fn simulate(
         w.write_all(EVENT_COLUMNS.as_bytes())?;
     }
     let bar = ProgressBar::new(steps).with_style(
-        ProgressStyle::with_template("{spinner} step {pos}/{len} [{bar:30}] {per_sec} ETA {eta}")
-            .map(|s| s.progress_chars("=> "))
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template(
+            "{spinner} step {pos}/{len} [{bar:30}] {elapsed_precise} elapsed, ETA {eta}",
+        )
+        .map(|s| s.progress_chars("=> "))
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let (mut totals, mut milestones) = (Totals::default(), Milestones::default());
     let start = Instant::now();
