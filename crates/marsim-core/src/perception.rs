@@ -99,14 +99,20 @@ pub struct Scratch {
     targets: Targets,
 }
 
-/// Sense, then decide, for agent `i`.
+/// Sense, then decide, for agent `i` (Figure 4's first two boxes).
 pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
+    let (scan, nearest) = sense(s, i, scratch);
+    decide(s, i, scan, nearest)
+}
+
+/// Sense: the eight sonars and the nearest other agent, from the snapshot.
+fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbour>) {
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let r = cfg.agents.radius;
     let range = cfg.sonar.range;
 
-    // Sense: walls and agents near enough to matter, then the sonars.
+    // Walls and agents near enough to matter, then the sonars.
     let walls: &[u32] = match s.arena.walls_around(p, range + r) {
         Some(w) => w,
         None => {
@@ -144,8 +150,14 @@ pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
         distance: d2.sqrt(),
         bearing: relative_angle(heading, q - p),
     });
+    (sc, nearest)
+}
 
-    // Decide: the four steering angles, then eq (2).
+/// Decide: the four steering angles, then θ by eq (2).
+fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>) -> Perception {
+    let cfg = s.cfg;
+    let (p, heading) = (s.pos[i], s.heading[i]);
+    let range = cfg.sonar.range;
     let food_target = s.food.nearest_except(p, s.last_food[i]);
     let fp = food_target.map_or(0.0, |k| {
         food_point_angle(p, heading, s.food.points()[k].pos)
