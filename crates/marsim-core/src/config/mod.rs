@@ -4,6 +4,7 @@
 //! `marsim config` and accepted back by `--config`.
 
 mod error;
+mod layout;
 mod presets;
 mod schema;
 mod text;
