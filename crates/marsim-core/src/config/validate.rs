@@ -298,31 +298,37 @@ mod tests {
 
     #[test]
     fn rejects_bad_scalars_naming_the_key() {
-        let mut c = Config::default();
-        c.agents.count = 0;
-        assert_eq!(key_of(&c), "agents.count");
-        let mut c = Config::default();
-        c.field.width = f64::NAN;
-        assert_eq!(key_of(&c), "field.width");
-        let mut c = Config::default();
-        c.energy.g_p = f64::INFINITY;
-        assert_eq!(key_of(&c), "energy.g_p");
-        let mut c = Config::default();
-        c.run.steps = 0;
-        assert_eq!(key_of(&c), "run.steps");
-        let mut c = Config::default();
-        c.agents.count = 1_000_000;
-        c.evolution.fitness_window = 1_000;
-        assert_eq!(key_of(&c), "evolution.fitness_window");
-        let mut c = Config::default();
-        c.collision.perception_range = 1e5;
-        assert_eq!(key_of(&c), "collision.perception_range");
-        let mut c = Config::default();
-        c.collision.danger_radius = 6.0;
-        assert_eq!(key_of(&c), "collision.perception_range");
-        let mut c = Config::default();
-        c.learning.e_low = 0.97;
-        assert_eq!(key_of(&c), "learning.e_low");
+        let cases: [(fn(&mut Config), &str); 11] = [
+            (|c| c.agents.count = 0, "agents.count"),
+            (|c| c.field.width = f64::NAN, "field.width"),
+            (|c| c.energy.g_p = f64::INFINITY, "energy.g_p"),
+            (|c| c.run.steps = 0, "run.steps"),
+            (
+                |c| (c.agents.count, c.evolution.fitness_window) = (1_000_000, 1_000),
+                "evolution.fitness_window",
+            ),
+            (
+                |c| c.collision.perception_range = 1e5,
+                "collision.perception_range",
+            ),
+            (
+                |c| c.collision.danger_radius = 6.0,
+                "collision.perception_range",
+            ),
+            (|c| c.learning.e_low = 0.97, "learning.e_low"),
+            (|c| c.agents.count = 1_000_000_000_000, "agents.count"),
+            (
+                |c| (c.agents.count, c.run.steps) = (1_000_000, 10_000_000),
+                "run.steps",
+            ),
+            (|c| c.field.width = 1e12, "field.width"),
+        ];
+        for (break_it, key) in cases {
+            let mut c = Config::default();
+            break_it(&mut c);
+            assert_eq!(key_of(&c), key);
+        }
+        // The message names the limit, too.
         let mut c = Config::default();
         c.field.width = 1e12;
         let msg = c.validate().unwrap_err().to_string();
@@ -330,12 +336,5 @@ mod tests {
             msg.contains("field.width") && msg.contains("100000"),
             "{msg}"
         );
-        let mut c = Config::default();
-        c.agents.count = 1_000_000_000_000;
-        assert_eq!(key_of(&c), "agents.count");
-        let mut c = Config::default();
-        c.agents.count = 1_000_000;
-        c.run.steps = 10_000_000;
-        assert_eq!(key_of(&c), "run.steps");
     }
 }
