@@ -298,7 +298,8 @@ mod tests {
 
     #[test]
     fn rejects_bad_scalars_naming_the_key() {
-        let cases: [(fn(&mut Config), &str); 11] = [
+        type Break = fn(&mut Config);
+        let cases: [(Break, &str); 11] = [
             (|c| c.agents.count = 0, "agents.count"),
             (|c| c.field.width = f64::NAN, "field.width"),
             (|c| c.energy.g_p = f64::INFINITY, "energy.g_p"),
