@@ -277,11 +277,16 @@ mod tests {
 
     #[test]
     fn target_is_centre_outside_and_nearest_point_inside() {
-        let m = map();
+        let mut cfg = Config::default();
+        cfg.map.sp_target = SpTarget::CentreThenNearest;
+        let m = SearchMap::new(&Arena::new(&cfg.field, 10.0), &cfg.map);
         let from_outside = m.search_target(Vec2::new(50.0, 50.0), &[0]).unwrap();
         assert_eq!(from_outside, m.area_centre(0));
         // Inside area 0 at (5, 3): the nearest point is on the bottom wall at (5, 0).
         let inside = m.search_target(Vec2::new(5.0, 3.0), &[0]).unwrap();
         assert_eq!(inside, Vec2::new(5.0, 0.0));
+        // The literal reading keeps the centre inside too.
+        let literal = map().search_target(Vec2::new(5.0, 3.0), &[0]).unwrap();
+        assert_eq!(literal, m.area_centre(0));
     }
 }

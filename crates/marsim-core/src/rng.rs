@@ -19,10 +19,11 @@ pub fn run_rng(master_seed: u64, run_index: u64) -> ModelRng {
 }
 
 /// A 64-bit seed for run `run_index` under `master_seed`, for tools that
-/// need a plain number (e.g. to print or to seed a single run).
+/// need a plain number (e.g. to print or to seed a single run). It is below
+/// 2⁶³, so a TOML configuration (whose integers are signed) can hold it.
 pub fn derive_seed(master_seed: u64, run_index: u64) -> u64 {
     use rand::RngCore;
-    run_rng(master_seed, run_index).next_u64()
+    run_rng(master_seed, run_index).next_u64() >> 1
 }
 
 #[cfg(test)]
@@ -37,5 +38,6 @@ mod tests {
         assert_ne!(run_rng(1, 0).next_u64(), run_rng(1, 1).next_u64());
         assert_ne!(run_rng(1, 0).next_u64(), run_rng(2, 0).next_u64());
         assert_ne!(derive_seed(1, 0), derive_seed(1, 1));
+        assert!((0..64).all(|k| derive_seed(7, k) <= i64::MAX as u64));
     }
 }

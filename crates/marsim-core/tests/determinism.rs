@@ -127,15 +127,15 @@ fn thread_count_does_not_change_the_run() {
 const GOLDEN: [(&str, &str); 3] = [
     (
         "1",
-        "33b7d3e7cc8bd927d1087b14db085fdcad8650355cbcbc3976e78edd4dc74c8e",
+        "fad086080dc36df617749631092344ea0d25678879bbdfbe07d8dd038ff7ba1b",
     ),
     (
         "2",
-        "710ec70dd9d1c55890a3c1c77df4ac54f016b983ff1d5b2bcc95d265a8a79512",
+        "13e481cf0e2aa441af5d9c186b0718d43adb6e1d29d8923c087d5c683d80c72b",
     ),
     (
         "3",
-        "7201f25beb1f1af5210dfd2ed0d7d29e598033f587a81a0b52f962f0e2f344a7",
+        "83d5be62083fbfd46abb76c7be38c26428f3cb4a5a7fab8aa36e6905877dd54c",
     ),
 ];
 

@@ -296,7 +296,7 @@ impl Default for EnergyConfig {
     fn default() -> Self {
         Self {
             e_max: 200.0,
-            loss_per_step: 0.5,
+            loss_per_step: 0.25,
             g_p: 0.005,
             ca_reward: CaReward::Band,
             e_spmax: 2.0,
@@ -451,7 +451,7 @@ impl Default for EvolutionConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SpTarget {
-    /// Always the centre of the area, as section 2.2 reads.
+    /// Always the centre of the area, as section 2.2 reads (default).
     Centre,
     /// The centre from outside; inside, the nearest unsearched point.
     CentreThenNearest,
@@ -477,7 +477,7 @@ impl Default for MapConfig {
             spacing: 2.0,
             areas_x: 3,
             areas_y: 3,
-            sp_target: SpTarget::CentreThenNearest,
+            sp_target: SpTarget::Centre,
         }
     }
 }
