@@ -20,6 +20,10 @@ pub enum Command {
     Presets,
     /// Print the complete resolved configuration as TOML.
     Config(ConfigArgs),
+    /// Run every point and seed of an experiment file, in parallel.
+    Sweep(SweepArgs),
+    /// Reproduce the paper's three initial conditions: plots and a report.
+    Reproduce(ReproduceArgs),
 }
 
 /// Where the configuration comes from, and what overrides it.
@@ -64,4 +68,42 @@ pub struct RunArgs {
 pub struct ConfigArgs {
     #[command(flatten)]
     pub source: Source,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The experiment file (TOML): base, [set], [grid], seeds, steps, record_every.
+    #[arg(long, value_name = "FILE")]
+    pub experiment: PathBuf,
+    /// Output directory (default runs/sweep-<experiment name>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Finish an interrupted sweep in --out, keeping its finished runs.
+    #[arg(long)]
+    pub resume: bool,
+    /// Worker threads (default: all cores; results are identical for any number).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Seeds per initial condition.
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    pub seeds: usize,
+    /// Steps per run ("generations" in the paper).
+    #[arg(long, value_name = "N", default_value_t = 3000)]
+    pub steps: u64,
+    /// Master seed; run k's seed is derived from (master seed, k).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub master_seed: u64,
+    /// Override one key in all three conditions (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Where the report, plots and tables go.
+    #[arg(long, value_name = "DIR", default_value = "docs/reproduction")]
+    pub out: PathBuf,
+    /// Worker threads (default: all cores; results are identical for any number).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }

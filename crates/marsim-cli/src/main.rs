@@ -2,10 +2,14 @@
 //! loads and validates a configuration, runs the model and writes files.
 
 mod args;
+mod batch;
 mod commands;
 mod error;
+mod experiment;
 mod load;
 mod output;
+mod reproduction;
+mod summary;
 
 use std::process::ExitCode;
 

@@ -67,6 +67,11 @@ impl Staging {
         })
     }
 
+    /// The directory being written.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
     /// A buffered writer for `name` inside the directory.
     pub fn create(&self, name: &str) -> Result<BufWriter<fs::File>> {
         let path = self.tmp.join(name);
@@ -122,4 +127,80 @@ pub fn csv_row(w: &mut impl Write, lead: &[u64], values: &[f64]) -> std::io::Res
         first = false;
     }
     w.write_all(b"\n")
+}
+
+/// A file that appears whole or not at all: written beside its target
+/// under a hidden name, then renamed into place on [`AtomicFile::commit`].
+pub struct AtomicFile {
+    target: PathBuf,
+    tmp: PathBuf,
+    writer: Option<BufWriter<fs::File>>,
+}
+
+impl AtomicFile {
+    /// Starts writing `target`.
+    pub fn create(target: &Path) -> Result<Self> {
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
+        let tmp = target.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        let f = fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+        Ok(Self {
+            target: target.to_path_buf(),
+            tmp,
+            writer: Some(BufWriter::with_capacity(1 << 20, f)),
+        })
+    }
+
+    /// Writes `bytes` to `target` whole.
+    pub fn write(target: &Path, bytes: &[u8]) -> Result<()> {
+        let mut f = Self::create(target)?;
+        f.write_all(bytes)?;
+        f.commit()
+    }
+
+    /// Flushes, syncs and renames the file into place.
+    pub fn commit(mut self) -> Result<()> {
+        if let Some(w) = self.writer.take() {
+            let f = w
+                .into_inner()
+                .map_err(|e| e.into_error())
+                .with_context(|| format!("writing {}", self.tmp.display()))?;
+            f.sync_all()?;
+        }
+        fs::rename(&self.tmp, &self.target)
+            .with_context(|| format!("moving {} into place", self.target.display()))
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match &mut self.writer {
+            Some(w) => w.write(buf),
+            None => Ok(0),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.writer.as_mut().map_or(Ok(()), |w| w.flush())
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            self.writer = None;
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// One CSV field, quoted when it holds a comma, quote or line break.
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
 }

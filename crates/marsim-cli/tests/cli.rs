@@ -8,12 +8,9 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn marsim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_marsim"))
-        .args(args)
-        .output()
-        .expect("marsim runs")
-}
+mod common;
+
+use common::marsim;
 
 fn marsim_stdin(args: &[&str], input: &str) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_marsim"))

@@ -2,7 +2,9 @@
 
 mod config;
 mod presets;
+mod reproduce;
 mod run;
+mod sweep;
 
 use anyhow::Result;
 
@@ -14,5 +16,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Run(a) => run::run(&a),
         Command::Presets => presets::presets(),
         Command::Config(a) => config::config(&a),
+        Command::Sweep(a) => sweep::sweep(&a),
+        Command::Reproduce(a) => reproduce::reproduce(&a),
     }
 }

@@ -5,35 +5,25 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use marsim_core::{Config, STEP_COLUMNS, StepStats, World};
+use marsim_core::{Config, STEP_COLUMNS, World};
 use serde::Serialize;
 
 use crate::args::RunArgs;
+use crate::batch::threads;
 use crate::error::input;
 use crate::load::resolve;
 use crate::output::{Staging, check_target, csv_row};
+use crate::summary::Outcome;
 
 /// Most agents.csv rows one run may write (about 20 GB).
 const MAX_AGENT_ROWS: f64 = 2.0e8;
-/// Most worker threads.
-const MAX_THREADS: usize = 1024;
 
 const AGENT_COLUMNS: &str = "step,agent,x,y,heading,energy,g_fp,g_col,fitness,parent\n";
 const EVENT_COLUMNS: &str = "step,event,agent,parent,parent_fitness,g_fp,g_col\n";
 
 pub fn run(a: &RunArgs) -> Result<()> {
     let cfg = configure(a)?;
-    if let Some(n) = a.threads {
-        if !(1..=MAX_THREADS).contains(&n) {
-            return Err(input(format!(
-                "invalid value for `--threads`: {n} (allowed: 1 to {MAX_THREADS})"
-            )));
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .context("starting worker threads")?;
-    }
+    threads(a.threads)?;
     if a.out.is_some() && a.agents_every > 0 {
         let rows = cfg.agents.count as f64 * (cfg.run.steps / a.agents_every) as f64;
         if rows > MAX_AGENT_ROWS {
@@ -77,61 +67,14 @@ fn configure(a: &RunArgs) -> Result<Config> {
     Ok(cfg)
 }
 
-/// Totals over the run.
-#[derive(Default, Serialize)]
-struct Totals {
-    deaths: u64,
-    collisions: u64,
-    blocked_wall: u64,
-    blocked_agent: u64,
-    food_visits: u64,
-}
-
-/// The first step at which the map creation rate reached each level.
-#[derive(Default, Serialize)]
-struct Milestones {
-    map_rate_0_5: Option<u64>,
-    map_rate_0_9: Option<u64>,
-    map_rate_0_99: Option<u64>,
-    map_rate_1: Option<u64>,
-}
-
-impl Milestones {
-    fn update(&mut self, s: &StepStats) {
-        for (level, slot) in [
-            (0.5, &mut self.map_rate_0_5),
-            (0.9, &mut self.map_rate_0_9),
-            (0.99, &mut self.map_rate_0_99),
-            (1.0, &mut self.map_rate_1),
-        ] {
-            if slot.is_none() && s.map_rate >= level {
-                *slot = Some(s.step);
-            }
-        }
-    }
-}
-
-#[derive(Serialize)]
-struct Final {
-    map_rate: f64,
-    mean_energy: f64,
-    mean_fitness: f64,
-    min_fitness: f64,
-    max_fitness: f64,
-    mean_g_fp: f64,
-    mean_g_col: f64,
-}
-
 #[derive(Serialize)]
 struct Summary {
     marsim_version: &'static str,
     seed: u64,
     steps: u64,
     agents: usize,
-    #[serde(rename = "final")]
-    final_metrics: Final,
-    totals: Totals,
-    first_step_reaching: Milestones,
+    #[serde(flatten)]
+    outcome: Outcome,
     /// SHA-256 of the final state: equal digests, equal runs.
     digest: String,
     wall_time_s: f64,
@@ -168,17 +111,11 @@ fn simulate(
         .map(|s| s.progress_chars("=> "))
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let (mut totals, mut milestones) = (Totals::default(), Milestones::default());
+    let mut outcome = Outcome::default();
     let start = Instant::now();
-    let mut last = StepStats::default();
     for _ in 0..steps {
-        last = world.step();
-        totals.deaths += last.deaths as u64;
-        totals.collisions += last.collisions as u64;
-        totals.blocked_wall += last.blocked_wall as u64;
-        totals.blocked_agent += last.blocked_agent as u64;
-        totals.food_visits += last.food_visits as u64;
-        milestones.update(&last);
+        let last = world.step();
+        outcome.update(&last);
         if let Some(w) = &mut series {
             csv_row(w, &[], &last.row())?;
         }
@@ -212,17 +149,7 @@ fn simulate(
         seed: cfg.run.seed,
         steps,
         agents: cfg.agents.count,
-        final_metrics: Final {
-            map_rate: last.map_rate,
-            mean_energy: last.mean_energy,
-            mean_fitness: last.mean_fitness,
-            min_fitness: last.min_fitness,
-            max_fitness: last.max_fitness,
-            mean_g_fp: last.mean_g_fp,
-            mean_g_col: last.mean_g_col,
-        },
-        totals,
-        first_step_reaching: milestones,
+        outcome,
         digest: world.digest(),
         wall_time_s: wall,
         agent_steps_per_s: (steps as f64 * cfg.agents.count as f64) / wall.max(1e-9),

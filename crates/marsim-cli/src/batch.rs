@@ -1,0 +1,96 @@
+//! Many independent runs at once: rayon spreads them over the cores, a
+//! progress bar counts them, and each run's result depends only on its own
+//! configuration, so the output is the same at any thread count.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use marsim_core::{Config, StepStats, World};
+use rayon::prelude::*;
+
+use crate::error::input;
+use crate::summary::Outcome;
+
+/// Most worker threads.
+pub const MAX_THREADS: usize = 1024;
+
+/// What one run leaves: its outcome, the recorded steps and its digest.
+pub struct RunResult {
+    pub outcome: Outcome,
+    /// The statistics of every `record_every`-th step.
+    pub rows: Vec<StepStats>,
+    pub digest: String,
+    pub wall_time_s: f64,
+}
+
+/// Runs `cfg` to its end, keeping every `record_every`-th step's statistics;
+/// `last` sees the final world (e.g. to draw it).
+pub fn run_one(cfg: &Config, record_every: u64, last: impl FnOnce(&World)) -> Result<RunResult> {
+    let start = Instant::now();
+    let mut world = World::new(cfg.clone())?;
+    let mut outcome = Outcome::default();
+    let mut rows = Vec::with_capacity((cfg.run.steps / record_every.max(1)) as usize);
+    for _ in 0..cfg.run.steps {
+        let s = world.step();
+        outcome.update(&s);
+        if s.step % record_every.max(1) == 0 {
+            rows.push(s);
+        }
+    }
+    last(&world);
+    Ok(RunResult {
+        outcome,
+        rows,
+        digest: world.digest(),
+        wall_time_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Sets the number of worker threads (all cores when `None`).
+pub fn threads(n: Option<usize>) -> Result<()> {
+    let Some(n) = n else { return Ok(()) };
+    if !(1..=MAX_THREADS).contains(&n) {
+        return Err(input(format!(
+            "invalid value for `--threads`: {n} (allowed: 1 to {MAX_THREADS})"
+        )));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global()
+        .context("starting worker threads")
+}
+
+/// A bar counting runs, drawn only on a terminal.
+pub fn run_bar(total: usize, done: usize) -> ProgressBar {
+    let bar = ProgressBar::new(total as u64).with_style(
+        ProgressStyle::with_template(
+            "{spinner} {pos}/{len} runs [{bar:30}] {elapsed_precise} elapsed, ETA {eta}",
+        )
+        .map(|s| s.progress_chars("=> "))
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_position(done as u64);
+    bar.reset_eta();
+    bar
+}
+
+/// `f` over every job in parallel, results in job order; stops at the
+/// first error.
+pub fn run_all<J: Sync, T: Send>(
+    jobs: &[J],
+    bar: &ProgressBar,
+    f: impl Fn(&J) -> Result<T> + Sync,
+) -> Result<Vec<T>> {
+    let out = jobs
+        .par_iter()
+        .with_max_len(1)
+        .map(|j| {
+            let r = f(j);
+            bar.inc(1);
+            r
+        })
+        .collect::<Result<Vec<T>>>();
+    bar.finish_and_clear();
+    out
+}

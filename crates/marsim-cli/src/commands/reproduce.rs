@@ -1,0 +1,257 @@
+//! `marsim reproduce`: Table 1's three initial conditions over many seeds,
+//! then the plots, tables and report of `docs/reproduction/`.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use anyhow::Result;
+use indicatif::ProgressBar;
+use marsim_core::Config;
+use marsim_core::config::preset;
+use marsim_core::rng::derive_seed;
+
+use crate::args::ReproduceArgs;
+use crate::batch::{run_all, run_bar, run_one, threads};
+use crate::error::input;
+use crate::output::Staging;
+use crate::reproduction::{
+    Condition, FieldSnapshot, Measures, RunData, RunInfo, band, claims, measures, report,
+    write_plots,
+};
+use crate::summary::outcome_columns;
+
+/// Most seeds per condition.
+const MAX_SEEDS: usize = 100_000;
+/// The conditions of Table 1.
+const CONDITIONS: [&str; 3] = ["1", "2", "3"];
+
+pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
+    if !(1..=MAX_SEEDS).contains(&a.seeds) {
+        return Err(input(format!(
+            "invalid value for `--seeds`: {} (allowed: 1 to {MAX_SEEDS})",
+            a.seeds
+        )));
+    }
+    if a.steps < 10 {
+        return Err(input(format!(
+            "invalid value for `--steps`: {} (allowed: at least 10)",
+            a.steps
+        )));
+    }
+    let jobs = jobs(a.seeds, a.steps, a.master_seed, &a.set)?;
+    threads(a.threads)?;
+    crate::output::check_target(&a.out)?;
+    let start = Instant::now();
+    let bar = run_bar(jobs.len(), 0);
+    let conds = simulate(&jobs, a.master_seed, &bar)?;
+    let wall = start.elapsed().as_secs_f64();
+    let m: [Measures; 3] = [
+        measures(&conds[0]),
+        measures(&conds[1]),
+        measures(&conds[2]),
+    ];
+    let claims = claims(&m);
+    let command = command_line(a);
+    let info = RunInfo {
+        command: &command,
+        seeds: a.seeds,
+        steps: a.steps,
+        master_seed: a.master_seed,
+        sets: &a.set,
+        wall_time_s: wall,
+        threads: rayon::current_num_threads(),
+    };
+    let staging = Staging::new(&a.out)?;
+    write_plots(staging.path(), &conds)?;
+    staging.write("report.md", report(&info, &m, &claims).as_bytes())?;
+    staging.write("summary.csv", summary_csv(&conds).as_bytes())?;
+    staging.write("bands.csv", bands_csv(&conds).as_bytes())?;
+    let verdicts: Vec<serde_json::Value> = claims
+        .iter()
+        .map(|c| {
+            serde_json::json!({"about": c.about, "paper": c.paper, "test": c.test,
+                               "measured": c.measured, "holds": c.holds})
+        })
+        .collect();
+    let json = serde_json::json!({
+        "marsim_version": env!("CARGO_PKG_VERSION"),
+        "command": command,
+        "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed,
+        "wall_time_s": wall,
+        "claims_holding": claims.iter().filter(|c| c.holds).count(),
+        "claims": verdicts,
+    });
+    staging.write(
+        "summary.json",
+        serde_json::to_string_pretty(&json)?.as_bytes(),
+    )?;
+    let dir = staging.commit()?;
+    println!(
+        "marsim: {} of {} claims hold; {} runs in {wall:.1} s; wrote {}",
+        claims.iter().filter(|c| c.holds).count(),
+        claims.len(),
+        jobs.len(),
+        dir.join("report.md").display()
+    );
+    Ok(())
+}
+
+/// Runs every job in parallel and gathers the runs by condition; the first
+/// seed's final field is kept for the snapshot figure.
+fn simulate(
+    jobs: &[(usize, Config)],
+    master_seed: u64,
+    bar: &ProgressBar,
+) -> Result<Vec<Condition>> {
+    let first = derive_seed(master_seed, 0);
+    let results = run_all(jobs, bar, |(c, cfg)| {
+        let mut snap = None;
+        let mut points = 0;
+        let r = run_one(cfg, 1, |w| {
+            points = w.map().len();
+            if cfg.run.seed == first {
+                snap = Some(FieldSnapshot::of(w));
+            }
+        })?;
+        let data = RunData {
+            seed: cfg.run.seed,
+            map_rate: r.rows.iter().map(|s| s.map_rate).collect(),
+            mean_fitness: r.rows.iter().map(|s| s.mean_fitness).collect(),
+            outcome: r.outcome,
+            points,
+            agents: cfg.agents.count,
+            digest: r.digest,
+        };
+        Ok((*c, data, snap))
+    })?;
+    let mut conds: Vec<Condition> = CONDITIONS
+        .iter()
+        .map(|n| Condition {
+            name: n.to_string(),
+            runs: Vec::new(),
+            snapshot: FieldSnapshot::default(),
+        })
+        .collect();
+    for (c, data, snap) in results {
+        conds[c].runs.push(data);
+        if let Some(s) = snap {
+            conds[c].snapshot = s;
+        }
+    }
+    Ok(conds)
+}
+
+/// (condition index, configuration) for every run, all validated first.
+fn jobs(
+    seeds: usize,
+    steps: u64,
+    master_seed: u64,
+    sets: &[String],
+) -> Result<Vec<(usize, Config)>> {
+    let mut jobs = Vec::with_capacity(3 * seeds);
+    for (c, name) in CONDITIONS.iter().enumerate() {
+        let mut base = preset(name)?;
+        for kv in sets {
+            let (k, v) = kv.split_once('=').ok_or_else(|| {
+                input(format!(
+                    "invalid value for `--set`: {kv:?} (allowed: KEY=VALUE, e.g. food.energy=300)"
+                ))
+            })?;
+            base.set(k.trim(), v.trim())?;
+        }
+        base.run.steps = steps;
+        for k in 0..seeds {
+            let mut cfg = base.clone();
+            cfg.run.seed = derive_seed(master_seed, k as u64);
+            cfg.validate()?;
+            jobs.push((c, cfg));
+        }
+    }
+    Ok(jobs)
+}
+
+fn command_line(a: &ReproduceArgs) -> String {
+    let mut s = format!(
+        "marsim reproduce --seeds {} --steps {} --master-seed {}",
+        a.seeds, a.steps, a.master_seed
+    );
+    for kv in &a.set {
+        let _ = write!(s, " --set {kv}");
+    }
+    s
+}
+
+fn summary_csv(conds: &[Condition]) -> String {
+    let mut s = format!("condition,seed,{},digest\n", outcome_columns().join(","));
+    for c in conds {
+        for r in &c.runs {
+            let _ = writeln!(
+                s,
+                "{},{},{},{}",
+                c.name,
+                r.seed,
+                r.outcome.row().join(","),
+                r.digest
+            );
+        }
+    }
+    s
+}
+
+fn bands_csv(conds: &[Condition]) -> String {
+    let mut s = String::from(
+        "condition,step,map_rate_q25,map_rate_median,map_rate_q75,fitness_q25,fitness_median,fitness_q75\n",
+    );
+    for c in conds {
+        let steps = c.runs.first().map_or(0, |r| r.map_rate.len());
+        for t in 0..steps {
+            let m: Vec<f64> = c.runs.iter().map(|r| r.map_rate[t]).collect();
+            let f: Vec<f64> = c.runs.iter().map(|r| r.mean_fitness[t]).collect();
+            let (m, f) = (band(&m), band(&f));
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{}",
+                c.name,
+                t + 1,
+                m.q25,
+                m.median,
+                m.q75,
+                f.q25,
+                f.median,
+                f.q75
+            );
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The claims the full reproduction (30 seeds × 3000 steps) meets, on a
+    /// third of the seeds: a model change that breaks them fails here.
+    #[test]
+    fn the_reproduced_ordering_of_the_conditions_holds() {
+        let jobs = jobs(10, 3000, 1, &[]).unwrap();
+        let conds = simulate(&jobs, 1, &ProgressBar::hidden()).unwrap();
+        let m = [
+            measures(&conds[0]),
+            measures(&conds[1]),
+            measures(&conds[2]),
+        ];
+        let got: Vec<(&str, &str, bool)> = claims(&m)
+            .iter()
+            .map(|c| (c.about, c.paper, c.holds))
+            .collect();
+        for (c, m) in conds.iter().zip(&m) {
+            eprintln!("#{}: {m:?}", c.name);
+        }
+        let holds = |i: usize| got[i].2;
+        assert!(holds(1), "#1 maps more slowly than #2: {:?}", got[1]);
+        assert!(holds(2), "#1 dies least: {:?}", got[2]);
+        assert!(holds(3), "#2 nearly done by mid-run: {:?}", got[3]);
+        assert!(holds(5), "#3 maps fastest at first: {:?}", got[5]);
+        assert!(holds(7), "#3 ends least fit: {:?}", got[7]);
+    }
+}

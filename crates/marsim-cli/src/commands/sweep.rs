@@ -1,0 +1,270 @@
+//! `marsim sweep`: every run of an experiment file, in parallel, into tidy
+//! tables. Each finished run is kept as its own pair of files under
+//! `runs/`, written atomically, so a killed sweep resumes where it stopped;
+//! the tables are assembled from them at the end.
+//!
+//! The output directory holds:
+//! - `manifest.json`: the experiment, the marsim version, the git commit
+//!   and the start time (and each resume);
+//! - `timeseries.csv`: one row per run per recorded step;
+//! - `summary.csv`: one row per run;
+//! - `runs/NNNNNN.csv` and `runs/NNNNNN.json`: the per-run parts.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use marsim_core::{STEP_COLUMNS, World};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::args::SweepArgs;
+use crate::batch::{RunResult, run_all, run_bar, run_one, threads};
+use crate::error::input;
+use crate::experiment::{Experiment, RunSpec};
+use crate::output::{AtomicFile, csv_field};
+use crate::summary::{Outcome, outcome_columns};
+
+const MANIFEST: &str = "manifest.json";
+
+#[derive(Serialize, Deserialize)]
+struct Manifest {
+    marsim_version: String,
+    git_commit: Option<String>,
+    started_at: String,
+    #[serde(default)]
+    resumed_at: Vec<String>,
+    experiment_file: String,
+    experiment_sha256: String,
+    /// Digest of the first run after a few steps: a resume under a model
+    /// that behaves differently is refused.
+    model_check: String,
+    runs: usize,
+    keys: Vec<String>,
+    seeds: Vec<u64>,
+    experiment: String,
+}
+
+/// One finished run, as kept in `runs/NNNNNN.json`.
+#[derive(Serialize, Deserialize)]
+struct RunRecord {
+    run: usize,
+    seed: u64,
+    values: Vec<String>,
+    #[serde(flatten)]
+    outcome: Outcome,
+    digest: String,
+    wall_time_s: f64,
+}
+
+pub fn sweep(a: &SweepArgs) -> Result<()> {
+    let exp = Experiment::load(&a.experiment)?;
+    let runs = exp.runs()?;
+    threads(a.threads)?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        let stem = a
+            .experiment
+            .file_stem()
+            .map_or("sweep".into(), |s| s.to_string_lossy());
+        PathBuf::from("runs").join(format!("sweep-{stem}"))
+    });
+    let manifest = open_dir(&out, &a.experiment, &exp, &runs, a.resume)?;
+    let parts = out.join("runs");
+    let todo: Vec<&RunSpec> = runs
+        .iter()
+        .filter(|r| !part(&parts, r.id, "json").is_file())
+        .collect();
+    eprintln!(
+        "marsim: sweep of {} runs ({} to do) into {}",
+        runs.len(),
+        todo.len(),
+        out.display()
+    );
+    let bar = run_bar(runs.len(), runs.len() - todo.len());
+    run_all(&todo, &bar, |r| {
+        let res = run_one(&r.config, exp.record_every, |_| {})?;
+        save_part(&parts, r, &res)
+    })?;
+    assemble(&out, &exp, &runs)?;
+    let m = serde_json::to_string_pretty(&manifest)?;
+    AtomicFile::write(&out.join(MANIFEST), m.as_bytes())?;
+    eprintln!("marsim: wrote {}", out.display());
+    Ok(())
+}
+
+/// Creates the output directory, or checks that it holds this very sweep
+/// when resuming. Returns the manifest to keep.
+fn open_dir(
+    out: &Path,
+    file: &Path,
+    exp: &Experiment,
+    runs: &[RunSpec],
+    resume: bool,
+) -> Result<Manifest> {
+    let now = humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string();
+    let sha: String = Sha256::digest(exp.text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let check = model_check(runs)?;
+    let path = out.join(MANIFEST);
+    if path.is_file() {
+        let text = fs::read_to_string(&path)?;
+        let mut old: Manifest =
+            serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?;
+        if !resume {
+            let done = fs::read_dir(out.join("runs")).map_or(0, |d| d.count() / 2);
+            return Err(input(format!(
+                "invalid value for `--out`: {} holds a sweep ({done} of {} runs done; allowed: pass --resume to finish it, or choose a new directory)",
+                out.display(),
+                old.runs
+            )));
+        }
+        if old.experiment_sha256 != sha {
+            return Err(input(format!(
+                "invalid value for `--resume`: {} was started from a different experiment file (allowed: the same file, unchanged)",
+                out.display()
+            )));
+        }
+        if old.model_check != check {
+            return Err(input(format!(
+                "invalid value for `--resume`: {} was started by a marsim whose model gives other results (started by {} at commit {}; allowed: the same model)",
+                out.display(),
+                old.marsim_version,
+                old.git_commit.as_deref().unwrap_or("unknown")
+            )));
+        }
+        clear_partial(&out.join("runs"))?;
+        old.resumed_at.push(now);
+        return Ok(old);
+    }
+    if out.exists() && (!out.is_dir() || fs::read_dir(out)?.next().is_some()) {
+        return Err(input(format!(
+            "invalid value for `--out`: {} (allowed: a new or empty directory, or a sweep to --resume)",
+            out.display()
+        )));
+    }
+    if resume {
+        return Err(input(format!(
+            "invalid value for `--resume`: {} holds no sweep to resume (allowed: a directory an earlier sweep wrote)",
+            out.display()
+        )));
+    }
+    fs::create_dir_all(out.join("runs")).with_context(|| format!("creating {}", out.display()))?;
+    let m = Manifest {
+        marsim_version: env!("CARGO_PKG_VERSION").into(),
+        git_commit: option_env!("MARSIM_GIT_COMMIT").map(String::from),
+        started_at: now,
+        resumed_at: Vec::new(),
+        experiment_file: file.display().to_string(),
+        experiment_sha256: sha,
+        model_check: check,
+        runs: runs.len(),
+        keys: exp.axes.iter().map(|a| a.key.clone()).collect(),
+        seeds: exp.seeds.clone(),
+        experiment: exp.text.clone(),
+    };
+    AtomicFile::write(&path, serde_json::to_string_pretty(&m)?.as_bytes())?;
+    Ok(m)
+}
+
+/// Removes the hidden half-written parts a killed sweep left behind.
+fn clear_partial(parts: &Path) -> Result<()> {
+    for e in fs::read_dir(parts)?.flatten() {
+        if e.file_name().to_string_lossy().starts_with('.') {
+            fs::remove_file(e.path())?;
+        }
+    }
+    Ok(())
+}
+
+/// The digest of the first run after 20 steps.
+fn model_check(runs: &[RunSpec]) -> Result<String> {
+    let Some(first) = runs.first() else {
+        return Ok(String::new());
+    };
+    let mut w = World::new(first.config.clone())?;
+    for _ in 0..first.config.run.steps.min(20) {
+        w.step();
+    }
+    Ok(w.digest())
+}
+
+fn part(dir: &Path, id: usize, ext: &str) -> PathBuf {
+    dir.join(format!("{id:06}.{ext}"))
+}
+
+/// The leading CSV fields of a run's rows: run, seed, swept values.
+fn lead(r: &RunSpec) -> String {
+    let mut s = format!("{},{}", r.id, r.seed);
+    for v in &r.values {
+        s.push(',');
+        s.push_str(&csv_field(v));
+    }
+    s
+}
+
+/// Keeps one finished run: its rows first, then its record, which marks it
+/// done.
+fn save_part(dir: &Path, r: &RunSpec, res: &RunResult) -> Result<()> {
+    let mut f = AtomicFile::create(&part(dir, r.id, "csv"))?;
+    let lead = lead(r);
+    for s in &res.rows {
+        write!(f, "{lead}")?;
+        for v in s.row() {
+            write!(f, ",{v}")?;
+        }
+        writeln!(f)?;
+    }
+    f.commit()?;
+    let rec = RunRecord {
+        run: r.id,
+        seed: r.seed,
+        values: r.values.clone(),
+        outcome: res.outcome.clone(),
+        digest: res.digest.clone(),
+        wall_time_s: res.wall_time_s,
+    };
+    AtomicFile::write(
+        &part(dir, r.id, "json"),
+        serde_json::to_vec(&rec)?.as_slice(),
+    )
+}
+
+/// Writes `timeseries.csv` and `summary.csv` from the per-run parts.
+fn assemble(out: &Path, exp: &Experiment, runs: &[RunSpec]) -> Result<()> {
+    let parts = out.join("runs");
+    let keys: Vec<String> = exp.axes.iter().map(|a| csv_field(&a.key)).collect();
+    let head = |cols: &[&str]| {
+        let mut h = vec!["run".to_string(), "seed".to_string()];
+        h.extend(keys.iter().cloned());
+        h.extend(cols.iter().map(|c| c.to_string()));
+        h.join(",")
+    };
+    let mut series = AtomicFile::create(&out.join("timeseries.csv"))?;
+    writeln!(series, "{}", head(&STEP_COLUMNS))?;
+    let mut summary = AtomicFile::create(&out.join("summary.csv"))?;
+    let mut cols = outcome_columns();
+    cols.push("digest");
+    writeln!(summary, "{}", head(&cols))?;
+    for r in runs {
+        let csv = part(&parts, r.id, "csv");
+        let bytes = fs::read(&csv).with_context(|| format!("reading {}", csv.display()))?;
+        series.write_all(&bytes)?;
+        let json = part(&parts, r.id, "json");
+        let rec: RunRecord = serde_json::from_slice(
+            &fs::read(&json).with_context(|| format!("reading {}", json.display()))?,
+        )
+        .with_context(|| format!("reading {}", json.display()))?;
+        writeln!(
+            summary,
+            "{},{},{}",
+            lead(r),
+            rec.outcome.row().join(","),
+            rec.digest
+        )?;
+    }
+    series.commit()?;
+    summary.commit()
+}

@@ -1,0 +1,443 @@
+//! The experiment file of `marsim sweep`, in the manner of NetLogo's
+//! BehaviorSpace: a base configuration, fixed overrides, a grid of values
+//! for any config keys, the seeds, the steps and how often to record.
+//!
+//! ```toml
+//! preset = "2"              # or: config = "base.toml" (beside this file)
+//! steps = 3000
+//! record_every = 10
+//! replicates = 30           # seeds derived from (master_seed, replicate)
+//! master_seed = 1           # or: seeds = [1, 2, 3] / seeds = { from = 1, to = 30 }
+//! [set]
+//! "food.energy" = 300.0
+//! [grid]
+//! preset = ["1", "2", "3"]  # the special key: swaps the base preset
+//! "steering.g_sp" = [0.0, 5.0, 10.0]
+//! "learning.fp_rule" = ["three_band", "two_band"]
+//! ```
+//!
+//! Runs are numbered grid point by grid point (keys in sorted order, the
+//! last varying fastest), each point taking every seed in turn. Every grid
+//! point uses the same seeds, so points are compared on common random
+//! numbers; each seed is also what `marsim run --seed` takes to repeat a run.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use marsim_core::Config;
+use marsim_core::config::preset;
+use marsim_core::rng::derive_seed;
+use serde::Deserialize;
+
+use crate::error::input;
+
+/// Most runs one sweep may hold.
+pub const MAX_RUNS: usize = 1_000_000;
+/// Most recorded rows (runs × steps / record_every) one sweep may write.
+const MAX_ROWS: f64 = 1e9;
+/// Largest experiment file read, in bytes.
+const MAX_FILE_BYTES: u64 = 1 << 20;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    preset: Option<String>,
+    config: Option<PathBuf>,
+    steps: Option<u64>,
+    #[serde(default = "one")]
+    record_every: u64,
+    #[serde(default = "one")]
+    master_seed: u64,
+    replicates: Option<u64>,
+    seeds: Option<Seeds>,
+    #[serde(default)]
+    set: toml::Table,
+    #[serde(default)]
+    grid: toml::Table,
+}
+
+fn one() -> u64 {
+    1
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum Seeds {
+    List(Vec<u64>),
+    Range { from: u64, to: u64 },
+}
+
+/// One swept key and the values it takes.
+#[derive(Clone, Debug)]
+pub struct Axis {
+    pub key: String,
+    pub values: Vec<toml::Value>,
+}
+
+/// A parsed, validated experiment.
+#[derive(Debug)]
+pub struct Experiment {
+    /// The file as written.
+    pub text: String,
+    /// The base configuration, before `[set]`.
+    base: Config,
+    /// The fixed overrides of `[set]`, in sorted key order.
+    sets: Vec<(String, toml::Value)>,
+    /// Steps per run.
+    pub steps: u64,
+    /// The grid, keys in sorted order.
+    pub axes: Vec<Axis>,
+    /// The seeds every grid point runs.
+    pub seeds: Vec<u64>,
+    /// Record one row every this many steps.
+    pub record_every: u64,
+}
+
+/// One run of the sweep.
+#[derive(Clone, Debug)]
+pub struct RunSpec {
+    /// Run index, from 0.
+    pub id: usize,
+    /// The run's seed (`run.seed`).
+    pub seed: u64,
+    /// The swept values as written in CSV, one per axis.
+    pub values: Vec<String>,
+    /// The run's full, validated configuration.
+    pub config: Config,
+}
+
+impl Experiment {
+    /// Reads and checks the experiment file at `path`.
+    pub fn load(path: &Path) -> Result<Self> {
+        let bad = |e: std::io::Error| {
+            input(format!(
+                "invalid value for `--experiment`: {} ({e})",
+                path.display()
+            ))
+        };
+        let meta = std::fs::metadata(path).map_err(bad)?;
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(input(format!(
+                "invalid value for `--experiment`: {} (allowed: a file of at most {MAX_FILE_BYTES} bytes)",
+                path.display()
+            )));
+        }
+        let text = std::fs::read_to_string(path).map_err(bad)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Self::parse(&text, dir).with_context(|| format!("in experiment {}", path.display()))
+    }
+
+    /// Parses experiment text; a `config` path is taken relative to `dir`.
+    pub fn parse(text: &str, dir: &Path) -> Result<Self> {
+        let de = toml::Deserializer::new(text);
+        let f: File = serde_path_to_error::deserialize(de).map_err(|e| {
+            let msg = e.inner().to_string();
+            input(format!(
+                "invalid experiment key `{}`: {}",
+                e.path(),
+                msg.lines().next().unwrap_or("")
+            ))
+        })?;
+        let base = match (&f.preset, &f.config) {
+            (Some(_), Some(_)) => {
+                return Err(input(
+                    "invalid experiment: `preset` and `config` both given (allowed: one of them)",
+                ));
+            }
+            (_, Some(p)) => {
+                let path = dir.join(p);
+                let t = std::fs::read_to_string(&path).map_err(|e| {
+                    input(format!("invalid value for `config`: {} ({e})", p.display()))
+                })?;
+                Config::from_toml(&t).with_context(|| format!("in config {}", path.display()))?
+            }
+            (Some(name), None) => preset(name)?,
+            (None, None) => preset("2")?,
+        };
+        let sets = leaves(&f.set, "");
+        let mut with_sets = base.clone();
+        apply_sets(&mut with_sets, &sets)?;
+        let steps = f.steps.unwrap_or(with_sets.run.steps);
+        if f.record_every == 0 || f.record_every > steps.max(1) {
+            return Err(input(format!(
+                "invalid value for `record_every`: {} (allowed: 1 to steps = {steps})",
+                f.record_every
+            )));
+        }
+        let axes = axes(&f.grid)?;
+        if f.config.is_some() && axes.iter().any(|a| a.key == PRESET) {
+            return Err(input(
+                "invalid value for `grid.preset`: a preset grid with a `config` base (allowed: a preset grid with a preset base, or no preset grid)",
+            ));
+        }
+        let seeds = seeds(&f)?;
+        let exp = Self {
+            text: text.to_string(),
+            base,
+            sets,
+            steps,
+            axes,
+            seeds,
+            record_every: f.record_every,
+        };
+        let n = exp.points().saturating_mul(exp.seeds.len());
+        if n > MAX_RUNS {
+            return Err(input(format!(
+                "invalid experiment: {n} runs (allowed: at most {MAX_RUNS}; grid points × seeds)"
+            )));
+        }
+        let rows = n as f64 * (exp.steps / exp.record_every) as f64;
+        if rows > MAX_ROWS {
+            return Err(input(format!(
+                "invalid value for `record_every`: {} (allowed: large enough that runs × steps / record_every ≤ {MAX_ROWS:e}; here {rows:e})",
+                exp.record_every
+            )));
+        }
+        Ok(exp)
+    }
+
+    /// Number of grid points (1 with no grid).
+    pub fn points(&self) -> usize {
+        self.axes
+            .iter()
+            .fold(1usize, |n, a| n.saturating_mul(a.values.len()))
+    }
+
+    /// Every run, in order, each configuration validated.
+    pub fn runs(&self) -> Result<Vec<RunSpec>> {
+        let mut out = Vec::with_capacity(self.points() * self.seeds.len());
+        for point in 0..self.points() {
+            let mut rest = point;
+            let mut picks = vec![0; self.axes.len()];
+            for (k, a) in self.axes.iter().enumerate().rev() {
+                picks[k] = rest % a.values.len();
+                rest /= a.values.len();
+            }
+            let picked: Vec<(&str, &toml::Value)> = self
+                .axes
+                .iter()
+                .zip(&picks)
+                .map(|(a, &i)| (a.key.as_str(), &a.values[i]))
+                .collect();
+            let mut cfg = match picked.iter().find(|(k, _)| *k == PRESET) {
+                Some((_, v)) => preset(&csv_value(v)).context("in [grid] preset")?,
+                None => self.base.clone(),
+            };
+            apply_sets(&mut cfg, &self.sets)?;
+            for (key, v) in picked.iter().filter(|(k, _)| *k != PRESET) {
+                cfg.set(key, &v.to_string())
+                    .with_context(|| format!("in [grid] {key}"))?;
+            }
+            cfg.run.steps = self.steps;
+            let values: Vec<String> = picked.iter().map(|(_, v)| csv_value(v)).collect();
+            for &seed in &self.seeds {
+                let mut c = cfg.clone();
+                c.run.seed = seed;
+                let id = out.len();
+                c.validate().with_context(|| {
+                    let point: Vec<String> = self
+                        .axes
+                        .iter()
+                        .zip(&values)
+                        .map(|(a, v)| format!("{}={v}", a.key))
+                        .collect();
+                    format!("in run {id} ({}, seed {seed})", point.join(", "))
+                })?;
+                out.push(RunSpec {
+                    id,
+                    seed,
+                    values: values.clone(),
+                    config: c,
+                });
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The grid key that swaps the base preset (e.g. `preset = ["1", "2", "3"]`).
+const PRESET: &str = "preset";
+
+fn apply_sets(cfg: &mut Config, sets: &[(String, toml::Value)]) -> Result<()> {
+    for (key, value) in sets {
+        cfg.set(key, &value.to_string())
+            .with_context(|| format!("in [set] {key}"))?;
+    }
+    Ok(())
+}
+
+/// The dotted keys and values under `t`. A section name (`learning`) is
+/// walked into, so `[grid] learning.e_low = [...]` and
+/// `"learning.e_low" = [...]` agree; below it a table is a value
+/// (`"food.respawn_region" = { min = [..], max = [..] }`).
+fn leaves(t: &toml::Table, prefix: &str) -> Vec<(String, toml::Value)> {
+    let mut out = Vec::new();
+    for (k, v) in t {
+        match v {
+            toml::Value::Table(sub) if prefix.is_empty() && !k.contains('.') => {
+                out.extend(leaves(sub, k));
+            }
+            _ if prefix.is_empty() => out.push((k.clone(), v.clone())),
+            _ => out.push((format!("{prefix}.{k}"), v.clone())),
+        }
+    }
+    out
+}
+
+fn axes(grid: &toml::Table) -> Result<Vec<Axis>> {
+    let mut axes: Vec<Axis> = leaves(grid, "")
+        .into_iter()
+        .map(|(key, v)| match v {
+            toml::Value::Array(values) if !values.is_empty() => Ok(Axis { key, values }),
+            other => Err(input(format!(
+                "invalid value for `grid.{key}`: {other} (allowed: a non-empty list of values)"
+            ))),
+        })
+        .collect::<Result<_>>()?;
+    axes.sort_by(|a, b| a.key.cmp(&b.key));
+    Ok(axes)
+}
+
+fn seeds(f: &File) -> Result<Vec<u64>> {
+    let seeds = match (&f.seeds, f.replicates) {
+        (Some(_), Some(_)) => {
+            return Err(input(
+                "invalid experiment: `seeds` and `replicates` both given (allowed: one of them)",
+            ));
+        }
+        (None, None) => {
+            return Err(input(
+                "invalid experiment: no seeds (allowed: `seeds = [..]`, `seeds = { from = A, to = B }` or `replicates = N`)",
+            ));
+        }
+        (Some(Seeds::List(list)), None) => list.clone(),
+        (Some(Seeds::Range { from, to }), None) => {
+            if from > to || to - from >= MAX_RUNS as u64 {
+                return Err(input(format!(
+                    "invalid value for `seeds`: {{ from = {from}, to = {to} }} (allowed: from ≤ to, at most {MAX_RUNS} seeds)"
+                )));
+            }
+            (*from..=*to).collect()
+        }
+        (None, Some(n)) => {
+            if n == 0 || n > MAX_RUNS as u64 {
+                return Err(input(format!(
+                    "invalid value for `replicates`: {n} (allowed: 1 to {MAX_RUNS})"
+                )));
+            }
+            (0..n).map(|k| derive_seed(f.master_seed, k)).collect()
+        }
+    };
+    if seeds.is_empty() || seeds.len() > MAX_RUNS {
+        return Err(input(format!(
+            "invalid value for `seeds`: {} seeds (allowed: 1 to {MAX_RUNS})",
+            seeds.len()
+        )));
+    }
+    Ok(seeds)
+}
+
+/// A swept value as one CSV field's content: strings bare, the rest as TOML.
+fn csv_value(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Experiment> {
+        Experiment::parse(text, Path::new("."))
+    }
+
+    #[test]
+    fn grid_runs_in_order_with_common_seeds() {
+        let e = parse(
+            r#"preset = "1"
+steps = 40
+record_every = 10
+seeds = { from = 5, to = 6 }
+[set]
+"food.energy" = 300.0
+[grid]
+steering.g_sp = [0.0, 5.0]
+"learning.fp_rule" = ["three_band", "two_band", "three_band"]
+"#,
+        )
+        .unwrap();
+        let runs = e.runs().unwrap();
+        assert_eq!(runs.len(), 2 * 3 * 2);
+        // keys sorted: learning.fp_rule first, steering.g_sp fastest
+        assert_eq!(e.axes[0].key, "learning.fp_rule");
+        assert_eq!(runs[0].values, ["three_band", "0.0"]);
+        assert_eq!(runs[2].values, ["three_band", "5.0"]);
+        assert_eq!(runs[4].values, ["two_band", "0.0"]);
+        assert_eq!(
+            runs.iter().map(|r| r.seed).collect::<Vec<_>>()[..4],
+            [5, 6, 5, 6]
+        );
+        assert_eq!(runs[3].config.steering.g_sp, 5.0);
+        assert_eq!(runs[3].config.food.energy, 300.0);
+        assert_eq!(runs[3].config.learning.e_low, 0.25, "preset 1's E_low");
+        assert!(runs.iter().all(|r| r.config.run.steps == 40));
+    }
+
+    #[test]
+    fn a_preset_grid_swaps_the_base_and_keeps_the_sets() {
+        let e = parse(
+            "seeds = [1]\nsteps = 20\n[set]\n\"food.energy\" = 250.0\nfood.respawn_region = { min = [50.0, 50.0], max = [90.0, 90.0] }\n[grid]\npreset = [\"1\", \"3\"]\n",
+        )
+        .unwrap();
+        let runs = e.runs().unwrap();
+        assert_eq!(runs[0].config.steering.g_sp, 0.0);
+        assert_eq!(runs[1].config.steering.g_sp, 10.0);
+        assert!(
+            runs.iter()
+                .all(|r| r.config.food.energy == 250.0 && r.config.run.steps == 20)
+        );
+        assert_eq!(runs[1].values, ["3"]);
+        let r = runs[1].config.food.respawn_region.as_ref().unwrap();
+        assert_eq!((r.min, r.max), ([50.0, 50.0], [90.0, 90.0]));
+    }
+
+    #[test]
+    fn replicates_derive_seeds_from_the_master_seed() {
+        let e = parse("replicates = 3\nmaster_seed = 9\nsteps = 10\n").unwrap();
+        assert_eq!(
+            e.seeds,
+            (0..3).map(|k| derive_seed(9, k)).collect::<Vec<_>>()
+        );
+        assert_ne!(e.seeds[0], e.seeds[1]);
+    }
+
+    #[test]
+    fn bad_experiments_name_the_key() {
+        for (text, key) in [
+            ("replicates = 0", "replicates"),
+            ("seeds = { from = 3, to = 1 }", "seeds"),
+            ("seeds = [1]\nrecord_every = 0", "record_every"),
+            (
+                "seeds = [1]\n[grid]\n\"learning.e_low\" = 0.3",
+                "grid.learning.e_low",
+            ),
+            (
+                "seeds = [1]\n[grid]\n\"learning.nope\" = [1.0]",
+                "learning.nope",
+            ),
+            (
+                "seeds = [1]\n[grid]\n\"learning.e_low\" = [2.0]",
+                "learning.e_low",
+            ),
+            ("seeds = [1]\nstepz = 3", "stepz"),
+            ("seeds = [1]\nreplicates = 2", "replicates"),
+            ("seeds = [1]\npreset = \"9\"", "preset"),
+        ] {
+            let err = parse(text).and_then(|e| e.runs().map(|_| ()));
+            let msg = format!("{:#}", err.expect_err(text));
+            assert!(msg.contains(key), "{text}: {msg}");
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! The paper's experiments (section 4.2, Table 1): the three initial
+//! conditions over many seeds, their statistics, the claims of the paper
+//! checked against them, and the plots and report that show it.
+
+mod claims;
+mod plots;
+mod report;
+mod stats;
+
+pub use claims::{Measures, claims, measures};
+pub use plots::{FieldSnapshot, write_plots};
+pub use report::{RunInfo, report};
+pub use stats::band;
+
+/// One run of one condition, as the reproduction keeps it.
+pub struct RunData {
+    pub seed: u64,
+    /// Map creation rate after each step (index 0 = after step 1).
+    pub map_rate: Vec<f64>,
+    /// The group's mean fitness after each step.
+    pub mean_fitness: Vec<f64>,
+    pub outcome: crate::summary::Outcome,
+    /// Search points on the field's walls.
+    pub points: usize,
+    pub agents: usize,
+    pub digest: String,
+}
+
+/// All runs of one initial condition.
+pub struct Condition {
+    /// The preset's name ("1", "2", "3").
+    pub name: String,
+    pub runs: Vec<RunData>,
+    /// The field after the last step of the first seed.
+    pub snapshot: FieldSnapshot,
+}

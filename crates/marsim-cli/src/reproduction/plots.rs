@@ -1,0 +1,278 @@
+//! The reproduction's figures, as PNG and SVG via plotters: the map
+//! creation rate and mean fitness against the step (median and
+//! interquartile band over seeds), and a field snapshot per condition,
+//! the analogues of the paper's Figures 5–7.
+
+use std::path::Path;
+
+use anyhow::{Result, anyhow};
+use marsim_core::World;
+use marsim_core::geometry::Vec2;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::Condition;
+use super::stats::band;
+
+/// What a field snapshot draws: walls (searched or not), agents, food.
+#[derive(Clone, Debug, Default)]
+pub struct FieldSnapshot {
+    pub width: f64,
+    pub height: f64,
+    pub obstacles: Vec<Vec<(f64, f64)>>,
+    pub points: Vec<(f64, f64)>,
+    pub searched: Vec<bool>,
+    pub agents: Vec<(f64, f64)>,
+    pub food: Vec<(f64, f64)>,
+    pub step: u64,
+}
+
+impl FieldSnapshot {
+    /// The state of `w` now.
+    pub fn of(w: &World) -> Self {
+        let xy = |p: &Vec2| (p.x, p.y);
+        Self {
+            width: w.arena().width(),
+            height: w.arena().height(),
+            obstacles: w
+                .arena()
+                .obstacles()
+                .iter()
+                .map(|o| o.iter().map(xy).collect())
+                .collect(),
+            points: w.map().points().iter().map(xy).collect(),
+            searched: w.map().searched().to_vec(),
+            agents: w.agents().pos.iter().map(xy).collect(),
+            food: w.food().points().iter().map(|f| xy(&f.pos)).collect(),
+            step: w.step_count(),
+        }
+    }
+}
+
+/// The condition colours: #1 blue, #2 green, #3 red.
+const COLOURS: [RGBColor; 3] = [
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+];
+/// The paper's colours for walls: pink while unsearched, black once searched.
+const PINK: RGBColor = RGBColor(255, 105, 180);
+const FONT: &str = "sans-serif";
+
+/// Registers the font the figures use (Hack, shipped inside the binary).
+fn font() -> Result<()> {
+    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::HACK_REGULAR)
+        .map_err(|_| anyhow!("the built-in plot font did not load"))
+}
+
+/// Writes `map_rate`, `fitness` and `field` figures, each as PNG and SVG.
+pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
+    font()?;
+    for (name, title, ylabel, get) in [
+        (
+            "map_rate",
+            "Map creation rate (median, interquartile band)",
+            "map creation rate",
+            (|r: &super::RunData| &r.map_rate) as fn(&super::RunData) -> &Vec<f64>,
+        ),
+        (
+            "fitness",
+            "Mean fitness of the group (median, interquartile band)",
+            "mean fitness F_fit",
+            |r: &super::RunData| &r.mean_fitness,
+        ),
+    ] {
+        let png = dir.join(format!("{name}.png"));
+        let svg = dir.join(format!("{name}.svg"));
+        series_plot(
+            &BitMapBackend::new(&png, (960, 540)).into_drawing_area(),
+            conds,
+            title,
+            ylabel,
+            get,
+        )?;
+        series_plot(
+            &SVGBackend::new(&svg, (960, 540)).into_drawing_area(),
+            conds,
+            title,
+            ylabel,
+            get,
+        )?;
+    }
+    let png = dir.join("field.png");
+    let svg = dir.join("field.svg");
+    fields_plot(
+        &BitMapBackend::new(&png, (1500, 540)).into_drawing_area(),
+        conds,
+    )?;
+    fields_plot(
+        &SVGBackend::new(&svg, (1500, 540)).into_drawing_area(),
+        conds,
+    )?;
+    Ok(())
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing a plot: {e:?}")
+}
+
+type Getter = fn(&super::RunData) -> &Vec<f64>;
+
+fn series_plot<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    conds: &[Condition],
+    title: &str,
+    ylabel: &str,
+    get: Getter,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(err)?;
+    let steps = conds
+        .iter()
+        .flat_map(|c| c.runs.first())
+        .map(|r| get(r).len())
+        .max()
+        .unwrap_or(1);
+    // One band per condition: (step, q25, median, q75), thinned to ≤ 600 points.
+    let stride = steps.div_ceil(600).max(1);
+    let bands: Vec<Vec<(f64, f64, f64, f64)>> = conds
+        .iter()
+        .map(|c| {
+            (0..steps)
+                .step_by(stride)
+                .chain(std::iter::once(steps - 1))
+                .map(|t| {
+                    let xs: Vec<f64> = c
+                        .runs
+                        .iter()
+                        .filter_map(|r| get(r).get(t).copied())
+                        .collect();
+                    let b = band(&xs);
+                    ((t + 1) as f64, b.q25, b.median, b.q75)
+                })
+                .collect()
+        })
+        .collect();
+    let (lo, hi) = bands
+        .iter()
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| {
+            (lo.min(b.1), hi.max(b.3))
+        });
+    let (lo, hi) = if lo.is_finite() && hi > lo {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    } else {
+        (0.0, 1.0)
+    };
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..steps as f64, lo..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("step (generation)")
+        .y_desc(ylabel)
+        .label_style((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    for (i, (c, b)) in conds.iter().zip(&bands).enumerate() {
+        let col = COLOURS[i % COLOURS.len()];
+        let mut outline: Vec<(f64, f64)> = b.iter().map(|p| (p.0, p.3)).collect();
+        outline.extend(b.iter().rev().map(|p| (p.0, p.1)));
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                outline,
+                col.mix(0.18).filled(),
+            )))
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                b.iter().map(|p| (p.0, p.2)),
+                col.stroke_width(2),
+            ))
+            .map_err(err)?
+            .label(format!("#{} ({} seeds)", c.name, c.runs.len()))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, 15))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+fn fields_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, conds: &[Condition]) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(err)?;
+    let panels = root.split_evenly((1, conds.len().max(1)));
+    for (i, (area, c)) in panels.iter().zip(conds).enumerate() {
+        let f = &c.snapshot;
+        let searched = f.searched.iter().filter(|s| **s).count();
+        let caption = format!(
+            "#{} seed {}: step {}, map {:.2}",
+            c.name,
+            c.runs.first().map_or(0, |r| r.seed),
+            f.step,
+            searched as f64 / f.points.len().max(1) as f64
+        );
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, (FONT, 17))
+            .margin(10)
+            .x_label_area_size(25)
+            .y_label_area_size(35)
+            .build_cartesian_2d(0.0..f.width, 0.0..f.height)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .label_style((FONT, 12))
+            .draw()
+            .map_err(err)?;
+        for o in &f.obstacles {
+            let mut ring = o.clone();
+            ring.extend(o.first().copied());
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    o.clone(),
+                    RGBColor(235, 235, 235).filled(),
+                )))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    ring,
+                    RGBColor(200, 200, 200),
+                )))
+                .map_err(err)?;
+        }
+        chart
+            .draw_series(f.points.iter().zip(&f.searched).map(|(&p, &s)| {
+                let col = if s { BLACK } else { PINK };
+                Circle::new(p, 2, col.filled())
+            }))
+            .map_err(err)?;
+        chart
+            .draw_series(
+                f.food
+                    .iter()
+                    .map(|&p| Circle::new(p, 6, RGBColor(255, 165, 0).filled())),
+            )
+            .map_err(err)?;
+        let col = COLOURS[i % COLOURS.len()];
+        chart
+            .draw_series(f.agents.iter().map(|&p| Circle::new(p, 4, col.filled())))
+            .map_err(err)?;
+    }
+    root.present().map_err(err)
+}

@@ -1,0 +1,166 @@
+//! What a whole run comes to: totals, the first steps at which the map
+//! creation rate reached 0.5, 0.9, 0.99 and 1, and the final statistics.
+//! Shared by `run`, `sweep` and `reproduce`, so they report alike.
+
+use marsim_core::{STEP_COLUMNS, StepStats};
+use serde::{Deserialize, Serialize};
+
+/// Totals over the run.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Totals {
+    pub deaths: u64,
+    pub collisions: u64,
+    pub blocked_wall: u64,
+    pub blocked_agent: u64,
+    pub food_visits: u64,
+}
+
+/// The first step at which the map creation rate reached each level.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Milestones {
+    pub map_rate_0_5: Option<u64>,
+    pub map_rate_0_9: Option<u64>,
+    pub map_rate_0_99: Option<u64>,
+    pub map_rate_1: Option<u64>,
+}
+
+/// The group's state after the last step.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Final {
+    pub map_rate: f64,
+    pub mean_energy: f64,
+    pub mean_fitness: f64,
+    pub min_fitness: f64,
+    pub max_fitness: f64,
+    pub mean_g_fp: f64,
+    pub mean_g_col: f64,
+}
+
+/// Accumulates a run's [`StepStats`] into its outcome.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Outcome {
+    #[serde(rename = "final")]
+    pub final_metrics: Final,
+    pub totals: Totals,
+    pub first_step_reaching: Milestones,
+}
+
+/// Names of [`Outcome::row`], in order: the final metrics carry the
+/// names of their step columns (`map_rate` to `mean_g_col`).
+pub fn outcome_columns() -> Vec<&'static str> {
+    let mut cols = STEP_COLUMNS[1..8].to_vec();
+    cols.extend([
+        "deaths",
+        "collisions",
+        "blocked_wall",
+        "blocked_agent",
+        "food_visits",
+        "step_map_0_5",
+        "step_map_0_9",
+        "step_map_0_99",
+        "step_map_1",
+    ]);
+    cols
+}
+
+impl Outcome {
+    /// Takes in the statistics of the step just done.
+    pub fn update(&mut self, s: &StepStats) {
+        let t = &mut self.totals;
+        t.deaths += u64::from(s.deaths);
+        t.collisions += u64::from(s.collisions);
+        t.blocked_wall += u64::from(s.blocked_wall);
+        t.blocked_agent += u64::from(s.blocked_agent);
+        t.food_visits += u64::from(s.food_visits);
+        let m = &mut self.first_step_reaching;
+        for (level, slot) in [
+            (0.5, &mut m.map_rate_0_5),
+            (0.9, &mut m.map_rate_0_9),
+            (0.99, &mut m.map_rate_0_99),
+            (1.0, &mut m.map_rate_1),
+        ] {
+            if slot.is_none() && s.map_rate >= level {
+                *slot = Some(s.step);
+            }
+        }
+        self.final_metrics = Final {
+            map_rate: s.map_rate,
+            mean_energy: s.mean_energy,
+            mean_fitness: s.mean_fitness,
+            min_fitness: s.min_fitness,
+            max_fitness: s.max_fitness,
+            mean_g_fp: s.mean_g_fp,
+            mean_g_col: s.mean_g_col,
+        };
+    }
+
+    /// The values of [`outcome_columns`] as CSV fields (a level never
+    /// reached is an empty field).
+    pub fn row(&self) -> Vec<String> {
+        let f = &self.final_metrics;
+        let t = &self.totals;
+        let m = &self.first_step_reaching;
+        let mut row: Vec<String> = [
+            f.map_rate,
+            f.mean_energy,
+            f.mean_fitness,
+            f.min_fitness,
+            f.max_fitness,
+            f.mean_g_fp,
+            f.mean_g_col,
+        ]
+        .iter()
+        .map(f64::to_string)
+        .collect();
+        row.extend(
+            [
+                t.deaths,
+                t.collisions,
+                t.blocked_wall,
+                t.blocked_agent,
+                t.food_visits,
+            ]
+            .iter()
+            .map(u64::to_string),
+        );
+        row.extend(
+            [
+                m.map_rate_0_5,
+                m.map_rate_0_9,
+                m.map_rate_0_99,
+                m.map_rate_1,
+            ]
+            .iter()
+            .map(|s| s.map_or(String::new(), |s| s.to_string())),
+        );
+        row
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn milestones_take_the_first_step_and_totals_add() {
+        let mut o = Outcome::default();
+        for (step, rate, deaths) in [(1, 0.4, 1), (2, 0.5, 0), (3, 0.95, 2), (4, 0.92, 0)] {
+            o.update(&StepStats {
+                step,
+                map_rate: rate,
+                deaths,
+                ..StepStats::default()
+            });
+        }
+        let m = &o.first_step_reaching;
+        assert_eq!((m.map_rate_0_5, m.map_rate_0_9), (Some(2), Some(3)));
+        assert_eq!((m.map_rate_0_99, m.map_rate_1), (None, None));
+        assert_eq!(o.totals.deaths, 3);
+        assert_eq!(o.final_metrics.map_rate, 0.92);
+        let row = o.row();
+        assert_eq!(row.len(), outcome_columns().len());
+        assert_eq!(outcome_columns()[..2], ["map_rate", "mean_energy"]);
+        assert_eq!(row[0], "0.92");
+        assert_eq!(row[12..], ["2", "3", "", ""]);
+    }
+}

@@ -1,0 +1,247 @@
+//! End-to-end tests of `marsim sweep` and `marsim reproduce`: tidy tables,
+//! identical bytes at any thread count, resuming, and bad input.
+
+#![allow(clippy::unwrap_used)] // helpers of tests: a failed unwrap is a failed test
+
+mod common;
+
+use std::fs;
+use std::path::Path;
+use std::process::Output;
+
+use common::marsim;
+
+fn ok(o: &Output) {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+const EXPERIMENT: &str = r#"preset = "2"
+steps = 60
+record_every = 20
+seeds = [3, 4]
+[grid]
+preset = ["1", "3"]
+"learning.fp_rule" = ["three_band", "two_band"]
+"food.respawn_region" = [{ min = [50.0, 50.0], max = [100.0, 100.0] }]
+"#;
+
+fn write_experiment(dir: &Path) -> String {
+    let p = dir.join("exp.toml");
+    fs::write(&p, EXPERIMENT).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn sweep_writes_tidy_tables_identical_at_any_thread_count() {
+    let t = tempfile::tempdir().unwrap();
+    let exp = write_experiment(t.path());
+    let (a, b) = (t.path().join("a"), t.path().join("b"));
+    ok(&marsim(&[
+        "sweep",
+        "--experiment",
+        &exp,
+        "--out",
+        a.to_str().unwrap(),
+        "--threads",
+        "1",
+    ]));
+    ok(&marsim(&[
+        "sweep",
+        "--experiment",
+        &exp,
+        "--out",
+        b.to_str().unwrap(),
+        "--threads",
+        "2",
+    ]));
+    for f in ["timeseries.csv", "summary.csv"] {
+        assert_eq!(
+            fs::read(a.join(f)).unwrap(),
+            fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let series = fs::read_to_string(a.join("timeseries.csv")).unwrap();
+    let mut lines = series.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "run,seed,food.respawn_region,learning.fp_rule,preset,step,map_rate,mean_energy,mean_fitness,min_fitness,max_fitness,mean_g_fp,mean_g_col,deaths,collisions,blocked_wall,blocked_agent,in_danger,food_visits,new_points"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    // 4 grid points × 2 seeds × 3 recorded steps; the quoted table spans 4 commas.
+    assert_eq!(rows.len(), 4 * 2 * 3);
+    let first = &rows[0];
+    assert_eq!((first[0], first[1]), ("0", "3"));
+    assert_eq!((first[6], first[7], first[8]), ("three_band", "1", "20"));
+    let last = rows.last().unwrap();
+    assert_eq!((last[0], last[1], last[7], last[8]), ("7", "4", "3", "60"));
+    // Run 1 (preset 1, three_band, seed 4) is exactly `marsim run --seed 4`.
+    let single = t.path().join("single");
+    ok(&marsim(&[
+        "run",
+        "--preset",
+        "1",
+        "--seed",
+        "4",
+        "--steps",
+        "60",
+        "--set",
+        "food.respawn_region={ min = [50.0, 50.0], max = [100.0, 100.0] }",
+        "--out",
+        single.to_str().unwrap(),
+        "--agents-every",
+        "0",
+    ]));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&fs::read(single.join("summary.json")).unwrap()).unwrap();
+    let sweep_summary = fs::read_to_string(a.join("summary.csv")).unwrap();
+    let run1 = sweep_summary.lines().nth(2).unwrap();
+    assert!(run1.starts_with("1,4,"), "{run1}");
+    assert!(
+        run1.ends_with(summary["digest"].as_str().unwrap()),
+        "{run1}"
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&fs::read(a.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["runs"], 8);
+    assert_eq!(manifest["experiment"], EXPERIMENT);
+    assert!(manifest["started_at"].as_str().unwrap().starts_with("20"));
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_redoing_finished_runs() {
+    let t = tempfile::tempdir().unwrap();
+    let exp = write_experiment(t.path());
+    let out = t.path().join("s");
+    let o = out.to_str().unwrap();
+    ok(&marsim(&["sweep", "--experiment", &exp, "--out", o]));
+    let whole = fs::read(out.join("timeseries.csv")).unwrap();
+    // Simulate a kill: three runs unfinished, a half-written part, no tables.
+    for id in [1, 4, 6] {
+        fs::remove_file(out.join(format!("runs/{id:06}.json"))).unwrap();
+    }
+    fs::write(out.join("runs/.000004.csv.tmp-999"), "half").unwrap();
+    fs::remove_file(out.join("timeseries.csv")).unwrap();
+    let kept = fs::metadata(out.join("runs/000000.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    // Without --resume the sweep is refused; with it, only 3 runs are done.
+    let refused = marsim(&["sweep", "--experiment", &exp, "--out", o]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
+    let resumed = marsim(&["sweep", "--experiment", &exp, "--out", o, "--resume"]);
+    ok(&resumed);
+    assert!(String::from_utf8_lossy(&resumed.stderr).contains("(3 to do)"));
+    assert_eq!(fs::read(out.join("timeseries.csv")).unwrap(), whole);
+    assert_eq!(
+        fs::metadata(out.join("runs/000000.json"))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        kept
+    );
+    assert!(!out.join("runs/.000004.csv.tmp-999").exists());
+    // A changed experiment may not resume into the same directory.
+    fs::write(
+        t.path().join("exp.toml"),
+        EXPERIMENT.replace("steps = 60", "steps = 80"),
+    )
+    .unwrap();
+    let changed = marsim(&["sweep", "--experiment", &exp, "--out", o, "--resume"]);
+    assert_eq!(changed.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&changed.stderr).contains("different experiment"));
+}
+
+#[test]
+fn bad_experiments_exit_2_naming_the_key_and_write_nothing() {
+    let t = tempfile::tempdir().unwrap();
+    for (text, key) in [
+        (
+            "seeds = [1]\n[grid]\n\"learning.e_low\" = [0.3, 7.0]",
+            "learning.e_low",
+        ),
+        ("replicates = 0", "replicates"),
+        ("seeds = [1]\nrecord_every = 0", "record_every"),
+        ("seeds = [1]\n[grid]\npreset = [\"1\", \"x\"]", "preset"),
+        ("seeds = [1]\nsteps = -1", "steps"),
+        (
+            "seeds = [1]\n[grid]\n\"agents.count\" = [100000000]",
+            "agents.count",
+        ),
+        ("this is not toml", "experiment"),
+    ] {
+        let p = t.path().join("bad.toml");
+        fs::write(&p, text).unwrap();
+        let out = t.path().join("out");
+        let o = marsim(&[
+            "sweep",
+            "--experiment",
+            p.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains(key), "{text}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out.exists(), "{text}: nothing may be written");
+    }
+    let o = marsim(&["sweep", "--experiment", "/nonexistent.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    for (args, key) in [
+        (vec!["reproduce", "--seeds", "0"], "--seeds"),
+        (vec!["reproduce", "--steps", "3"], "--steps"),
+        (
+            vec!["reproduce", "--set", "energy.e_max=-1"],
+            "energy.e_max",
+        ),
+        (vec!["reproduce", "--threads", "0"], "--threads"),
+    ] {
+        let o = marsim(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(key), "{args:?}");
+    }
+}
+
+#[test]
+fn reproduce_writes_the_report_plots_and_tables() {
+    let t = tempfile::tempdir().unwrap();
+    let out = t.path().join("rep");
+    let o = marsim(&[
+        "reproduce",
+        "--seeds",
+        "2",
+        "--steps",
+        "100",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    ok(&o);
+    for f in [
+        "report.md",
+        "map_rate.png",
+        "map_rate.svg",
+        "fitness.png",
+        "fitness.svg",
+        "field.png",
+        "field.svg",
+        "summary.csv",
+        "bands.csv",
+        "summary.json",
+    ] {
+        assert!(fs::metadata(out.join(f)).unwrap().len() > 100, "{f}");
+    }
+    let png = fs::read(out.join("map_rate.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let report = fs::read_to_string(out.join("report.md")).unwrap();
+    let verdicts = report
+        .lines()
+        .filter(|l| l.ends_with("| yes |") || l.ends_with("| **no** |"))
+        .count();
+    assert_eq!(verdicts, 9, "one verdict per claim of section 4.2");
+    let bands = fs::read_to_string(out.join("bands.csv")).unwrap();
+    assert_eq!(bands.lines().count(), 1 + 3 * 100);
+    let summary = fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(summary.lines().count(), 1 + 3 * 2);
+}
