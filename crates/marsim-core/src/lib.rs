@@ -30,6 +30,7 @@ pub mod evolution;
 pub mod food;
 pub mod geometry;
 pub mod learning;
+pub mod live;
 pub mod map;
 pub mod motion;
 pub mod perception;

@@ -80,6 +80,21 @@ impl StepStats {
     }
 }
 
+impl StepStats {
+    /// One `timeseries.csv` line (no newline): the values of
+    /// [`StepStats::row`] in shortest round-trip form, comma-separated.
+    pub fn csv(&self) -> String {
+        let mut line = String::with_capacity(160);
+        for (k, v) in self.row().iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            line.push_str(&v.to_string());
+        }
+        line
+    }
+}
+
 /// A SHA-256 of little-endian numbers, fed in a fixed order.
 #[derive(Default)]
 pub struct StateHasher(Sha256);

@@ -28,6 +28,15 @@ use crate::rng::{ModelRng, run_rng};
 use crate::sonar::Sonars;
 use crate::spatial::Grid;
 
+/// The agents' grid: cells wide enough for every neighbourhood query.
+fn agent_grid(cfg: &Config) -> Grid {
+    let r = cfg.agents.radius;
+    let cell = (cfg.sonar.range + 2.0 * r)
+        .max(cfg.collision.perception_range)
+        .max(2.0 * r + cfg.agents.speed);
+    Grid::new(cfg.field.width, cfg.field.height, cell)
+}
+
 /// Agents per parallel work item: below this, sensing stays on one thread.
 const PAR_CHUNK: usize = 256;
 
@@ -66,14 +75,11 @@ impl World {
         let map = SearchMap::new(&arena, &cfg.map);
         let food = Food::new(&cfg.food, cfg.field.width, cfg.field.height);
         let agents = Agents::place(&cfg, &arena, &mut rng)?;
-        let cell = (cfg.sonar.range + 2.0 * r)
-            .max(cfg.collision.perception_range)
-            .max(2.0 * r + cfg.agents.speed);
         let n = agents.len();
         Ok(Self {
             rules: RuleBase::new(&cfg.collision),
             sonars: Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range),
-            agent_grid: Grid::new(cfg.field.width, cfg.field.height, cell),
+            agent_grid: agent_grid(&cfg),
             cfg,
             arena,
             map,
@@ -88,6 +94,29 @@ impl World {
             deaths: Vec::new(),
             near: Vec::new(),
         })
+    }
+
+    /// Changes the live parameter `key` to `value` (TOML) between steps, as
+    /// the paper's slider knobs do, and returns the old value. The whole
+    /// configuration is validated; a refused change leaves the world as it
+    /// was. Keys that need a restart ([`crate::live::is_live`]) are refused.
+    pub fn set_live(&mut self, key: &str, value: &str) -> Result<String, ConfigError> {
+        if !crate::live::is_live(key) {
+            return Err(ConfigError::invalid(
+                key,
+                value,
+                "a key that can change while running; this one takes effect on restart",
+            ));
+        }
+        let old = self.cfg.get(key)?;
+        let mut cfg = self.cfg.clone();
+        cfg.set(key, value)?;
+        cfg.validate()?;
+        self.rules = RuleBase::new(&cfg.collision);
+        self.sonars = Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range);
+        self.agent_grid = agent_grid(&cfg);
+        self.cfg = cfg;
+        Ok(old)
     }
 
     /// One step of Figure 4's flowchart for every agent.

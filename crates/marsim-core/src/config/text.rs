@@ -36,21 +36,7 @@ impl Config {
             message: e.to_string(),
         })?;
         let parsed = parse_value(value);
-        let mut slot = &mut root;
-        for part in key.split('.') {
-            let (name, index) = split_index(part).ok_or_else(|| unknown(key))?;
-            let table = slot.as_table_mut().ok_or_else(|| unknown(key))?;
-            if !table.contains_key(name) && !optional_key(key) {
-                return Err(unknown(key));
-            }
-            slot = table.entry(name).or_insert(toml::Value::Boolean(false));
-            for i in index {
-                slot = slot
-                    .as_array_mut()
-                    .and_then(|a| a.get_mut(i))
-                    .ok_or_else(|| unknown(key))?;
-            }
-        }
+        let slot = walk(&mut root, key, true)?;
         *slot = parsed;
         *self = serde_path_to_error::deserialize(root).map_err(|e| ConfigError::Parse {
             key: key.into(),
@@ -58,6 +44,45 @@ impl Config {
         })?;
         Ok(())
     }
+
+    /// The value at the dotted `key`, written as TOML (`0.3`, `"band"`);
+    /// an unset optional key (`food.respawn_region`) reads as `""`.
+    pub fn get(&self, key: &str) -> Result<String, ConfigError> {
+        let mut root = toml::Value::try_from(self).map_err(|e| ConfigError::Parse {
+            key: key.into(),
+            message: e.to_string(),
+        })?;
+        if optional_key(key) && self.food.respawn_region.is_none() {
+            return Ok(String::new());
+        }
+        Ok(walk(&mut root, key, false)?.to_string())
+    }
+}
+
+/// The value at `key` inside `root`; with `create`, an optional key that is
+/// unset is made (for `set` to fill).
+fn walk<'a>(
+    root: &'a mut toml::Value,
+    key: &str,
+    create: bool,
+) -> Result<&'a mut toml::Value, ConfigError> {
+    let mut slot = root;
+    for part in key.split('.') {
+        let (name, index) = split_index(part).ok_or_else(|| unknown(key))?;
+        let table = slot.as_table_mut().ok_or_else(|| unknown(key))?;
+        let may_create = create && optional_key(key);
+        if !(table.contains_key(name) || may_create) {
+            return Err(unknown(key));
+        }
+        slot = table.entry(name).or_insert(toml::Value::Boolean(false));
+        for i in index {
+            slot = slot
+                .as_array_mut()
+                .and_then(|a| a.get_mut(i))
+                .ok_or_else(|| unknown(key))?;
+        }
+    }
+    Ok(slot)
 }
 
 /// `name`, `name[i]` or `name[i][j]…` as the name and its indices; `None`
@@ -157,6 +182,10 @@ mod tests {
         assert_eq!(c.field.obstacles[1].vertices[2], [2.0, 2.0]);
         c.set("collision.rules[0][1]", "-50.0").unwrap();
         assert_eq!(c.collision.rules[0][1], -50.0);
+        assert_eq!(c.get("collision.rules[0][1]").unwrap(), "-50.0");
+        assert_eq!(c.get("energy.ca_reward").unwrap(), "\"on_escape\"");
+        assert_eq!(Config::default().get("food.respawn_region").unwrap(), "");
+        assert_eq!(c.get("learning.nope").unwrap_err().key(), "learning.nope");
         assert_eq!(
             c.set("field.obstacles[9].vertices", "[]")
                 .unwrap_err()
