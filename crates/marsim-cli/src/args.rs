@@ -24,6 +24,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Reproduce the paper's three initial conditions: plots and a report.
     Reproduce(ReproduceArgs),
+    /// Open the interactive window (the paper's simulator, live).
+    Gui(GuiArgs),
 }
 
 /// Where the configuration comes from, and what overrides it.
@@ -62,6 +64,9 @@ pub struct RunArgs {
     /// Worker threads for sensing (results are identical for any number).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Replay live parameter changes recorded at the window (events TOML).
+    #[arg(long, value_name = "FILE")]
+    pub events: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -106,4 +111,19 @@ pub struct ReproduceArgs {
     /// Worker threads (default: all cores; results are identical for any number).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct GuiArgs {
+    #[command(flatten)]
+    pub source: Source,
+    /// Master seed (overrides run.seed).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Run --frames frames, save the window as this PNG and exit.
+    #[arg(long, value_name = "FILE.png")]
+    pub screenshot: Option<PathBuf>,
+    /// Frames to run before the screenshot (with --screenshot).
+    #[arg(long, value_name = "N", default_value_t = 60)]
+    pub frames: u32,
 }

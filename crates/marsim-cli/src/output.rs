@@ -109,26 +109,6 @@ impl Drop for Staging {
     }
 }
 
-/// Writes one CSV row of numbers (shortest round-trip form) after `lead`.
-pub fn csv_row(w: &mut impl Write, lead: &[u64], values: &[f64]) -> std::io::Result<()> {
-    let mut first = true;
-    for v in lead {
-        if !first {
-            w.write_all(b",")?;
-        }
-        write!(w, "{v}")?;
-        first = false;
-    }
-    for v in values {
-        if !first {
-            w.write_all(b",")?;
-        }
-        write!(w, "{v}")?;
-        first = false;
-    }
-    w.write_all(b"\n")
-}
-
 /// A file that appears whole or not at all: written beside its target
 /// under a hidden name, then renamed into place on [`AtomicFile::commit`].
 pub struct AtomicFile {

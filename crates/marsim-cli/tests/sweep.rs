@@ -245,3 +245,58 @@ fn reproduce_writes_the_report_plots_and_tables() {
     let summary = fs::read_to_string(out.join("summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 1 + 3 * 2);
 }
+
+#[test]
+fn run_replays_live_changes_from_an_events_file() {
+    let t = tempfile::tempdir().unwrap();
+    let digest = |args: &[&str]| -> String {
+        let o = marsim(args);
+        ok(&o);
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["digest"].as_str().unwrap().to_string()
+    };
+    let ev = t.path().join("events.toml");
+    let e = ev.to_str().unwrap();
+    // A change before step 1 is the same as starting with the value.
+    fs::write(
+        &ev,
+        "[[change]]\nstep = 0\nkey = \"steering.g_sp\"\nold = \"5.0\"\nnew = \"7.0\"\n",
+    )
+    .unwrap();
+    let base = ["run", "--steps", "60", "--agents-every", "0"];
+    let with_events = digest(&[&base[..], &["--events", e]].concat());
+    assert_eq!(
+        with_events,
+        digest(&[&base[..], &["--set", "steering.g_sp=7.0"]].concat())
+    );
+    // Later, it differs from both.
+    fs::write(
+        &ev,
+        "[[change]]\nstep = 30\nkey = \"steering.g_sp\"\nold = \"5.0\"\nnew = \"7.0\"\n",
+    )
+    .unwrap();
+    let later = digest(&[&base[..], &["--events", e]].concat());
+    assert_ne!(later, with_events);
+    assert_ne!(later, digest(&base));
+    for (text, key) in [
+        (
+            "[[change]]\nstep = 3\nkey = \"agents.count\"\nold = \"20\"\nnew = \"30\"\n",
+            "change[0].key",
+        ),
+        (
+            "[[change]]\nstep = 3\nkey = \"learning.e_low\"\nold = \"0.35\"\nnew = \"3.0\"\n",
+            "learning.e_low",
+        ),
+        (
+            "[[change]]\nstep = 99\nkey = \"energy.g_p\"\nold = \"0\"\nnew = \"0.01\"\n",
+            "change[0].step",
+        ),
+        ("[[change]]\nstep = 3\n", "change"),
+    ] {
+        fs::write(&ev, text).unwrap();
+        let o = marsim(&[&base[..], &["--events", e]].concat());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains(key), "{text}: {err}");
+    }
+}

@@ -1,1 +1,28 @@
-//! stub
+//! # marsim-gui
+//!
+//! The interactive window of marsim, after the simulator of Maeda (1999),
+//! section 4.1: the field, a bar graph of each agent's energy and gains, a
+//! time-scale graph of fitness and the map creation rate, the Start, Pause,
+//! Step, End and Restart buttons, and a slider for almost every parameter.
+//! It only draws the model: it never draws the model's random numbers, so
+//! with no slider touched it follows `marsim run` exactly, and every live
+//! change is stamped so that `marsim run --events` can replay a session.
+
+mod app;
+mod export;
+mod field;
+mod graphs;
+mod inspect;
+mod launch;
+mod params;
+mod session;
+mod traces;
+
+pub use app::{Autopilot, MarsimApp, parse_seed};
+pub use export::{ExportError, config_and_events, timeseries_csv};
+pub use field::{FieldView, PINK, WALL, agent_screen_pos, energy_colour, pick};
+pub use inspect::describe;
+pub use launch::{GuiError, Report, run};
+pub use params::GROUPS;
+pub use session::{RunState, Session, Speed};
+pub use traces::{Spread, Traces};

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod config;
+mod gui;
 mod presets;
 mod reproduce;
 mod run;
@@ -18,5 +19,6 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Config(a) => config::config(&a),
         Command::Sweep(a) => sweep::sweep(&a),
         Command::Reproduce(a) => reproduce::reproduce(&a),
+        Command::Gui(a) => gui::gui(&a),
     }
 }

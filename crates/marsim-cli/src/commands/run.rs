@@ -1,10 +1,12 @@
 //! `marsim run`: one headless simulation, its files and its summary.
 
 use std::io::Write;
+use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
+use marsim_core::live::Changes;
 use marsim_core::{Config, STEP_COLUMNS, World};
 use serde::Serialize;
 
@@ -12,7 +14,7 @@ use crate::args::RunArgs;
 use crate::batch::threads;
 use crate::error::input;
 use crate::load::resolve;
-use crate::output::{Staging, check_target, csv_row};
+use crate::output::{Staging, check_target};
 use crate::summary::Outcome;
 
 /// Most agents.csv rows one run may write (about 20 GB).
@@ -36,9 +38,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
     if let Some(dir) = &a.out {
         check_target(dir)?;
     }
+    let changes = match &a.events {
+        Some(path) => load_changes(path, &cfg)?,
+        None => Changes::default(),
+    };
     let mut world = World::new(cfg.clone())?;
     let staging = a.out.as_deref().map(Staging::new).transpose()?;
-    let summary = simulate(&mut world, &cfg, staging.as_ref(), a.agents_every)?;
+    let summary = simulate(&mut world, &cfg, &changes, staging.as_ref(), a.agents_every)?;
     let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
     match staging {
         Some(s) => {
@@ -49,6 +55,34 @@ pub fn run(a: &RunArgs) -> Result<()> {
         None => println!("{json}"),
     }
     Ok(())
+}
+
+/// Reads an events file and checks every change in turn against `cfg`, so
+/// a bad file is refused before anything runs.
+fn load_changes(path: &Path, cfg: &Config) -> Result<Changes> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        input(format!(
+            "invalid value for `--events`: {} ({e})",
+            path.display()
+        ))
+    })?;
+    let changes =
+        Changes::from_toml(&text).with_context(|| format!("in events {}", path.display()))?;
+    let mut c = cfg.clone();
+    for (i, ch) in changes.change.iter().enumerate() {
+        if ch.step >= cfg.run.steps {
+            return Err(input(format!(
+                "invalid value for `change[{i}].step`: {} (allowed: below the run's {} steps) in events {}",
+                ch.step,
+                cfg.run.steps,
+                path.display()
+            )));
+        }
+        c.set(&ch.key, &ch.new)
+            .and_then(|()| c.validate())
+            .with_context(|| format!("in events {}, change[{i}]", path.display()))?;
+    }
+    Ok(changes)
 }
 
 /// The resolved configuration with the dedicated flags applied.
@@ -77,6 +111,8 @@ struct Summary {
     outcome: Outcome,
     /// SHA-256 of the final state: equal digests, equal runs.
     digest: String,
+    /// Live changes replayed from `--events`.
+    live_changes: usize,
     wall_time_s: f64,
     agent_steps_per_s: f64,
     config: Config,
@@ -85,6 +121,7 @@ struct Summary {
 fn simulate(
     world: &mut World,
     cfg: &Config,
+    changes: &Changes,
     out: Option<&Staging>,
     agents_every: u64,
 ) -> Result<Summary> {
@@ -114,10 +151,13 @@ fn simulate(
     let mut outcome = Outcome::default();
     let start = Instant::now();
     for _ in 0..steps {
+        for ch in changes.due(world.step_count()) {
+            world.set_live(&ch.key, &ch.new)?;
+        }
         let last = world.step();
         outcome.update(&last);
         if let Some(w) = &mut series {
-            csv_row(w, &[], &last.row())?;
+            writeln!(w, "{}", last.csv())?;
         }
         if let Some(w) = &mut agents
             && last.step % agents_every == 0
@@ -151,6 +191,7 @@ fn simulate(
         agents: cfg.agents.count,
         outcome,
         digest: world.digest(),
+        live_changes: changes.change.len(),
         wall_time_s: wall,
         agent_steps_per_s: (steps as f64 * cfg.agents.count as f64) / wall.max(1e-9),
         config: cfg.clone(),

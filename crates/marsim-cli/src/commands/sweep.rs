@@ -211,11 +211,7 @@ fn save_part(dir: &Path, r: &RunSpec, res: &RunResult) -> Result<()> {
     let mut f = AtomicFile::create(&part(dir, r.id, "csv"))?;
     let lead = lead(r);
     for s in &res.rows {
-        write!(f, "{lead}")?;
-        for v in s.row() {
-            write!(f, ",{v}")?;
-        }
-        writeln!(f)?;
+        writeln!(f, "{lead},{}", s.csv())?;
     }
     f.commit()?;
     let rec = RunRecord {

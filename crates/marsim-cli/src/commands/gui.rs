@@ -1,0 +1,69 @@
+//! `marsim gui`: the interactive window, when built with the `gui` feature
+//! (the default); a headless build says how to get it.
+
+use anyhow::Result;
+
+use crate::args::GuiArgs;
+use crate::error::input;
+use crate::load::resolve;
+
+/// Most frames an unattended run may take.
+const MAX_FRAMES: u32 = 1_000_000;
+
+pub fn gui(a: &GuiArgs) -> Result<()> {
+    let mut cfg = resolve(&a.source)?;
+    if let Some(s) = a.seed {
+        cfg.run.seed = s;
+    }
+    cfg.validate()?;
+    if !(1..=MAX_FRAMES).contains(&a.frames) {
+        return Err(input(format!(
+            "invalid value for `--frames`: {} (allowed: 1 to {MAX_FRAMES})",
+            a.frames
+        )));
+    }
+    if let Some(p) = &a.screenshot
+        && p.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png"))
+    {
+        return Err(input(format!(
+            "invalid value for `--screenshot`: {} (allowed: a path ending in .png)",
+            p.display()
+        )));
+    }
+    let preset = match (&a.source.preset, &a.source.config) {
+        (_, Some(_)) => String::new(),
+        (Some(p), None) => marsim_core::config::PRESETS
+            .iter()
+            .find(|x| x.name == p.trim_start_matches('#') || x.alias == p.to_ascii_lowercase())
+            .map_or(String::new(), |x| x.name.to_string()),
+        (None, None) => "2".to_string(),
+    };
+    open(cfg, &preset, a)
+}
+
+#[cfg(feature = "gui")]
+fn open(cfg: marsim_core::Config, preset: &str, a: &GuiArgs) -> Result<()> {
+    let autopilot = marsim_gui::Autopilot {
+        screenshot: a.screenshot.clone(),
+        frames: a.frames,
+    };
+    let r = marsim_gui::run(cfg, preset, autopilot)?;
+    if let Some(p) = &a.screenshot {
+        eprintln!(
+            "marsim: wrote {}: {} frames at {:.1} fps (mean), {} steps, {} agents",
+            p.display(),
+            r.frames,
+            r.mean_fps,
+            r.steps,
+            r.agents
+        );
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "gui"))]
+fn open(_cfg: marsim_core::Config, _preset: &str, _a: &GuiArgs) -> Result<()> {
+    Err(input(
+        "invalid command `gui`: this marsim was built without the window (--no-default-features); allowed: run, sweep, reproduce, presets, config, or rebuild with the default features",
+    ))
+}

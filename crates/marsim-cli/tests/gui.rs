@@ -1,0 +1,97 @@
+//! The window, end to end: `marsim gui --screenshot` under a real display
+//! (Xvfb with Mesa's software GL in CI), and the image it saves.
+
+#![cfg(feature = "gui")]
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+mod common;
+
+use common::marsim;
+
+fn display() -> bool {
+    let has =
+        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
+    assert!(
+        has || std::env::var_os("CI").is_none(),
+        "CI must run the tests with a display: .ci/run wraps them in xvfb-run"
+    );
+    if !has {
+        eprintln!("skipped: no display (run under xvfb-run to include this test)");
+    }
+    has
+}
+
+/// Pixels of `img` within `tol` of `rgb` in every channel.
+fn count(img: &image::RgbaImage, f: impl Fn([u8; 3]) -> bool) -> usize {
+    img.pixels().filter(|p| f([p[0], p[1], p[2]])).count()
+}
+
+fn near(c: [u8; 3], rgb: [u8; 3], tol: i32) -> bool {
+    c.iter()
+        .zip(rgb)
+        .all(|(&a, b)| (i32::from(a) - i32::from(b)).abs() <= tol)
+}
+
+#[test]
+fn the_screenshot_shows_the_field_walls_food_and_agents() {
+    if !display() {
+        return;
+    }
+    let t = tempfile::tempdir().unwrap();
+    let shot = t.path().join("shot.png");
+    let o = marsim(&[
+        "gui",
+        "--preset",
+        "2",
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--frames",
+        "40",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("fps"), "{err}");
+    let img = image::open(&shot).unwrap().to_rgba8();
+    assert!(
+        img.width() >= 800 && img.height() >= 600,
+        "{}×{}",
+        img.width(),
+        img.height()
+    );
+    let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| [p[0], p[1], p[2]]).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 200, "not blank: {} colours", colours.len());
+    let pink = count(&img, |c| near(c, [255, 105, 180], 12));
+    let black = count(&img, |c| near(c, [0, 0, 0], 10));
+    let food = count(&img, |c| near(c, [255, 165, 0], 12));
+    // Agents are coloured along red (starving) → green (full), blue 60.
+    let agents = count(&img, |[r, g, b]| {
+        let t = (f64::from(g) - 40.0) / 130.0;
+        (0.0..=1.0).contains(&t)
+            && (f64::from(r) - (220.0 - 190.0 * t)).abs() <= 10.0
+            && (i32::from(b) - 60).abs() <= 4
+    });
+    assert!(pink > 2000, "unsearched walls (pink): {pink} pixels");
+    assert!(black > 300, "searched walls (black): {black} pixels");
+    assert!(food > 100, "food points (orange): {food} pixels");
+    assert!(agents > 100, "agents (energy colours): {agents} pixels");
+}
+
+#[test]
+fn bad_gui_flags_exit_2_before_any_window() {
+    for (args, key) in [
+        (vec!["gui", "--screenshot", "x.jpg"], "--screenshot"),
+        (
+            vec!["gui", "--screenshot", "x.png", "--frames", "0"],
+            "--frames",
+        ),
+        (vec!["gui", "--preset", "7"], "preset"),
+        (vec!["gui", "--set", "agents.count=0"], "agents.count"),
+    ] {
+        let o = marsim(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(key), "{args:?}: {err}");
+    }
+}

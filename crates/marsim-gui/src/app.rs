@@ -1,0 +1,356 @@
+//! The window (section 4.1, Figures 5–7): the field in the centre, the bar
+//! graph and the slider knobs on the right, the time-scale graph below, and
+//! the Start, Pause, Step, End and Restart buttons on top. [`MarsimApp::ui`]
+//! draws one frame from an `egui::Context`, so tests drive it headless.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use eframe::egui::{self, Color32, RichText};
+use marsim_core::Config;
+
+use crate::export;
+use crate::field::FieldView;
+use crate::graphs;
+use crate::inspect;
+use crate::params;
+use crate::session::{FRAME_BUDGET, RunState, Session, Speed};
+
+/// Unattended runs: take a screenshot after some frames, then close.
+#[derive(Clone, Debug, Default)]
+pub struct Autopilot {
+    /// Save the window here after `frames` frames, then exit.
+    pub screenshot: Option<PathBuf>,
+    /// Frames to run (the simulation runs meanwhile).
+    pub frames: u32,
+}
+
+/// The whole window's state.
+pub struct MarsimApp {
+    pub session: Session,
+    pub view: FieldView,
+    pub selected: Option<usize>,
+    pub status: String,
+    pub export_dir: String,
+    seed_text: String,
+    steps_per_frame: u32,
+    fastest: bool,
+    autopilot: Autopilot,
+    /// Frames drawn, and when the first was.
+    pub frames: u32,
+    started: Option<Instant>,
+    fps: f32,
+    last_frame: Option<Instant>,
+    shot_path: Option<PathBuf>,
+    /// Set when the autopilot has saved its screenshot.
+    pub done: bool,
+}
+
+impl MarsimApp {
+    /// A window over `cfg` (from preset `preset`, or "" for a file).
+    pub fn new(
+        cfg: Config,
+        preset: &str,
+        autopilot: Autopilot,
+    ) -> Result<Self, marsim_core::ConfigError> {
+        let seed_text = cfg.run.seed.to_string();
+        let mut session = Session::new(cfg, preset)?;
+        if autopilot.screenshot.is_some() {
+            session.start();
+        }
+        Ok(Self {
+            session,
+            view: FieldView::default(),
+            selected: None,
+            status: String::new(),
+            export_dir: "marsim-export".into(),
+            seed_text,
+            steps_per_frame: 1,
+            fastest: false,
+            autopilot,
+            frames: 0,
+            started: None,
+            fps: 0.0,
+            last_frame: None,
+            shot_path: None,
+            done: false,
+        })
+    }
+
+    /// Mean frames per second since the first frame.
+    pub fn mean_fps(&self) -> f64 {
+        match self.started {
+            Some(t) if self.frames > 1 => f64::from(self.frames - 1) / t.elapsed().as_secs_f64(),
+            _ => 0.0,
+        }
+    }
+
+    /// One frame: step the model within the frame budget, then draw.
+    pub fn ui(&mut self, ctx: &egui::Context) {
+        let now = Instant::now();
+        self.started.get_or_insert(now);
+        if let Some(last) = self.last_frame {
+            let dt = now.duration_since(last).as_secs_f32().max(1e-6);
+            self.fps = 0.9 * self.fps + 0.1 / dt;
+        }
+        self.last_frame = Some(now);
+        self.frames += 1;
+        self.session.speed = if self.fastest {
+            Speed::Fastest
+        } else {
+            Speed::PerFrame(self.steps_per_frame)
+        };
+        self.session.advance(FRAME_BUDGET);
+        self.view.follow(self.session.world());
+        self.screenshots(ctx);
+        egui::TopBottomPanel::top("controls").show(ctx, |ui| self.controls(ui));
+        egui::SidePanel::right("side")
+            .resizable(true)
+            .default_width(380.0)
+            .show(ctx, |ui| {
+                ui.heading("Energy and gains");
+                graphs::bars(ui, self.session.world(), 170.0);
+                ui.separator();
+                egui::ScrollArea::vertical().show(ui, |ui| self.side(ui));
+            });
+        egui::TopBottomPanel::bottom("timeline")
+            .resizable(true)
+            .default_height(230.0)
+            .show(ctx, |ui| {
+                ui.label("Fitness and map creation rate");
+                graphs::timeline(ui, &self.session, self.selected, ui.available_height());
+            });
+        egui::CentralPanel::default().show(ctx, |ui| {
+            if let Some(i) = self.view.show(ui, self.session.world(), self.selected) {
+                self.selected = Some(i);
+            }
+        });
+        if let Some(i) = self.selected {
+            let mut open = true;
+            inspect::window(ctx, &self.session, i, &mut open);
+            if !open {
+                self.selected = None;
+            }
+        }
+        if self.session.state == RunState::Running || self.autopilot.screenshot.is_some() {
+            ctx.request_repaint();
+        }
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            let s = &mut self.session;
+            if ui.button("Start").clicked() {
+                s.start();
+            }
+            if ui.button("Pause").clicked() {
+                s.pause();
+            }
+            if ui.button("Step").clicked() {
+                s.step_once();
+            }
+            if ui.button("End").clicked() {
+                s.end();
+            }
+            if ui.button("Restart").on_hover_text("same seed").clicked() {
+                self.restart(false);
+            }
+            if ui.button("Restart (new seed)").clicked() {
+                self.restart(true);
+            }
+            ui.separator();
+            ui.add_enabled(
+                !self.fastest,
+                egui::Slider::new(&mut self.steps_per_frame, 1..=1000)
+                    .logarithmic(true)
+                    .text("steps/frame"),
+            );
+            ui.checkbox(&mut self.fastest, "as fast as possible");
+            ui.separator();
+            self.setup(ui);
+        });
+        ui.horizontal(|ui| {
+            let s = &self.session;
+            let w = s.world();
+            let state = match s.state {
+                RunState::Paused => "paused",
+                RunState::Running => "running",
+                RunState::Ended => "ended",
+            };
+            ui.label(format!(
+                "step {} / {}   {state}   map creation rate {:.3}   agents {}   seed {}   {:.0} fps",
+                s.step_count(),
+                w.config().run.steps,
+                w.map().rate(),
+                w.agents().len(),
+                w.config().run.seed,
+                self.fps
+            ));
+            if s.restart_needed() {
+                ui.label(RichText::new("edits wait for Restart").color(Color32::from_rgb(200, 120, 0)));
+            }
+            if !self.status.is_empty() {
+                ui.label(RichText::new(&self.status).color(Color32::from_rgb(200, 40, 40)));
+            }
+        });
+    }
+
+    fn setup(&mut self, ui: &mut egui::Ui) {
+        let mut chosen = None;
+        egui::ComboBox::from_label("preset")
+            .selected_text(if self.session.preset.is_empty() {
+                "file"
+            } else {
+                &self.session.preset
+            })
+            .show_ui(ui, |ui| {
+                for p in marsim_core::config::PRESETS {
+                    if ui
+                        .selectable_label(
+                            self.session.preset == p.name,
+                            format!("{} ({})", p.name, p.alias),
+                        )
+                        .clicked()
+                    {
+                        chosen = Some(p.name);
+                    }
+                }
+            });
+        ui.label("seed");
+        ui.add(egui::TextEdit::singleline(&mut self.seed_text).desired_width(90.0));
+        let load = ui.button("Load").clicked();
+        if let Some(name) = chosen.or(load.then_some("")) {
+            match parse_seed(&self.seed_text) {
+                Ok(seed) => {
+                    let name = if name.is_empty() {
+                        self.session.preset.clone()
+                    } else {
+                        name.to_string()
+                    };
+                    let result = if name.is_empty() {
+                        let mut cfg = self.session.pending.clone();
+                        cfg.run.seed = seed;
+                        self.session.load(cfg, "")
+                    } else {
+                        self.session.load_preset(&name, seed)
+                    };
+                    match result {
+                        Ok(()) => self.after_restart(),
+                        Err(e) => self.status = e.to_string(),
+                    }
+                }
+                Err(e) => self.status = e,
+            }
+        }
+    }
+
+    fn side(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Field");
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.view.sonar, "sonar rays");
+            ui.checkbox(&mut self.view.danger, "D_c");
+            ui.checkbox(&mut self.view.trails, "trails");
+            ui.checkbox(&mut self.view.areas, "areas");
+        });
+        ui.label("wheel: zoom · drag: pan · double-click: fit · click an agent to inspect");
+        ui.separator();
+        ui.heading("Parameters");
+        params::panel(ui, &mut self.session, &mut self.status);
+        ui.separator();
+        ui.heading("Export");
+        ui.horizontal(|ui| {
+            ui.label("folder");
+            ui.text_edit_singleline(&mut self.export_dir);
+        });
+        ui.horizontal_wrapped(|ui| {
+            let dir = PathBuf::from(&self.export_dir);
+            if ui.button("config + events").clicked() {
+                self.status = match export::config_and_events(&self.session, &dir) {
+                    Ok(p) => format!("wrote {} and {}", p[0].display(), p[1].display()),
+                    Err(e) => e.to_string(),
+                };
+            }
+            if ui.button("time series CSV").clicked() {
+                self.status = match export::timeseries(&self.session, &dir) {
+                    Ok(p) => format!("wrote {}", p.display()),
+                    Err(e) => e.to_string(),
+                };
+            }
+            if ui.button("screenshot PNG").clicked() {
+                self.shot_path =
+                    Some(dir.join(format!("screenshot-{:06}.png", self.session.step_count())));
+                ui.ctx()
+                    .send_viewport_cmd(
+                        egui::ViewportCommand::Screenshot(egui::UserData::default()),
+                    );
+            }
+        });
+    }
+
+    fn restart(&mut self, new_seed: bool) {
+        match self.session.restart(new_seed) {
+            Ok(()) => self.after_restart(),
+            Err(e) => self.status = e.to_string(),
+        }
+    }
+
+    fn after_restart(&mut self) {
+        self.view.reset();
+        self.selected = None;
+        self.seed_text = self.session.world().config().run.seed.to_string();
+        self.status.clear();
+    }
+
+    /// Requests the autopilot's screenshot and saves any that arrived.
+    fn screenshots(&mut self, ctx: &egui::Context) {
+        if let Some(path) = &self.autopilot.screenshot
+            && self.frames == self.autopilot.frames.max(1)
+        {
+            self.shot_path = Some(path.clone());
+            ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::UserData::default()));
+        }
+        let images: Vec<_> = ctx.input(|i| {
+            i.raw
+                .events
+                .iter()
+                .filter_map(|e| match e {
+                    egui::Event::Screenshot { image, .. } => Some(image.clone()),
+                    _ => None,
+                })
+                .collect()
+        });
+        for image in images {
+            let Some(path) = self.shot_path.take() else {
+                continue;
+            };
+            self.status = match export::png(&image, &path) {
+                Ok(()) => format!("wrote {}", path.display()),
+                Err(e) => e.to_string(),
+            };
+            if self.autopilot.screenshot.is_some() {
+                self.done = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
+}
+
+/// A seed typed into the seed field.
+pub fn parse_seed(text: &str) -> Result<u64, String> {
+    text.trim()
+        .parse::<u64>()
+        .ok()
+        .filter(|&s| s <= i64::MAX as u64)
+        .ok_or_else(|| {
+            format!(
+                "invalid value for `seed`: {text:?} (allowed: a whole number from 0 to {})",
+                i64::MAX
+            )
+        })
+}
+
+impl eframe::App for MarsimApp {
+    fn update(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        self.ui(ctx);
+    }
+}

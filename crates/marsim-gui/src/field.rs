@@ -1,0 +1,330 @@
+//! The field area (section 4.1, upper left): walls pink while unsearched
+//! and black once searched, the 3×3 areas with their non-search rates
+//! (Figure 2), food points sized by the energy left, and agents as oriented
+//! markers coloured by energy. Zoom with the wheel, pan by dragging, click
+//! an agent to inspect it.
+
+use std::collections::VecDeque;
+
+use eframe::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec2};
+use marsim_core::World;
+use marsim_core::geometry::Vec2 as V;
+
+/// The paper's colours: pink for unsearched wall, black for searched.
+pub const PINK: Color32 = Color32::from_rgb(255, 105, 180);
+pub const WALL: Color32 = Color32::BLACK;
+/// Points kept per trail.
+const TRAIL: usize = 300;
+/// Largest group whose sonar rays and D_c circles are all drawn.
+const DRAW_ALL_MAX: usize = 300;
+
+/// How the field is shown.
+pub struct FieldView {
+    /// 1 = the whole field fits.
+    pub zoom: f32,
+    /// Field point at the view's centre (None: the field's centre).
+    pub centre: Option<V>,
+    pub sonar: bool,
+    pub danger: bool,
+    pub trails: bool,
+    pub areas: bool,
+    /// Where the field was last drawn, in screen points.
+    pub last_rect: Rect,
+    trail: Vec<VecDeque<V>>,
+    last_step: u64,
+}
+
+impl Default for FieldView {
+    fn default() -> Self {
+        Self {
+            zoom: 1.0,
+            centre: None,
+            sonar: false,
+            danger: false,
+            trails: false,
+            areas: true,
+            last_rect: Rect::NOTHING,
+            trail: Vec::new(),
+            last_step: 0,
+        }
+    }
+}
+
+/// Field coordinates to screen and back.
+struct Frame {
+    origin: Pos2,
+    scale: f32,
+    centre: V,
+}
+
+impl Frame {
+    fn to_screen(&self, p: V) -> Pos2 {
+        Pos2::new(
+            self.origin.x + ((p.x - self.centre.x) as f32) * self.scale,
+            self.origin.y - ((p.y - self.centre.y) as f32) * self.scale,
+        )
+    }
+
+    fn to_field(&self, p: Pos2) -> V {
+        V::new(
+            self.centre.x + f64::from((p.x - self.origin.x) / self.scale),
+            self.centre.y - f64::from((p.y - self.origin.y) / self.scale),
+        )
+    }
+}
+
+/// Colour of an agent with `energy` of `e_max`: red when starving, green
+/// when full.
+pub fn energy_colour(energy: f64, e_max: f64) -> Color32 {
+    let t = (energy / e_max).clamp(0.0, 1.0) as f32;
+    Color32::from_rgb(
+        (220.0 * (1.0 - t) + 30.0 * t) as u8,
+        (40.0 * (1.0 - t) + 170.0 * t) as u8,
+        60,
+    )
+}
+
+impl FieldView {
+    /// Forgets the trails (after a restart).
+    pub fn reset(&mut self) {
+        self.trail.clear();
+        self.last_step = 0;
+    }
+
+    /// Adds the agents' positions to their trails (once per step shown).
+    pub fn follow(&mut self, w: &World) {
+        if !self.trails || w.step_count() == self.last_step {
+            return;
+        }
+        self.last_step = w.step_count();
+        let pos = &w.agents().pos;
+        self.trail.resize_with(pos.len(), VecDeque::new);
+        for (t, p) in self.trail.iter_mut().zip(pos) {
+            if t.len() == TRAIL {
+                t.pop_front();
+            }
+            t.push_back(*p);
+        }
+    }
+
+    /// Draws the field into the rest of `ui`; returns the agent clicked.
+    pub fn show(&mut self, ui: &mut egui::Ui, w: &World, selected: Option<usize>) -> Option<usize> {
+        let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
+        let rect = resp.rect;
+        self.last_rect = rect;
+        painter.rect_filled(rect, 0.0, Color32::from_gray(250));
+        let (fw, fh) = (w.arena().width(), w.arena().height());
+        let fit = (rect.width() / fw as f32).min(rect.height() / fh as f32) * 0.96;
+        let centre = self.centre.unwrap_or(V::new(fw / 2.0, fh / 2.0));
+        let mut frame = Frame {
+            origin: rect.center(),
+            scale: fit * self.zoom,
+            centre,
+        };
+        if resp.hovered() {
+            let scroll = ui.input(|i| i.raw_scroll_delta.y + 120.0 * (i.zoom_delta() - 1.0));
+            if scroll != 0.0 {
+                let at = ui
+                    .input(|i| i.pointer.hover_pos())
+                    .map(|p| frame.to_field(p));
+                let z = (self.zoom * (1.0 + scroll * 0.002)).clamp(0.2, 500.0);
+                if let Some(at) = at {
+                    // Keep the point under the pointer still.
+                    let k = f64::from(self.zoom / z);
+                    self.centre = Some(at + (centre - at) * k);
+                }
+                self.zoom = z;
+            }
+        }
+        if resp.dragged() {
+            let d = resp.drag_delta();
+            let c = self.centre.unwrap_or(centre);
+            self.centre =
+                Some(c + V::new(-f64::from(d.x / frame.scale), f64::from(d.y / frame.scale)));
+        }
+        if resp.double_clicked() {
+            self.zoom = 1.0;
+            self.centre = None;
+        }
+        frame.centre = self.centre.unwrap_or(centre);
+        frame.scale = fit * self.zoom;
+        let painter = painter.with_clip_rect(rect);
+        if self.areas {
+            self.draw_areas(&painter, &frame, w);
+        }
+        draw_walls(&painter, &frame, w);
+        self.draw_food(&painter, &frame, w);
+        self.draw_agents(&painter, &frame, w, selected);
+        let clicked = resp
+            .clicked()
+            .then(|| resp.interact_pointer_pos())
+            .flatten();
+        clicked.and_then(|p| pick(w, frame.to_field(p), 6.0 / f64::from(frame.scale)))
+    }
+
+    fn draw_areas(&self, painter: &egui::Painter, f: &Frame, w: &World) {
+        let map = w.map();
+        let (nx, ny) = map.areas();
+        let (aw, ah) = (
+            w.arena().width() / nx as f64,
+            w.arena().height() / ny as f64,
+        );
+        let grid = Stroke::new(1.0, Color32::from_gray(200));
+        for i in 1..nx {
+            let x = aw * i as f64;
+            painter.line_segment(
+                [
+                    f.to_screen(V::new(x, 0.0)),
+                    f.to_screen(V::new(x, ah * ny as f64)),
+                ],
+                grid,
+            );
+        }
+        for j in 1..ny {
+            let y = ah * j as f64;
+            painter.line_segment(
+                [
+                    f.to_screen(V::new(0.0, y)),
+                    f.to_screen(V::new(aw * nx as f64, y)),
+                ],
+                grid,
+            );
+        }
+        for a in 0..nx * ny {
+            let corner = V::new(aw * (a % nx) as f64, ah * (a / nx + 1) as f64);
+            painter.text(
+                f.to_screen(corner) + Vec2::new(4.0, 3.0),
+                Align2::LEFT_TOP,
+                format!("{:.2}", map.area_rate(a)),
+                FontId::proportional(13.0),
+                Color32::from_gray(120),
+            );
+        }
+    }
+
+    fn draw_food(&self, painter: &egui::Painter, f: &Frame, w: &World) {
+        let full = w.config().food.energy.max(1e-9);
+        for p in w.food().points() {
+            let r = (w.config().food.radius * (p.energy / full).clamp(0.05, 1.0).sqrt()).max(0.3);
+            painter.circle_filled(
+                f.to_screen(p.pos),
+                (r as f32 * f.scale).max(2.0),
+                Color32::from_rgb(255, 165, 0),
+            );
+        }
+    }
+
+    fn draw_agents(&self, painter: &egui::Painter, f: &Frame, w: &World, selected: Option<usize>) {
+        let a = w.agents();
+        let cfg = w.config();
+        let r = cfg.agents.radius as f32 * f.scale;
+        if self.trails {
+            for t in &self.trail {
+                let pts: Vec<Pos2> = t.iter().map(|p| f.to_screen(*p)).collect();
+                painter.add(egui::Shape::line(
+                    pts,
+                    Stroke::new(1.0, Color32::from_rgb(150, 170, 230)),
+                ));
+            }
+        }
+        let all = a.len() <= DRAW_ALL_MAX;
+        for i in 0..a.len() {
+            let show = all || selected == Some(i);
+            let c = f.to_screen(a.pos[i]);
+            if self.danger && show {
+                painter.circle_stroke(
+                    c,
+                    cfg.collision.danger_radius as f32 * f.scale,
+                    Stroke::new(1.0, Color32::from_rgb(230, 150, 150)),
+                );
+            }
+            if self.sonar && show {
+                self.draw_sonar(painter, f, w, i);
+            }
+            let h = a.heading[i];
+            let (s, co) = (h.sin() as f32, h.cos() as f32);
+            let fwd = Vec2::new(co, -s);
+            let side = Vec2::new(s, co);
+            let size = r.max(3.0);
+            let tri = vec![
+                c + fwd * size * 1.6,
+                c - fwd * size + side * size,
+                c - fwd * size - side * size,
+            ];
+            let stroke = if selected == Some(i) {
+                Stroke::new(2.0, Color32::from_rgb(20, 60, 220))
+            } else {
+                Stroke::new(0.5, Color32::BLACK)
+            };
+            painter.add(egui::Shape::convex_polygon(
+                tri,
+                energy_colour(a.energy[i], cfg.energy.e_max),
+                stroke,
+            ));
+        }
+    }
+
+    fn draw_sonar(&self, painter: &egui::Painter, f: &Frame, w: &World, i: usize) {
+        let Some(p) = w.perceptions().get(i) else {
+            return;
+        };
+        let a = w.agents();
+        let cfg = w.config();
+        let offsets = marsim_core::sonar::sonar_offsets(cfg.sonar.spacing_deg);
+        for (k, o) in offsets.iter().enumerate() {
+            let dir = marsim_core::geometry::unit(a.heading[i] + o.angle);
+            let from = a.pos[i] + dir * cfg.agents.radius;
+            let to = from + dir * p.scan.dist[k];
+            let hit = p.scan.dist[k] < cfg.sonar.range;
+            let col = if hit {
+                Color32::from_rgb(0, 150, 200)
+            } else {
+                Color32::from_rgba_unmultiplied(0, 150, 200, 60)
+            };
+            painter.line_segment([f.to_screen(from), f.to_screen(to)], Stroke::new(1.0, col));
+        }
+    }
+}
+
+/// Walls piece by piece, each piece pink or black by its search point.
+fn draw_walls(painter: &egui::Painter, f: &Frame, w: &World) {
+    let map = w.map();
+    let searched = map.searched();
+    let width = (0.35 * f.scale).clamp(1.5, 4.0);
+    for (s, seg) in w.arena().segments().iter().enumerate() {
+        let range = map.segment_points(s as u32);
+        let n = range.len().max(1);
+        for (k, j) in range.enumerate() {
+            let t0 = k as f64 / n as f64;
+            let t1 = (k + 1) as f64 / n as f64;
+            let a = seg.a + (seg.b - seg.a) * t0;
+            let b = seg.a + (seg.b - seg.a) * t1;
+            let col = if searched[j] { WALL } else { PINK };
+            painter.line_segment([f.to_screen(a), f.to_screen(b)], Stroke::new(width, col));
+        }
+    }
+}
+
+/// The agent nearest `p` within `tol` field units.
+pub fn pick(w: &World, p: V, tol: f64) -> Option<usize> {
+    let a = w.agents();
+    let reach = tol + w.config().agents.radius;
+    (0..a.len())
+        .map(|i| (i, a.pos[i].distance(p)))
+        .filter(|&(_, d)| d <= reach)
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(i, _)| i)
+}
+
+/// Where agent `i` is drawn, for tests that click it.
+pub fn agent_screen_pos(w: &World, i: usize, view: &FieldView) -> Pos2 {
+    let field_rect = view.last_rect;
+    let (fw, fh) = (w.arena().width(), w.arena().height());
+    let fit = (field_rect.width() / fw as f32).min(field_rect.height() / fh as f32) * 0.96;
+    let frame = Frame {
+        origin: field_rect.center(),
+        scale: fit * view.zoom,
+        centre: view.centre.unwrap_or(V::new(fw / 2.0, fh / 2.0)),
+    };
+    frame.to_screen(w.agents().pos[i])
+}

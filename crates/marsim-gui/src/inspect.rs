@@ -1,0 +1,104 @@
+//! The agent inspector: what one agent sensed and decided in the last step
+//! (its eight sonar readings, the four steering angles of eq (2), the fuzzy
+//! rules that fired for ΔS_col), its gains, and its energy and fitness
+//! history with the agent it was last copied from.
+
+use eframe::egui;
+use egui_plot::{Legend, Line, Plot, PlotPoints};
+use marsim_core::sonar::Echo;
+
+use crate::session::Session;
+
+/// Text lines describing agent `i`, shared by the window and the tests.
+pub fn describe(s: &Session, i: usize) -> Vec<String> {
+    let w = s.world();
+    let a = w.agents();
+    let mut out = vec![
+        format!(
+            "energy {:.2}   fitness {:.2}   G_fp {:.3}   G_col {:.3}",
+            a.energy[i], a.fitness[i], a.g_fp[i], a.g_col[i]
+        ),
+        format!(
+            "deaths {}   copied from {}",
+            a.deaths[i],
+            a.parent[i].map_or("no one".to_string(), |p| format!("agent {p}"))
+        ),
+    ];
+    let Some(p) = w.perceptions().get(i) else {
+        out.push("no step taken yet".into());
+        return out;
+    };
+    let sonars: Vec<String> = (0..p.scan.dist.len())
+        .map(|k| {
+            let what = match p.scan.echo[k] {
+                Echo::Nothing => "-".to_string(),
+                Echo::Wall { .. } => "wall".to_string(),
+                Echo::Agent(j) => format!("agent {j}"),
+            };
+            format!("{k}: {:.2} ({what})", p.scan.dist[k])
+        })
+        .collect();
+    out.push(format!("sonars (0 = leftmost): {}", sonars.join(", ")));
+    let deg = |r: f64| r.to_degrees();
+    out.push(format!(
+        "ΔS_fp {:+.1}°   ΔS_col {:+.1}°   ΔS_wall {:+.1}°   ΔS_sp {:+.1}°   θ {:.1}°",
+        deg(p.angles.fp),
+        deg(p.angles.col),
+        deg(p.angles.wall),
+        deg(p.angles.sp),
+        deg(p.theta)
+    ));
+    let fired: Vec<String> = p
+        .fuzzy
+        .fired
+        .iter()
+        .filter(|f| f.2 > 0.0)
+        .map(|(d, dir, strength)| {
+            format!("distance term {d} × direction term {dir}: {strength:.2}")
+        })
+        .collect();
+    out.push(if fired.is_empty() {
+        "fuzzy rules: none fired (no neighbour in range)".into()
+    } else {
+        format!("fuzzy rules fired: {}", fired.join("; "))
+    });
+    out
+}
+
+/// The inspector window for agent `i`; `open` turns false when closed.
+pub fn window(ctx: &egui::Context, s: &Session, i: usize, open: &mut bool) {
+    egui::Window::new(format!("Agent {i}"))
+        .open(open)
+        .default_width(460.0)
+        .show(ctx, |ui| {
+            for line in describe(s, i) {
+                ui.label(line);
+            }
+            let t = &s.traces;
+            if t.per_agent() {
+                Plot::new(("agent history", i))
+                    .height(150.0)
+                    .legend(Legend::default())
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        p.line(Line::new(
+                            "energy",
+                            PlotPoints::from(t.series(&t.energy, i)),
+                        ));
+                        p.line(Line::new(
+                            "fitness",
+                            PlotPoints::from(t.series(&t.fitness, i)),
+                        ));
+                    });
+            } else {
+                let w = s.world();
+                let recent: Vec<String> = w
+                    .agents()
+                    .history
+                    .records(i)
+                    .map(|(e, p)| format!("{e:.1}/{p:+.2}"))
+                    .collect();
+                ui.label(format!("last steps (energy/payoff): {}", recent.join(" ")));
+            }
+        });
+}

@@ -1,0 +1,83 @@
+//! Opening the window: eframe with the glow (OpenGL) renderer, which runs
+//! on Mesa's software GL where there is no GPU.
+
+use std::sync::{Arc, Mutex};
+
+use eframe::egui;
+use marsim_core::Config;
+
+use crate::app::{Autopilot, MarsimApp};
+
+/// What an unattended run measured.
+#[derive(Clone, Debug, Default)]
+pub struct Report {
+    pub frames: u32,
+    pub mean_fps: f64,
+    pub steps: u64,
+    pub agents: usize,
+    /// Whether the autopilot's screenshot was written.
+    pub saved: bool,
+}
+
+/// Why the window could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum GuiError {
+    #[error(transparent)]
+    Config(#[from] marsim_core::ConfigError),
+    #[error("the window could not open: {0}")]
+    Window(String),
+    #[error("the window closed before the screenshot was saved")]
+    NoScreenshot,
+}
+
+/// Opens the window on `cfg` and returns when it closes.
+pub fn run(cfg: Config, preset: &str, autopilot: Autopilot) -> Result<Report, GuiError> {
+    let wants_shot = autopilot.screenshot.is_some();
+    let app = MarsimApp::new(cfg, preset, autopilot)?;
+    let report = Arc::new(Mutex::new(Report::default()));
+    let shared = Arc::clone(&report);
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1400.0, 900.0])
+            .with_title("marsim — Maeda (1999) multi-agent robot simulator"),
+        renderer: eframe::Renderer::Glow,
+        vsync: false,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "marsim",
+        options,
+        Box::new(move |cc| {
+            cc.egui_ctx.set_visuals(egui::Visuals::light());
+            Ok(Box::new(Reporting {
+                app,
+                report: shared,
+            }))
+        }),
+    )
+    .map_err(|e| GuiError::Window(e.to_string()))?;
+    let report = report.lock().map(|r| r.clone()).unwrap_or_default();
+    if wants_shot && !report.saved {
+        return Err(GuiError::NoScreenshot);
+    }
+    Ok(report)
+}
+
+/// The app, copying its measurements out after every frame.
+struct Reporting {
+    app: MarsimApp,
+    report: Arc<Mutex<Report>>,
+}
+
+impl eframe::App for Reporting {
+    fn update(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        self.app.ui(ctx);
+        if let Ok(mut r) = self.report.lock() {
+            r.frames = self.app.frames;
+            r.mean_fps = self.app.mean_fps();
+            r.steps = self.app.session.step_count();
+            r.agents = self.app.session.world().agents().len();
+            r.saved = self.app.done;
+        }
+    }
+}

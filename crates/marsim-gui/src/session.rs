@@ -1,0 +1,217 @@
+//! The simulation behind the window (section 4.1's Start, End, Pause and
+//! Restart): the world, its history for the graphs, and every live change
+//! stamped for replay. No drawing here, and no random numbers: the window
+//! only reads the model, so it follows `marsim run` step for step.
+
+use std::time::{Duration, Instant};
+
+use marsim_core::config::preset;
+use marsim_core::live::{Change, Changes, is_live};
+use marsim_core::rng::derive_seed;
+use marsim_core::{Config, ConfigError, StepStats, World};
+
+use crate::traces::Traces;
+
+/// Whether the simulation advances by itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunState {
+    /// Not yet started, or paused: only Step advances it.
+    Paused,
+    /// Advancing every frame.
+    Running,
+    /// Ended by End (or by reaching `run.steps`): Restart to go on.
+    Ended,
+}
+
+/// How many steps one frame may take.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Speed {
+    /// At most this many steps per frame.
+    PerFrame(u32),
+    /// As many as fit in the frame's time budget.
+    Fastest,
+}
+
+/// Time one frame may spend stepping, so the window stays responsive.
+pub const FRAME_BUDGET: Duration = Duration::from_millis(14);
+
+/// A simulation and what the window shows of it.
+pub struct Session {
+    /// The preset the configuration came from ("" for a file).
+    pub preset: String,
+    /// The configuration the next Restart uses (restart-only edits land here).
+    pub pending: Config,
+    world: World,
+    /// Every step's statistics, as `timeseries.csv` has them.
+    pub history: Vec<StepStats>,
+    /// Per-agent energy and fitness over time, thinned for plotting.
+    pub traces: Traces,
+    /// Live changes of this run, in order.
+    pub changes: Changes,
+    pub state: RunState,
+    pub speed: Speed,
+    restarts: u64,
+}
+
+impl Session {
+    /// A paused session of `cfg` (validated).
+    pub fn new(cfg: Config, preset: &str) -> Result<Self, ConfigError> {
+        let world = World::new(cfg.clone())?;
+        let traces = Traces::new(world.agents().len());
+        Ok(Self {
+            preset: preset.to_string(),
+            pending: cfg,
+            world,
+            history: Vec::new(),
+            traces,
+            changes: Changes::default(),
+            state: RunState::Paused,
+            speed: Speed::PerFrame(1),
+            restarts: 0,
+        })
+    }
+
+    /// The world as of the last step.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Steps done.
+    pub fn step_count(&self) -> u64 {
+        self.world.step_count()
+    }
+
+    /// Start (or resume).
+    pub fn start(&mut self) {
+        if self.state != RunState::Ended {
+            self.state = RunState::Running;
+        }
+    }
+
+    /// Pause.
+    pub fn pause(&mut self) {
+        if self.state == RunState::Running {
+            self.state = RunState::Paused;
+        }
+    }
+
+    /// End the run: stepping stops until Restart.
+    pub fn end(&mut self) {
+        self.state = RunState::Ended;
+    }
+
+    /// One step, whatever the state but Ended.
+    pub fn step_once(&mut self) {
+        if self.state != RunState::Ended {
+            self.advance_one();
+        }
+    }
+
+    fn advance_one(&mut self) {
+        let s = self.world.step();
+        self.traces.record(&self.world);
+        self.history.push(s);
+        if self.step_count() >= self.world.config().run.steps {
+            self.state = RunState::Ended;
+        }
+    }
+
+    /// The frame's stepping: while running, up to the speed's steps within
+    /// `budget` (always at least one). Returns the steps taken.
+    pub fn advance(&mut self, budget: Duration) -> u32 {
+        if self.state != RunState::Running {
+            return 0;
+        }
+        let start = Instant::now();
+        let most = match self.speed {
+            Speed::PerFrame(n) => n.max(1),
+            Speed::Fastest => u32::MAX,
+        };
+        let mut done = 0;
+        while done < most && self.state == RunState::Running {
+            self.advance_one();
+            done += 1;
+            if start.elapsed() >= budget {
+                break;
+            }
+        }
+        done
+    }
+
+    /// Restarts from `pending` with the same seed, or with a new one derived
+    /// from (current seed, number of restarts): never from a clock or a
+    /// thread RNG, so a session can be written down and repeated.
+    pub fn restart(&mut self, new_seed: bool) -> Result<(), ConfigError> {
+        let mut cfg = self.pending.clone();
+        if new_seed {
+            self.restarts += 1;
+            cfg.run.seed = derive_seed(cfg.run.seed, self.restarts);
+        }
+        self.load(cfg, &self.preset.clone())
+    }
+
+    /// Replaces the run with a fresh one of `cfg`, paused.
+    pub fn load(&mut self, cfg: Config, preset: &str) -> Result<(), ConfigError> {
+        let world = World::new(cfg.clone())?;
+        self.traces = Traces::new(world.agents().len());
+        self.world = world;
+        self.pending = cfg;
+        self.preset = preset.to_string();
+        self.history.clear();
+        self.changes = Changes::default();
+        self.state = RunState::Paused;
+        Ok(())
+    }
+
+    /// Loads preset `name` with the seed `seed`.
+    pub fn load_preset(&mut self, name: &str, seed: u64) -> Result<(), ConfigError> {
+        let mut cfg = preset(name)?;
+        cfg.run.seed = seed;
+        cfg.run.steps = self.pending.run.steps;
+        self.load(cfg, name)
+    }
+
+    /// Changes `key` to `value`: at once and stamped if it is live, on the
+    /// next Restart if not. Returns whether it took effect now.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<bool, ConfigError> {
+        let mut next = self.pending.clone();
+        next.set(key, value)?;
+        next.validate()?;
+        if !is_live(key) {
+            self.pending = next;
+            return Ok(false);
+        }
+        let old = self.world.set_live(key, value)?;
+        self.pending.set(key, value)?;
+        let step = self.step_count();
+        match self.changes.change.last_mut() {
+            // A slider dragged within one step: one change, first old, last new.
+            Some(c) if c.step == step && c.key == key => c.new = value.to_string(),
+            _ => self.changes.change.push(Change {
+                step,
+                key: key.to_string(),
+                old,
+                new: value.to_string(),
+            }),
+        }
+        Ok(true)
+    }
+
+    /// The configuration the run started from: its live keys as they were
+    /// before the first change (what `marsim run --config` must be given
+    /// with the events to repeat this run).
+    pub fn initial_config(&self) -> Result<Config, ConfigError> {
+        let mut cfg = self.world.config().clone();
+        for c in self.changes.change.iter().rev() {
+            cfg.set(&c.key, &c.old)?;
+        }
+        // Restart-only edits wait in `pending`; the running world has none.
+        Ok(cfg)
+    }
+
+    /// Whether edits wait for a restart (live changes reach both the world
+    /// and `pending`, so any difference is a restart-only edit).
+    pub fn restart_needed(&self) -> bool {
+        &self.pending != self.world.config()
+    }
+}

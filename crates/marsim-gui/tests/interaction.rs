@@ -1,0 +1,212 @@
+//! The window driven headless with egui_kittest: buttons, sliders and
+//! clicks, and what the simulation does in response.
+
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use marsim_core::World;
+use marsim_core::config::preset;
+use marsim_core::live::Changes;
+use marsim_gui::{Autopilot, MarsimApp, RunState, agent_screen_pos};
+
+fn harness() -> Harness<'static, MarsimApp> {
+    let app = MarsimApp::new(preset("2").unwrap(), "2", Autopilot::default()).unwrap();
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .build_state(|ctx, app: &mut MarsimApp| app.ui(ctx), app);
+    h.run_steps(2);
+    h
+}
+
+fn click(h: &mut Harness<'static, MarsimApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.run_steps(1);
+}
+
+/// The digest of a headless world of `cfg` after `steps` steps with
+/// `changes` replayed, as `marsim run --events` does.
+fn headless(cfg: marsim_core::Config, steps: u64, changes: &Changes) -> String {
+    let mut w = World::new(cfg).unwrap();
+    for _ in 0..steps {
+        for c in changes.due(w.step_count()) {
+            w.set_live(&c.key, &c.new).unwrap();
+        }
+        w.step();
+    }
+    w.digest()
+}
+
+#[test]
+fn start_pause_step_and_restart_drive_the_simulation() {
+    let mut h = harness();
+    assert_eq!(
+        h.state().session.step_count(),
+        0,
+        "a new window waits for Start"
+    );
+    click(&mut h, "Start");
+    h.run_steps(10);
+    let s = &h.state().session;
+    assert_eq!(s.state, RunState::Running);
+    let running = s.step_count();
+    assert!(
+        running >= 10,
+        "one step per frame at the default speed: {running}"
+    );
+    click(&mut h, "Pause");
+    let paused = h.state().session.step_count();
+    h.run_steps(5);
+    assert_eq!(
+        h.state().session.step_count(),
+        paused,
+        "paused means no steps"
+    );
+    click(&mut h, "Step");
+    assert_eq!(h.state().session.step_count(), paused + 1);
+    // The window followed the headless trajectory exactly.
+    let digest = h.state().session.world().digest();
+    assert_eq!(
+        digest,
+        headless(preset("2").unwrap(), paused + 1, &Changes::default())
+    );
+    click(&mut h, "Restart");
+    assert_eq!(h.state().session.step_count(), 0);
+    assert_eq!(h.state().session.world().config().run.seed, 1, "same seed");
+    assert_eq!(
+        h.state().session.world().digest(),
+        headless(preset("2").unwrap(), 0, &Changes::default())
+    );
+    click(&mut h, "Restart (new seed)");
+    let seed = h.state().session.world().config().run.seed;
+    assert_ne!(seed, 1);
+    click(&mut h, "End");
+    click(&mut h, "Start");
+    assert_eq!(
+        h.state().session.state,
+        RunState::Ended,
+        "an ended run needs Restart"
+    );
+}
+
+#[test]
+fn a_slider_changes_the_running_model_and_the_change_replays_headless() {
+    let mut h = harness();
+    click(&mut h, "Start");
+    h.run_steps(20);
+    click(&mut h, "Pause");
+    let before = h.state().session.world().config().steering.g_sp;
+    let slider = h.get_by_role_and_label(egui::accesskit::Role::Slider, "G_sp map search gain");
+    slider.focus();
+    h.run_steps(1);
+    for _ in 0..3 {
+        h.key_press(egui::Key::ArrowRight);
+        h.run_steps(1);
+    }
+    let s = &h.state().session;
+    let after = s.world().config().steering.g_sp;
+    assert!(after > before, "G_sp moved from {before} to {after}");
+    assert_eq!(
+        s.changes.change.len(),
+        1,
+        "one stamped change per key and step"
+    );
+    let c = &s.changes.change[0];
+    assert_eq!((c.key.as_str(), c.step), ("steering.g_sp", s.step_count()));
+    assert_eq!(c.old.parse::<f64>().unwrap(), before);
+    assert_eq!(c.new.parse::<f64>().unwrap(), after);
+    click(&mut h, "Start");
+    h.run_steps(15);
+    click(&mut h, "Pause");
+    let s = &h.state().session;
+    let steps = s.step_count();
+    let text = s.changes.to_toml().unwrap();
+    let replayed = headless(
+        s.initial_config().unwrap(),
+        steps,
+        &Changes::from_toml(&text).unwrap(),
+    );
+    assert_eq!(
+        s.world().digest(),
+        replayed,
+        "the session replays to the bit"
+    );
+    assert_ne!(
+        replayed,
+        headless(preset("2").unwrap(), steps, &Changes::default())
+    );
+}
+
+#[test]
+fn a_restart_only_parameter_waits_for_restart() {
+    let mut h = harness();
+    {
+        let s = &mut h.state_mut().session;
+        assert!(!s.set("agents.count", "12").unwrap(), "not live");
+        assert!(
+            s.set("learning.e_low", "2.0").is_err(),
+            "out of range is refused"
+        );
+    }
+    h.run_steps(1);
+    assert!(h.query_by_label("edits wait for Restart").is_some());
+    assert_eq!(h.state().session.world().agents().len(), 20);
+    click(&mut h, "Restart");
+    assert_eq!(h.state().session.world().agents().len(), 12);
+    assert!(h.query_by_label("edits wait for Restart").is_none());
+}
+
+#[test]
+fn clicking_an_agent_opens_its_inspector() {
+    let mut h = harness();
+    click(&mut h, "Step");
+    click(&mut h, "Step");
+    let target = 7;
+    let pos = agent_screen_pos(h.state().session.world(), target, &h.state().view);
+    h.input_mut().events.push(egui::Event::PointerMoved(pos));
+    h.run_steps(1);
+    for pressed in [true, false] {
+        h.input_mut().events.push(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+    assert_eq!(h.state().selected, Some(target));
+    assert!(
+        h.query_by_label("Agent 7").is_some(),
+        "the inspector window is open"
+    );
+    let lines = marsim_gui::describe(&h.state().session, target);
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("sonars (0 = leftmost): 0: ")),
+        "{lines:?}"
+    );
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("ΔS_fp") && l.contains("ΔS_wall")),
+        "{lines:?}"
+    );
+    assert!(
+        lines.iter().any(|l| l.starts_with("fuzzy rules")),
+        "{lines:?}"
+    );
+}
+
+#[test]
+fn a_bad_seed_is_refused_with_the_allowed_range() {
+    assert!(marsim_gui::parse_seed("12").is_ok());
+    let e = marsim_gui::parse_seed("-3").unwrap_err();
+    assert!(
+        e.contains("seed") && e.contains("9223372036854775807"),
+        "{e}"
+    );
+    assert!(marsim_gui::parse_seed("9223372036854775808").is_err());
+}
