@@ -178,6 +178,7 @@ where
         .configure_mesh()
         .x_desc("step (generation)")
         .y_desc(ylabel)
+        .x_label_formatter(&|x| format!("{x:.0}"))
         .label_style((FONT, 14))
         .draw()
         .map_err(err)?;
@@ -237,6 +238,8 @@ where
         chart
             .configure_mesh()
             .disable_mesh()
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
             .label_style((FONT, 12))
             .draw()
             .map_err(err)?;
