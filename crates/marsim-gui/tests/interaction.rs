@@ -210,3 +210,46 @@ fn a_bad_seed_is_refused_with_the_allowed_range() {
     );
     assert!(marsim_gui::parse_seed("9223372036854775808").is_err());
 }
+
+#[test]
+fn exports_load_back_and_match_the_headless_run() {
+    let mut h = harness();
+    click(&mut h, "Start");
+    h.run_steps(12);
+    h.state_mut().session.set("energy.g_p", "0.01").unwrap();
+    h.run_steps(6);
+    click(&mut h, "Pause");
+    let s = &h.state().session;
+    let steps = s.step_count();
+    // The time series has every step, as `marsim run` writes it.
+    let csv = marsim_gui::timeseries_csv(s);
+    let mut w = World::new(preset("2").unwrap()).unwrap();
+    let mut expected = marsim_core::STEP_COLUMNS.join(",") + "\n";
+    for _ in 0..steps {
+        for c in s.changes.due(w.step_count()) {
+            w.set_live(&c.key, &c.new).unwrap();
+        }
+        expected.push_str(&w.step().csv());
+        expected.push('\n');
+    }
+    assert_eq!(csv, expected);
+    // config.toml + events.toml repeat the session.
+    let dir = tempfile::tempdir().unwrap();
+    marsim_gui::config_and_events(s, dir.path()).unwrap();
+    let cfg = marsim_core::Config::from_toml(
+        &std::fs::read_to_string(dir.path().join("config.toml")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        cfg.energy.g_p,
+        preset("2").unwrap().energy.g_p,
+        "the config the run started from"
+    );
+    let events =
+        Changes::from_toml(&std::fs::read_to_string(dir.path().join("events.toml")).unwrap())
+            .unwrap();
+    assert_eq!(events.change.len(), 1);
+    assert_eq!(headless(cfg, steps, &events), s.world().digest());
+    let leftovers = std::fs::read_dir(dir.path()).unwrap().count();
+    assert_eq!(leftovers, 2, "no temporary files left");
+}
