@@ -1,11 +1,12 @@
-//! Records the git commit being built (when there is one) for sweep manifests.
+//! Records the git commit being built (when there is one, `-dirty` with
+//! uncommitted changes) for sweep manifests and the reproduction report.
 
 use std::path::Path;
 use std::process::Command;
 
 fn main() {
     let commit = Command::new("git")
-        .args(["rev-parse", "HEAD"])
+        .args(["describe", "--always", "--dirty", "--abbrev=40"])
         .output()
         .ok()
         .filter(|o| o.status.success())

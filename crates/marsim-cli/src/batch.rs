@@ -15,33 +15,35 @@ use crate::summary::Outcome;
 /// Most worker threads.
 pub const MAX_THREADS: usize = 1024;
 
-/// What one run leaves: its outcome, the recorded steps and its digest.
+/// What one run leaves: its outcome and its digest.
 pub struct RunResult {
     pub outcome: Outcome,
-    /// The statistics of every `record_every`-th step.
-    pub rows: Vec<StepStats>,
     pub digest: String,
     pub wall_time_s: f64,
 }
 
-/// Runs `cfg` to its end, keeping every `record_every`-th step's statistics;
-/// `last` sees the final world (e.g. to draw it).
-pub fn run_one(cfg: &Config, record_every: u64, last: impl FnOnce(&World)) -> Result<RunResult> {
+/// Runs `cfg` to its end, handing every `record_every`-th step's statistics
+/// to `row` as it goes (so nothing grows with the run's length); `last`
+/// sees the final world (e.g. to draw it).
+pub fn run_one(
+    cfg: &Config,
+    record_every: u64,
+    mut row: impl FnMut(&StepStats) -> Result<()>,
+    last: impl FnOnce(&World),
+) -> Result<RunResult> {
     let start = Instant::now();
     let mut world = World::new(cfg.clone())?;
     let mut outcome = Outcome::default();
-    let mut rows = Vec::with_capacity((cfg.run.steps / record_every.max(1)) as usize);
     for _ in 0..cfg.run.steps {
         let s = world.step();
         outcome.update(&s);
         if s.step % record_every.max(1) == 0 {
-            rows.push(s);
+            row(&s)?;
         }
     }
     last(&world);
     Ok(RunResult {
         outcome,
-        rows,
         digest: world.digest(),
         wall_time_s: start.elapsed().as_secs_f64(),
     })

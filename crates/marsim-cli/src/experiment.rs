@@ -35,6 +35,8 @@ use crate::error::input;
 pub const MAX_RUNS: usize = 1_000_000;
 /// Most recorded rows (runs × steps / record_every) one sweep may write.
 const MAX_ROWS: f64 = 1e9;
+/// Most recorded rows one run may write (its rows are kept until it ends).
+const MAX_RUN_ROWS: f64 = 1e7;
 /// Largest experiment file read, in bytes.
 const MAX_FILE_BYTES: u64 = 1 << 20;
 
@@ -132,9 +134,13 @@ impl Experiment {
         let de = toml::Deserializer::new(text);
         let f: File = serde_path_to_error::deserialize(de).map_err(|e| {
             let msg = e.inner().to_string();
+            let path = e.path().to_string();
+            let allowed = match path.as_str() {
+                "seeds" => " (allowed: a list of whole numbers, or { from = A, to = B })",
+                _ => "",
+            };
             input(format!(
-                "invalid experiment key `{}`: {}",
-                e.path(),
+                "invalid experiment key `{path}`: {}{allowed}",
                 msg.lines().next().unwrap_or("")
             ))
         })?;
@@ -154,7 +160,20 @@ impl Experiment {
             (Some(name), None) => preset(name)?,
             (None, None) => preset("2")?,
         };
+        if let Some(s) = f.steps
+            && !(1..=marsim_core::config::limits::STEPS).contains(&s)
+        {
+            return Err(input(format!(
+                "invalid value for `steps`: {s} (allowed: 1 to {})",
+                marsim_core::config::limits::STEPS
+            )));
+        }
         let sets = leaves(&f.set, "");
+        if let Some((k, _)) = sets.iter().find(|(k, _)| k.starts_with("run.")) {
+            return Err(input(format!(
+                "invalid experiment key `set.{k}` (allowed: not a `run.` key; give `steps` and `seeds`/`replicates` at the top of the file)"
+            )));
+        }
         let mut with_sets = base.clone();
         apply_sets(&mut with_sets, &sets)?;
         let steps = f.steps.unwrap_or(with_sets.run.steps);
@@ -165,6 +184,12 @@ impl Experiment {
             )));
         }
         let axes = axes(&f.grid)?;
+        if let Some(a) = axes.iter().find(|a| a.key.starts_with("run.")) {
+            return Err(input(format!(
+                "invalid experiment key `grid.{}` (allowed: not a `run.` key; give `steps` and `seeds`/`replicates` at the top of the file)",
+                a.key
+            )));
+        }
         if f.config.is_some() && axes.iter().any(|a| a.key == PRESET) {
             return Err(input(
                 "invalid value for `grid.preset`: a preset grid with a `config` base (allowed: a preset grid with a preset base, or no preset grid)",
@@ -186,7 +211,14 @@ impl Experiment {
                 "invalid experiment: {n} runs (allowed: at most {MAX_RUNS}; grid points × seeds)"
             )));
         }
-        let rows = n as f64 * (exp.steps / exp.record_every) as f64;
+        let per_run = (exp.steps / exp.record_every) as f64;
+        if per_run > MAX_RUN_ROWS {
+            return Err(input(format!(
+                "invalid value for `record_every`: {} (allowed: large enough that steps / record_every ≤ {MAX_RUN_ROWS:e} rows per run; here {per_run:e})",
+                exp.record_every
+            )));
+        }
+        let rows = n as f64 * per_run;
         if rows > MAX_ROWS {
             return Err(input(format!(
                 "invalid value for `record_every`: {} (allowed: large enough that runs × steps / record_every ≤ {MAX_ROWS:e}; here {rows:e})",
@@ -328,6 +360,15 @@ fn seeds(f: &File) -> Result<Vec<u64>> {
             (0..n).map(|k| derive_seed(f.master_seed, k)).collect()
         }
     };
+    if let Some(s) = seeds
+        .iter()
+        .find(|&&s| s > marsim_core::config::limits::SEED)
+    {
+        return Err(input(format!(
+            "invalid value for `seeds`: {s} (allowed: whole numbers from 0 to {})",
+            marsim_core::config::limits::SEED
+        )));
+    }
     if seeds.is_empty() || seeds.len() > MAX_RUNS {
         return Err(input(format!(
             "invalid value for `seeds`: {} seeds (allowed: 1 to {MAX_RUNS})",
@@ -434,6 +475,14 @@ steering.g_sp = [0.0, 5.0]
             ("seeds = [1]\nstepz = 3", "stepz"),
             ("seeds = [1]\nreplicates = 2", "replicates"),
             ("seeds = [1]\npreset = \"9\"", "preset"),
+            ("seeds = [1]\nsteps = 0", "`steps`"),
+            ("seeds = \"many\"", "{ from = A, to = B }"),
+            (
+                "seeds = [1]\n[grid]\n\"run.seed\" = [1, 2]",
+                "grid.run.seed",
+            ),
+            ("seeds = [1]\n[set]\n\"run.steps\" = 5", "set.run.steps"),
+            ("seeds = [1]\nsteps = 100000000", "record_every"),
         ] {
             let err = parse(text).and_then(|e| e.runs().map(|_| ()));
             let msg = format!("{:#}", err.expect_err(text));

@@ -79,6 +79,27 @@ fn the_screenshot_shows_the_field_walls_food_and_agents() {
 }
 
 #[test]
+fn a_screenshot_that_cannot_be_written_is_an_error() {
+    if !display() {
+        return;
+    }
+    let t = tempfile::tempdir().unwrap();
+    let file = t.path().join("file");
+    std::fs::write(&file, "not a directory").unwrap();
+    let shot = file.join("shot.png");
+    let o = marsim(&[
+        "gui",
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--frames",
+        "3",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("screenshot could not be saved"), "{err}");
+}
+
+#[test]
 fn bad_gui_flags_exit_2_before_any_window() {
     for (args, key) in [
         (vec!["gui", "--screenshot", "x.jpg"], "--screenshot"),
@@ -88,6 +109,7 @@ fn bad_gui_flags_exit_2_before_any_window() {
         ),
         (vec!["gui", "--preset", "7"], "preset"),
         (vec!["gui", "--set", "agents.count=0"], "agents.count"),
+        (vec!["gui", "--set", "run.steps=20000000"], "run.steps"),
     ] {
         let o = marsim(&args);
         let err = String::from_utf8_lossy(&o.stderr);

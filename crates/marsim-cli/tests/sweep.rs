@@ -292,6 +292,10 @@ fn run_replays_live_changes_from_an_events_file() {
             "change[0].step",
         ),
         ("[[change]]\nstep = 3\n", "change"),
+        (
+            "[[change]]\nstep = 3\nkey = \"energy.g_p\"\nold = \"0.5\"\nnew = \"0.01\"\n",
+            "change[0].old",
+        ),
     ] {
         fs::write(&ev, text).unwrap();
         let o = marsim(&[&base[..], &["--events", e]].concat());

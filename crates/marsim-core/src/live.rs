@@ -107,8 +107,10 @@ impl Changes {
     }
 
     /// The changes due after exactly `step` steps.
-    pub fn due(&self, step: u64) -> impl Iterator<Item = &Change> {
-        self.change.iter().filter(move |c| c.step == step)
+    pub fn due(&self, step: u64) -> &[Change] {
+        let from = self.change.partition_point(|c| c.step < step);
+        let to = self.change.partition_point(|c| c.step <= step);
+        &self.change[from..to]
     }
 }
 
@@ -160,11 +162,48 @@ mod tests {
                 new: "9.5".into(),
             }],
         };
+        assert_eq!(changes.due(30).len(), 1);
+        assert!(changes.due(29).is_empty() && changes.due(31).is_empty());
         let text = changes.to_toml().unwrap();
         let back = Changes::from_toml(&text).unwrap();
         assert_eq!(back, changes);
         assert_eq!(run(&back), run(&changes));
         assert_ne!(run(&back), run(&Changes::default()));
+    }
+
+    #[test]
+    fn every_live_reading_changes_the_run() {
+        // A live key the world ignored would be stamped and replayed for nothing.
+        let base = preset("3").unwrap();
+        let digest = |key: &str, value: &str| {
+            let mut w = World::new(base.clone()).unwrap();
+            for _ in 0..40 {
+                w.step();
+            }
+            if !key.is_empty() {
+                w.set_live(key, value).unwrap();
+            }
+            for _ in 0..200 {
+                w.step();
+            }
+            w.digest()
+        };
+        let unchanged = digest("", "");
+        for (key, value) in [
+            ("map.sp_target", "\"centre_then_nearest\""),
+            ("steering.g_sp", "2.0"),
+            ("agents.speed", "0.7"),
+            ("collision.danger_radius", "2.0"),
+            ("sonar.spacing_deg", "10.0"),
+            ("energy.loss_per_step", "0.6"),
+            ("learning.e_low", "0.3"),
+        ] {
+            assert_ne!(
+                digest(key, value),
+                unchanged,
+                "{key} = {value} had no effect"
+            );
+        }
     }
 
     #[test]

@@ -97,6 +97,11 @@ impl SearchMap {
         }
     }
 
+    /// Changes what ΔS_sp steers to inside the best area (a live change).
+    pub fn set_target_mode(&mut self, mode: SpTarget) {
+        self.target_mode = mode;
+    }
+
     /// Number of search points.
     pub fn len(&self) -> usize {
         self.points.len()

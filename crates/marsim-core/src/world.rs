@@ -115,6 +115,7 @@ impl World {
         self.rules = RuleBase::new(&cfg.collision);
         self.sonars = Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range);
         self.agent_grid = agent_grid(&cfg);
+        self.map.set_target_mode(cfg.map.sp_target);
         self.cfg = cfg;
         Ok(old)
     }

@@ -44,6 +44,8 @@ pub struct MarsimApp {
     shot_path: Option<PathBuf>,
     /// Set when the autopilot has saved its screenshot.
     pub done: bool,
+    /// Why the autopilot's screenshot could not be saved.
+    pub failure: Option<String>,
 }
 
 impl MarsimApp {
@@ -74,6 +76,7 @@ impl MarsimApp {
             last_frame: None,
             shot_path: None,
             done: false,
+            failure: None,
         })
     }
 
@@ -121,9 +124,12 @@ impl MarsimApp {
                 graphs::timeline(ui, &self.session, self.selected, ui.available_height());
             });
         egui::CentralPanel::default().show(ctx, |ui| {
-            if let Some(i) = self.view.show(ui, self.session.world(), self.selected) {
+            let s = &self.session;
+            if let Some(i) = self.view.show(ui, s.world(), &s.sensed_from, self.selected) {
                 self.selected = Some(i);
             }
+            let watch = self.selected.filter(|_| !self.session.traces.per_agent());
+            self.session.traces.watch(watch);
         });
         if let Some(i) = self.selected {
             let mut open = true;
@@ -219,28 +225,29 @@ impl MarsimApp {
         ui.label("seed");
         ui.add(egui::TextEdit::singleline(&mut self.seed_text).desired_width(90.0));
         let load = ui.button("Load").clicked();
-        if let Some(name) = chosen.or(load.then_some("")) {
-            match parse_seed(&self.seed_text) {
-                Ok(seed) => {
-                    let name = if name.is_empty() {
-                        self.session.preset.clone()
-                    } else {
-                        name.to_string()
-                    };
-                    let result = if name.is_empty() {
-                        let mut cfg = self.session.pending.clone();
-                        cfg.run.seed = seed;
-                        self.session.load(cfg, "")
-                    } else {
-                        self.session.load_preset(&name, seed)
-                    };
-                    match result {
-                        Ok(()) => self.after_restart(),
-                        Err(e) => self.status = e.to_string(),
-                    }
-                }
-                Err(e) => self.status = e,
+        if chosen.is_none() && !load {
+            return;
+        }
+        let seed = match parse_seed(&self.seed_text) {
+            Ok(seed) => seed,
+            Err(e) => {
+                self.status = e;
+                return;
             }
+        };
+        let result = match chosen {
+            Some(name) => self.session.load_preset(name, seed),
+            None => {
+                // Load keeps every edit (and --set override); only the seed changes.
+                let mut cfg = self.session.pending.clone();
+                cfg.run.seed = seed;
+                let preset = self.session.preset.clone();
+                self.session.load(cfg, &preset)
+            }
+        };
+        match result {
+            Ok(()) => self.after_restart(),
+            Err(e) => self.status = e.to_string(),
         }
     }
 
@@ -323,12 +330,16 @@ impl MarsimApp {
             let Some(path) = self.shot_path.take() else {
                 continue;
             };
-            self.status = match export::png(&image, &path) {
+            let saved = export::png(&image, &path);
+            self.status = match &saved {
                 Ok(()) => format!("wrote {}", path.display()),
                 Err(e) => e.to_string(),
             };
             if self.autopilot.screenshot.is_some() {
-                self.done = true;
+                match saved {
+                    Ok(()) => self.done = true,
+                    Err(e) => self.failure = Some(e.to_string()),
+                }
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
         }

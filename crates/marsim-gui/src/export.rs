@@ -51,7 +51,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
 }
 
 /// Writes `config.toml` and `events.toml` into `dir`: together they repeat
-/// this run with `marsim run --config config.toml --events events.toml`.
+/// this run up to its current step with `marsim run --config config.toml
+/// --events events.toml`.
 pub fn config_and_events(s: &Session, dir: &Path) -> Result<Vec<PathBuf>, ExportError> {
     let cfg_path = dir.join("config.toml");
     let ev_path = dir.join("events.toml");
@@ -59,7 +60,7 @@ pub fn config_and_events(s: &Session, dir: &Path) -> Result<Vec<PathBuf>, Export
         path: path.to_path_buf(),
         message: e.to_string(),
     };
-    let cfg = s.initial_config().map_err(|e| encode(&cfg_path, e))?;
+    let cfg = s.replay_config().map_err(|e| encode(&cfg_path, e))?;
     let text = cfg.to_toml().map_err(|e| encode(&cfg_path, e))?;
     write_atomic(&cfg_path, text.as_bytes())?;
     let events = s.changes.to_toml().map_err(|e| encode(&ev_path, e))?;

@@ -108,7 +108,14 @@ impl FieldView {
     }
 
     /// Draws the field into the rest of `ui`; returns the agent clicked.
-    pub fn show(&mut self, ui: &mut egui::Ui, w: &World, selected: Option<usize>) -> Option<usize> {
+    /// `sensed` holds where each agent sensed from (for its sonar rays).
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        w: &World,
+        sensed: &[(V, f64)],
+        selected: Option<usize>,
+    ) -> Option<usize> {
         let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
         let rect = resp.rect;
         self.last_rect = rect;
@@ -154,7 +161,7 @@ impl FieldView {
         }
         draw_walls(&painter, &frame, w);
         self.draw_food(&painter, &frame, w);
-        self.draw_agents(&painter, &frame, w, selected);
+        self.draw_agents(&painter, &frame, w, sensed, selected);
         let clicked = resp
             .clicked()
             .then(|| resp.interact_pointer_pos())
@@ -214,7 +221,14 @@ impl FieldView {
         }
     }
 
-    fn draw_agents(&self, painter: &egui::Painter, f: &Frame, w: &World, selected: Option<usize>) {
+    fn draw_agents(
+        &self,
+        painter: &egui::Painter,
+        f: &Frame,
+        w: &World,
+        sensed: &[(V, f64)],
+        selected: Option<usize>,
+    ) {
         let a = w.agents();
         let cfg = w.config();
         let r = cfg.agents.radius as f32 * f.scale;
@@ -239,7 +253,7 @@ impl FieldView {
                 );
             }
             if self.sonar && show {
-                self.draw_sonar(painter, f, w, i);
+                self.draw_sonar(painter, f, w, sensed, i);
             }
             let h = a.heading[i];
             let (s, co) = (h.sin() as f32, h.cos() as f32);
@@ -264,16 +278,22 @@ impl FieldView {
         }
     }
 
-    fn draw_sonar(&self, painter: &egui::Painter, f: &Frame, w: &World, i: usize) {
-        let Some(p) = w.perceptions().get(i) else {
+    fn draw_sonar(
+        &self,
+        painter: &egui::Painter,
+        f: &Frame,
+        w: &World,
+        sensed: &[(V, f64)],
+        i: usize,
+    ) {
+        let (Some(p), Some(&(pos, heading))) = (w.perceptions().get(i), sensed.get(i)) else {
             return;
         };
-        let a = w.agents();
         let cfg = w.config();
         let offsets = marsim_core::sonar::sonar_offsets(cfg.sonar.spacing_deg);
         for (k, o) in offsets.iter().enumerate() {
-            let dir = marsim_core::geometry::unit(a.heading[i] + o.angle);
-            let from = a.pos[i] + dir * cfg.agents.radius;
+            let dir = marsim_core::geometry::unit(heading + o.angle);
+            let from = pos + dir * cfg.agents.radius;
             let to = from + dir * p.scan.dist[k];
             let hit = p.scan.dist[k] < cfg.sonar.range;
             let col = if hit {

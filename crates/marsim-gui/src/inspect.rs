@@ -91,14 +91,21 @@ pub fn window(ctx: &egui::Context, s: &Session, i: usize, open: &mut bool) {
                         ));
                     });
             } else {
-                let w = s.world();
-                let recent: Vec<String> = w
-                    .agents()
-                    .history
-                    .records(i)
-                    .map(|(e, p)| format!("{e:.1}/{p:+.2}"))
-                    .collect();
-                ui.label(format!("last steps (energy/payoff): {}", recent.join(" ")));
+                let h = &t.watched;
+                ui.label(format!(
+                    "history since it was selected (step {})",
+                    h.first().map_or(s.step_count(), |p| p[0] as u64)
+                ));
+                Plot::new(("agent history", i))
+                    .height(150.0)
+                    .legend(Legend::default())
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        let e: Vec<[f64; 2]> = h.iter().map(|r| [r[0], r[1]]).collect();
+                        let f: Vec<[f64; 2]> = h.iter().map(|r| [r[0], r[2]]).collect();
+                        p.line(Line::new("energy", PlotPoints::from(e)));
+                        p.line(Line::new("fitness", PlotPoints::from(f)));
+                    });
             }
         });
 }

@@ -17,6 +17,8 @@ pub struct Report {
     pub agents: usize,
     /// Whether the autopilot's screenshot was written.
     pub saved: bool,
+    /// Why it was not.
+    pub failure: Option<String>,
 }
 
 /// Why the window could not run.
@@ -28,6 +30,8 @@ pub enum GuiError {
     Window(String),
     #[error("the window closed before the screenshot was saved")]
     NoScreenshot,
+    #[error("the screenshot could not be saved: {0}")]
+    Screenshot(String),
 }
 
 /// Opens the window on `cfg` and returns when it closes.
@@ -57,6 +61,9 @@ pub fn run(cfg: Config, preset: &str, autopilot: Autopilot) -> Result<Report, Gu
     )
     .map_err(|e| GuiError::Window(e.to_string()))?;
     let report = report.lock().map(|r| r.clone()).unwrap_or_default();
+    if let Some(e) = &report.failure {
+        return Err(GuiError::Screenshot(e.clone()));
+    }
     if wants_shot && !report.saved {
         return Err(GuiError::NoScreenshot);
     }
@@ -78,6 +85,7 @@ impl eframe::App for Reporting {
             r.steps = self.app.session.step_count();
             r.agents = self.app.session.world().agents().len();
             r.saved = self.app.done;
+            r.failure = self.app.failure.clone();
         }
     }
 }

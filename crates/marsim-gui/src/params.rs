@@ -81,6 +81,16 @@ const fn choice(key: &'static str, label: &'static str, options: &'static [&'sta
 /// Every control, by config section.
 pub const GROUPS: &[(&str, &[Param])] = &[
     (
+        "run",
+        &[whole(
+            "run.steps",
+            "steps in the run",
+            10.0,
+            100_000.0,
+            |c| c.run.steps as f64,
+        )],
+    ),
+    (
         "steering",
         &[
             num("steering.g_sp", "G_sp map search gain", 0.0, 20.0, |c| {

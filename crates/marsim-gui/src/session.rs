@@ -48,6 +48,9 @@ pub struct Session {
     pub traces: Traces,
     /// Live changes of this run, in order.
     pub changes: Changes,
+    /// Where each agent was, and its heading, when it sensed in the last
+    /// step (the sonar readings are measured from there).
+    pub sensed_from: Vec<(marsim_core::geometry::Vec2, f64)>,
     pub state: RunState,
     pub speed: Speed,
     restarts: u64,
@@ -65,6 +68,7 @@ impl Session {
             history: Vec::new(),
             traces,
             changes: Changes::default(),
+            sensed_from: Vec::new(),
             state: RunState::Paused,
             speed: Speed::PerFrame(1),
             restarts: 0,
@@ -108,6 +112,10 @@ impl Session {
     }
 
     fn advance_one(&mut self) {
+        let a = self.world.agents();
+        self.sensed_from.clear();
+        self.sensed_from
+            .extend(a.pos.iter().copied().zip(a.heading.iter().copied()));
         let s = self.world.step();
         self.traces.record(&self.world);
         self.history.push(s);
@@ -158,6 +166,7 @@ impl Session {
         self.pending = cfg;
         self.preset = preset.to_string();
         self.history.clear();
+        self.sensed_from.clear();
         self.changes = Changes::default();
         self.state = RunState::Paused;
         Ok(())
@@ -177,7 +186,8 @@ impl Session {
         let mut next = self.pending.clone();
         next.set(key, value)?;
         next.validate()?;
-        if !is_live(key) {
+        // An ended run takes no more steps: its edits are for the next one.
+        if !is_live(key) || self.state == RunState::Ended {
             self.pending = next;
             return Ok(false);
         }
@@ -206,6 +216,16 @@ impl Session {
             cfg.set(&c.key, &c.old)?;
         }
         // Restart-only edits wait in `pending`; the running world has none.
+        Ok(cfg)
+    }
+
+    /// The configuration to export: the initial one, ending where this
+    /// session is now (so a replay reaches the window's state exactly).
+    pub fn replay_config(&self) -> Result<Config, ConfigError> {
+        let mut cfg = self.initial_config()?;
+        if self.step_count() > 0 {
+            cfg.run.steps = self.step_count();
+        }
         Ok(cfg)
     }
 

@@ -55,6 +55,10 @@ pub struct Traces {
     pub fitness_spread: Vec<Spread>,
     /// Map creation rate at each sample.
     pub map_rate: Vec<f64>,
+    /// In a large group, the one agent followed since it was selected.
+    watch: Option<usize>,
+    /// Its (step, energy, fitness) at every step since, thinned likewise.
+    pub watched: Vec<[f64; 3]>,
 }
 
 impl Traces {
@@ -68,6 +72,17 @@ impl Traces {
             energy: Vec::new(),
             fitness_spread: Vec::new(),
             map_rate: Vec::new(),
+            watch: None,
+            watched: Vec::new(),
+        }
+    }
+
+    /// Follows agent `k` from now on (a large group keeps no per-agent
+    /// lines, so the inspector's history starts at its selection).
+    pub fn watch(&mut self, k: Option<usize>) {
+        if self.watch != k {
+            self.watch = k;
+            self.watched.clear();
         }
     }
 
@@ -79,6 +94,17 @@ impl Traces {
     /// Takes a sample after a step, if the stride says so.
     pub fn record(&mut self, w: &World) {
         let step = w.step_count();
+        if let Some(k) = self.watch.filter(|&k| k < w.agents().len()) {
+            let a = w.agents();
+            self.watched.push([step as f64, a.energy[k], a.fitness[k]]);
+            if self.watched.len() > MAX_SAMPLES {
+                let mut i = 0;
+                self.watched.retain(|_| {
+                    i += 1;
+                    i % 2 == 0
+                });
+            }
+        }
         if step % self.stride != 0 {
             return;
         }

@@ -88,6 +88,11 @@ fn start_pause_step_and_restart_drive_the_simulation() {
         RunState::Ended,
         "an ended run needs Restart"
     );
+    // An ended run takes no more steps, so a live edit waits for the next run.
+    assert!(!h.state_mut().session.set("steering.g_sp", "7.0").unwrap());
+    assert!(h.state().session.changes.change.is_empty());
+    click(&mut h, "Restart");
+    assert_eq!(h.state().session.world().config().steering.g_sp, 7.0);
 }
 
 #[test]
@@ -244,6 +249,10 @@ fn exports_load_back_and_match_the_headless_run() {
         cfg.energy.g_p,
         preset("2").unwrap().energy.g_p,
         "the config the run started from"
+    );
+    assert_eq!(
+        cfg.run.steps, steps,
+        "the replay stops where the session did"
     );
     let events =
         Changes::from_toml(&std::fs::read_to_string(dir.path().join("events.toml")).unwrap())

@@ -7,6 +7,9 @@ use crate::args::GuiArgs;
 use crate::error::input;
 use crate::load::resolve;
 
+/// Longest run the window holds (it keeps every step's statistics, about
+/// 120 bytes each, for the CSV export).
+const MAX_WINDOW_STEPS: u64 = 10_000_000;
 /// Most frames an unattended run may take.
 const MAX_FRAMES: u32 = 1_000_000;
 
@@ -30,12 +33,17 @@ pub fn gui(a: &GuiArgs) -> Result<()> {
             p.display()
         )));
     }
+    if cfg.run.steps > MAX_WINDOW_STEPS {
+        return Err(input(format!(
+            "invalid value for `run.steps`: {} (allowed: 1 to {MAX_WINDOW_STEPS} in the window, which keeps every step's statistics; use `marsim run` for longer runs)",
+            cfg.run.steps
+        )));
+    }
     let preset = match (&a.source.preset, &a.source.config) {
         (_, Some(_)) => String::new(),
-        (Some(p), None) => marsim_core::config::PRESETS
-            .iter()
-            .find(|x| x.name == p.trim_start_matches('#') || x.alias == p.to_ascii_lowercase())
-            .map_or(String::new(), |x| x.name.to_string()),
+        (Some(p), None) => {
+            marsim_core::config::find_preset(p).map_or(String::new(), |x| x.name.to_string())
+        }
         (None, None) => "2".to_string(),
     };
     open(cfg, &preset, a)

@@ -22,6 +22,8 @@ use crate::summary::outcome_columns;
 
 /// Most seeds per condition.
 const MAX_SEEDS: usize = 100_000;
+/// Most seeds × steps per condition (16 bytes each are kept per condition).
+const MAX_SEED_STEPS: f64 = 2e7;
 /// The conditions of Table 1.
 const CONDITIONS: [&str; 3] = ["1", "2", "3"];
 
@@ -32,9 +34,9 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
             a.seeds
         )));
     }
-    if a.steps < 10 {
+    if a.steps < 10 || a.steps as f64 * a.seeds as f64 > MAX_SEED_STEPS {
         return Err(input(format!(
-            "invalid value for `--steps`: {} (allowed: at least 10)",
+            "invalid value for `--steps`: {} (allowed: at least 10, and seeds × steps ≤ {MAX_SEED_STEPS:e}: every step of every run is kept for the plots)",
             a.steps
         )));
     }
@@ -107,16 +109,27 @@ fn simulate(
     let results = run_all(jobs, bar, |(c, cfg)| {
         let mut snap = None;
         let mut points = 0;
-        let r = run_one(cfg, 1, |w| {
-            points = w.map().len();
-            if cfg.run.seed == first {
-                snap = Some(FieldSnapshot::of(w));
-            }
-        })?;
+        let n = cfg.run.steps as usize;
+        let (mut map_rate, mut mean_fitness) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let r = run_one(
+            cfg,
+            1,
+            |s| {
+                map_rate.push(s.map_rate);
+                mean_fitness.push(s.mean_fitness);
+                Ok(())
+            },
+            |w| {
+                points = w.map().len();
+                if cfg.run.seed == first {
+                    snap = Some(FieldSnapshot::of(w));
+                }
+            },
+        )?;
         let data = RunData {
             seed: cfg.run.seed,
-            map_rate: r.rows.iter().map(|s| s.map_rate).collect(),
-            mean_fitness: r.rows.iter().map(|s| s.mean_fitness).collect(),
+            map_rate,
+            mean_fitness,
             outcome: r.outcome,
             points,
             agents: cfg.agents.count,
@@ -157,6 +170,11 @@ fn jobs(
                     "invalid value for `--set`: {kv:?} (allowed: KEY=VALUE, e.g. food.energy=300)"
                 ))
             })?;
+            if k.trim().starts_with("run.") {
+                return Err(input(format!(
+                    "invalid value for `--set`: {kv:?} (allowed: not a `run.` key; use --steps and --master-seed)"
+                )));
+            }
             base.set(k.trim(), v.trim())?;
         }
         base.run.steps = steps;

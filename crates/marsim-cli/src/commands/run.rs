@@ -78,6 +78,19 @@ fn load_changes(path: &Path, cfg: &Config) -> Result<Changes> {
                 path.display()
             )));
         }
+        let mut was = c.clone();
+        was.set(&ch.key, &ch.old)
+            .with_context(|| format!("in events {}, change[{i}].old", path.display()))?;
+        if was != c {
+            return Err(input(format!(
+                "invalid value for `change[{i}].old`: {} (allowed: the value `{}` has at step {} in this configuration, {}; were the events recorded with another config?) in events {}",
+                ch.old,
+                ch.key,
+                ch.step,
+                c.get(&ch.key).unwrap_or_default(),
+                path.display()
+            )));
+        }
         c.set(&ch.key, &ch.new)
             .and_then(|()| c.validate())
             .with_context(|| format!("in events {}, change[{i}]", path.display()))?;

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::args::SweepArgs;
-use crate::batch::{RunResult, run_all, run_bar, run_one, threads};
+use crate::batch::{run_all, run_bar, run_one, threads};
 use crate::error::input;
 use crate::experiment::{Experiment, RunSpec};
 use crate::output::{AtomicFile, csv_field};
@@ -40,6 +40,10 @@ struct Manifest {
     /// Digest of the first run after a few steps: a resume under a model
     /// that behaves differently is refused.
     model_check: String,
+    /// SHA-256 of every run's resolved configuration: a resume whose base
+    /// file or presets changed is refused.
+    #[serde(default)]
+    configs_sha256: String,
     runs: usize,
     keys: Vec<String>,
     seeds: Vec<u64>,
@@ -82,10 +86,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         out.display()
     );
     let bar = run_bar(runs.len(), runs.len() - todo.len());
-    run_all(&todo, &bar, |r| {
-        let res = run_one(&r.config, exp.record_every, |_| {})?;
-        save_part(&parts, r, &res)
-    })?;
+    run_all(&todo, &bar, |r| save_part(&parts, r, exp.record_every))?;
     assemble(&out, &exp, &runs)?;
     let m = serde_json::to_string_pretty(&manifest)?;
     AtomicFile::write(&out.join(MANIFEST), m.as_bytes())?;
@@ -108,6 +109,7 @@ fn open_dir(
         .map(|b| format!("{b:02x}"))
         .collect();
     let check = model_check(runs)?;
+    let configs = configs_sha256(runs)?;
     let path = out.join(MANIFEST);
     if path.is_file() {
         let text = fs::read_to_string(&path)?;
@@ -124,6 +126,12 @@ fn open_dir(
         if old.experiment_sha256 != sha {
             return Err(input(format!(
                 "invalid value for `--resume`: {} was started from a different experiment file (allowed: the same file, unchanged)",
+                out.display()
+            )));
+        }
+        if old.configs_sha256 != configs {
+            return Err(input(format!(
+                "invalid value for `--resume`: {} was started with other run configurations (its base config or presets changed; allowed: the same)",
                 out.display()
             )));
         }
@@ -160,6 +168,7 @@ fn open_dir(
         experiment_file: file.display().to_string(),
         experiment_sha256: sha,
         model_check: check,
+        configs_sha256: configs,
         runs: runs.len(),
         keys: exp.axes.iter().map(|a| a.key.clone()).collect(),
         seeds: exp.seeds.clone(),
@@ -167,6 +176,15 @@ fn open_dir(
     };
     AtomicFile::write(&path, serde_json::to_string_pretty(&m)?.as_bytes())?;
     Ok(m)
+}
+
+/// SHA-256 over every run's configuration, as TOML, in run order.
+fn configs_sha256(runs: &[RunSpec]) -> Result<String> {
+    let mut h = Sha256::new();
+    for r in runs {
+        h.update(r.config.to_toml()?.as_bytes());
+    }
+    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
 /// Removes the hidden half-written parts a killed sweep left behind.
@@ -205,21 +223,24 @@ fn lead(r: &RunSpec) -> String {
     s
 }
 
-/// Keeps one finished run: its rows first, then its record, which marks it
-/// done.
-fn save_part(dir: &Path, r: &RunSpec, res: &RunResult) -> Result<()> {
+/// Runs one run, streaming its rows into its part, then writes its record,
+/// which marks it done.
+fn save_part(dir: &Path, r: &RunSpec, record_every: u64) -> Result<()> {
     let mut f = AtomicFile::create(&part(dir, r.id, "csv"))?;
     let lead = lead(r);
-    for s in &res.rows {
-        writeln!(f, "{lead},{}", s.csv())?;
-    }
+    let res = run_one(
+        &r.config,
+        record_every,
+        |s| Ok(writeln!(f, "{lead},{}", s.csv())?),
+        |_| {},
+    )?;
     f.commit()?;
     let rec = RunRecord {
         run: r.id,
         seed: r.seed,
         values: r.values.clone(),
-        outcome: res.outcome.clone(),
-        digest: res.digest.clone(),
+        outcome: res.outcome,
+        digest: res.digest,
         wall_time_s: res.wall_time_s,
     };
     AtomicFile::write(

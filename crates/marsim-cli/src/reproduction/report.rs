@@ -19,6 +19,15 @@ pub struct RunInfo<'a> {
     pub threads: usize,
 }
 
+/// The first 12 hex digits of `commit`, keeping a `-dirty` mark.
+fn short_commit(commit: &str) -> String {
+    let (hash, dirty) = match commit.strip_suffix("-dirty") {
+        Some(h) => (h, "-dirty"),
+        None => (commit, ""),
+    };
+    format!("{}{dirty}", &hash[..hash.len().min(12)])
+}
+
 /// The report as Markdown.
 pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
     let mut s = String::new();
@@ -31,7 +40,7 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
          in {:.1} s on {} threads. Do not edit by hand: rerun the command.*\n",
         info.command,
         env!("CARGO_PKG_VERSION"),
-        &commit[..commit.len().min(12)],
+        short_commit(commit),
         info.seeds,
         info.steps,
         info.wall_time_s,

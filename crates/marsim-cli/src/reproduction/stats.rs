@@ -11,7 +11,14 @@ pub fn quantile(xs: &[f64], q: f64) -> f64 {
     let h = (v.len() - 1) as f64 * q.clamp(0.0, 1.0);
     let lo = h.floor() as usize;
     let hi = (lo + 1).min(v.len() - 1);
-    v[lo] + (h - lo as f64) * (v[hi] - v[lo])
+    let frac = h - lo as f64;
+    if frac == 0.0 || v[lo] == v[hi] {
+        v[lo] // also keeps ∞ ("never reached") from turning into NaN
+    } else if v[hi].is_infinite() {
+        v[hi]
+    } else {
+        v[lo] + frac * (v[hi] - v[lo])
+    }
 }
 
 /// Median and quartiles of one quantity across seeds.
@@ -73,6 +80,12 @@ mod tests {
         assert_eq!(quantile(&xs, 1.0), 4.0);
         assert_eq!(quantile(&[7.0], 0.3), 7.0);
         assert!(quantile(&[], 0.5).is_nan());
+        // Runs that never reach a level count as ∞, never as NaN.
+        let inf = f64::INFINITY;
+        assert_eq!(quantile(&[5.0, inf, inf], 0.5), inf);
+        assert_eq!(quantile(&[5.0, 7.0, inf, inf], 0.5), inf);
+        assert_eq!(quantile(&[5.0, 7.0, 9.0, inf], 0.5), 8.0);
+        assert_eq!(band(&[inf, inf]).to_string(), "never [never–never]");
         let b = band(&[1.0, 2.0, 3.0, 4.0, 5.0]);
         assert_eq!((b.q25, b.median, b.q75), (2.0, 3.0, 4.0));
         assert_eq!(b.to_string(), "3.000 [2.000–4.000]");

@@ -11,6 +11,6 @@ mod text;
 mod validate;
 
 pub use error::ConfigError;
-pub use presets::{PRESETS, Preset, preset};
+pub use presets::{PRESETS, Preset, find_preset, preset};
 pub use schema::*;
 pub use validate::limits;

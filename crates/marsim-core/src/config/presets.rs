@@ -70,12 +70,18 @@ impl Preset {
     }
 }
 
-/// The preset called `name` (its number or its alias, any case).
-pub fn preset(name: &str) -> Result<Config, ConfigError> {
+/// The preset called `name` (its number or its alias, any case, with or
+/// without `#`), if there is one.
+pub fn find_preset(name: &str) -> Option<&'static Preset> {
     let wanted = name.trim().trim_start_matches('#').to_ascii_lowercase();
     PRESETS
         .iter()
         .find(|p| p.name == wanted || p.alias == wanted)
+}
+
+/// The configuration of the preset called `name` (see [`find_preset`]).
+pub fn preset(name: &str) -> Result<Config, ConfigError> {
+    find_preset(name)
         .map(Preset::config)
         .ok_or_else(|| ConfigError::Invalid {
             key: "preset".into(),
@@ -106,5 +112,6 @@ mod tests {
             assert_eq!(c.learning.g_colup, 0.50);
         }
         assert!(preset("4").is_err());
+        assert_eq!(find_preset(" #Balanced").map(|p| p.name), Some("2"));
     }
 }

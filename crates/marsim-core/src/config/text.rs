@@ -31,6 +31,10 @@ impl Config {
     /// TOML (`0.3`, `"band"`, `[1.0, 2.0]`); a bare word is taken as a string.
     /// Does not validate.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ConfigError> {
+        if optional_key(key) && value.trim().is_empty() {
+            self.food.respawn_region = None;
+            return Ok(());
+        }
         let mut root = toml::Value::try_from(&*self).map_err(|e| ConfigError::Parse {
             key: key.into(),
             message: e.to_string(),
@@ -185,6 +189,12 @@ mod tests {
         assert_eq!(c.get("collision.rules[0][1]").unwrap(), "-50.0");
         assert_eq!(c.get("energy.ca_reward").unwrap(), "\"on_escape\"");
         assert_eq!(Config::default().get("food.respawn_region").unwrap(), "");
+        let mut unset = c.clone();
+        unset.set("food.respawn_region", "").unwrap();
+        assert!(
+            unset.food.respawn_region.is_none(),
+            "\"\" unsets, as get reads it"
+        );
         assert_eq!(c.get("learning.nope").unwrap_err().key(), "learning.nope");
         assert_eq!(
             c.set("field.obstacles[9].vertices", "[]")
