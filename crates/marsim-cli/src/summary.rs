@@ -24,31 +24,24 @@ pub struct Milestones {
     pub map_rate_1: Option<u64>,
 }
 
-/// The group's state after the last step.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct Final {
-    pub map_rate: f64,
-    pub mean_energy: f64,
-    pub mean_fitness: f64,
-    pub min_fitness: f64,
-    pub max_fitness: f64,
-    pub mean_g_fp: f64,
-    pub mean_g_col: f64,
-}
-
 /// Accumulates a run's [`StepStats`] into its outcome.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Outcome {
+    /// The last step's statistics.
     #[serde(rename = "final")]
-    pub final_metrics: Final,
+    pub final_metrics: StepStats,
     pub totals: Totals,
     pub first_step_reaching: Milestones,
 }
 
+/// The step columns the per-run tables repeat from the last step
+/// (`map_rate` to `mean_g_col`).
+const FINAL: std::ops::Range<usize> = 1..8;
+
 /// Names of [`Outcome::row`], in order: the final metrics carry the
 /// names of their step columns (`map_rate` to `mean_g_col`).
 pub fn outcome_columns() -> Vec<&'static str> {
-    let mut cols = STEP_COLUMNS[1..8].to_vec();
+    let mut cols = STEP_COLUMNS[FINAL].to_vec();
     cols.extend([
         "deaths",
         "collisions",
@@ -83,35 +76,18 @@ impl Outcome {
                 *slot = Some(s.step);
             }
         }
-        self.final_metrics = Final {
-            map_rate: s.map_rate,
-            mean_energy: s.mean_energy,
-            mean_fitness: s.mean_fitness,
-            min_fitness: s.min_fitness,
-            max_fitness: s.max_fitness,
-            mean_g_fp: s.mean_g_fp,
-            mean_g_col: s.mean_g_col,
-        };
+        self.final_metrics = *s;
     }
 
     /// The values of [`outcome_columns`] as CSV fields (a level never
     /// reached is an empty field).
     pub fn row(&self) -> Vec<String> {
-        let f = &self.final_metrics;
         let t = &self.totals;
         let m = &self.first_step_reaching;
-        let mut row: Vec<String> = [
-            f.map_rate,
-            f.mean_energy,
-            f.mean_fitness,
-            f.min_fitness,
-            f.max_fitness,
-            f.mean_g_fp,
-            f.mean_g_col,
-        ]
-        .iter()
-        .map(f64::to_string)
-        .collect();
+        let mut row: Vec<String> = self.final_metrics.row()[FINAL]
+            .iter()
+            .map(f64::to_string)
+            .collect();
         row.extend(
             [
                 t.deaths,

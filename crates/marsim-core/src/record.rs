@@ -4,7 +4,7 @@
 use sha2::{Digest, Sha256};
 
 /// The group's statistics after one step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepStats {
     /// Steps completed (1 after the first step).
     pub step: u64,
