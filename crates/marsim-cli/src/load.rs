@@ -24,15 +24,27 @@ pub fn resolve(src: &Source) -> Result<Config> {
         (Some(name), None) => preset(name)?,
         (None, None) => preset("2")?,
     };
-    for kv in &src.set {
-        let (k, v) = kv.split_once('=').ok_or_else(|| {
-            input(format!(
-                "invalid value for `--set`: {kv:?} (allowed: KEY=VALUE, e.g. learning.e_low=0.3)"
-            ))
-        })?;
-        cfg.set(k.trim(), v.trim())?;
-    }
+    apply_sets(&mut cfg, &src.set)?;
     Ok(cfg)
+}
+
+/// Applies `--set KEY=VALUE` overrides in order.
+pub fn apply_sets(cfg: &mut Config, sets: &[String]) -> Result<()> {
+    for kv in sets {
+        let (k, v) = split_set(kv)?;
+        cfg.set(k, v)?;
+    }
+    Ok(())
+}
+
+/// One `--set` argument as (key, value).
+pub fn split_set(kv: &str) -> Result<(&str, &str)> {
+    let (k, v) = kv.split_once('=').ok_or_else(|| {
+        input(format!(
+            "invalid value for `--set`: {kv:?} (allowed: KEY=VALUE, e.g. learning.e_low=0.3)"
+        ))
+    })?;
+    Ok((k.trim(), v.trim()))
 }
 
 fn read_config(path: &Path) -> Result<String> {

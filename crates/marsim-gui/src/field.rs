@@ -85,6 +85,17 @@ pub fn energy_colour(energy: f64, e_max: f64) -> Color32 {
 }
 
 impl FieldView {
+    /// The field fitted into `rect` at the current zoom and centre.
+    fn frame(&self, rect: Rect, w: &World) -> Frame {
+        let (fw, fh) = (w.arena().width(), w.arena().height());
+        let fit = (rect.width() / fw as f32).min(rect.height() / fh as f32) * 0.96;
+        Frame {
+            origin: rect.center(),
+            scale: fit * self.zoom,
+            centre: self.centre.unwrap_or(V::new(fw / 2.0, fh / 2.0)),
+        }
+    }
+
     /// Forgets the trails (after a restart).
     pub fn reset(&mut self) {
         self.trail.clear();
@@ -120,20 +131,14 @@ impl FieldView {
         let rect = resp.rect;
         self.last_rect = rect;
         painter.rect_filled(rect, 0.0, Color32::from_gray(250));
-        let (fw, fh) = (w.arena().width(), w.arena().height());
-        let fit = (rect.width() / fw as f32).min(rect.height() / fh as f32) * 0.96;
-        let centre = self.centre.unwrap_or(V::new(fw / 2.0, fh / 2.0));
-        let mut frame = Frame {
-            origin: rect.center(),
-            scale: fit * self.zoom,
-            centre,
-        };
+        let before = self.frame(rect, w);
+        let centre = before.centre;
         if resp.hovered() {
             let scroll = ui.input(|i| i.raw_scroll_delta.y + 120.0 * (i.zoom_delta() - 1.0));
             if scroll != 0.0 {
                 let at = ui
                     .input(|i| i.pointer.hover_pos())
-                    .map(|p| frame.to_field(p));
+                    .map(|p| before.to_field(p));
                 let z = (self.zoom * (1.0 + scroll * 0.002)).clamp(0.2, 500.0);
                 if let Some(at) = at {
                     // Keep the point under the pointer still.
@@ -146,15 +151,18 @@ impl FieldView {
         if resp.dragged() {
             let d = resp.drag_delta();
             let c = self.centre.unwrap_or(centre);
-            self.centre =
-                Some(c + V::new(-f64::from(d.x / frame.scale), f64::from(d.y / frame.scale)));
+            self.centre = Some(
+                c + V::new(
+                    -f64::from(d.x / before.scale),
+                    f64::from(d.y / before.scale),
+                ),
+            );
         }
         if resp.double_clicked() {
             self.zoom = 1.0;
             self.centre = None;
         }
-        frame.centre = self.centre.unwrap_or(centre);
-        frame.scale = fit * self.zoom;
+        let frame = self.frame(rect, w);
         let painter = painter.with_clip_rect(rect);
         if self.areas {
             self.draw_areas(&painter, &frame, w);
@@ -338,13 +346,5 @@ pub fn pick(w: &World, p: V, tol: f64) -> Option<usize> {
 
 /// Where agent `i` is drawn, for tests that click it.
 pub fn agent_screen_pos(w: &World, i: usize, view: &FieldView) -> Pos2 {
-    let field_rect = view.last_rect;
-    let (fw, fh) = (w.arena().width(), w.arena().height());
-    let fit = (field_rect.width() / fw as f32).min(field_rect.height() / fh as f32) * 0.96;
-    let frame = Frame {
-        origin: field_rect.center(),
-        scale: fit * view.zoom,
-        centre: view.centre.unwrap_or(V::new(fw / 2.0, fh / 2.0)),
-    };
-    frame.to_screen(w.agents().pos[i])
+    view.frame(view.last_rect, w).to_screen(w.agents().pos[i])
 }

@@ -192,7 +192,7 @@ impl Session {
             return Ok(false);
         }
         let old = self.world.set_live(key, value)?;
-        self.pending.set(key, value)?;
+        self.pending = next;
         let step = self.step_count();
         match self.changes.change.last_mut() {
             // A slider dragged within one step: one change, first old, last new.

@@ -98,11 +98,7 @@ impl Traces {
             let a = w.agents();
             self.watched.push([step as f64, a.energy[k], a.fitness[k]]);
             if self.watched.len() > MAX_SAMPLES {
-                let mut i = 0;
-                self.watched.retain(|_| {
-                    i += 1;
-                    i % 2 == 0
-                });
+                drop_every_other(&mut self.watched);
             }
         }
         if step % self.stride != 0 {
@@ -140,16 +136,8 @@ impl Traces {
                 }
             }
         }
-        let mut i = 0;
-        self.fitness_spread.retain(|_| {
-            i += 1;
-            keep(&(i - 1))
-        });
-        let mut i = 0;
-        self.map_rate.retain(|_| {
-            i += 1;
-            keep(&(i - 1))
-        });
+        drop_every_other(&mut self.fitness_spread);
+        drop_every_other(&mut self.map_rate);
         self.stride *= 2;
     }
 
@@ -164,6 +152,16 @@ impl Traces {
             .map(|(i, &s)| [s, values[i * self.agents + k]])
             .collect()
     }
+}
+
+/// Keeps the elements at odd positions (1, 3, 5, …), as [`Traces::thin`]
+/// keeps its samples, so thinned lines stay aligned.
+fn drop_every_other<T>(v: &mut Vec<T>) {
+    let mut i = 0;
+    v.retain(|_| {
+        i += 1;
+        i % 2 == 0
+    });
 }
 
 #[cfg(test)]

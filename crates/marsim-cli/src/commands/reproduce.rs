@@ -13,6 +13,7 @@ use marsim_core::rng::derive_seed;
 use crate::args::ReproduceArgs;
 use crate::batch::{run_all, run_bar, run_one, threads};
 use crate::error::input;
+use crate::load::{apply_sets, split_set};
 use crate::output::Staging;
 use crate::reproduction::{
     Condition, FieldSnapshot, Measures, RunData, RunInfo, band, claims, measures, report,
@@ -162,21 +163,16 @@ fn jobs(
     sets: &[String],
 ) -> Result<Vec<(usize, Config)>> {
     let mut jobs = Vec::with_capacity(3 * seeds);
+    for kv in sets {
+        if split_set(kv)?.0.starts_with("run.") {
+            return Err(input(format!(
+                "invalid value for `--set`: {kv:?} (allowed: not a `run.` key; use --steps and --master-seed)"
+            )));
+        }
+    }
     for (c, name) in CONDITIONS.iter().enumerate() {
         let mut base = preset(name)?;
-        for kv in sets {
-            let (k, v) = kv.split_once('=').ok_or_else(|| {
-                input(format!(
-                    "invalid value for `--set`: {kv:?} (allowed: KEY=VALUE, e.g. food.energy=300)"
-                ))
-            })?;
-            if k.trim().starts_with("run.") {
-                return Err(input(format!(
-                    "invalid value for `--set`: {kv:?} (allowed: not a `run.` key; use --steps and --master-seed)"
-                )));
-            }
-            base.set(k.trim(), v.trim())?;
-        }
+        apply_sets(&mut base, sets)?;
         base.run.steps = steps;
         for k in 0..seeds {
             let mut cfg = base.clone();
