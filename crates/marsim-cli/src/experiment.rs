@@ -24,9 +24,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use marsim_core::Config;
 use marsim_core::config::preset;
 use marsim_core::rng::derive_seed;
+use marsim_core::{Config, ConfigError};
 use serde::Deserialize;
 
 use crate::error::input;
@@ -131,18 +131,13 @@ impl Experiment {
 
     /// Parses experiment text; a `config` path is taken relative to `dir`.
     pub fn parse(text: &str, dir: &Path) -> Result<Self> {
-        let de = toml::Deserializer::new(text);
-        let f: File = serde_path_to_error::deserialize(de).map_err(|e| {
-            let msg = e.inner().to_string();
-            let path = e.path().to_string();
-            let allowed = match path.as_str() {
-                "seeds" => " (allowed: a list of whole numbers, or { from = A, to = B })",
-                _ => "",
-            };
-            input(format!(
-                "invalid experiment key `{path}`: {}{allowed}",
-                msg.lines().next().unwrap_or("")
-            ))
+        let f: File = marsim_core::config::parse_toml(text).map_err(|e| match e {
+            ConfigError::Invalid { key, value, .. } if key == "seeds" => ConfigError::invalid(
+                key,
+                value,
+                "a list of whole numbers, or { from = A, to = B }",
+            ),
+            e => e,
         })?;
         let base = match (&f.preset, &f.config) {
             (Some(_), Some(_)) => {

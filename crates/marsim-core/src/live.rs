@@ -72,11 +72,7 @@ impl Changes {
     /// Parses an events file (`[[change]]` tables) and checks its order and
     /// keys.
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
-        let de = toml::Deserializer::new(text);
-        let c: Self = serde_path_to_error::deserialize(de).map_err(|e| ConfigError::Parse {
-            key: e.path().to_string(),
-            message: e.inner().to_string().lines().next().unwrap_or("").into(),
-        })?;
+        let c: Self = crate::config::parse_toml(text)?;
         for (i, w) in c.change.windows(2).enumerate() {
             if w[1].step < w[0].step {
                 return Err(ConfigError::invalid(
@@ -100,10 +96,7 @@ impl Changes {
 
     /// The events file text.
     pub fn to_toml(&self) -> Result<String, ConfigError> {
-        toml::to_string(self).map_err(|e| ConfigError::Parse {
-            key: "change".into(),
-            message: e.to_string(),
-        })
+        toml::to_string(self).map_err(ConfigError::encode)
     }
 
     /// The changes due after exactly `step` steps.

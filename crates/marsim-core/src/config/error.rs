@@ -4,7 +4,8 @@
 /// A configuration that cannot be run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ConfigError {
-    /// A value outside what the model accepts.
+    /// A value outside what the model accepts, of the wrong type, or a key
+    /// the schema does not have.
     #[error("invalid value for `{key}`: {value} (allowed: {allowed})")]
     Invalid {
         /// Dotted path of the key, e.g. `learning.e_low`.
@@ -14,12 +15,19 @@ pub enum ConfigError {
         /// What is allowed.
         allowed: String,
     },
-    /// Text that is not TOML, or TOML that does not fit the schema.
-    #[error("`{key}`: {message}")]
-    Parse {
-        /// Dotted path of the key where parsing failed (`.` for the root).
-        key: String,
-        /// What the parser said.
+    /// Text that is not TOML at all. The message is the parser's report:
+    /// the line and column, then the line itself with a caret, on separate
+    /// lines. No key is named: there is none yet.
+    #[error("{message}")]
+    Syntax {
+        /// What the parser said, over several lines.
+        message: String,
+    },
+    /// A value that TOML cannot hold (a seed above `i64::MAX`); validation
+    /// rejects such values first.
+    #[error("cannot write the configuration as TOML: {message}")]
+    Encode {
+        /// What the encoder said.
         message: String,
     },
 }
@@ -38,10 +46,18 @@ impl ConfigError {
         }
     }
 
-    /// The dotted key the error is about.
+    /// The dotted key the error is about; empty for a syntax error, which
+    /// is about no key.
     pub fn key(&self) -> &str {
         match self {
-            Self::Invalid { key, .. } | Self::Parse { key, .. } => key,
+            Self::Invalid { key, .. } => key,
+            Self::Syntax { .. } | Self::Encode { .. } => "",
+        }
+    }
+
+    pub(crate) fn encode(e: impl ToString) -> Self {
+        Self::Encode {
+            message: e.to_string(),
         }
     }
 }

@@ -17,7 +17,9 @@ fn point_in_field(key: &str, p: [f64; 2], w: f64, h: f64) -> Result<(), ConfigEr
         Err(ConfigError::invalid(
             key,
             format!("{p:?}"),
-            format!("a point strictly inside the field (0, {w}) × (0, {h})"),
+            format!(
+                "a point strictly inside the field (0, field.width = {w}) × (0, field.height = {h})"
+            ),
         ))
     }
 }
@@ -36,7 +38,7 @@ fn rect_in_field(key: &str, r: &Rect, w: f64, h: f64) -> Result<(), ConfigError>
         Err(ConfigError::invalid(
             key,
             format!("min = {:?}, max = {:?}", r.min, r.max),
-            format!("min < max, both within [0, {w}] × [0, {h}]"),
+            format!("min < max, both within [0, field.width = {w}] × [0, field.height = {h}]"),
         ))
     }
 }

@@ -4,27 +4,22 @@
 //! accepted back by `from_toml` unchanged.
 
 use serde::Deserialize;
+use serde::de::DeserializeOwned;
 
 use super::{Config, ConfigError};
 
 impl Config {
-    /// Parses a TOML document; missing keys take their defaults, unknown keys
-    /// and wrong types are errors that name the key. Does not validate.
+    /// Parses a TOML document; missing keys take their defaults. Text that
+    /// is not TOML, unknown keys and wrong types are errors: see
+    /// [`parse_toml`]. Does not validate.
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
-        let de = toml::Deserializer::new(text);
-        serde_path_to_error::deserialize(de).map_err(|e| ConfigError::Parse {
-            key: e.path().to_string(),
-            message: first_line(&e.inner().to_string()),
-        })
+        parse_toml(text)
     }
 
     /// The complete configuration as TOML. Fails only for values TOML
     /// cannot hold (a seed above `i64::MAX`), which validation rejects.
     pub fn to_toml(&self) -> Result<String, ConfigError> {
-        toml::to_string(self).map_err(|e| ConfigError::Parse {
-            key: ".".into(),
-            message: e.to_string(),
-        })
+        toml::to_string(self).map_err(ConfigError::encode)
     }
 
     /// Sets the dotted `key` (e.g. `learning.e_low`) to `value`, written as
@@ -35,31 +30,132 @@ impl Config {
             self.food.respawn_region = None;
             return Ok(());
         }
-        let mut root = toml::Value::try_from(&*self).map_err(|e| ConfigError::Parse {
-            key: key.into(),
-            message: e.to_string(),
-        })?;
+        let mut root = toml::Value::try_from(&*self).map_err(ConfigError::encode)?;
         let parsed = parse_value(value);
         let slot = walk(&mut root, key, true)?;
         *slot = parsed;
-        *self = serde_path_to_error::deserialize(root).map_err(|e| ConfigError::Parse {
-            key: key.into(),
-            message: format!("{value}: {}", first_line(&e.inner().to_string())),
-        })?;
+        *self = from_value(root, Some(value))?;
         Ok(())
     }
 
     /// The value at the dotted `key`, written as TOML (`0.3`, `"band"`);
     /// an unset optional key (`food.respawn_region`) reads as `""`.
     pub fn get(&self, key: &str) -> Result<String, ConfigError> {
-        let mut root = toml::Value::try_from(self).map_err(|e| ConfigError::Parse {
-            key: key.into(),
-            message: e.to_string(),
-        })?;
+        let mut root = toml::Value::try_from(self).map_err(ConfigError::encode)?;
         if optional_key(key) && self.food.respawn_region.is_none() {
             return Ok(String::new());
         }
         Ok(walk(&mut root, key, false)?.to_string())
+    }
+}
+
+/// Parses TOML text into `T` (a [`Config`], an events file, an experiment
+/// file), with the errors a user can act on:
+/// - text that is not TOML gives [`ConfigError::Syntax`], the parser's own
+///   report with line, column and a caret under the fault;
+/// - a wrong type, an unknown variant, an unknown or missing key gives
+///   [`ConfigError::Invalid`] naming the key, the value and what is allowed.
+pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, ConfigError> {
+    let root: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| ConfigError::Syntax {
+            message: e.to_string().trim_end().to_string(),
+        })?;
+    from_value(toml::Value::Table(root), None)
+}
+
+/// Deserialises `root`; `given` is the value as the user typed it (a
+/// `--set`), shown instead of the TOML found at the failing key.
+fn from_value<T: DeserializeOwned>(
+    mut root: toml::Value,
+    given: Option<&str>,
+) -> Result<T, ConfigError> {
+    serde_path_to_error::deserialize(root.clone()).map_err(|e| {
+        let path = e.path().to_string();
+        let message = e.inner().to_string();
+        let (key, unknown_key) = error_key(&path, &message);
+        let value = match (given, unknown_key) {
+            (_, true) => "(unknown key)".to_string(),
+            (Some(v), false) => v.to_string(),
+            (None, false) => walk(&mut root, &key, false)
+                .map_or_else(|_| "(missing)".to_string(), |v| v.to_string()),
+        };
+        ConfigError::invalid(key, value, allowed(&message))
+    })
+}
+
+/// The dotted key a serde error is about, and whether it is a key the
+/// schema does not have.
+fn error_key(path: &str, message: &str) -> (String, bool) {
+    let path = if path == "." { "" } else { path };
+    let named = |prefix: &str| {
+        let rest = message.strip_prefix(prefix)?;
+        Some(rest.split('`').next().unwrap_or(rest).to_string())
+    };
+    let join = |field: String| {
+        let last = path.rsplit('.').next().unwrap_or(path);
+        if last == field {
+            path.to_string()
+        } else if path.is_empty() {
+            field
+        } else {
+            format!("{path}.{field}")
+        }
+    };
+    if let Some(f) = named("unknown field `") {
+        return (join(f), true);
+    }
+    if let Some(f) = named("missing field `") {
+        return (join(f), false);
+    }
+    (path.to_string(), false)
+}
+
+/// What serde expected, in the words of the range errors.
+fn allowed(message: &str) -> String {
+    let message = first_line(message);
+    if let Some(rest) = message.split_once("`, expected ").map(|(_, r)| r)
+        && message.starts_with("unknown field")
+    {
+        return format!(
+            "a key printed by `marsim config`: {}",
+            rest.replace('`', "")
+        );
+    }
+    if message.starts_with("missing field") {
+        return "a value: this key has no default".into();
+    }
+    if message.contains("untagged enum") {
+        return "one of the forms in the documentation".into();
+    }
+    let expected = message
+        .rsplit_once("expected ")
+        .map_or(message.as_str(), |(_, e)| e);
+    // toml appends where it was: "usize in `agents.count`".
+    let expected = expected.split(" in `").next().unwrap_or(expected);
+    match expected {
+        "usize" | "u64" | "u32" | "u16" | "u8" => "a whole number, 0 or more".into(),
+        "i64" | "i32" => "a whole number".into(),
+        "f64" | "f32" => "a number".into(),
+        "a boolean" => "true or false".into(),
+        "a sequence" => "a list, e.g. [1.0, 2.0]".into(),
+        "a string" => "a string in quotes".into(),
+        e if e.starts_with("one of ") || e.starts_with('`') => {
+            // serde writes "`a`", "`a` or `b`", or "one of `a`, `b`, `c`".
+            let names = e
+                .trim_start_matches("one of ")
+                .replace("` or `", "`, `")
+                .replace('`', "\"");
+            format!("one of {names}")
+        }
+        e if e.starts_with("an array of length ") => {
+            format!(
+                "a list of {} numbers",
+                e.trim_start_matches("an array of length ")
+            )
+        }
+        e if e.starts_with("struct ") || e == "a map" => "a table".into(),
+        e => e.to_string(),
     }
 }
 

@@ -40,18 +40,52 @@ pub mod limits {
     pub const SEED: u64 = i64::MAX as u64;
 }
 
+/// The upper end of a range: a constant, or a bound that comes from other
+/// keys, which the message then names with its value.
+#[derive(Clone, Debug)]
+struct Hi {
+    value: f64,
+    from: Option<String>,
+}
+
+impl From<f64> for Hi {
+    fn from(value: f64) -> Self {
+        Self { value, from: None }
+    }
+}
+
+impl Hi {
+    /// The bound `value`, which is `from` (e.g. `learning.g_fpmax`).
+    fn from_key(from: &str, value: f64) -> Self {
+        Self {
+            value,
+            from: Some(from.to_string()),
+        }
+    }
+}
+
+impl std::fmt::Display for Hi {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.from {
+            Some(k) => write!(f, "{k} = {}", self.value),
+            None => write!(f, "{}", self.value),
+        }
+    }
+}
+
 /// A number check: finite and within `[lo, hi]`, ends open as asked.
 fn num(
     key: &str,
     v: f64,
     lo: f64,
     lo_open: bool,
-    hi: f64,
+    hi: impl Into<Hi>,
     hi_open: bool,
 ) -> Result<(), ConfigError> {
+    let hi = hi.into();
     let ok = v.is_finite()
         && (if lo_open { v > lo } else { v >= lo })
-        && (if hi_open { v < hi } else { v <= hi });
+        && (if hi_open { v < hi.value } else { v <= hi.value });
     if ok {
         return Ok(());
     }
@@ -64,11 +98,11 @@ fn num(
     ))
 }
 
-fn positive(key: &str, v: f64, hi: f64) -> Result<(), ConfigError> {
+fn positive(key: &str, v: f64, hi: impl Into<Hi>) -> Result<(), ConfigError> {
     num(key, v, 0.0, true, hi, false)
 }
 
-fn non_negative(key: &str, v: f64, hi: f64) -> Result<(), ConfigError> {
+fn non_negative(key: &str, v: f64, hi: impl Into<Hi>) -> Result<(), ConfigError> {
     num(key, v, 0.0, false, hi, false)
 }
 
@@ -122,8 +156,14 @@ impl Config {
             ));
         }
         let side = f.width.min(f.height);
-        positive("agents.radius", a.radius, side / 4.0)?;
-        positive("agents.speed", a.speed, side / 2.0)?;
+        let shorter = |div: f64| {
+            Hi::from_key(
+                &format!("min(field.width, field.height) / {div}"),
+                side / div,
+            )
+        };
+        positive("agents.radius", a.radius, shorter(4.0))?;
+        positive("agents.speed", a.speed, shorter(2.0))?;
         let e = &self.energy;
         positive("energy.e_max", e.e_max, ENERGY)?;
         num(
@@ -131,7 +171,7 @@ impl Config {
             a.initial_energy,
             0.0,
             true,
-            e.e_max,
+            Hi::from_key("energy.e_max", e.e_max),
             false,
         )?;
         num(
@@ -143,8 +183,8 @@ impl Config {
             false,
         )?;
         // Beyond the field's longer side a range sees nothing more.
-        let side_max = f.width.max(f.height);
-        positive("sonar.range", self.sonar.range, side_max)?;
+        let longer = Hi::from_key("max(field.width, field.height)", f.width.max(f.height));
+        positive("sonar.range", self.sonar.range, longer.clone())?;
         let s = &self.steering;
         non_negative("steering.g_s", s.g_s, GAIN)?;
         non_negative("steering.g_wall", s.g_wall, GAIN)?;
@@ -152,7 +192,7 @@ impl Config {
         non_negative("steering.wall_r", s.wall_r, 100.0)?;
         let c = &self.collision;
         positive("collision.danger_radius", c.danger_radius, FIELD_SIDE)?;
-        positive("collision.perception_range", c.perception_range, side_max)?;
+        positive("collision.perception_range", c.perception_range, longer)?;
         // Eqs (5) and (9) act on the nearest agent out to 2·D_c.
         if c.perception_range < 2.0 * c.danger_radius {
             return Err(ConfigError::invalid(
@@ -170,12 +210,14 @@ impl Config {
         let fd = &self.food;
         positive("food.energy", fd.energy, ENERGY)?;
         non_negative("food.e_reumax", fd.e_reumax, ENERGY)?;
-        non_negative("food.radius", fd.radius, side / 4.0)?;
+        non_negative("food.radius", fd.radius, shorter(4.0))?;
         let l = &self.learning;
         non_negative("learning.g_fpmax", l.g_fpmax, GAIN)?;
         non_negative("learning.g_colmax", l.g_colmax, GAIN)?;
-        non_negative("learning.g_fp", l.g_fp, l.g_fpmax)?;
-        non_negative("learning.g_col", l.g_col, l.g_colmax)?;
+        let g_fpmax = Hi::from_key("learning.g_fpmax", l.g_fpmax);
+        non_negative("learning.g_fp", l.g_fp, g_fpmax)?;
+        let g_colmax = Hi::from_key("learning.g_colmax", l.g_colmax);
+        non_negative("learning.g_col", l.g_col, g_colmax)?;
         for (k, v) in [
             ("learning.g_fpup", l.g_fpup),
             ("learning.g_fpdown", l.g_fpdown),
@@ -296,9 +338,17 @@ mod tests {
         }
     }
 
+    type Break = fn(&mut Config);
+
+    /// The error of the default configuration broken by `f`.
+    fn broken(f: Break) -> ConfigError {
+        let mut c = Config::default();
+        f(&mut c);
+        c.validate().unwrap_err()
+    }
+
     #[test]
     fn rejects_bad_scalars_naming_the_key() {
-        type Break = fn(&mut Config);
         let cases: [(Break, &str); 11] = [
             (|c| c.agents.count = 0, "agents.count"),
             (|c| c.field.width = f64::NAN, "field.width"),
@@ -325,9 +375,35 @@ mod tests {
             (|c| c.field.width = 1e12, "field.width"),
         ];
         for (break_it, key) in cases {
-            let mut c = Config::default();
-            break_it(&mut c);
-            assert_eq!(key_of(&c), key);
+            assert_eq!(broken(break_it).key(), key);
+        }
+        // A bound that comes from another key names that key and its value.
+        let cross: [(Break, &str, &str); 4] = [
+            (
+                |c| c.learning.g_fpmax = 0.0,
+                "learning.g_fp",
+                "learning.g_fpmax = 0",
+            ),
+            (
+                |c| c.learning.g_colmax = 0.0,
+                "learning.g_col",
+                "learning.g_colmax = 0",
+            ),
+            (
+                |c| c.energy.e_max = 50.0,
+                "agents.initial_energy",
+                "energy.e_max = 50",
+            ),
+            (
+                |c| c.sonar.range = 200.0,
+                "sonar.range",
+                "max(field.width, field.height) = 100",
+            ),
+        ];
+        for (break_it, key, names) in cross {
+            let e = broken(break_it);
+            assert_eq!(e.key(), key, "{e}");
+            assert!(e.to_string().contains(names), "{e}");
         }
         // The message names the limit, too.
         let mut c = Config::default();
