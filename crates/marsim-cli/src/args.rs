@@ -15,12 +15,15 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run one simulation headless.
+    #[command(after_help = RUN_HELP)]
     Run(RunArgs),
     /// List the presets (Table 1's initial conditions).
     Presets,
-    /// Print the complete resolved configuration as TOML.
+    /// Print the complete resolved configuration as TOML (every key).
+    #[command(after_help = CONFIG_HELP)]
     Config(ConfigArgs),
     /// Run every point and seed of an experiment file, in parallel.
+    #[command(after_help = SWEEP_HELP, after_long_help = SWEEP_LONG_HELP)]
     Sweep(SweepArgs),
     /// Reproduce the paper's three initial conditions: plots and a report.
     Reproduce(ReproduceArgs),
@@ -42,6 +45,59 @@ pub struct Source {
     pub set: Vec<String>,
 }
 
+const RUN_HELP: &str = "\
+Examples:
+  marsim run --preset 2 --out runs/demo         Table 1's condition #2, 3000 steps
+  marsim run --preset 3 --seed 7 --steps 500    the summary (JSON) on standard output
+  marsim run --set steering.g_sp=8 --set learning.e_low=0.3 --out runs/gsp8
+  marsim config --explain > my.toml; marsim run --config my.toml --out runs/mine
+  marsim run --preset 2 --agents-every 1 --out runs/all   agents.csv at every step
+
+Every key --set takes, with its meaning and default: `marsim config --explain`.
+Outputs in --out: timeseries.csv (one row per step), agents.csv (every
+--agents-every steps, default 50), events.csv (deaths), summary.json.";
+
+const CONFIG_HELP: &str = "\
+Examples:
+  marsim config --explain                  every key, with what it means
+  marsim config --preset 3 --set learning.e_low=0.2 > my.toml
+  marsim config --schema > marsim.schema.json   for editors that check TOML";
+
+const SWEEP_HELP: &str = "\
+Example:
+  marsim sweep --experiment docs/calibration/01-readings.toml --out runs/cal1
+
+`marsim sweep --help` describes the experiment file.";
+
+const SWEEP_LONG_HELP: &str = "\
+The experiment file (TOML):
+
+  preset = \"2\"              # the base: a preset, or config = \"base.toml\"
+                              # (a path relative to the experiment file)
+  steps = 3000                # steps per run
+  record_every = 10           # one timeseries row per run every 10 steps
+  replicates = 30             # seeds derived from (master_seed, replicate)
+  master_seed = 1             # or: seeds = [1, 2, 3]
+                              # or: seeds = { from = 1, to = 30 }
+  [set]                       # fixed overrides, any key of `marsim config`
+  \"food.energy\" = 300.0
+  [grid]                      # every combination of these lists is run
+  preset = [\"1\", \"2\", \"3\"]  # the one special key: swaps the base preset
+  \"steering.g_sp\" = [0.0, 5.0, 10.0]
+
+Every grid point runs every seed. Runs are numbered point by point (keys in
+sorted order, the last varying fastest). `run.` keys are refused in [set]
+and [grid]: use steps and the seeds.
+
+Output (default runs/sweep-<file name>): timeseries.csv, summary.csv (one
+row per run), manifest.json, and runs/ with each finished run, which
+--resume keeps after a kill.
+
+Examples:
+  marsim sweep --experiment exp.toml
+  marsim sweep --experiment exp.toml --resume      finish an interrupted sweep
+  marsim sweep --experiment exp.toml --threads 1   same bytes, one core";
+
 #[derive(Debug, Args)]
 pub struct RunArgs {
     #[command(flatten)]
@@ -58,8 +114,8 @@ pub struct RunArgs {
     /// Write timeseries.csv, agents.csv, events.csv and summary.json here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Write agents.csv rows every N steps (0: no agents.csv).
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    /// Write agents.csv rows every N steps (1: every step; 0: no agents.csv).
+    #[arg(long, value_name = "N", default_value_t = 50)]
     pub agents_every: u64,
     /// Worker threads for sensing (results are identical for any number).
     #[arg(long, value_name = "N")]
@@ -73,6 +129,13 @@ pub struct RunArgs {
 pub struct ConfigArgs {
     #[command(flatten)]
     pub source: Source,
+    /// Write what each key means, its unit and its source above it, as TOML
+    /// comments (the file is still accepted by --config).
+    #[arg(long)]
+    pub explain: bool,
+    /// Print the JSON Schema of the configuration instead (for editors).
+    #[arg(long, conflicts_with = "explain")]
+    pub schema: bool,
 }
 
 #[derive(Debug, Args)]

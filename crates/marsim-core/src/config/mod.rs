@@ -4,6 +4,7 @@
 //! `marsim config` and accepted back by `--config`.
 
 mod error;
+mod explain;
 mod layout;
 mod presets;
 mod schema;
@@ -13,4 +14,5 @@ mod validate;
 pub use error::ConfigError;
 pub use presets::{PRESETS, Preset, find_preset, preset};
 pub use schema::*;
+pub use text::parse_toml;
 pub use validate::limits;

@@ -5,10 +5,11 @@
 //! initial condition #2 of Table 1 on our default field; `MODEL.md` gives each
 //! one's unit and source. A partial file is completed from these defaults.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The whole configuration of one simulation run.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {
     /// Seed and length of the run.
@@ -36,7 +37,7 @@ pub struct Config {
 }
 
 /// Seed and length of the run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct RunConfig {
     /// Master seed of the run's random numbers.
@@ -55,7 +56,7 @@ impl Default for RunConfig {
 }
 
 /// An axis-aligned rectangle in field units.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Rect {
     /// Lower-left corner `[x, y]`.
@@ -65,7 +66,7 @@ pub struct Rect {
 }
 
 /// A polygonal obstacle.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Its vertices `[x, y]` in order, convex or not; the last joins the first.
@@ -73,7 +74,7 @@ pub struct Obstacle {
 }
 
 /// The field of section 4.1: a rectangle with outer walls and obstacles.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct FieldConfig {
     /// Width of the field (x), in field units.
@@ -117,7 +118,7 @@ impl Default for FieldConfig {
 }
 
 /// The robots' bodies and their start.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct AgentConfig {
     /// Number of agents (Table 1: 20).
@@ -145,7 +146,7 @@ impl Default for AgentConfig {
 }
 
 /// What an agent does when its move would hit a wall or another agent.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum OnBlock {
     /// Move along the obstacle instead: the part of the step toward it is
@@ -156,7 +157,7 @@ pub enum OnBlock {
 }
 
 /// The eight front sonars (section 3.2).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct SonarConfig {
     /// Angle between neighbouring sonars, in degrees (paper: 15).
@@ -175,7 +176,7 @@ impl Default for SonarConfig {
 }
 
 /// Which sonar returns eq (1) steers away from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum WallSense {
     /// The nearest wall or obstacle seen by any sonar (the name "ΔS_wall").
@@ -186,7 +187,7 @@ pub enum WallSense {
 }
 
 /// Eq (1) and (2).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct SteeringConfig {
     /// Steering gain G_s of eq (2), dimensionless.
@@ -220,7 +221,7 @@ impl Default for SteeringConfig {
 /// circle peaking at `direction_peaks_deg` (bearing of the nearest agent,
 /// positive to the left). `rules[d][k]` is the singleton turn, in degrees
 /// (positive = left), for distance term `d` and direction term `k`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct CollisionConfig {
     /// Radius D_c of the dangerous area, in field units (centre distance).
@@ -252,7 +253,7 @@ impl Default for CollisionConfig {
 }
 
 /// When eq (5) pays its reward for D_c < D_r < 2·D_c.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CaReward {
     /// Every step the nearest agent is in the band, as the formula reads.
@@ -265,7 +266,7 @@ pub enum CaReward {
 }
 
 /// How eq (6) counts a success of map creation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SpReward {
     /// One reward of up to E_spmax per step in which new points were sensed.
@@ -275,7 +276,7 @@ pub enum SpReward {
 }
 
 /// Eqs (3)–(7).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct EnergyConfig {
     /// Maximum self-energy E_max (Table 1: 200).
@@ -306,7 +307,7 @@ impl Default for EnergyConfig {
 }
 
 /// Food points and eq (4).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct FoodConfig {
     /// Initial food points `[x, y]`.
@@ -335,7 +336,7 @@ impl Default for FoodConfig {
 }
 
 /// How eq (8) reads the thresholds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum FpRule {
     /// Raise below E_low, lower at or above E_high, hold in between.
@@ -345,7 +346,7 @@ pub enum FpRule {
 }
 
 /// Eqs (8) and (9): the learnt gains and their bounds (Table 1).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct LearningConfig {
     /// Initial food point gain G_fp.
@@ -391,7 +392,7 @@ impl Default for LearningConfig {
 }
 
 /// Whose parameters a dead agent takes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Selection {
     /// The living agent with the highest fitness, eq (10) (section 3.4).
@@ -401,7 +402,7 @@ pub enum Selection {
 }
 
 /// Where a dead agent restarts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Restart {
     /// Where it died: only its parameters change.
@@ -413,7 +414,7 @@ pub enum Restart {
 }
 
 /// Weights of the averages in eq (10).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum FitnessWeights {
     /// Weight k for the k-th oldest of the last n steps (newest weighs n).
@@ -423,7 +424,7 @@ pub enum FitnessWeights {
 }
 
 /// Eq (10) and group evolution (section 3.4).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct EvolutionConfig {
     /// Whose parameters a dead agent takes.
@@ -448,7 +449,7 @@ impl Default for EvolutionConfig {
 }
 
 /// What the map search steers to once the agent is inside the best area.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SpTarget {
     /// Always the centre of the area, as section 2.2 reads (default).
@@ -458,7 +459,7 @@ pub enum SpTarget {
 }
 
 /// Map creation (section 2.2).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct MapConfig {
     /// Length of wall each search point stands for, in field units.
