@@ -19,6 +19,8 @@ fn main() -> ExitCode {
     let cli = args::Cli::parse();
     match commands::dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away (`| head`): a quiet end.
+        Err(e) if output::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("marsim: error: {e:#}");
             ExitCode::from(error::exit_code(&e))

@@ -32,7 +32,10 @@ pub fn check_target(target: &Path) -> Result<()> {
             target.display()
         )));
     }
-    let empty = fs::read_dir(target)?.next().is_none();
+    let empty = fs::read_dir(target)
+        .map_err(|e| unwritable(target, &e))?
+        .next()
+        .is_none();
     if empty || target.join(MARKER).is_file() {
         return Ok(());
     }
@@ -54,12 +57,12 @@ impl Staging {
             .parent()
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."));
-        fs::create_dir_all(parent).with_context(|| format!("creating {}", parent.display()))?;
+        fs::create_dir_all(parent).map_err(|e| unwritable(target, &e))?;
         let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
         if tmp.exists() {
             fs::remove_dir_all(&tmp)?;
         }
-        fs::create_dir(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+        fs::create_dir(&tmp).map_err(|e| unwritable(target, &e))?;
         Ok(Self {
             target: target.to_path_buf(),
             tmp,
@@ -174,6 +177,33 @@ impl Drop for AtomicFile {
             let _ = fs::remove_file(&self.tmp);
         }
     }
+}
+
+/// The error for an output directory that cannot be made: it names the
+/// path the user gave (not our hidden staging name) and the reason.
+pub fn unwritable(target: &Path, e: &std::io::Error) -> anyhow::Error {
+    input(format!(
+        "invalid value for `--out`: {} (allowed: a directory marsim can create and write; here: {e})",
+        target.display()
+    ))
+}
+
+/// Writes `text` to standard output. A reader that has gone away
+/// (`marsim run | head`) gives an error of kind `BrokenPipe`, which `main`
+/// takes as a quiet end, as ripgrep does; nothing panics.
+pub fn print_stdout(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Whether `e` is standard output closed under us.
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 /// One CSV field, quoted when it holds a comma, quote or line break.

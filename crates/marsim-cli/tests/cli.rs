@@ -103,7 +103,8 @@ fn run_writes_all_outputs_with_the_documented_columns() {
         agents.lines().next().unwrap(),
         "step,agent,x,y,heading,energy,g_fp,g_col,fitness,parent"
     );
-    assert_eq!(agents.lines().count(), 1 + 120 * 20);
+    // Every 50 steps by default: steps 50 and 100.
+    assert_eq!(agents.lines().count(), 1 + 2 * 20);
     let events = String::from_utf8(read(&out, "events.csv")).unwrap();
     assert!(events.starts_with("step,event,agent,parent"));
     let summary: serde_json::Value = serde_json::from_slice(&read(&out, "summary.json")).unwrap();
@@ -259,7 +260,7 @@ fn bad_config_files_exit_2() {
             "field.obstacles[0].vertices[1]",
         ),
         ("[learning]\ne_low = 0.9\ne_high = 0.5\n", "learning.e_low"),
-        ("this is not toml", "."),
+        ("this is not toml", "line 1, column 6"),
     ];
     for (text, key) in cases {
         let o = marsim_stdin(&["run", "--config", "-", "--steps", "5"], text);
@@ -313,6 +314,8 @@ fn too_many_agent_rows_are_refused_before_running() {
         "100000000",
         "--agents",
         "20",
+        "--agents-every",
+        "1",
         "--out",
         out.to_str().unwrap(),
     ]);

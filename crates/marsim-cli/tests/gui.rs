@@ -8,7 +8,8 @@ mod common;
 
 use common::marsim;
 
-fn display() -> bool {
+/// Whether there is a display; without one, says that `test` is skipped.
+fn display(test: &str) -> bool {
     let has =
         std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
     assert!(
@@ -16,7 +17,13 @@ fn display() -> bool {
         "CI must run the tests with a display: .ci/run wraps them in xvfb-run"
     );
     if !has {
-        eprintln!("skipped: no display (run under xvfb-run to include this test)");
+        // Straight to the process's stderr: the test harness captures
+        // `eprintln!` of passing tests, and a skip must be seen.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED {test}: no display (run under xvfb-run to include it)"
+        );
     }
     has
 }
@@ -34,7 +41,7 @@ fn near(c: [u8; 3], rgb: [u8; 3], tol: i32) -> bool {
 
 #[test]
 fn the_screenshot_shows_the_field_walls_food_and_agents() {
-    if !display() {
+    if !display("the_screenshot_shows_the_field_walls_food_and_agents") {
         return;
     }
     let t = tempfile::tempdir().unwrap();
@@ -80,7 +87,7 @@ fn the_screenshot_shows_the_field_walls_food_and_agents() {
 
 #[test]
 fn a_screenshot_that_cannot_be_written_is_an_error() {
-    if !display() {
+    if !display("a_screenshot_that_cannot_be_written_is_an_error") {
         return;
     }
     let t = tempfile::tempdir().unwrap();

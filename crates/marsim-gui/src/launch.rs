@@ -26,6 +26,10 @@ pub struct Report {
 pub enum GuiError {
     #[error(transparent)]
     Config(#[from] marsim_core::ConfigError),
+    #[error(
+        "no display found: set DISPLAY (or WAYLAND_DISPLAY) to open the window, or run headless with `marsim run`"
+    )]
+    NoDisplay,
     #[error("the window could not open: {0}")]
     Window(String),
     #[error("the window closed before the screenshot was saved")]
@@ -36,6 +40,9 @@ pub enum GuiError {
 
 /// Opens the window on `cfg` and returns when it closes.
 pub fn run(cfg: Config, preset: &str, autopilot: Autopilot) -> Result<Report, GuiError> {
+    if !has_display() {
+        return Err(GuiError::NoDisplay);
+    }
     let wants_shot = autopilot.screenshot.is_some();
     let app = MarsimApp::new(cfg, preset, autopilot)?;
     let report = Arc::new(Mutex::new(Report::default()));
@@ -59,7 +66,7 @@ pub fn run(cfg: Config, preset: &str, autopilot: Autopilot) -> Result<Report, Gu
             }))
         }),
     )
-    .map_err(|e| GuiError::Window(e.to_string()))?;
+    .map_err(|e| window_error(&e.to_string()))?;
     let report = report.lock().map(|r| r.clone()).unwrap_or_default();
     if let Some(e) = &report.failure {
         return Err(GuiError::Screenshot(e.clone()));
@@ -68,6 +75,36 @@ pub fn run(cfg: Config, preset: &str, autopilot: Autopilot) -> Result<Report, Gu
         return Err(GuiError::NoScreenshot);
     }
     Ok(report)
+}
+
+/// Whether a window can be opened here: on Linux and the BSDs, an X11 or
+/// Wayland display must be named; elsewhere the system always has one.
+fn has_display() -> bool {
+    if cfg!(any(
+        target_os = "linux",
+        target_os = "freebsd",
+        target_os = "openbsd"
+    )) {
+        ["DISPLAY", "WAYLAND_DISPLAY"]
+            .iter()
+            .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
+    } else {
+        true
+    }
+}
+
+/// eframe's error in one line, without the source paths winit puts in it.
+fn window_error(message: &str) -> GuiError {
+    if message.contains("DISPLAY") || message.contains("failed to open display") {
+        return GuiError::NoDisplay;
+    }
+    let first = message.lines().next().unwrap_or_default();
+    let clean = first
+        .split_whitespace()
+        .filter(|w| !(w.contains(".rs:") || w.contains("/.cargo/")))
+        .collect::<Vec<_>>()
+        .join(" ");
+    GuiError::Window(clean)
 }
 
 /// The app, copying its measurements out after every frame.

@@ -55,7 +55,11 @@ fn open(cfg: marsim_core::Config, preset: &str, a: &GuiArgs) -> Result<()> {
         screenshot: a.screenshot.clone(),
         frames: a.frames,
     };
-    let r = marsim_gui::run(cfg, preset, autopilot)?;
+    let r = marsim_gui::run(cfg, preset, autopilot).map_err(|e| match e {
+        // The user can mend this one: exit 2, one line.
+        marsim_gui::GuiError::NoDisplay => input(e.to_string()),
+        e => e.into(),
+    })?;
     if let Some(p) = &a.screenshot {
         eprintln!(
             "marsim: wrote {}: {} frames at {:.1} fps (mean), {} steps, {} agents",

@@ -1,21 +1,26 @@
 //! `marsim presets`: Table 1's initial conditions.
 
+use std::fmt::Write;
+
 use anyhow::Result;
 use marsim_core::config::PRESETS;
 
+use crate::output::print_stdout;
+
 pub fn presets() -> Result<()> {
-    println!(
-        "{:<4} {:<12} {:>6} {:>6} {:>5} {:>10}  summary",
+    let mut s = format!(
+        "{:<4} {:<12} {:>6} {:>6} {:>5} {:>10}  summary\n",
         "name", "alias", "E_high", "E_low", "G_sp", "G_coldown"
     );
     for p in PRESETS {
-        println!(
+        writeln!(
+            s,
             "{:<4} {:<12} {:>6.2} {:>6.2} {:>5.1} {:>10.2}  {}",
             p.name, p.alias, p.e_high, p.e_low, p.g_sp, p.g_coldown, p.summary
-        );
+        )?;
     }
-    println!(
-        "\nEvery other value is shared; print one in full with `marsim config --preset NAME`."
+    s.push_str(
+        "\nEvery other value is shared; print one in full with `marsim config --preset NAME`.\n",
     );
-    Ok(())
+    print_stdout(&s)
 }

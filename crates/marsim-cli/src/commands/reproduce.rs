@@ -89,14 +89,13 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         serde_json::to_string_pretty(&json)?.as_bytes(),
     )?;
     let dir = staging.commit()?;
-    println!(
-        "marsim: {} of {} claims hold; {} runs in {wall:.1} s; wrote {}",
+    crate::output::print_stdout(&format!(
+        "marsim: {} of {} claims hold; {} runs in {wall:.1} s; wrote {}\n",
         claims.iter().filter(|c| c.holds).count(),
         claims.len(),
         jobs.len(),
         dir.join("report.md").display()
-    );
-    Ok(())
+    ))
 }
 
 /// Runs every job in parallel and gathers the runs by condition; the first

@@ -14,7 +14,7 @@ use crate::args::RunArgs;
 use crate::batch::threads;
 use crate::error::input;
 use crate::load::resolve;
-use crate::output::{Staging, check_target};
+use crate::output::{Staging, check_target, print_stdout};
 use crate::summary::Outcome;
 
 /// Most agents.csv rows one run may write (about 20 GB).
@@ -52,7 +52,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
             let dir = s.commit()?;
             eprintln!("marsim: wrote {}", dir.display());
         }
-        None => println!("{json}"),
+        None => print_stdout(&format!("{json}\n"))?,
     }
     Ok(())
 }

@@ -118,7 +118,7 @@ fn open_dir(
         if !resume {
             let done = fs::read_dir(out.join("runs")).map_or(0, |d| d.count() / 2);
             return Err(input(format!(
-                "invalid value for `--out`: {} holds a sweep ({done} of {} runs done; allowed: pass --resume to finish it, or choose a new directory)",
+                "the sweep directory {} already holds a sweep ({done} of {} runs done): run again with --resume to finish it, or give --out a new directory",
                 out.display(),
                 old.runs
             )));
@@ -149,7 +149,7 @@ fn open_dir(
     }
     if out.exists() && (!out.is_dir() || fs::read_dir(out)?.next().is_some()) {
         return Err(input(format!(
-            "invalid value for `--out`: {} (allowed: a new or empty directory, or a sweep to --resume)",
+            "the sweep directory {} holds other files: give --out a new or empty directory, or the directory of a sweep to --resume",
             out.display()
         )));
     }
@@ -159,7 +159,7 @@ fn open_dir(
             out.display()
         )));
     }
-    fs::create_dir_all(out.join("runs")).with_context(|| format!("creating {}", out.display()))?;
+    fs::create_dir_all(out.join("runs")).map_err(|e| crate::output::unwritable(out, &e))?;
     let m = Manifest {
         marsim_version: env!("CARGO_PKG_VERSION").into(),
         git_commit: option_env!("MARSIM_GIT_COMMIT").map(String::from),
