@@ -250,11 +250,20 @@ impl Experiment {
                 Some((_, v)) => preset(&csv_value(v)).context("in [grid] preset")?,
                 None => self.base.clone(),
             };
-            apply_sets(&mut cfg, &self.sets)?;
-            for (key, v) in picked.iter().filter(|(k, _)| *k != PRESET) {
-                cfg.set(key, &v.to_string())
-                    .with_context(|| format!("in [grid] {key}"))?;
-            }
+            // [set] before [grid], but the keys that replace or rescale the
+            // whole layout before either, so the others refine it.
+            let mut keys: Vec<(&str, &toml::Value, &str)> = self
+                .sets
+                .iter()
+                .map(|(k, v)| (k.as_str(), v, "[set]"))
+                .chain(
+                    picked
+                        .iter()
+                        .filter(|(k, _)| *k != PRESET)
+                        .map(|&(k, v)| (k, v, "[grid]")),
+                )
+                .collect();
+            apply_keys(&mut cfg, keys)?;
             cfg.run.steps = self.steps;
             let values: Vec<String> = picked.iter().map(|(_, v)| csv_value(v)).collect();
             for &seed in &self.seeds {
@@ -285,10 +294,22 @@ impl Experiment {
 /// The grid key that swaps the base preset (e.g. `preset = ["1", "2", "3"]`).
 const PRESET: &str = "preset";
 
+/// Applies `[set]` alone.
 fn apply_sets(cfg: &mut Config, sets: &[(String, toml::Value)]) -> Result<()> {
-    for (key, value) in sets {
-        cfg.set(key, &value.to_string())
-            .with_context(|| format!("in [set] {key}"))?;
+    apply_keys(cfg, sets.iter().map(|(k, v)| (k.as_str(), v, "[set]")).collect())
+}
+
+/// Applies (key, value, table) in order, except that the keys which replace
+/// or rescale the whole layout go first, so that the others refine it.
+fn apply_keys(cfg: &mut Config, mut keys: Vec<(&str, &toml::Value, &str)>) -> Result<()> {
+    keys.sort_by_key(|(k, _, _)| match *k {
+        "field.layout" => 0,
+        "field.scale" => 1,
+        _ => 2,
+    });
+    for (key, v, from) in keys {
+        cfg.set(key, &v.to_string())
+            .with_context(|| format!("in {from} {key}"))?;
     }
     Ok(())
 }
@@ -437,6 +458,20 @@ steering.g_sp = [0.0, 5.0]
         assert_eq!(runs[1].values, ["3"]);
         let r = runs[1].config.food.respawn_region.as_ref().unwrap();
         assert_eq!((r.min, r.max), ([50.0, 50.0], [90.0, 90.0]));
+    }
+
+    #[test]
+    fn a_layout_goes_first_whatever_the_key_order() {
+        // Sorted, "field.layout" would come after "field.in_between".
+        let e = parse(
+            "seeds = [1]\nsteps = 5\n[set]\n\"field.start_region\" = { min = [1.0, 1.0], max = [9.0, 9.0] }\n\"field.layout\" = \"food_near_start\"\n[grid]\n\"field.scale\" = [1.0, 2.0]\n",
+        )
+        .unwrap();
+        let runs = e.runs().unwrap();
+        let (one, two) = (&runs[0].config, &runs[1].config);
+        assert_eq!(one.food.positions[0], [32.0, 8.0], "the layout applies");
+        assert_eq!(two.food.positions[0], [64.0, 16.0], "then the scale");
+        assert_eq!(two.field.start_region.max, [9.0, 9.0], "then the explicit key");
     }
 
     #[test]

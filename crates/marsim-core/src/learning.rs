@@ -2,7 +2,20 @@
 //! point gain, eq (8), and the distance to the nearest agent tunes the
 //! collision avoidance gain, eq (9). Gains are dimensionless, per step.
 
-use crate::config::FpRule;
+use crate::config::{ColRule, FpRule};
+
+/// The step sizes, bound and signs of eq (9).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColLearning {
+    /// G_colup.
+    pub up: f64,
+    /// G_coldown.
+    pub down: f64,
+    /// G_colmax.
+    pub max: f64,
+    /// The signs.
+    pub rule: ColRule,
+}
 
 /// The step sizes and bounds of eq (8), with thresholds in energy units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,16 +63,27 @@ pub fn food_point_gain(g_fp0: f64, e_all: f64, p: &FpLearning) -> f64 {
 ///       = G_col0 + (2·D_c − D_r)/D_c × G_colup     (D_c < D_r < 2·D_c)
 /// ```
 ///
-/// exactly as printed, and unchanged otherwise (no agent within 2·D_c).
-pub fn collision_gain(g_col0: f64, d_c: f64, d_r: f64, up: f64, down: f64, max: f64) -> f64 {
+/// as printed (`ColRule::Printed`), and unchanged otherwise (no agent
+/// within 2·D_c). `ColRule::Reversed` flips both signs: G_col rises by
+/// (D_c − D_r)/D_c × G_colup inside D_c and falls by (2·D_c − D_r)/D_c ×
+/// G_coldown in the band.
+pub fn collision_gain(g_col0: f64, d_c: f64, d_r: f64, l: &ColLearning) -> f64 {
+    let inside = (d_c - d_r) / d_c;
+    let band = (2.0 * d_c - d_r) / d_c;
     let g = if d_r < d_c {
-        g_col0 - (d_c - d_r) / d_c * down
+        match l.rule {
+            ColRule::Printed => g_col0 - inside * l.down,
+            ColRule::Reversed => g_col0 + inside * l.up,
+        }
     } else if d_r > d_c && d_r < 2.0 * d_c {
-        g_col0 + (2.0 * d_c - d_r) / d_c * up
+        match l.rule {
+            ColRule::Printed => g_col0 + band * l.up,
+            ColRule::Reversed => g_col0 - band * l.down,
+        }
     } else {
         g_col0
     };
-    g.clamp(0.0, max)
+    g.clamp(0.0, l.max)
 }
 
 #[cfg(test)]
@@ -96,15 +120,34 @@ mod tests {
         assert_eq!(food_point_gain(5.0, 120.0, &p), 4.98);
     }
 
+    fn col(rule: ColRule) -> ColLearning {
+        ColLearning {
+            up: 0.5,
+            down: 0.2,
+            max: 10.0,
+            rule,
+        }
+    }
+
     #[test]
     fn eq9_as_printed() {
+        let l = col(ColRule::Printed);
         // D_c = 3, D_r = 1.5: 5 − 0.5·0.2 = 4.9.
-        assert!((collision_gain(5.0, 3.0, 1.5, 0.5, 0.2, 10.0) - 4.9).abs() < 1e-15);
+        assert!((collision_gain(5.0, 3.0, 1.5, &l) - 4.9).abs() < 1e-15);
         // D_r = 4.5: 5 + (6 − 4.5)/3·0.5 = 5.25.
-        assert_eq!(collision_gain(5.0, 3.0, 4.5, 0.5, 0.2, 10.0), 5.25);
-        assert_eq!(collision_gain(5.0, 3.0, 7.0, 0.5, 0.2, 10.0), 5.0);
-        assert_eq!(collision_gain(5.0, 3.0, 3.0, 0.5, 0.2, 10.0), 5.0);
-        assert_eq!(collision_gain(9.9, 3.0, 3.1, 0.5, 0.2, 10.0), 10.0);
-        assert_eq!(collision_gain(0.05, 3.0, 0.0, 0.5, 0.2, 10.0), 0.0);
+        assert_eq!(collision_gain(5.0, 3.0, 4.5, &l), 5.25);
+        assert_eq!(collision_gain(5.0, 3.0, 7.0, &l), 5.0);
+        assert_eq!(collision_gain(5.0, 3.0, 3.0, &l), 5.0);
+        assert_eq!(collision_gain(9.9, 3.0, 3.1, &l), 10.0);
+        assert_eq!(collision_gain(0.05, 3.0, 0.0, &l), 0.0);
+    }
+
+    #[test]
+    fn eq9_reversed() {
+        let l = col(ColRule::Reversed);
+        // D_r = 1.5: 5 + 0.5·0.5 = 5.25; D_r = 4.5: 5 − 0.5·0.2 = 4.9.
+        assert_eq!(collision_gain(5.0, 3.0, 1.5, &l), 5.25);
+        assert!((collision_gain(5.0, 3.0, 4.5, &l) - 4.9).abs() < 1e-15);
+        assert_eq!(collision_gain(5.0, 3.0, 7.0, &l), 5.0);
     }
 }

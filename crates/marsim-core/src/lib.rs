@@ -36,6 +36,7 @@ pub mod motion;
 pub mod perception;
 pub mod record;
 pub mod rng;
+pub mod sighting;
 pub mod sonar;
 pub mod spatial;
 pub mod steering;

@@ -19,6 +19,9 @@ const LIVE: &[&str] = &[
     "agents.initial_energy",
     "agents.on_block",
     "sonar.spacing_deg",
+    "sonar.marks",
+    "sonar.beam_deg",
+    "sonar.mark_fraction",
     "steering.",
     "collision.",
     "energy.",
@@ -31,6 +34,8 @@ const LIVE: &[&str] = &[
     "evolution.restart",
     "evolution.fitness_weights",
     "map.sp_target",
+    "map.sp_area",
+    "map.sp_distance_scale",
 ];
 
 /// Whether `key` can change while the simulation runs (otherwise it takes

@@ -9,7 +9,7 @@
 //! map creation rate is searched / total over the whole map.
 
 use crate::arena::Arena;
-use crate::config::{MapConfig, SpTarget};
+use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::geometry::Vec2;
 use crate::spatial::Grid;
 
@@ -31,7 +31,6 @@ pub struct SearchMap {
     grid: Grid,
     /// Unsearched points per grid cell, so that searches skip finished cells.
     cell_unsearched: Vec<u32>,
-    target_mode: SpTarget,
 }
 
 impl SearchMap {
@@ -93,13 +92,7 @@ impl SearchMap {
             searched_count: 0,
             grid,
             cell_unsearched,
-            target_mode: cfg.sp_target,
         }
-    }
-
-    /// Changes what ΔS_sp steers to inside the best area (a live change).
-    pub fn set_target_mode(&mut self, mode: SpTarget) {
-        self.target_mode = mode;
     }
 
     /// Number of search points.
@@ -133,6 +126,20 @@ impl SearchMap {
         let n = r.len();
         let k = ((t * n as f64) as usize).min(n - 1);
         (r.start + k) as u32
+    }
+
+    /// The wall segment point `k` lies on.
+    pub fn segment_of(&self, k: u32) -> u32 {
+        (self.offsets.partition_point(|&o| o <= k) - 1) as u32
+    }
+
+    /// Every unsearched point within `r` of `p`, in a fixed order.
+    pub fn for_each_unsearched_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
+        self.grid.for_each_point_near(p, r, |k, q| {
+            if !self.searched[k as usize] {
+                f(k, q);
+            }
+        });
     }
 
     /// Marks point `i` searched; true if it was not yet.
@@ -218,18 +225,61 @@ impl SearchMap {
             .map(|(i, _)| self.points[i as usize])
     }
 
-    /// The Search Point that ΔS_sp steers to from `p`, given the best areas:
-    /// the centre of the nearest best area, or, once inside it and with
-    /// `centre_then_nearest`, its nearest unsearched point. `None` once the
-    /// map is complete.
-    pub fn search_target(&self, p: Vec2, best: &[usize]) -> Option<Vec2> {
-        let a = best.iter().copied().min_by(|&x, &y| {
-            let dx = (self.area_centre(x) - p).length_squared();
-            let dy = (self.area_centre(y) - p).length_squared();
-            dx.total_cmp(&dy).then(x.cmp(&y))
-        })?;
-        match self.target_mode {
+    /// The unsearched point nearest to `p` on the whole map.
+    pub fn nearest_unsearched_anywhere(&self, p: Vec2) -> Option<Vec2> {
+        self.grid
+            .nearest(
+                p,
+                None,
+                |c| self.cell_unsearched[c] > 0,
+                |i| (!self.searched[i as usize]).then(|| (self.points[i as usize] - p).length()),
+            )
+            .map(|(i, _)| self.points[i as usize])
+    }
+
+    /// The area an agent at `p` takes with `sp_area = "weighted"`: the
+    /// highest non-search rate / (1 + d / (scale · side)), d the distance
+    /// from `p` to the area (0 inside), side the mean side of an area; the
+    /// lower index on a tie. O(areas).
+    pub fn weighted_area(&self, p: Vec2, scale: f64) -> Option<usize> {
+        let side = 0.5 * (self.area_size.x + self.area_size.y);
+        let half = self.area_size * 0.5;
+        let mut best: Option<(usize, f64)> = None;
+        for a in 0..self.area_total.len() {
+            let rate = self.area_rate(a);
+            if rate <= 0.0 {
+                continue;
+            }
+            let d = ((p - self.area_centres[a]).abs() - half)
+                .max(Vec2::ZERO)
+                .length();
+            let w = rate / (1.0 + d / (scale * side));
+            if best.is_none_or(|(_, bw)| w > bw) {
+                best = Some((a, w));
+            }
+        }
+        best.map(|(a, _)| a)
+    }
+
+    /// The Search Point that ΔS_sp steers to from `p` (section 2.2 and
+    /// 3.2), given the areas sharing the highest non-search rate: first the
+    /// area (`m.sp_area`), then the point in it (`m.sp_target`). `None` once
+    /// the map is complete.
+    pub fn search_target(&self, p: Vec2, best: &[usize], m: &MapConfig) -> Option<Vec2> {
+        if m.sp_target == SpTarget::NearestAnywhere {
+            return self.nearest_unsearched_anywhere(p);
+        }
+        let a = match m.sp_area {
+            SpArea::Highest => best.iter().copied().min_by(|&x, &y| {
+                let dx = (self.area_centre(x) - p).length_squared();
+                let dy = (self.area_centre(y) - p).length_squared();
+                dx.total_cmp(&dy).then(x.cmp(&y))
+            })?,
+            SpArea::Weighted => self.weighted_area(p, m.sp_distance_scale)?,
+        };
+        match m.sp_target {
             SpTarget::CentreThenNearest if self.in_area(p, a) => self.nearest_unsearched(p, a),
+            SpTarget::Nearest => self.nearest_unsearched(p, a),
             _ => Some(self.area_centre(a)),
         }
     }
@@ -277,21 +327,62 @@ mod tests {
         }
         assert_eq!(m.rate(), 1.0);
         assert!(m.best_areas().is_empty());
-        assert_eq!(m.search_target(Vec2::new(50.0, 50.0), &[]), None);
+        let cfg = MapConfig::default();
+        assert_eq!(m.search_target(Vec2::new(50.0, 50.0), &[], &cfg), None);
     }
 
     #[test]
     fn target_is_centre_outside_and_nearest_point_inside() {
-        let mut cfg = Config::default();
-        cfg.map.sp_target = SpTarget::CentreThenNearest;
-        let m = SearchMap::new(&Arena::new(&cfg.field, 10.0), &cfg.map);
-        let from_outside = m.search_target(Vec2::new(50.0, 50.0), &[0]).unwrap();
+        let m = map();
+        let mut cfg = MapConfig {
+            sp_target: SpTarget::CentreThenNearest,
+            ..MapConfig::default()
+        };
+        let from_outside = m.search_target(Vec2::new(50.0, 50.0), &[0], &cfg).unwrap();
         assert_eq!(from_outside, m.area_centre(0));
         // Inside area 0 at (5, 3): the nearest point is on the bottom wall at (5, 0).
-        let inside = m.search_target(Vec2::new(5.0, 3.0), &[0]).unwrap();
+        let inside = m.search_target(Vec2::new(5.0, 3.0), &[0], &cfg).unwrap();
         assert_eq!(inside, Vec2::new(5.0, 0.0));
         // The literal reading keeps the centre inside too.
-        let literal = map().search_target(Vec2::new(5.0, 3.0), &[0]).unwrap();
+        cfg.sp_target = SpTarget::Centre;
+        let literal = m.search_target(Vec2::new(5.0, 3.0), &[0], &cfg).unwrap();
         assert_eq!(literal, m.area_centre(0));
+        // `nearest` takes the area's nearest point from outside as well.
+        cfg.sp_target = SpTarget::Nearest;
+        let far = m.search_target(Vec2::new(5.0, 60.0), &[0], &cfg).unwrap();
+        assert!(m.in_area(far, 0) && far.y < 34.0, "{far:?}");
+    }
+
+    #[test]
+    fn per_agent_targets_divide_the_work() {
+        let mut m = map();
+        // Search everything in the bottom row of areas.
+        for k in 0..m.len() {
+            if m.points()[k].y < 100.0 / 3.0 {
+                m.mark(k as u32);
+            }
+        }
+        let weighted = MapConfig {
+            sp_area: SpArea::Weighted,
+            ..MapConfig::default()
+        };
+        let best = m.best_areas();
+        let left = m
+            .search_target(Vec2::new(5.0, 40.0), &best, &weighted)
+            .unwrap();
+        let right = m
+            .search_target(Vec2::new(95.0, 40.0), &best, &weighted)
+            .unwrap();
+        assert!(left.x < 50.0 && right.x > 50.0, "{left:?} {right:?}");
+        // The nearest unsearched point anywhere, against brute force.
+        let p = Vec2::new(37.0, 21.0);
+        let brute = (0..m.len())
+            .filter(|&k| !m.searched()[k])
+            .map(|k| m.points()[k])
+            .min_by(|a, b| (*a - p).length().total_cmp(&(*b - p).length()))
+            .unwrap();
+        assert_eq!(m.nearest_unsearched_anywhere(p), Some(brute));
+        assert_eq!(m.segment_of(0), 0);
+        assert_eq!(m.segment_of(50), 1);
     }
 }

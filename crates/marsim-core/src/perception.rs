@@ -7,10 +7,11 @@
 
 use crate::arena::Arena;
 use crate::collision::{Inference, RuleBase};
-use crate::config::{Config, WallSense};
+use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
 use crate::food::{Food, FoodId};
 use crate::geometry::{Vec2, relative_angle};
 use crate::map::SearchMap;
+use crate::sighting::{Beams, sighted_points};
 use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
 use crate::spatial::Grid;
 use crate::steering::{
@@ -29,7 +30,7 @@ pub struct Neighbour {
 }
 
 /// Everything one agent sensed and decided in a step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Perception {
     /// The eight sonar readings.
     pub scan: Scan,
@@ -47,15 +48,22 @@ pub struct Perception {
     pub fuzzy: Inference,
     /// The chosen heading θ, eq (2).
     pub theta: f64,
-    /// Search points sensed this step that were unsearched at the snapshot,
-    /// each once; `u32::MAX` fills the unused slots.
+    /// Search points the echoes landed on this step that were unsearched
+    /// at the snapshot, each once; `u32::MAX` fills the unused slots.
     pub new_points: [u32; SONARS],
+    /// With `sonar.marks = "beam"`: the unsearched points in the beams, in
+    /// range and in sight (empty, and unallocated, otherwise).
+    pub sighted: Vec<u32>,
 }
 
 impl Perception {
     /// The newly sensed points.
     pub fn new_points(&self) -> impl Iterator<Item = u32> + '_ {
-        self.new_points.iter().copied().filter(|&p| p != u32::MAX)
+        self.new_points
+            .iter()
+            .copied()
+            .filter(|&p| p != u32::MAX)
+            .chain(self.sighted.iter().copied())
     }
 }
 
@@ -97,12 +105,17 @@ pub struct Scratch {
     walls: Vec<u32>,
     agents: Vec<(u32, Vec2)>,
     targets: Targets,
+    sighted: Vec<u32>,
 }
 
 /// Sense, then decide, for agent `i` (Figure 4's first two boxes).
 pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
     let (scan, nearest) = sense(s, i, scratch);
-    decide(s, i, scan, nearest)
+    let mut p = decide(s, i, scan, nearest);
+    if !scratch.sighted.is_empty() {
+        p.sighted = scratch.sighted.clone();
+    }
+    p
 }
 
 /// Sense: the eight sonars and the nearest other agent, from the snapshot.
@@ -145,6 +158,37 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbo
     let segments = s.arena.segments();
     prepare(body, s.sonars, segments, walls, &scratch.agents, r, targets);
     let sc = scan_prepared(body, s.sonars, targets);
+    scratch.sighted.clear();
+    if cfg.sonar.marks == SonarMarks::Beam {
+        let beams = Beams {
+            sonars: s.sonars,
+            half_width: cfg.sonar.beam_deg.to_radians(),
+            reach: cfg.sonar.mark_fraction * range + r,
+        };
+        sighted_points(
+            &beams,
+            p,
+            s.facing[i],
+            s.map,
+            segments,
+            walls,
+            &mut scratch.sighted,
+        );
+    }
+    if closest.is_none() && cfg.collision.nearest == NearestAgent::AnyDistance {
+        closest = s
+            .agent_grid
+            .nearest(
+                p,
+                None,
+                |_| true,
+                |j| (j as usize != i).then(|| (s.pos[j as usize] - p).length()),
+            )
+            .map(|(j, _)| {
+                let q = s.pos[j as usize];
+                (j, q, (q - p).length_squared())
+            });
+    }
     let nearest = closest.map(|(id, q, d2)| Neighbour {
         id,
         distance: d2.sqrt(),
@@ -175,8 +219,10 @@ fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>) -> Perce
     .map_or(0.0, |(el, d)| {
         wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
     });
-    let sp_target = s.map.search_target(p, s.best_areas);
-    let sp = sp_target.map_or(0.0, |t| map_search_angle(p, heading, t));
+    let sp_target = s.map.search_target(p, s.best_areas, &cfg.map);
+    let sp = sp_target.map_or(0.0, |t| {
+        map_search_angle(p, heading, cfg.agents.speed, t, cfg.steering.sp_angle)
+    });
     let angles = Angles {
         fp,
         col: fuzzy.angle,
@@ -200,15 +246,23 @@ fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>) -> Perce
         angles,
         fuzzy,
         theta,
-        new_points: new_points(&sc, s.map),
+        new_points: match cfg.sonar.marks {
+            SonarMarks::Echo => new_points(&sc, s.map, cfg.sonar.mark_fraction * range),
+            SonarMarks::Beam => [u32::MAX; SONARS],
+        },
+        sighted: Vec::new(),
     }
 }
 
-/// The unsearched points the scan's wall echoes land on, each once.
-fn new_points(sc: &Scan, map: &SearchMap) -> [u32; SONARS] {
+/// The unsearched points the scan's wall echoes within `limit` of the body
+/// land on, each once.
+fn new_points(sc: &Scan, map: &SearchMap, limit: f64) -> [u32; SONARS] {
     let mut out = [u32::MAX; SONARS];
     let mut n = 0;
-    for e in &sc.echo {
+    for (e, &d) in sc.echo.iter().zip(&sc.dist) {
+        if d > limit {
+            continue;
+        }
         if let Echo::Wall { segment, t } = *e {
             let k = map.point_at(segment, t);
             if !map.searched()[k as usize] && !out[..n].contains(&k) {

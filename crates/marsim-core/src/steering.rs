@@ -3,6 +3,7 @@
 //! Angles are radians, positive counter-clockwise (to the agent's left),
 //! relative to the heading θ₀ unless said otherwise.
 
+use crate::config::SpAngle;
 use crate::geometry::{Vec2, relative_angle, wrap_angle};
 
 /// Eq (1), the steering angle for avoiding the nearest wall, in radians:
@@ -32,21 +33,36 @@ pub fn food_point_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
 
 /// ΔS_sp (section 2.2): "the angle of a vector sum between the vector toward
 /// the center in a area with the highest non-search rate and the vector of
-/// the locomotive direction", both taken as unit vectors:
+/// the locomotive direction". With α ∈ (−π, π] the angle from the heading
+/// θ₀ to the target, `mode` reads the sum as:
 ///
 /// ```text
-/// ΔS_sp = ∠( (target − pos)/|target − pos| + (cos θ₀, sin θ₀) ) − θ₀ = α / 2
+/// unit_sum:   ΔS_sp = ∠( (target − pos)/|target − pos| + (cos θ₀, sin θ₀) ) − θ₀ = α / 2
+/// vector_sum: ΔS_sp = ∠( (target − pos) + v ) − θ₀,   v = speed · (cos θ₀, sin θ₀)
+/// full:       ΔS_sp = α
 /// ```
 ///
-/// where α ∈ (−π, π] is the angle from the heading to the target: the sum of
-/// two unit vectors bisects them. A target straight behind (α = π) gives
-/// +π/2, a left turn by a quarter. Zero at the target itself.
-pub fn map_search_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
+/// The sum of two unit vectors bisects them; with the displacement's own
+/// length, the sum tends to α when the target is far and to α/2 when it is
+/// one step away. Zero at the target itself, and for a vector sum of zero
+/// (the target exactly one step behind).
+pub fn map_search_angle(pos: Vec2, heading: f64, speed: f64, target: Vec2, mode: SpAngle) -> f64 {
     let to = target - pos;
     if to == Vec2::ZERO {
         return 0.0;
     }
-    relative_angle(heading, to) / 2.0
+    match mode {
+        SpAngle::UnitSum => relative_angle(heading, to) / 2.0,
+        SpAngle::Full => relative_angle(heading, to),
+        SpAngle::VectorSum => {
+            let sum = to + Vec2::new(libm::cos(heading), libm::sin(heading)) * speed;
+            if sum == Vec2::ZERO {
+                0.0
+            } else {
+                relative_angle(heading, sum)
+            }
+        }
+    }
 }
 
 /// The four steering angles of eq (2), in radians.
@@ -120,10 +136,17 @@ mod tests {
     fn food_and_map_angles() {
         let p = Vec2::new(1.0, 1.0);
         assert!((food_point_angle(p, 0.0, Vec2::new(1.0, 5.0)) - FRAC_PI_2).abs() < 1e-15);
+        let sp = |h: f64, t: Vec2, m: SpAngle| map_search_angle(p, h, 1.0, t, m);
         // The vector sum of unit(90°) and unit(0°) points at 45°.
-        assert!((map_search_angle(p, 0.0, Vec2::new(1.0, 5.0)) - FRAC_PI_4).abs() < 1e-15);
-        assert_eq!(map_search_angle(p, 0.3, p), 0.0);
-        assert!((map_search_angle(p, 0.0, Vec2::new(-3.0, 1.0)) - FRAC_PI_2).abs() < 1e-15);
+        assert!((sp(0.0, Vec2::new(1.0, 5.0), SpAngle::UnitSum) - FRAC_PI_4).abs() < 1e-15);
+        assert_eq!(sp(0.3, p, SpAngle::UnitSum), 0.0);
+        assert!((sp(0.0, Vec2::new(-3.0, 1.0), SpAngle::UnitSum) - FRAC_PI_2).abs() < 1e-15);
+        // As printed: (0, 4) + (1, 0) points at atan2(4, 1), nearer α = 90°.
+        let printed = sp(0.0, Vec2::new(1.0, 5.0), SpAngle::VectorSum);
+        assert!((printed - libm::atan2(4.0, 1.0)).abs() < 1e-15);
+        assert!((sp(0.0, Vec2::new(1.0, 5.0), SpAngle::Full) - FRAC_PI_2).abs() < 1e-15);
+        // One step straight behind: the sum vanishes, no turn.
+        assert_eq!(sp(0.0, Vec2::new(0.0, 1.0), SpAngle::VectorSum), 0.0);
     }
 
     #[test]

@@ -19,7 +19,7 @@ use crate::energy::{
 use crate::evolution::{Death, select_parent};
 use crate::food::{Food, random_free_place};
 use crate::geometry::Vec2;
-use crate::learning::{FpLearning, collision_gain, food_point_gain};
+use crate::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
 use crate::map::SearchMap;
 use crate::motion::{Blocked, Stride, apply_moves, move_order};
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
@@ -115,7 +115,6 @@ impl World {
         self.rules = RuleBase::new(&cfg.collision);
         self.sonars = Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range);
         self.agent_grid = agent_grid(&cfg);
-        self.map.set_target_mode(cfg.map.sp_target);
         self.cfg = cfg;
         Ok(old)
     }
@@ -284,6 +283,12 @@ impl World {
             max: l.g_fpmax,
             rule: l.fp_rule,
         };
+        let col = ColLearning {
+            up: l.g_colup,
+            down: l.g_coldown,
+            max: l.g_colmax,
+            rule: l.col_rule,
+        };
         for i in 0..a.len() {
             if a.energy[i] < 0.0 {
                 continue;
@@ -291,14 +296,7 @@ impl World {
             a.g_fp[i] = food_point_gain(a.g_fp[i], a.energy[i], &fp);
             if let Some(nb) = self.perceptions[i].nearest {
                 let d_c = cfg.collision.danger_radius;
-                a.g_col[i] = collision_gain(
-                    a.g_col[i],
-                    d_c,
-                    nb.distance,
-                    l.g_colup,
-                    l.g_coldown,
-                    l.g_colmax,
-                );
+                a.g_col[i] = collision_gain(a.g_col[i], d_c, nb.distance, &col);
             }
         }
     }

@@ -114,6 +114,11 @@ pub const GROUPS: &[(&str, &[Param])] = &[
                 "ΔS_wall senses",
                 &["walls", "objects"],
             ),
+            choice(
+                "steering.sp_angle",
+                "ΔS_sp vector sum",
+                &["unit_sum", "vector_sum", "full"],
+            ),
         ],
     ),
     (
@@ -151,6 +156,11 @@ pub const GROUPS: &[(&str, &[Param])] = &[
                 "learning.fp_rule",
                 "eq (8) reading",
                 &["three_band", "two_band"],
+            ),
+            choice(
+                "learning.col_rule",
+                "eq (9) signs",
+                &["printed", "reversed"],
             ),
         ],
     ),
@@ -214,6 +224,11 @@ pub const GROUPS: &[(&str, &[Param])] = &[
                 30.0,
                 |c| c.collision.perception_range,
             ),
+            choice(
+                "collision.nearest",
+                "ΔS_col reacts to",
+                &["in_range", "any_distance"],
+            ),
         ],
     ),
     (
@@ -247,6 +262,17 @@ pub const GROUPS: &[(&str, &[Param])] = &[
             num("sonar.range", "S_lim sonar range", 1.0, 30.0, |c| {
                 c.sonar.range
             }),
+            choice("sonar.marks", "a sonar marks", &["echo", "beam"]),
+            num("sonar.beam_deg", "beam half-width, °", 0.5, 30.0, |c| {
+                c.sonar.beam_deg
+            }),
+            num(
+                "sonar.mark_fraction",
+                "marks up to × S_lim",
+                0.05,
+                1.0,
+                |c| c.sonar.mark_fraction,
+            ),
         ],
     ),
     (
@@ -282,7 +308,20 @@ pub const GROUPS: &[(&str, &[Param])] = &[
             choice(
                 "map.sp_target",
                 "ΔS_sp steers to",
-                &["centre", "centre_then_nearest"],
+                &[
+                    "centre",
+                    "centre_then_nearest",
+                    "nearest",
+                    "nearest_anywhere",
+                ],
+            ),
+            choice("map.sp_area", "area chosen", &["highest", "weighted"]),
+            num(
+                "map.sp_distance_scale",
+                "weighted: distance scale",
+                0.1,
+                10.0,
+                |c| c.map.sp_distance_scale,
             ),
             num("map.spacing", "search point spacing", 0.5, 10.0, |c| {
                 c.map.spacing

@@ -6,12 +6,14 @@
 mod error;
 mod explain;
 mod layout;
+mod layouts;
 mod presets;
 mod schema;
 mod text;
 mod validate;
 
 pub use error::ConfigError;
+pub use layouts::{LAYOUTS, Layout};
 pub use presets::{PRESETS, Preset, find_preset, preset};
 pub use schema::*;
 pub use text::parse_toml;

@@ -81,6 +81,12 @@ pub struct FieldConfig {
     pub width: f64,
     /// Height of the field (y), in field units.
     pub height: f64,
+    /// The factor by which the layout's lengths (size, obstacles, start
+    /// region, food) have been multiplied; setting it rescales them, while
+    /// sonars, speeds and radii keep their size. `--set field.layout=NAME`
+    /// replaces the geometry with a named layout (`marsim presets` lists
+    /// them).
+    pub scale: f64,
     /// The polygonal obstacles.
     pub obstacles: Vec<Obstacle>,
     /// Where the agents start.
@@ -95,6 +101,7 @@ impl Default for FieldConfig {
         Self {
             width: 100.0,
             height: 100.0,
+            scale: 1.0,
             obstacles: vec![
                 poly(&[[22.0, 58.0], [40.0, 58.0], [40.0, 76.0], [22.0, 76.0]]),
                 poly(&[[58.0, 16.0], [82.0, 16.0], [70.0, 36.0]]),
@@ -164,6 +171,25 @@ pub struct SonarConfig {
     pub spacing_deg: f64,
     /// Detection range S_lim, in field units.
     pub range: f64,
+    /// What a sonar marks as searched (section 2.2: "when a agent sensed an
+    /// non-search area").
+    pub marks: SonarMarks,
+    /// Half-width of each sonar's beam for `marks = "beam"`, in degrees;
+    /// 7.5 (half the spacing) makes the eight beams tile the whole fan.
+    pub beam_deg: f64,
+    /// Points are marked only within this fraction of the range S_lim.
+    pub mark_fraction: f64,
+}
+
+/// What a sonar marks as searched.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SonarMarks {
+    /// The piece of wall each sonar's echo lands on: at most eight a step.
+    Echo,
+    /// Every unsearched point within `beam_deg` of a sonar's axis, in range
+    /// and in line of sight (walls hide what lies behind them).
+    Beam,
 }
 
 impl Default for SonarConfig {
@@ -171,6 +197,9 @@ impl Default for SonarConfig {
         Self {
             spacing_deg: 15.0,
             range: 10.0,
+            marks: SonarMarks::Echo,
+            beam_deg: 7.5,
+            mark_fraction: 1.0,
         }
     }
 }
@@ -200,6 +229,22 @@ pub struct SteeringConfig {
     pub wall_r: f64,
     /// Which sonar returns eq (1) uses.
     pub wall_sense: WallSense,
+    /// How ΔS_sp reads "the angle of a vector sum between the vector toward
+    /// the center … and the vector of the locomotive direction".
+    pub sp_angle: SpAngle,
+}
+
+/// How ΔS_sp reads section 2.2's vector sum.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SpAngle {
+    /// Both vectors of unit length: the sum bisects them, ΔS_sp = α/2.
+    UnitSum,
+    /// The displacement to the target (its length the distance) plus the
+    /// velocity (its length the speed), as printed: near α when far away.
+    VectorSum,
+    /// The whole angle α from the heading to the target.
+    Full,
 }
 
 impl Default for SteeringConfig {
@@ -210,6 +255,7 @@ impl Default for SteeringConfig {
             g_sp: 5.0,
             wall_r: std::f64::consts::PI,
             wall_sense: WallSense::Walls,
+            sp_angle: SpAngle::UnitSum,
         }
     }
 }
@@ -234,6 +280,20 @@ pub struct CollisionConfig {
     pub direction_peaks_deg: Vec<f64>,
     /// Consequent turn per (distance term, direction term), in degrees.
     pub rules: Vec<Vec<f64>>,
+    /// Which agent ΔS_col reacts to.
+    pub nearest: NearestAgent,
+}
+
+/// Which agent the fuzzy rules of ΔS_col take as "the nearest agent".
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum NearestAgent {
+    /// The nearest within `collision.perception_range`; none beyond.
+    InRange,
+    /// The nearest at any distance ("the distance and direction between
+    /// itself and the nearest agent"); eqs (5) and (9) still act only
+    /// within 2·D_c.
+    AnyDistance,
 }
 
 impl Default for CollisionConfig {
@@ -248,6 +308,7 @@ impl Default for CollisionConfig {
                 vec![20.0, -30.0, -20.0, 0.0],
                 vec![0.0, 0.0, 0.0, 0.0],
             ],
+            nearest: NearestAgent::InRange,
         }
     }
 }
@@ -371,6 +432,21 @@ pub struct LearningConfig {
     pub e_high: f64,
     /// How eq (8) reads the thresholds.
     pub fp_rule: FpRule,
+    /// The signs of eq (9).
+    pub col_rule: ColRule,
+}
+
+/// The signs of eq (9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ColRule {
+    /// As printed: G_col falls while a neighbour is inside D_c and rises
+    /// while it is in the band D_c…2·D_c.
+    Printed,
+    /// Reversed: G_col rises by G_colup·(D_c − D_r)/D_c inside D_c and falls
+    /// by G_coldown·(2·D_c − D_r)/D_c in the band, so danger strengthens
+    /// avoidance.
+    Reversed,
 }
 
 impl Default for LearningConfig {
@@ -387,6 +463,7 @@ impl Default for LearningConfig {
             e_low: 0.35,
             e_high: 0.95,
             fp_rule: FpRule::ThreeBand,
+            col_rule: ColRule::Printed,
         }
     }
 }
@@ -448,7 +525,7 @@ impl Default for EvolutionConfig {
     }
 }
 
-/// What the map search steers to once the agent is inside the best area.
+/// What the map search steers to in the chosen area.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SpTarget {
@@ -456,6 +533,24 @@ pub enum SpTarget {
     Centre,
     /// The centre from outside; inside, the nearest unsearched point.
     CentreThenNearest,
+    /// The area's unsearched point nearest to the agent, from anywhere
+    /// (section 3.2: "the nearest non-search area (Search Point)").
+    Nearest,
+    /// The unsearched point nearest to the agent on the whole map; the
+    /// areas are not consulted.
+    NearestAnywhere,
+}
+
+/// Which area the map search chooses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SpArea {
+    /// The area with the highest non-search rate, the same for every agent
+    /// (the nearest centre on a tie), as section 2.2 reads.
+    Highest,
+    /// Per agent: the highest rate / (1 + d / (sp_distance_scale × area
+    /// side)), d the distance to the area, so near agents take near work.
+    Weighted,
 }
 
 /// Map creation (section 2.2).
@@ -468,8 +563,12 @@ pub struct MapConfig {
     pub areas_x: usize,
     /// Number of areas up the field (paper: 3).
     pub areas_y: usize,
-    /// What ΔS_sp steers to inside the best area.
+    /// What ΔS_sp steers to in the chosen area.
     pub sp_target: SpTarget,
+    /// Which area ΔS_sp chooses.
+    pub sp_area: SpArea,
+    /// Distance scale of `sp_area = "weighted"`, in area sides.
+    pub sp_distance_scale: f64,
 }
 
 impl Default for MapConfig {
@@ -479,6 +578,8 @@ impl Default for MapConfig {
             areas_x: 3,
             areas_y: 3,
             sp_target: SpTarget::Centre,
+            sp_area: SpArea::Highest,
+            sp_distance_scale: 1.0,
         }
     }
 }

@@ -26,6 +26,18 @@ impl Config {
     /// TOML (`0.3`, `"band"`, `[1.0, 2.0]`); a bare word is taken as a string.
     /// Does not validate.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ConfigError> {
+        // Two keys act on the whole layout (see `layouts`).
+        let word = value.trim().trim_matches('"');
+        match key {
+            "field.layout" => return self.apply_layout(word),
+            "field.scale" => {
+                let s = word
+                    .parse::<f64>()
+                    .map_err(|_| ConfigError::invalid(key, value, "a number > 0, e.g. 2.0"))?;
+                return self.set_scale(s);
+            }
+            _ => {}
+        }
         if optional_key(key) && value.trim().is_empty() {
             self.food.respawn_region = None;
             return Ok(());
@@ -41,6 +53,9 @@ impl Config {
     /// The value at the dotted `key`, written as TOML (`0.3`, `"band"`);
     /// an unset optional key (`food.respawn_region`) reads as `""`.
     pub fn get(&self, key: &str) -> Result<String, ConfigError> {
+        if key == "field.layout" {
+            return Ok(format!("\"{}\"", self.layout_name().unwrap_or("custom")));
+        }
         let mut root = toml::Value::try_from(self).map_err(ConfigError::encode)?;
         if optional_key(key) && self.food.respawn_region.is_none() {
             return Ok(String::new());

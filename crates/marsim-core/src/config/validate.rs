@@ -145,6 +145,7 @@ impl Config {
         let f = &self.field;
         positive("field.width", f.width, FIELD_SIDE)?;
         positive("field.height", f.height, FIELD_SIDE)?;
+        positive("field.scale", f.scale, super::layouts::MAX_SCALE)?;
         let a = &self.agents;
         count("agents.count", a.count, 1, AGENTS)?;
         let agent_steps = a.count as f64 * self.run.steps as f64;
@@ -172,6 +173,22 @@ impl Config {
             0.0,
             true,
             Hi::from_key("energy.e_max", e.e_max),
+            false,
+        )?;
+        num(
+            "sonar.beam_deg",
+            self.sonar.beam_deg,
+            0.0,
+            true,
+            90.0,
+            false,
+        )?;
+        num(
+            "sonar.mark_fraction",
+            self.sonar.mark_fraction,
+            0.0,
+            true,
+            1.0,
             false,
         )?;
         num(
@@ -255,6 +272,7 @@ impl Config {
         positive("map.spacing", m.spacing, FIELD_SIDE)?;
         count("map.areas_x", m.areas_x, 1, AREAS)?;
         count("map.areas_y", m.areas_y, 1, AREAS)?;
+        positive("map.sp_distance_scale", m.sp_distance_scale, GAIN)?;
         Ok(())
     }
 

@@ -1,0 +1,211 @@
+//! Named field layouts (section 4.1: "some polygonal obstacles are set up in
+//! a virtual field and agents and food points … are set up in the other
+//! place"), kept as data files in `crates/marsim-core/layouts/`, and the
+//! field's scale.
+//!
+//! A layout owns the field's size, obstacles and start region and the food's
+//! positions and respawn region. `--set field.layout=NAME` writes them into
+//! the configuration, which then prints and reruns as plain geometry;
+//! `field.scale` multiplies every length the layout owns, so a field can
+//! grow against fixed sonars, speeds and radii. The two commute.
+
+use serde::Deserialize;
+
+use super::{Config, ConfigError, Obstacle, Rect, parse_toml};
+
+/// One named layout.
+#[derive(Clone, Copy, Debug)]
+pub struct Layout {
+    /// Its name, for `field.layout`.
+    pub name: &'static str,
+    /// What it is, in one line.
+    pub summary: &'static str,
+    text: &'static str,
+}
+
+/// Every layout; the first is the default field.
+pub const LAYOUTS: [Layout; 4] = [
+    Layout {
+        name: "default",
+        summary: "five obstacles; start lower left, food upper right",
+        text: include_str!("../../layouts/default.toml"),
+    },
+    Layout {
+        name: "large_obstacles",
+        summary: "the five obstacles grown, corridors narrowed",
+        text: include_str!("../../layouts/large_obstacles.toml"),
+    },
+    Layout {
+        name: "food_near_start",
+        summary: "food beside the start region, reappearing only there",
+        text: include_str!("../../layouts/food_near_start.toml"),
+    },
+    Layout {
+        name: "food_behind_walls",
+        summary: "food in a walled pocket upper right, open by a corridor",
+        text: include_str!("../../layouts/food_behind_walls.toml"),
+    },
+];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Data {
+    field: FieldData,
+    food: FoodData,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FieldData {
+    width: f64,
+    height: f64,
+    obstacles: Vec<Obstacle>,
+    start_region: Rect,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FoodData {
+    positions: Vec<[f64; 2]>,
+    #[serde(default)]
+    respawn_region: Option<Rect>,
+}
+
+/// Largest `field.scale`.
+pub const MAX_SCALE: f64 = 100.0;
+
+fn names() -> String {
+    let n: Vec<String> = LAYOUTS.iter().map(|l| format!("\"{}\"", l.name)).collect();
+    format!("one of {}", n.join(", "))
+}
+
+impl Config {
+    /// Replaces the geometry with layout `name`, at the current
+    /// `field.scale`.
+    pub fn apply_layout(&mut self, name: &str) -> Result<(), ConfigError> {
+        let layout = LAYOUTS
+            .iter()
+            .find(|l| l.name == name)
+            .ok_or_else(|| ConfigError::invalid("field.layout", name, names()))?;
+        let d: Data = parse_toml(layout.text)?;
+        self.field.width = d.field.width;
+        self.field.height = d.field.height;
+        self.field.obstacles = d.field.obstacles;
+        self.field.start_region = d.field.start_region;
+        self.food.positions = d.food.positions;
+        self.food.respawn_region = d.food.respawn_region;
+        let s = self.field.scale;
+        self.scale_layout(s, 1.0);
+        Ok(())
+    }
+
+    /// Sets `field.scale` to `scale`, multiplying the layout's lengths by
+    /// the ratio to the old scale.
+    pub fn set_scale(&mut self, scale: f64) -> Result<(), ConfigError> {
+        let ok = |s: f64| s.is_finite() && s > 0.0 && s <= MAX_SCALE;
+        if !ok(scale) {
+            return Err(ConfigError::invalid(
+                "field.scale",
+                scale,
+                format!("a finite number > 0 and ≤ {MAX_SCALE}"),
+            ));
+        }
+        let old = self.field.scale;
+        if !ok(old) {
+            return Err(ConfigError::invalid(
+                "field.scale",
+                old,
+                format!("a finite number > 0 and ≤ {MAX_SCALE} (the scale in force)"),
+            ));
+        }
+        self.scale_layout(scale, old);
+        self.field.scale = scale;
+        Ok(())
+    }
+
+    /// The layout whose geometry this is at the current scale, if any.
+    pub fn layout_name(&self) -> Option<&'static str> {
+        LAYOUTS.iter().map(|l| l.name).find(|name| {
+            let mut c = self.clone();
+            c.apply_layout(name).is_ok() && c.field == self.field && c.food == self.food
+        })
+    }
+
+    /// Multiplies every length the layout owns by `num / den` (as `x ·
+    /// num / den`, so that scaling back and forth is exact for whole
+    /// numbers).
+    fn scale_layout(&mut self, num: f64, den: f64) {
+        if num == den {
+            return;
+        }
+        let k = |x: f64| x * num / den;
+        let p = |v: &mut [f64; 2]| *v = [k(v[0]), k(v[1])];
+        let f = &mut self.field;
+        f.width = k(f.width);
+        f.height = k(f.height);
+        for o in &mut f.obstacles {
+            o.vertices.iter_mut().for_each(p);
+        }
+        p(&mut f.start_region.min);
+        p(&mut f.start_region.max);
+        self.food.positions.iter_mut().for_each(p);
+        if let Some(r) = &mut self.food.respawn_region {
+            p(&mut r.min);
+            p(&mut r.max);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_layout_is_the_default_field() {
+        let mut c = Config::default();
+        c.apply_layout("default").unwrap();
+        assert_eq!(c, Config::default());
+        assert_eq!(Config::default().layout_name(), Some("default"));
+    }
+
+    #[test]
+    fn every_layout_is_valid_under_every_preset_and_named_back() {
+        for l in LAYOUTS {
+            for p in crate::config::PRESETS {
+                let mut c = p.config();
+                c.set("field.layout", l.name).unwrap();
+                c.validate().unwrap_or_else(|e| panic!("{}: {e}", l.name));
+                assert_eq!(c.layout_name(), Some(l.name));
+                assert_eq!(c.get("field.layout").unwrap(), format!("\"{}\"", l.name));
+            }
+        }
+        let mut c = Config::default();
+        c.field.obstacles.pop();
+        assert_eq!(c.get("field.layout").unwrap(), "\"custom\"");
+        let e = c.set("field.layout", "maze").unwrap_err();
+        assert_eq!(e.key(), "field.layout");
+        assert!(e.to_string().contains("\"food_near_start\""), "{e}");
+    }
+
+    #[test]
+    fn scale_multiplies_the_layout_and_commutes_with_it() {
+        let mut a = Config::default();
+        a.set("field.scale", "3").unwrap();
+        a.set("field.layout", "food_near_start").unwrap();
+        let mut b = Config::default();
+        b.set("field.layout", "food_near_start").unwrap();
+        b.set("field.scale", "3").unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.field.width, 300.0);
+        assert_eq!(a.field.obstacles[1].vertices[2], [210.0, 108.0]);
+        assert_eq!(a.food.respawn_region.unwrap().max, [120.0, 120.0]);
+        assert_eq!(a.sonar.range, 10.0, "sensors keep their size");
+        a.validate().unwrap();
+        assert_eq!(a.layout_name(), Some("food_near_start"));
+        a.set("field.scale", "1").unwrap();
+        let mut one = Config::default();
+        one.set("field.layout", "food_near_start").unwrap();
+        assert_eq!(a.field, one.field, "scaling back is exact");
+        assert_eq!(a.set("field.scale", "0").unwrap_err().key(), "field.scale");
+    }
+}
