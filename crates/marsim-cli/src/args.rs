@@ -168,9 +168,14 @@ pub struct ReproduceArgs {
     /// Override one key in all three conditions (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Where the report, plots and tables go.
-    #[arg(long, value_name = "DIR", default_value = "docs/reproduction")]
+    /// Where the report, plots and tables go (`--out docs/reproduction`
+    /// regenerates the committed report).
+    #[arg(long, value_name = "DIR", default_value = "runs/reproduce")]
     pub out: PathBuf,
+    /// Print each claim's verdict and margin as JSON on standard output and
+    /// write nothing (for optimizers and scripts).
+    #[arg(long)]
+    pub score: bool,
     /// Worker threads (default: all cores; results are identical for any number).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,

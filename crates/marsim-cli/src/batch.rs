@@ -23,12 +23,12 @@ pub struct RunResult {
 }
 
 /// Runs `cfg` to its end, handing every `record_every`-th step's statistics
-/// to `row` as it goes (so nothing grows with the run's length); `last`
-/// sees the final world (e.g. to draw it).
+/// and the world after it to `row` as it goes (so nothing grows with the
+/// run's length); `last` sees the final world (e.g. to draw it).
 pub fn run_one(
     cfg: &Config,
     record_every: u64,
-    mut row: impl FnMut(&StepStats) -> Result<()>,
+    mut row: impl FnMut(&StepStats, &World) -> Result<()>,
     last: impl FnOnce(&World),
 ) -> Result<RunResult> {
     let start = Instant::now();
@@ -38,7 +38,7 @@ pub fn run_one(
         let s = world.step();
         outcome.update(&s);
         if s.step % record_every.max(1) == 0 {
-            row(&s)?;
+            row(&s, &world)?;
         }
     }
     last(&world);

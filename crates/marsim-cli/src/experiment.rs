@@ -252,7 +252,7 @@ impl Experiment {
             };
             // [set] before [grid], but the keys that replace or rescale the
             // whole layout before either, so the others refine it.
-            let mut keys: Vec<(&str, &toml::Value, &str)> = self
+            let keys: Vec<(&str, &toml::Value, &str)> = self
                 .sets
                 .iter()
                 .map(|(k, v)| (k.as_str(), v, "[set]"))
@@ -296,7 +296,10 @@ const PRESET: &str = "preset";
 
 /// Applies `[set]` alone.
 fn apply_sets(cfg: &mut Config, sets: &[(String, toml::Value)]) -> Result<()> {
-    apply_keys(cfg, sets.iter().map(|(k, v)| (k.as_str(), v, "[set]")).collect())
+    apply_keys(
+        cfg,
+        sets.iter().map(|(k, v)| (k.as_str(), v, "[set]")).collect(),
+    )
 }
 
 /// Applies (key, value, table) in order, except that the keys which replace
@@ -471,7 +474,11 @@ steering.g_sp = [0.0, 5.0]
         let (one, two) = (&runs[0].config, &runs[1].config);
         assert_eq!(one.food.positions[0], [32.0, 8.0], "the layout applies");
         assert_eq!(two.food.positions[0], [64.0, 16.0], "then the scale");
-        assert_eq!(two.field.start_region.max, [9.0, 9.0], "then the explicit key");
+        assert_eq!(
+            two.field.start_region.max,
+            [9.0, 9.0],
+            "then the explicit key"
+        );
     }
 
     #[test]

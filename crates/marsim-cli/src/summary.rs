@@ -43,6 +43,7 @@ const FINAL: std::ops::Range<usize> = 1..8;
 pub fn outcome_columns() -> Vec<&'static str> {
     let mut cols = STEP_COLUMNS[FINAL].to_vec();
     cols.extend([
+        "unsearched_points",
         "deaths",
         "collisions",
         "blocked_wall",
@@ -88,6 +89,7 @@ impl Outcome {
             .iter()
             .map(f64::to_string)
             .collect();
+        row.push(self.final_metrics.unsearched_points.to_string());
         row.extend(
             [
                 t.deaths,
@@ -137,6 +139,6 @@ mod tests {
         assert_eq!(row.len(), outcome_columns().len());
         assert_eq!(outcome_columns()[..2], ["map_rate", "mean_energy"]);
         assert_eq!(row[0], "0.92");
-        assert_eq!(row[12..], ["2", "3", "", ""]);
+        assert_eq!(row[13..], ["2", "3", "", ""]);
     }
 }

@@ -65,7 +65,7 @@ fn sweep_writes_tidy_tables_identical_at_any_thread_count() {
     let mut lines = series.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "run,seed,food.respawn_region,learning.fp_rule,preset,step,map_rate,mean_energy,mean_fitness,min_fitness,max_fitness,mean_g_fp,mean_g_col,deaths,collisions,blocked_wall,blocked_agent,in_danger,food_visits,new_points"
+        "run,seed,food.respawn_region,learning.fp_rule,preset,step,map_rate,mean_energy,mean_fitness,min_fitness,max_fitness,mean_g_fp,mean_g_col,deaths,collisions,blocked_wall,blocked_agent,in_danger,food_visits,new_points,unsearched_points"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     // 4 grid points × 2 seeds × 3 recorded steps; the quoted table spans 4 commas.

@@ -29,6 +29,7 @@ pub mod energy;
 pub mod evolution;
 pub mod food;
 pub mod geometry;
+pub mod grouping;
 pub mod learning;
 pub mod live;
 pub mod map;

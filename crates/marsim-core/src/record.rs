@@ -36,10 +36,12 @@ pub struct StepStats {
     pub food_visits: u32,
     /// Search points newly searched this step.
     pub new_points: u32,
+    /// Search points still unsearched after this step.
+    pub unsearched_points: u32,
 }
 
 /// Column names of [`StepStats::row`], in order.
-pub const STEP_COLUMNS: [&str; 15] = [
+pub const STEP_COLUMNS: [&str; 16] = [
     "step",
     "map_rate",
     "mean_energy",
@@ -55,11 +57,12 @@ pub const STEP_COLUMNS: [&str; 15] = [
     "in_danger",
     "food_visits",
     "new_points",
+    "unsearched_points",
 ];
 
 impl StepStats {
     /// The values in the order of [`STEP_COLUMNS`].
-    pub fn row(&self) -> [f64; 15] {
+    pub fn row(&self) -> [f64; 16] {
         [
             self.step as f64,
             self.map_rate,
@@ -76,6 +79,7 @@ impl StepStats {
             self.in_danger as f64,
             self.food_visits as f64,
             self.new_points as f64,
+            self.unsearched_points as f64,
         ]
     }
 }

@@ -373,6 +373,7 @@ impl World {
             in_danger: a.in_danger.iter().filter(|&&d| d).count() as u32,
             food_visits,
             new_points: self.new_points.iter().sum(),
+            unsearched_points: (self.map.len() - self.map.searched_count()) as u32,
         }
     }
 

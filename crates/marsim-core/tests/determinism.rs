@@ -12,7 +12,7 @@ fn run(cfg: &Config, steps: u64) -> (String, Vec<StepStats>) {
 }
 
 /// The statistics as raw bits, so that `-0.0 ≠ 0.0` and NaN = NaN.
-fn bits(stats: &[StepStats]) -> Vec<[u64; 15]> {
+fn bits(stats: &[StepStats]) -> Vec<[u64; 16]> {
     stats.iter().map(|s| s.row().map(f64::to_bits)).collect()
 }
 
@@ -97,7 +97,7 @@ fn parallel_config() -> Config {
 fn thread_count_does_not_change_the_run() {
     let cfg = parallel_config();
     let steps = 30;
-    let runs: Vec<(usize, String, Vec<[u64; 15]>)> = [1, 2, 4]
+    let runs: Vec<(usize, String, Vec<[u64; 16]>)> = [1, 2, 4]
         .into_iter()
         .map(|k| {
             let pool = rayon::ThreadPoolBuilder::new()

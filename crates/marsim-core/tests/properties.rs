@@ -311,6 +311,10 @@ fn check(
     }
 
     // Statistics agree with the state.
+    prop_assert_eq!(
+        stats.unsearched_points as usize,
+        world.map().len() - searched
+    );
     prop_assert_eq!(stats.step, step);
     prop_assert_eq!(stats.collisions, stats.blocked_wall + stats.blocked_agent);
     prop_assert!(stats.collisions as usize <= n);

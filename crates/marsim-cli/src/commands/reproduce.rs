@@ -14,10 +14,10 @@ use crate::args::ReproduceArgs;
 use crate::batch::{run_all, run_bar, run_one, threads};
 use crate::error::input;
 use crate::load::{apply_sets, split_set};
-use crate::output::Staging;
+use crate::output::{Staging, print_stdout};
 use crate::reproduction::{
-    Condition, FieldSnapshot, Measures, RunData, RunInfo, band, claims, measures, report,
-    write_plots,
+    Claim, Condition, FieldSnapshot, Measures, RunData, RunInfo, Trace, band, claims, measures,
+    report, write_plots,
 };
 use crate::summary::outcome_columns;
 
@@ -43,7 +43,9 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     }
     let jobs = jobs(a.seeds, a.steps, a.master_seed, &a.set)?;
     threads(a.threads)?;
-    crate::output::check_target(&a.out)?;
+    if !a.score {
+        crate::output::check_target(&a.out)?;
+    }
     let start = Instant::now();
     let bar = run_bar(jobs.len(), 0);
     let conds = simulate(&jobs, a.master_seed, &bar)?;
@@ -54,7 +56,11 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         measures(&conds[2]),
     ];
     let claims = claims(&m);
+    if a.score {
+        return print_stdout(&format!("{}\n", score_json(a, &claims, wall)?));
+    }
     let command = command_line(a);
+    let (model_md, calibration) = links(&a.out);
     let info = RunInfo {
         command: &command,
         seeds: a.seeds,
@@ -63,6 +69,8 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         sets: &a.set,
         wall_time_s: wall,
         threads: rayon::current_num_threads(),
+        model_md,
+        calibration,
     };
     let staging = Staging::new(&a.out)?;
     write_plots(staging.path(), &conds)?;
@@ -72,8 +80,9 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     let verdicts: Vec<serde_json::Value> = claims
         .iter()
         .map(|c| {
-            serde_json::json!({"about": c.about, "paper": c.paper, "test": c.test,
-                               "measured": c.measured, "holds": c.holds})
+            serde_json::json!({"id": c.id, "about": c.about, "paper": c.paper, "test": c.test,
+                               "measured": c.measured, "holds": c.holds,
+                               "margin": c.margin})
         })
         .collect();
     let json = serde_json::json!({
@@ -98,6 +107,42 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     ))
 }
 
+/// The verdicts alone, for `--score`: each claim's id, verdict and margin.
+fn score_json(a: &ReproduceArgs, claims: &[Claim], wall: f64) -> Result<String> {
+    let list: Vec<serde_json::Value> = claims
+        .iter()
+        .map(|c| serde_json::json!({"id": c.id, "holds": c.holds, "margin": c.margin}))
+        .collect();
+    Ok(serde_json::to_string(&serde_json::json!({
+        "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed, "set": a.set,
+        "claims_holding": claims.iter().filter(|c| c.holds).count(),
+        "claims": list,
+        "wall_time_s": wall,
+    }))?)
+}
+
+/// Links from the report in `out` to MODEL.md and the calibration notes of
+/// the checkout marsim was built from, relative when that checkout is here
+/// (the report then reads well on GitHub and on disk alike), absolute
+/// otherwise.
+fn links(out: &std::path::Path) -> (String, String) {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = root.canonicalize().unwrap_or(root);
+    let here = std::env::current_dir()
+        .ok()
+        .map(|d| d.join(out))
+        .map(|d| d.canonicalize().unwrap_or(d));
+    let to = |rel: &str| {
+        let target = root.join(rel);
+        here.as_deref()
+            .and_then(|d| pathdiff::diff_paths(&target, d))
+            .unwrap_or(target)
+            .to_string_lossy()
+            .replace('\\', "/")
+    };
+    (to("MODEL.md"), to("docs/calibration/README.md"))
+}
+
 /// Runs every job in parallel and gathers the runs by condition; the first
 /// seed's final field is kept for the snapshot figure.
 fn simulate(
@@ -108,19 +153,15 @@ fn simulate(
     let first = derive_seed(master_seed, 0);
     let results = run_all(jobs, bar, |(c, cfg)| {
         let mut snap = None;
-        let mut points = 0;
-        let n = cfg.run.steps as usize;
-        let (mut map_rate, mut mean_fitness) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let mut trace: Option<Trace> = None;
         let r = run_one(
             cfg,
             1,
-            |s| {
-                map_rate.push(s.map_rate);
-                mean_fitness.push(s.mean_fitness);
+            |s, w| {
+                trace.get_or_insert_with(|| Trace::start(w)).update(s, w);
                 Ok(())
             },
             |w| {
-                points = w.map().len();
                 if cfg.run.seed == first {
                     snap = Some(FieldSnapshot::of(w));
                 }
@@ -128,10 +169,8 @@ fn simulate(
         )?;
         let data = RunData {
             seed: cfg.run.seed,
-            map_rate,
-            mean_fitness,
+            trace: trace.unwrap_or_default(),
             outcome: r.outcome,
-            points,
             agents: cfg.agents.count,
             digest: r.digest,
         };
@@ -216,10 +255,10 @@ fn bands_csv(conds: &[Condition]) -> String {
         "condition,step,map_rate_q25,map_rate_median,map_rate_q75,fitness_q25,fitness_median,fitness_q75\n",
     );
     for c in conds {
-        let steps = c.runs.first().map_or(0, |r| r.map_rate.len());
+        let steps = c.runs.first().map_or(0, |r| r.trace.map_rate.len());
         for t in 0..steps {
-            let m: Vec<f64> = c.runs.iter().map(|r| r.map_rate[t]).collect();
-            let f: Vec<f64> = c.runs.iter().map(|r| r.mean_fitness[t]).collect();
+            let m: Vec<f64> = c.runs.iter().map(|r| r.trace.map_rate[t]).collect();
+            let f: Vec<f64> = c.runs.iter().map(|r| r.trace.mean_fitness[t]).collect();
             let (m, f) = (band(&m), band(&f));
             let _ = writeln!(
                 s,
@@ -242,8 +281,17 @@ fn bands_csv(conds: &[Condition]) -> String {
 mod tests {
     use super::*;
 
-    /// The claims the full reproduction (30 seeds × 3000 steps) meets, on a
-    /// third of the seeds: a model change that breaks them fails here.
+    /// The claims the committed reproduction (30 seeds × 3000 steps) meets.
+    const HELD: &[&str] = &[
+        "1-slow",
+        "1-survives",
+        "2-by-mid",
+        "3-fast-start",
+        "3-low-fitness",
+    ];
+
+    /// The claims the full reproduction meets, on a third of the seeds: a
+    /// model change that breaks them fails here.
     #[test]
     fn the_reproduced_ordering_of_the_conditions_holds() {
         let jobs = jobs(10, 3000, 1, &[]).unwrap();
@@ -253,18 +301,16 @@ mod tests {
             measures(&conds[1]),
             measures(&conds[2]),
         ];
-        let got: Vec<(&str, &str, bool)> = claims(&m)
-            .iter()
-            .map(|c| (c.about, c.paper, c.holds))
-            .collect();
+        let got = claims(&m);
         for (c, m) in conds.iter().zip(&m) {
             eprintln!("#{}: {m:?}", c.name);
         }
-        let holds = |i: usize| got[i].2;
-        assert!(holds(1), "#1 maps more slowly than #2: {:?}", got[1]);
-        assert!(holds(2), "#1 dies least: {:?}", got[2]);
-        assert!(holds(3), "#2 nearly done by mid-run: {:?}", got[3]);
-        assert!(holds(5), "#3 maps fastest at first: {:?}", got[5]);
-        assert!(holds(7), "#3 ends least fit: {:?}", got[7]);
+        let holds = |id: &str| {
+            let c = got.iter().find(|c| c.id == id).expect("a claim of that id");
+            assert!(c.holds, "{id} no longer holds: {c:?}");
+        };
+        for id in HELD {
+            holds(id);
+        }
     }
 }

@@ -231,7 +231,7 @@ fn save_part(dir: &Path, r: &RunSpec, record_every: u64) -> Result<()> {
     let res = run_one(
         &r.config,
         record_every,
-        |s| Ok(writeln!(f, "{lead},{}", s.csv())?),
+        |s, _| Ok(writeln!(f, "{lead},{}", s.csv())?),
         |_| {},
     )?;
     f.commit()?;

@@ -1,19 +1,25 @@
 //! Section 4.2's claims about the three initial conditions, each turned
 //! into a test on the measured statistics, so the report can say, in
 //! numbers, which hold.
+//!
+//! Every test and threshold here was fixed before any result of the
+//! readings of issue 9 was looked at, and is the same for every reading.
+//! Each claim also has a margin: a signed distance to its threshold, in
+//! units of a typical difference, ≥ 0 where the claim holds. Optimizers
+//! climb it between whole claims; the verdict is `holds` alone.
 
 use super::stats::{Band, band};
+use super::trace::{Windows, effective_number};
 use super::{Condition, RunData};
 
 /// What was measured for one condition, across its seeds.
 #[derive(Clone, Debug)]
 pub struct Measures {
     pub seeds: usize,
-    /// The steps at which `map_early` and `map_mid` are read.
-    pub early_step: usize,
-    pub mid_step: usize,
-    pub steps: usize,
+    /// The steps at which the claims read the runs.
+    pub windows: Windows,
     pub map_early: Band,
+    pub map_soon: Band,
     pub map_mid: Band,
     pub map_final: Band,
     /// Map rate gained over the second half of the run.
@@ -32,61 +38,124 @@ pub struct Measures {
     /// Deaths over the run per agent.
     pub deaths_per_agent: Band,
     pub energy_final: Band,
+    /// Mean G_fp at step `early` minus its initial value.
+    pub g_fp_early_change: Band,
+    /// Food visits per agent over steps 1…early.
+    pub food_early: Band,
+    /// Step of the smoothed mean G_fp's minimum.
+    pub g_fp_min_step: Band,
+    /// Mean G_fp over the last tenth of the run minus that minimum.
+    pub g_fp_rise: Band,
+    /// Share of the walls near the start searched by step `early`, minus the
+    /// map rate then: positive when the start's walls were mapped first.
+    pub start_first: Band,
+    /// First step with 90 % of the walls near the start searched (∞: never).
+    pub near_start_t90: Band,
+    /// Effective number of agents finding new points over steps 1…soon.
+    pub finders_soon: Band,
+    /// Second half: share of agents in the largest group.
+    pub largest_late: Band,
+    /// Second half: mean distance to the nearest agent.
+    pub nearest_late: Band,
+    /// Second half: moves blocked by walls per agent-step.
+    pub wall_late: Band,
 }
 
-fn at(xs: &[f64], step: usize) -> f64 {
-    xs.get(step.saturating_sub(1)).copied().unwrap_or(f64::NAN)
+fn at(xs: &[f64], step: u64) -> f64 {
+    xs.get((step as usize).saturating_sub(1))
+        .copied()
+        .unwrap_or(f64::NAN)
 }
 
 fn over(runs: &[RunData], f: impl Fn(&RunData) -> f64) -> Band {
     band(&runs.iter().map(f).collect::<Vec<_>>())
 }
 
+fn mean(xs: &[f64]) -> f64 {
+    xs.iter().sum::<f64>() / xs.len().max(1) as f64
+}
+
+/// Half-width of the moving average that smooths G_fp before its minimum
+/// is taken, in steps.
+const SMOOTH: usize = 25;
+
+/// The first step at which the centred moving average of `xs` (half-width
+/// [`SMOOTH`]) is lowest, and that lowest value.
+fn smoothed_min(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len();
+    let mut prefix = vec![0.0; n + 1];
+    for (i, x) in xs.iter().enumerate() {
+        prefix[i + 1] = prefix[i] + x;
+    }
+    let mut best = (f64::NAN, f64::INFINITY);
+    for i in 0..n {
+        let (lo, hi) = (i.saturating_sub(SMOOTH), (i + SMOOTH + 1).min(n));
+        let m = (prefix[hi] - prefix[lo]) / (hi - lo) as f64;
+        if m < best.1 {
+            best = ((i + 1) as f64, m);
+        }
+    }
+    best
+}
+
 /// The measures of one condition.
 pub fn measures(c: &Condition) -> Measures {
     let runs = &c.runs;
-    let steps = runs.first().map_or(0, |r| r.map_rate.len());
-    let (early, mid) = ((steps / 10).max(1), (steps / 2).max(1));
+    let steps = runs.first().map_or(0, |r| r.trace.map_rate.len()) as u64;
+    let w = Windows::of(steps.max(1));
+    let never = |s: Option<u64>| s.map_or(f64::INFINITY, |s| s as f64);
     Measures {
         seeds: runs.len(),
-        early_step: early,
-        mid_step: mid,
-        steps,
-        map_early: over(runs, |r| at(&r.map_rate, early)),
-        map_mid: over(runs, |r| at(&r.map_rate, mid)),
-        map_final: over(runs, |r| at(&r.map_rate, steps)),
-        late_gain: over(runs, |r| at(&r.map_rate, steps) - at(&r.map_rate, mid)),
-        unsearched_final: over(runs, |r| {
-            ((1.0 - at(&r.map_rate, steps)) * r.points as f64).round()
+        windows: w,
+        map_early: over(runs, |r| at(&r.trace.map_rate, w.early)),
+        map_soon: over(runs, |r| at(&r.trace.map_rate, w.soon)),
+        map_mid: over(runs, |r| at(&r.trace.map_rate, w.mid)),
+        map_final: over(runs, |r| at(&r.trace.map_rate, steps)),
+        late_gain: over(runs, |r| {
+            at(&r.trace.map_rate, steps) - at(&r.trace.map_rate, w.mid)
         }),
-        t90: over(runs, |r| {
-            r.outcome
-                .first_step_reaching
-                .map_rate_0_9
-                .map_or(f64::INFINITY, |s| s as f64)
-        }),
+        unsearched_final: over(runs, |r| f64::from(r.trace.unsearched_final)),
+        t90: over(runs, |r| never(r.outcome.first_step_reaching.map_rate_0_9)),
         reached_90: runs
             .iter()
             .filter(|r| r.outcome.first_step_reaching.map_rate_0_9.is_some())
             .count(),
-        fitness_final: over(runs, |r| at(&r.mean_fitness, steps)),
-        fitness_run: over(runs, |r| {
-            r.mean_fitness.iter().sum::<f64>() / r.mean_fitness.len().max(1) as f64
-        }),
+        fitness_final: over(runs, |r| at(&r.trace.mean_fitness, steps)),
+        fitness_run: over(runs, |r| mean(&r.trace.mean_fitness)),
         fitness_late: over(runs, |r| {
-            let late = &r.mean_fitness[mid.min(r.mean_fitness.len())..];
-            late.iter().sum::<f64>() / late.len().max(1) as f64
+            let f = &r.trace.mean_fitness;
+            mean(&f[(w.mid as usize).min(f.len())..])
         }),
         deaths_per_agent: over(runs, |r| {
             r.outcome.totals.deaths as f64 / r.agents.max(1) as f64
         }),
         energy_final: over(runs, |r| r.outcome.final_metrics.mean_energy),
+        g_fp_early_change: over(runs, |r| {
+            at(&r.trace.mean_g_fp, w.early) - r.trace.initial_g_fp
+        }),
+        food_early: over(runs, |r| r.trace.food_early),
+        g_fp_min_step: over(runs, |r| smoothed_min(&r.trace.mean_g_fp).0),
+        g_fp_rise: over(runs, |r| {
+            let g = &r.trace.mean_g_fp;
+            let last = &g[g.len() - (g.len() / 10).max(1).min(g.len())..];
+            mean(last) - smoothed_min(g).1
+        }),
+        start_first: over(runs, |r| {
+            r.trace.near_start_early - at(&r.trace.map_rate, w.early)
+        }),
+        near_start_t90: over(runs, |r| never(r.trace.near_start_t90)),
+        finders_soon: over(runs, |r| effective_number(&r.trace.found_soon)),
+        largest_late: over(runs, |r| r.trace.largest_late),
+        nearest_late: over(runs, |r| r.trace.nearest_late),
+        wall_late: over(runs, |r| r.trace.wall_late),
     }
 }
 
 /// One claim of the paper beside what we measured.
 #[derive(Clone, Debug)]
 pub struct Claim {
+    /// A stable name, e.g. `1-plateau`.
+    pub id: &'static str,
     /// "#1", "#2", "#3" or "conclusion".
     pub about: &'static str,
     /// The paper's words.
@@ -96,109 +165,339 @@ pub struct Claim {
     /// The numbers the test read.
     pub measured: String,
     pub holds: bool,
+    /// Signed distance to the threshold in typical units; ≥ 0 when it holds.
+    pub margin: f64,
+}
+
+/// `v[i]` below every other, and by how much (in units of `unit`).
+fn lowest(v: [f64; 3], i: usize, unit: f64) -> (bool, f64) {
+    let others = (0..3).filter(|&j| j != i).map(|j| v[j]);
+    let next = others.fold(f64::INFINITY, f64::min);
+    (v[i] < next, gap(next, v[i], unit))
+}
+
+/// `v[i]` above every other, and by how much.
+fn highest(v: [f64; 3], i: usize, unit: f64) -> (bool, f64) {
+    let next = (0..3)
+        .filter(|&j| j != i)
+        .map(|j| v[j])
+        .fold(f64::NEG_INFINITY, f64::max);
+    (v[i] > next, gap(v[i], next, unit))
+}
+
+/// (a − b) / unit, with "never" (∞) read as twice the run's length by the
+/// caller's capping; equal infinities give 0.
+fn gap(a: f64, b: f64, unit: f64) -> f64 {
+    if a == b {
+        return 0.0;
+    }
+    ((a - b) / unit).clamp(-1e3, 1e3)
+}
+
+/// Both parts must hold: the verdict is their "and", the margin their least.
+fn all(parts: &[(bool, f64)]) -> (bool, f64) {
+    (
+        parts.iter().all(|p| p.0),
+        parts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
+    )
+}
+
+/// A step that may be "never" (∞), capped at twice the run for margins.
+fn capped(t: f64, steps: u64) -> f64 {
+    t.min(2.0 * steps as f64)
 }
 
 /// The claims of section 4.2 tested on the measures of conditions #1–#3.
 pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
     let [m1, m2, m3] = m;
+    let w = m1.windows;
+    let (early, soon, mid, steps) = (w.early, w.soon, w.mid, w.steps);
     let med = |f: fn(&Measures) -> Band| [f(m1).median, f(m2).median, f(m3).median];
-    let t90 = med(|m| m.t90);
+    let three = |f: fn(&Measures) -> Band| format!("#1 {}; #2 {}; #3 {}", f(m1), f(m2), f(m3));
+    let tenth = 0.1 * steps as f64;
+    let t90 = med(|m| m.t90).map(|t| capped(t, steps));
     let fin = med(|m| m.map_final);
     let fit = med(|m| m.fitness_late);
     let deaths = med(|m| m.deaths_per_agent);
-    let (early, mid, steps) = (m1.early_step, m1.mid_step, m1.steps);
-    let three = |f: fn(&Measures) -> Band| format!("#1 {}; #2 {}; #3 {}", f(m1), f(m2), f(m3));
-    let lowest = |v: [f64; 3], i: usize| (0..3).all(|j| j == i || v[i] < v[j]);
-    let highest = |v: [f64; 3], i: usize| (0..3).all(|j| j == i || v[i] > v[j]);
+    let largest = med(|m| m.largest_late);
+    let claim =
+        |id, about, paper, test: String, measured: String, (holds, margin): (bool, f64)| Claim {
+            id,
+            about,
+            paper,
+            test,
+            measured,
+            holds,
+            margin,
+        };
+    let u3 = m3.unsearched_final.median;
     vec![
-        Claim {
-            about: "#1",
-            paper: "\"Map creation rate almost continued 0.5 since a certain time.\"",
-            test: format!(
+        claim(
+            "1-plateau",
+            "#1",
+            "\"Map creation rate almost continued 0.5 since a certain time.\"",
+            format!(
                 "#1's final map rate has median in [0.40, 0.65] and gains < 0.05 from step {mid} to {steps}"
             ),
-            measured: format!(
+            format!(
                 "final map rate {}; gain over the second half {}",
                 m1.map_final, m1.late_gain
             ),
-            holds: (0.40..=0.65).contains(&m1.map_final.median) && m1.late_gain.median < 0.05,
-        },
-        Claim {
-            about: "#1",
-            paper: "\"The environmental map was created slowly.\"",
-            test: "#1 reaches map rate 0.9 later than #2 (median first step)".into(),
-            measured: format!("step to 0.9: {}", three(|m| m.t90)),
-            holds: t90[0] > t90[1],
-        },
-        Claim {
-            about: "#1",
-            paper: "\"It is easy to survive because of high food point gains.\"",
-            test: "#1 has the fewest deaths per agent of the three".into(),
-            measured: format!("deaths per agent: {}", three(|m| m.deaths_per_agent)),
-            holds: lowest(deaths, 0),
-        },
-        Claim {
-            about: "#2",
-            paper: "\"The map is almost perfectly created in about 1500 generations.\"",
-            test: format!("#2's median map rate at step {mid} is ≥ 0.95"),
-            measured: format!("map rate at step {mid}: {}", three(|m| m.map_mid)),
-            holds: m2.map_mid.median >= 0.95,
-        },
-        Claim {
-            about: "#2",
-            paper: "\"The map creation rate and its changing speed are stably high.\"",
-            test: "#2 has the highest final map rate and reaches 0.9 first (medians)".into(),
-            measured: format!(
+            all(&[
+                (
+                    (0.40..=0.65).contains(&m1.map_final.median),
+                    gap(0.125, (m1.map_final.median - 0.525).abs(), 0.125),
+                ),
+                (
+                    m1.late_gain.median < 0.05,
+                    gap(0.05, m1.late_gain.median, 0.05),
+                ),
+            ]),
+        ),
+        claim(
+            "1-slow",
+            "#1",
+            "\"The environmental map was created slowly.\"",
+            "#1 reaches map rate 0.9 later than #2 (median first step)".into(),
+            format!("step to 0.9: {}", three(|m| m.t90)),
+            (t90[0] > t90[1], gap(t90[0], t90[1], tenth)),
+        ),
+        claim(
+            "1-survives",
+            "#1",
+            "\"It is easy to survive because of high food point gains.\"",
+            "#1 has the fewest deaths per agent of the three".into(),
+            format!("deaths per agent: {}", three(|m| m.deaths_per_agent)),
+            lowest(deaths, 0, 0.5),
+        ),
+        claim(
+            "1-early-food",
+            "#1",
+            "\"Each agent does not almost move toward the food point because the food point gain decreases by the energy obtained by map creation.\"",
+            format!(
+                "#1's mean G_fp falls by ≥ 0.5 from its start to step {early}, with ≤ 0.5 food visits per agent in steps 1–{early}"
+            ),
+            format!(
+                "G_fp change by step {early}: {}. Food visits per agent: {}",
+                three(|m| m.g_fp_early_change),
+                three(|m| m.food_early)
+            ),
+            all(&[
+                (
+                    m1.g_fp_early_change.median <= -0.5,
+                    gap(-0.5, m1.g_fp_early_change.median, 0.5),
+                ),
+                (
+                    m1.food_early.median <= 0.5,
+                    gap(0.5, m1.food_early.median, 0.5),
+                ),
+            ]),
+        ),
+        claim(
+            "1-gfp-rise",
+            "#1",
+            "\"When each agent finished to create maps near the initial position, the food point gain begins to increase.\"",
+            format!(
+                "#1: the walls near the start are mapped ahead of the rest by step {early}, 90 % of them by the step where the mean G_fp (smoothed over 51 steps) is lowest, that step is ≤ {}, and G_fp over the last tenth is ≥ 0.5 above that minimum",
+                steps * 8 / 10
+            ),
+            format!(
+                "start walls ahead of the map at step {early}: {}. Step 90 % of them mapped: {}. Step of the G_fp minimum: {}. G_fp rise after it: {}",
+                three(|m| m.start_first),
+                three(|m| m.near_start_t90),
+                three(|m| m.g_fp_min_step),
+                three(|m| m.g_fp_rise)
+            ),
+            all(&[
+                (
+                    m1.start_first.median > 0.0,
+                    gap(m1.start_first.median, 0.0, 0.1),
+                ),
+                (
+                    m1.near_start_t90.median <= m1.g_fp_min_step.median,
+                    gap(
+                        m1.g_fp_min_step.median,
+                        capped(m1.near_start_t90.median, steps),
+                        tenth,
+                    ),
+                ),
+                (
+                    m1.g_fp_min_step.median <= 0.8 * steps as f64,
+                    gap(0.8 * steps as f64, m1.g_fp_min_step.median, tenth),
+                ),
+                (
+                    m1.g_fp_rise.median >= 0.5,
+                    gap(m1.g_fp_rise.median, 0.5, 0.5),
+                ),
+            ]),
+        ),
+        claim(
+            "1-dumpling",
+            "#1",
+            "\"Agents formed a dumpling group and map creation behavior was not stable.\"",
+            format!(
+                "over steps {}–{steps}, #1's largest group (centres within 3 body diameters, linked) holds ≥ 25 % of the agents on average, more than #2's",
+                mid + 1
+            ),
+            format!(
+                "share in the largest group: {}. Mean distance to the nearest agent: {}",
+                three(|m| m.largest_late),
+                three(|m| m.nearest_late)
+            ),
+            all(&[
+                (largest[0] >= 0.25, gap(largest[0], 0.25, 0.1)),
+                (largest[0] > largest[1], gap(largest[0], largest[1], 0.05)),
+            ]),
+        ),
+        claim(
+            "2-cooperative",
+            "#2",
+            "\"Soon began to search the non-search area. Then we observed map creation behaviors by several agents cooperatively.\"",
+            format!(
+                "at step {soon}, #2's map rate is above #1's, and more agents share the finding of new points over steps 1–{soon} in #2 than in #1 (effective number, 1/Σp²)"
+            ),
+            format!(
+                "map rate at step {soon}: {}. Effective finders: {}",
+                three(|m| m.map_soon),
+                three(|m| m.finders_soon)
+            ),
+            all(&[
+                (
+                    m2.map_soon.median > m1.map_soon.median,
+                    gap(m2.map_soon.median, m1.map_soon.median, 0.05),
+                ),
+                (
+                    m2.finders_soon.median > m1.finders_soon.median,
+                    gap(m2.finders_soon.median, m1.finders_soon.median, 1.0),
+                ),
+            ]),
+        ),
+        claim(
+            "2-by-mid",
+            "#2",
+            "\"The map is almost perfectly created in about 1500 generations.\"",
+            format!("#2's median map rate at step {mid} is ≥ 0.95"),
+            format!("map rate at step {mid}: {}", three(|m| m.map_mid)),
+            (
+                m2.map_mid.median >= 0.95,
+                gap(m2.map_mid.median, 0.95, 0.05),
+            ),
+        ),
+        claim(
+            "2-best",
+            "#2",
+            "\"The map creation rate and its changing speed are stably high.\"",
+            "#2 has the highest final map rate and reaches 0.9 first (medians)".into(),
+            format!(
                 "final map rate: {}. Step to 0.9: {}",
                 three(|m| m.map_final),
                 three(|m| m.t90)
             ),
-            holds: highest(fin, 1) && lowest(t90, 1),
-        },
-        Claim {
-            about: "#3",
-            paper: "\"Immediately after starting simulation, the changing speed of map creation rate was a little high.\"",
-            test: format!("#3's map rate at step {early} is above #1's"),
-            measured: format!("map rate at step {early}: {}", three(|m| m.map_early)),
-            holds: m3.map_early.median > m1.map_early.median,
-        },
-        Claim {
-            about: "#3",
-            paper: "\"Non-search areas were remained about 10 after over 3000 generations.\"",
-            test: "#3 ends with unsearched points left and a lower final map rate than #2".into(),
-            measured: format!(
+            all(&[highest(fin, 1, 0.02), lowest(t90, 1, 0.5 * tenth)]),
+        ),
+        claim(
+            "3-fast-start",
+            "#3",
+            "\"Immediately after starting simulation, the changing speed of map creation rate was a little high.\"",
+            format!("#3's map rate at step {early} is above #1's"),
+            format!("map rate at step {early}: {}", three(|m| m.map_early)),
+            (
+                m3.map_early.median > m1.map_early.median,
+                gap(m3.map_early.median, m1.map_early.median, 0.05),
+            ),
+        ),
+        claim(
+            "3-walls-crowd",
+            "#3",
+            "\"Agents which can not avoid obstacles wandered about to the non-search area on the opposite side of the wall and the behavior which the other agents are gathering toward the same place was observed.\"",
+            format!(
+                "over steps {}–{steps}, #3's agents are blocked by walls more often than #2's, or more of them crowd in one group",
+                mid + 1
+            ),
+            format!(
+                "wall blocks per agent-step: {}. Share in the largest group: {}",
+                three(|m| m.wall_late),
+                three(|m| m.largest_late)
+            ),
+            {
+                let walls = gap(m3.wall_late.median, m2.wall_late.median, 0.01);
+                let crowd = gap(largest[2], largest[1], 0.05);
+                (
+                    m3.wall_late.median > m2.wall_late.median || largest[2] > largest[1],
+                    walls.max(crowd),
+                )
+            },
+        ),
+        claim(
+            "3-left-10",
+            "#3",
+            "\"Non-search areas were remained about 10 after over 3000 generations.\"",
+            "#3 ends with 5 to 20 unsearched points (about 10, within a factor of 2) and a lower final map rate than #2".into(),
+            format!(
                 "unsearched points at the end: {}. Final map rate: {}",
                 three(|m| m.unsearched_final),
                 three(|m| m.map_final)
             ),
-            holds: m3.unsearched_final.median > 0.0 && fin[2] < fin[1],
-        },
-        Claim {
-            about: "#3",
-            paper: "\"Fitness values of all agents becomes very low.\"",
-            test: format!(
+            all(&[
+                ((5.0..=20.0).contains(&u3), gap(u3, 5.0, 5.0).min(gap(20.0, u3, 10.0))),
+                (fin[2] < fin[1], gap(fin[1], fin[2], 0.01)),
+            ]),
+        ),
+        claim(
+            "3-low-fitness",
+            "#3",
+            "\"Fitness values of all agents becomes very low.\"",
+            format!(
                 "#3 has the lowest mean fitness of the three, averaged over steps {}–{steps}",
                 mid + 1
             ),
-            measured: format!(
+            format!(
                 "mean fitness over steps {}–{steps}: {}",
                 mid + 1,
                 three(|m| m.fitness_late)
             ),
-            holds: lowest(fit, 2),
-        },
-        Claim {
-            about: "conclusion",
-            paper: "\"Setting the balanced parameters of both cooperative and individual behaviors\" (#2) gives the best cooperative behaviour.",
-            test: "#2 has the highest final map rate, and its late mean fitness is not the lowest"
-                .into(),
-            measured: format!(
+            lowest(fit, 2, 10.0),
+        ),
+        claim(
+            "conclusion",
+            "conclusion",
+            "\"Setting the balanced parameters of both cooperative and individual behaviors\" (#2) gives the best cooperative behaviour.",
+            "#2 has the highest final map rate, and its late mean fitness is not the lowest".into(),
+            format!(
                 "final map rate: {}. Mean fitness over steps {}–{steps}: {}",
                 three(|m| m.map_final),
                 mid + 1,
                 three(|m| m.fitness_late)
             ),
-            holds: highest(fin, 1) && !lowest(fit, 1),
-        },
+            {
+                let others = fit[0].min(fit[2]);
+                all(&[
+                    highest(fin, 1, 0.02),
+                    (fit[1] >= others, gap(fit[1], others, 10.0)),
+                ])
+            },
+        ),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orders_and_margins_by_hand() {
+        assert_eq!(lowest([1.0, 2.0, 3.0], 0, 1.0), (true, 1.0));
+        assert_eq!(lowest([2.0, 2.0, 3.0], 0, 1.0), (false, 0.0));
+        assert_eq!(highest([1.0, 4.0, 3.0], 1, 0.5), (true, 2.0));
+        assert_eq!(all(&[(true, 2.0), (false, -1.0)]), (false, -1.0));
+        let inf = f64::INFINITY;
+        assert_eq!(gap(inf, inf, 1.0), 0.0);
+        assert_eq!(capped(inf, 3000), 6000.0);
+        // A V with its bottom after step 51: the centred mean is lowest there.
+        let g: Vec<f64> = (0..200).map(|i| (i as f64 - 50.0).abs()).collect();
+        let (step, low) = smoothed_min(&g);
+        assert_eq!(step, 51.0);
+        // Mean of |−25…25| = 2·(1 + … + 25)/51 = 650/51.
+        assert!((low - 650.0 / 51.0).abs() < 1e-12);
+    }
 }

@@ -6,22 +6,20 @@ mod claims;
 mod plots;
 mod report;
 mod stats;
+mod trace;
 
-pub use claims::{Measures, claims, measures};
+pub use claims::{Claim, Measures, claims, measures};
 pub use plots::{FieldSnapshot, write_plots};
 pub use report::{RunInfo, report};
 pub use stats::band;
+pub use trace::Trace;
 
 /// One run of one condition, as the reproduction keeps it.
 pub struct RunData {
     pub seed: u64,
-    /// Map creation rate after each step (index 0 = after step 1).
-    pub map_rate: Vec<f64>,
-    /// The group's mean fitness after each step.
-    pub mean_fitness: Vec<f64>,
+    /// Its series and the quantities the claims read.
+    pub trace: Trace,
     pub outcome: crate::summary::Outcome,
-    /// Search points on the field's walls.
-    pub points: usize,
     pub agents: usize,
     pub digest: String,
 }

@@ -73,13 +73,19 @@ pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
             "map_rate",
             "Map creation rate (median, interquartile band)",
             "map creation rate",
-            (|r: &super::RunData| &r.map_rate) as fn(&super::RunData) -> &Vec<f64>,
+            (|r: &super::RunData| &r.trace.map_rate) as fn(&super::RunData) -> &Vec<f64>,
         ),
         (
             "fitness",
             "Mean fitness of the group (median, interquartile band)",
             "mean fitness F_fit",
-            |r: &super::RunData| &r.mean_fitness,
+            |r: &super::RunData| &r.trace.mean_fitness,
+        ),
+        (
+            "g_fp",
+            "Mean food point gain G_fp (median, interquartile band)",
+            "mean G_fp",
+            |r: &super::RunData| &r.trace.mean_g_fp,
         ),
     ] {
         let png = dir.join(format!("{name}.png"));

@@ -17,6 +17,10 @@ pub struct RunInfo<'a> {
     pub sets: &'a [String],
     pub wall_time_s: f64,
     pub threads: usize,
+    /// Where MODEL.md and the calibration notes are, relative to the
+    /// report.
+    pub model_md: String,
+    pub calibration: String,
 }
 
 /// The first 12 hex digits of `commit`, keeping a `-dirty` mark.
@@ -49,12 +53,12 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
     let _ = writeln!(
         s,
         "The three initial conditions are Table 1's presets `1`, `2` and `3`; every other \
-         constant is the default listed in [MODEL.md](../../MODEL.md), chosen as described in \
-         [the calibration notes](../calibration/README.md). Run k of every condition uses the \
+         constant is the default listed in [MODEL.md]({}), chosen as described in \
+         [the calibration notes]({}). Run k of every condition uses the \
          seed derived from (master seed {}, k), so the conditions are compared on the same {} \
          seeds. Figures show the median over seeds with the interquartile band; tables give \
          `median [q25–q75]`.\n",
-        info.master_seed, info.seeds
+        info.model_md, info.calibration, info.master_seed, info.seeds
     );
     if !info.sets.is_empty() {
         let _ = writeln!(
@@ -73,8 +77,9 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
     for c in claims {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} |",
+            "| {} `{}` | {} | {} | {} | {} |",
             c.about,
+            c.id,
             c.paper,
             c.test,
             c.measured,
@@ -84,14 +89,17 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
     let [m1, m2, m3] = m;
     let _ = writeln!(s, "\n## Measures\n");
     let _ = writeln!(s, "| measure | #1 | #2 | #3 |\n|---|---|---|---|");
-    let rows: [(String, Cell); 12] = [
-        (format!("map rate at step {}", m1.early_step), |m| {
+    let w = m1.windows;
+    let (early, soon, mid, steps) = (w.early, w.soon, w.mid, w.steps);
+    let rows: Vec<(String, Cell)> = vec![
+        (format!("map rate at step {early}"), |m| {
             m.map_early.to_string()
         }),
-        (format!("map rate at step {}", m1.mid_step), |m| {
-            m.map_mid.to_string()
+        (format!("map rate at step {soon}"), |m| {
+            m.map_soon.to_string()
         }),
-        (format!("map rate at step {}", m1.steps), |m| {
+        (format!("map rate at step {mid}"), |m| m.map_mid.to_string()),
+        (format!("map rate at step {steps}"), |m| {
             m.map_final.to_string()
         }),
         ("map rate gained in the second half".into(), |m| {
@@ -113,7 +121,7 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
             m.fitness_run.to_string()
         }),
         (
-            format!("mean fitness over steps {}–{}", m1.mid_step + 1, m1.steps),
+            format!("mean fitness over steps {}–{steps}", mid + 1),
             |m| m.fitness_late.to_string(),
         ),
         ("deaths per agent".into(), |m| {
@@ -122,6 +130,43 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
         ("mean energy at the end".into(), |m| {
             m.energy_final.to_string()
         }),
+        (format!("change of mean G_fp by step {early}"), |m| {
+            m.g_fp_early_change.to_string()
+        }),
+        (format!("food visits per agent, steps 1–{early}"), |m| {
+            m.food_early.to_string()
+        }),
+        ("step of the lowest mean G_fp (smoothed)".into(), |m| {
+            m.g_fp_min_step.to_string()
+        }),
+        (
+            "mean G_fp rise from that low to the last tenth".into(),
+            |m| m.g_fp_rise.to_string(),
+        ),
+        (
+            format!("walls near the start: share searched by step {early}, minus the map rate"),
+            |m| m.start_first.to_string(),
+        ),
+        (
+            "first step with 90 % of the walls near the start searched".into(),
+            |m| m.near_start_t90.to_string(),
+        ),
+        (
+            format!("effective number of finders, steps 1–{soon}"),
+            |m| m.finders_soon.to_string(),
+        ),
+        (
+            format!("share in the largest group, steps {}–{steps}", mid + 1),
+            |m| m.largest_late.to_string(),
+        ),
+        (
+            format!("distance to the nearest agent, steps {}–{steps}", mid + 1),
+            |m| m.nearest_late.to_string(),
+        ),
+        (
+            format!("wall blocks per agent-step, steps {}–{steps}", mid + 1),
+            |m| m.wall_late.to_string(),
+        ),
     ];
     for (name, f) in &rows {
         let _ = writeln!(s, "| {name} | {} | {} | {} |", f(m1), f(m2), f(m3));
@@ -133,6 +178,8 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
          ![map creation rate](map_rate.png)\n\n\
          The group's mean fitness against the step:\n\n\
          ![mean fitness](fitness.png)\n\n\
+         The group's mean food point gain G_fp against the step:\n\n\
+         ![mean G_fp](g_fp.png)\n\n\
          The field at the end of the first seed of each condition: searched wall points black, \
          unsearched pink (as in the paper), agents as dots, food points orange:\n\n\
          ![field snapshots](field.png)\n\n\
