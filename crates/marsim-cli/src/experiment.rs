@@ -302,19 +302,19 @@ fn apply_sets(cfg: &mut Config, sets: &[(String, toml::Value)]) -> Result<()> {
     )
 }
 
-/// Applies (key, value, table) in order, except that the keys which replace
-/// or rescale the whole layout go first, so that the others refine it.
-fn apply_keys(cfg: &mut Config, mut keys: Vec<(&str, &toml::Value, &str)>) -> Result<()> {
-    keys.sort_by_key(|(k, _, _)| match *k {
-        "field.layout" => 0,
-        "field.scale" => 1,
-        _ => 2,
-    });
-    for (key, v, from) in keys {
-        cfg.set(key, &v.to_string())
-            .with_context(|| format!("in {from} {key}"))?;
-    }
-    Ok(())
+/// Applies (key, value, table) as `Config::set_all` does: in order, but
+/// the keys which replace or rescale the whole layout first.
+fn apply_keys(cfg: &mut Config, keys: Vec<(&str, &toml::Value, &str)>) -> Result<()> {
+    let texts: Vec<String> = keys.iter().map(|(_, v, _)| v.to_string()).collect();
+    cfg.set_all(
+        keys.iter()
+            .zip(&texts)
+            .map(|((k, _, _), t)| (*k, t.as_str())),
+    )
+    .map_err(|(i, e)| {
+        let (key, _, from) = keys[i];
+        anyhow::Error::new(e).context(format!("in {from} {key}"))
+    })
 }
 
 /// The dotted keys and values under `t`. A section name (`learning`) is

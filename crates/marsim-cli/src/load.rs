@@ -28,12 +28,14 @@ pub fn resolve(src: &Source) -> Result<Config> {
     Ok(cfg)
 }
 
-/// Applies `--set KEY=VALUE` overrides in order.
+/// Applies `--set KEY=VALUE` overrides in order, but `field.layout` and
+/// `field.scale` first (see `Config::set_all`).
 pub fn apply_sets(cfg: &mut Config, sets: &[String]) -> Result<()> {
-    for kv in sets {
-        let (k, v) = split_set(kv)?;
-        cfg.set(k, v)?;
-    }
+    let pairs = sets
+        .iter()
+        .map(|kv| split_set(kv))
+        .collect::<Result<Vec<_>>>()?;
+    cfg.set_all(pairs).map_err(|(_, e)| e)?;
     Ok(())
 }
 

@@ -45,11 +45,15 @@ fn every_bad_value_reads_key_value_allowed() {
     let cases = [
         (
             "agents.count=-1",
-            "invalid value for `agents.count`: -1 (allowed: a whole number, 0 or more)",
+            "invalid value for `agents.count`: -1 (allowed: a whole number from 1 to 1000000)",
         ),
         (
             "agents.count=abc",
-            "invalid value for `agents.count`: abc (allowed: a whole number, 0 or more)",
+            "invalid value for `agents.count`: abc (allowed: a whole number from 1 to 1000000)",
+        ),
+        (
+            "agents.count=0",
+            "invalid value for `agents.count`: 0 (allowed: a whole number from 1 to 1000000)",
         ),
         (
             "energy.ca_reward=foo",
@@ -57,7 +61,7 @@ fn every_bad_value_reads_key_value_allowed() {
         ),
         (
             "agents.radius=[1.0]",
-            "invalid value for `agents.radius`: [1.0] (allowed: a number)",
+            "invalid value for `agents.radius`: [1.0] (allowed: a finite number > 0 and ≤ min(field.width, field.height) / 4 = 25)",
         ),
         (
             "learning.g_fpmax=0",
@@ -88,7 +92,9 @@ fn config_and_experiment_files_use_the_same_words() {
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(
-        err.contains("invalid value for `agents.count`: -4 (allowed: a whole number, 0 or more)"),
+        err.contains(
+            "invalid value for `agents.count`: -4 (allowed: a whole number from 1 to 1000000)"
+        ),
         "{err}"
     );
     let exp = t.path().join("e.toml");

@@ -95,7 +95,30 @@ fn parallel_config() -> Config {
 
 #[test]
 fn thread_count_does_not_change_the_run() {
-    let cfg = parallel_config();
+    thread_count_does_not_change(parallel_config());
+}
+
+/// The readings of issue 9 that take other paths through sense and decide
+/// (beams, per-agent targets, the nearest agent anywhere) stay identical
+/// across thread counts too.
+#[test]
+fn thread_count_does_not_change_the_readings() {
+    let mut cfg = parallel_config();
+    for (k, v) in [
+        ("sonar.marks", "beam"),
+        ("sonar.mark_fraction", "0.7"),
+        ("map.sp_area", "weighted"),
+        ("map.sp_target", "nearest"),
+        ("steering.sp_angle", "vector_sum"),
+        ("collision.nearest", "any_distance"),
+        ("learning.col_rule", "reversed"),
+    ] {
+        cfg.set(k, v).unwrap();
+    }
+    thread_count_does_not_change(cfg);
+}
+
+fn thread_count_does_not_change(cfg: Config) {
     let steps = 30;
     let runs: Vec<(usize, String, Vec<[u64; 16]>)> = [1, 2, 4]
         .into_iter()

@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use anyhow::Result;
-use marsim_core::config::PRESETS;
+use marsim_core::config::{LAYOUTS, PRESETS};
 
 use crate::output::print_stdout;
 
@@ -22,5 +22,9 @@ pub fn presets() -> Result<()> {
     s.push_str(
         "\nEvery other value is shared; print one in full with `marsim config --preset NAME`.\n",
     );
+    s.push_str("\nLayouts (--set field.layout=NAME; field.scale=K multiplies one):\n");
+    for l in LAYOUTS {
+        writeln!(s, "  {:<18} {}", l.name, l.summary)?;
+    }
     print_stdout(&s)
 }

@@ -43,9 +43,9 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     }
     let jobs = jobs(a.seeds, a.steps, a.master_seed, &a.set)?;
     threads(a.threads)?;
-    if !a.score {
-        crate::output::check_target(&a.out)?;
-    }
+    // The output directory is made before the runs, so that one that
+    // cannot be written is refused before any work.
+    let staging = (!a.score).then(|| Staging::new(&a.out)).transpose()?;
     let start = Instant::now();
     let bar = run_bar(jobs.len(), 0);
     let conds = simulate(&jobs, a.master_seed, &bar)?;
@@ -56,9 +56,10 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         measures(&conds[2]),
     ];
     let claims = claims(&m);
-    if a.score {
+    let Some(staging) = staging else {
+        // --score: the verdicts alone.
         return print_stdout(&format!("{}\n", score_json(a, &claims, wall)?));
-    }
+    };
     let command = command_line(a);
     let (model_md, calibration) = links(&a.out);
     let info = RunInfo {
@@ -72,7 +73,6 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         model_md,
         calibration,
     };
-    let staging = Staging::new(&a.out)?;
     write_plots(staging.path(), &conds)?;
     staging.write("report.md", report(&info, &m, &claims).as_bytes())?;
     staging.write("summary.csv", summary_csv(&conds).as_bytes())?;
@@ -122,9 +122,9 @@ fn score_json(a: &ReproduceArgs, claims: &[Claim], wall: f64) -> Result<String> 
 }
 
 /// Links from the report in `out` to MODEL.md and the calibration notes of
-/// the checkout marsim was built from, relative when that checkout is here
-/// (the report then reads well on GitHub and on disk alike), absolute
-/// otherwise.
+/// the checkout marsim was built from, as paths relative to `out` (the
+/// report then reads well on GitHub and on disk alike); absolute only when
+/// no relative path exists (another drive).
 fn links(out: &std::path::Path) -> (String, String) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let root = root.canonicalize().unwrap_or(root);

@@ -185,13 +185,16 @@ fn highest(v: [f64; 3], i: usize, unit: f64) -> (bool, f64) {
     (v[i] > next, gap(v[i], next, unit))
 }
 
-/// (a − b) / unit, with "never" (∞) read as twice the run's length by the
-/// caller's capping; equal infinities give 0.
+/// (a − b) / unit, clamped to ±1000, with "never" (∞) read as twice the
+/// run's length by the caller's capping; equal infinities give 0, and a
+/// quantity that could not be measured (NaN, e.g. a run too short to have
+/// a second half) the worst margin, never a good one.
 fn gap(a: f64, b: f64, unit: f64) -> f64 {
     if a == b {
         return 0.0;
     }
-    ((a - b) / unit).clamp(-1e3, 1e3)
+    let g = (a - b) / unit;
+    if g.is_nan() { -1e3 } else { g.clamp(-1e3, 1e3) }
 }
 
 /// Both parts must hold: the verdict is their "and", the margin their least.
@@ -493,6 +496,8 @@ mod tests {
         let inf = f64::INFINITY;
         assert_eq!(gap(inf, inf, 1.0), 0.0);
         assert_eq!(capped(inf, 3000), 6000.0);
+        assert_eq!(gap(f64::NAN, 1.0, 1.0), -1e3, "unmeasured is the worst");
+        assert_eq!(all(&[(false, gap(f64::NAN, 0.0, 1.0))]), (false, -1e3));
         // A V with its bottom after step 51: the centred mean is lowest there.
         let g: Vec<f64> = (0..200).map(|i| (i as f64 - 50.0).abs()).collect();
         let (step, low) = smoothed_min(&g);

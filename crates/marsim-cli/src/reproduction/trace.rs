@@ -73,7 +73,8 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// Starts the trace of `world`, before its first step.
+    /// Starts the trace of `world` (at any step before its last: the
+    /// quantities it sets up are the layout's and the population's).
     pub fn start(world: &World) -> Self {
         let cfg = world.config();
         let n = world.agents().len();

@@ -184,12 +184,13 @@ mod tests {
             let text = cfg.to_toml_explained().unwrap();
             assert_eq!(Config::from_toml(&text).unwrap(), cfg);
             let lines: Vec<&str> = text.lines().collect();
+            let mut seen = std::collections::BTreeSet::new();
             for (i, line) in lines.iter().enumerate() {
-                if key_of_line(line).is_some() || table_header(line).is_some() {
-                    let above = lines[i - 1];
-                    let repeated = line.starts_with("[[") && text.find(line) != text.rfind(line);
+                // A repeated `[[table]]` header is explained at its first.
+                let first = table_header(line).is_some_and(|t| seen.insert(t));
+                if key_of_line(line).is_some() || first {
                     assert!(
-                        above.starts_with('#') || repeated,
+                        lines[i - 1].starts_with('#'),
                         "no explanation above `{line}`"
                     );
                 }

@@ -74,6 +74,11 @@ struct FoodData {
 /// Largest `field.scale`.
 pub const MAX_SCALE: f64 = 100.0;
 
+/// What `field.scale` allows, in words.
+pub(super) fn scale_allowed() -> String {
+    format!("a finite number > 0 and ≤ {MAX_SCALE}")
+}
+
 fn names() -> String {
     let n: Vec<String> = LAYOUTS.iter().map(|l| format!("\"{}\"", l.name)).collect();
     format!("one of {}", n.join(", "))
@@ -104,18 +109,14 @@ impl Config {
     pub fn set_scale(&mut self, scale: f64) -> Result<(), ConfigError> {
         let ok = |s: f64| s.is_finite() && s > 0.0 && s <= MAX_SCALE;
         if !ok(scale) {
-            return Err(ConfigError::invalid(
-                "field.scale",
-                scale,
-                format!("a finite number > 0 and ≤ {MAX_SCALE}"),
-            ));
+            return Err(ConfigError::invalid("field.scale", scale, scale_allowed()));
         }
         let old = self.field.scale;
         if !ok(old) {
             return Err(ConfigError::invalid(
                 "field.scale",
                 old,
-                format!("a finite number > 0 and ≤ {MAX_SCALE} (the scale in force)"),
+                format!("{} (the scale in force)", scale_allowed()),
             ));
         }
         self.scale_layout(scale, old);

@@ -82,7 +82,8 @@ pub struct FieldConfig {
     /// Height of the field (y), in field units.
     pub height: f64,
     /// The factor by which the layout's lengths (size, obstacles, start
-    /// region, food) have been multiplied; setting it rescales them, while
+    /// region, food) written here were multiplied. In a file it only
+    /// records that; `--set field.scale=K` rescales the lengths to K, while
     /// sonars, speeds and radii keep their size. `--set field.layout=NAME`
     /// replaces the geometry with a named layout (`marsim presets` lists
     /// them).

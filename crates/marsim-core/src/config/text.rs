@@ -31,9 +31,9 @@ impl Config {
         match key {
             "field.layout" => return self.apply_layout(word),
             "field.scale" => {
-                let s = word
-                    .parse::<f64>()
-                    .map_err(|_| ConfigError::invalid(key, value, "a number > 0, e.g. 2.0"))?;
+                let s = word.parse::<f64>().map_err(|_| {
+                    ConfigError::invalid(key, value, super::layouts::scale_allowed())
+                })?;
                 return self.set_scale(s);
             }
             _ => {}
@@ -50,6 +50,23 @@ impl Config {
         Ok(())
     }
 
+    /// Applies `(key, value)` overrides as [`Config::set`] does, except that
+    /// the keys that replace or rescale the whole layout (`field.layout`,
+    /// then `field.scale`) go first, so the others refine the layout
+    /// whatever order they were given in. Stops at the first error, with
+    /// its index.
+    pub fn set_all<'a>(
+        &mut self,
+        pairs: impl IntoIterator<Item = (&'a str, &'a str)>,
+    ) -> Result<(), (usize, ConfigError)> {
+        let mut pairs: Vec<(usize, (&str, &str))> = pairs.into_iter().enumerate().collect();
+        pairs.sort_by_key(|(_, (k, _))| layout_rank(k));
+        for (i, (k, v)) in pairs {
+            self.set(k, v).map_err(|e| (i, e))?;
+        }
+        Ok(())
+    }
+
     /// The value at the dotted `key`, written as TOML (`0.3`, `"band"`);
     /// an unset optional key (`food.respawn_region`) reads as `""`.
     pub fn get(&self, key: &str) -> Result<String, ConfigError> {
@@ -61,6 +78,15 @@ impl Config {
             return Ok(String::new());
         }
         Ok(walk(&mut root, key, false)?.to_string())
+    }
+}
+
+/// 0 for `field.layout`, 1 for `field.scale`, 2 for every other key.
+fn layout_rank(key: &str) -> u8 {
+    match key {
+        "field.layout" => 0,
+        "field.scale" => 1,
+        _ => 2,
     }
 }
 
@@ -95,7 +121,8 @@ fn from_value<T: DeserializeOwned>(
             (None, false) => walk(&mut root, &key, false)
                 .map_or_else(|_| "(missing)".to_string(), |v| v.to_string()),
         };
-        ConfigError::invalid(key, value, allowed(&message))
+        let allowed = range_of(&key, &message).unwrap_or_else(|| allowed(&message));
+        ConfigError::invalid(key, value, allowed)
     })
 }
 
@@ -124,6 +151,31 @@ fn error_key(path: &str, message: &str) -> (String, bool) {
         return (join(f), false);
     }
     (path.to_string(), false)
+}
+
+/// For a number of the wrong type at a configuration key, the range that
+/// validation allows there, so that `-1` and `0` get the same answer: the
+/// default configuration with an out-of-range number of the right type put
+/// at `key` is validated, and its error kept if it is about `key`. `None`
+/// for keys validation does not bound (or that are not configuration keys).
+fn range_of(key: &str, message: &str) -> Option<String> {
+    let expected = first_line(message);
+    let expected = expected.rsplit_once("expected ")?.1;
+    let expected = expected.split(" in `").next().unwrap_or(expected);
+    let sentinel = match expected {
+        "usize" | "u64" | "u32" | "u16" | "u8" => toml::Value::Integer(i64::MAX),
+        "f64" | "f32" => toml::Value::Float(f64::NAN),
+        _ => return None,
+    };
+    let mut root = toml::Value::try_from(Config::default()).ok()?;
+    *walk(&mut root, key, false).ok()? = sentinel;
+    let broken: Config = root.try_into().ok()?;
+    match broken.validate() {
+        Err(ConfigError::Invalid {
+            key: k, allowed, ..
+        }) if k == key => Some(allowed),
+        _ => None,
+    }
 }
 
 /// What serde expected, in the words of the range errors.

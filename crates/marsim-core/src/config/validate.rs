@@ -367,7 +367,14 @@ mod tests {
 
     #[test]
     fn rejects_bad_scalars_naming_the_key() {
-        let cases: [(Break, &str); 11] = [
+        let cases: [(Break, &str); 15] = [
+            (|c| c.sonar.beam_deg = 0.0, "sonar.beam_deg"),
+            (|c| c.sonar.mark_fraction = 1.5, "sonar.mark_fraction"),
+            (
+                |c| c.map.sp_distance_scale = f64::NAN,
+                "map.sp_distance_scale",
+            ),
+            (|c| c.field.scale = 0.0, "field.scale"),
             (|c| c.agents.count = 0, "agents.count"),
             (|c| c.field.width = f64::NAN, "field.width"),
             (|c| c.energy.g_p = f64::INFINITY, "energy.g_p"),
