@@ -87,6 +87,8 @@ fn sweep_writes_tidy_tables_identical_at_any_thread_count() {
         "60",
         "--set",
         "food.respawn_region={ min = [50.0, 50.0], max = [100.0, 100.0] }",
+        "--set",
+        "learning.fp_rule=three_band",
         "--out",
         single.to_str().unwrap(),
         "--agents-every",
@@ -224,6 +226,8 @@ fn reproduce_writes_the_report_plots_and_tables() {
         "map_rate.svg",
         "fitness.png",
         "fitness.svg",
+        "g_fp.png",
+        "g_fp.svg",
         "field.png",
         "field.svg",
         "summary.csv",
@@ -239,11 +243,47 @@ fn reproduce_writes_the_report_plots_and_tables() {
         .lines()
         .filter(|l| l.ends_with("| yes |") || l.ends_with("| **no** |"))
         .count();
-    assert_eq!(verdicts, 9, "one verdict per claim of section 4.2");
+    assert_eq!(verdicts, 14, "one verdict per claim of section 4.2");
+    // The links to MODEL.md and the calibration notes resolve from where
+    // the report was written.
+    for name in ["MODEL.md", "README.md"] {
+        let link = report
+            .split("](")
+            .filter_map(|r| r.split(')').next())
+            .find(|l| l.ends_with(name))
+            .unwrap_or_else(|| panic!("a link to {name}"));
+        assert!(out.join(link).is_file(), "{link} from {}", out.display());
+    }
     let bands = fs::read_to_string(out.join("bands.csv")).unwrap();
     assert_eq!(bands.lines().count(), 1 + 3 * 100);
     let summary = fs::read_to_string(out.join("summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 1 + 3 * 2);
+}
+
+#[test]
+fn reproduce_score_prints_every_verdict_and_writes_nothing() {
+    let t = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_marsim"))
+        .args(["reproduce", "--seeds", "2", "--steps", "60", "--score"])
+        .current_dir(t.path())
+        .output()
+        .unwrap();
+    ok(&o);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let claims = v["claims"].as_array().unwrap();
+    assert_eq!(claims.len(), 14);
+    let held = claims.iter().filter(|c| c["holds"] == true).count();
+    assert_eq!(v["claims_holding"], held);
+    for c in claims {
+        let m = c["margin"].as_f64().expect("every margin is a number");
+        // A claim that holds never has a negative margin.
+        assert!(c["holds"] == false || m >= 0.0, "{c}");
+    }
+    assert_eq!(
+        fs::read_dir(t.path()).unwrap().count(),
+        0,
+        "nothing written"
+    );
 }
 
 #[test]

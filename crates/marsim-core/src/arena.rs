@@ -219,11 +219,10 @@ pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::Config;
 
     #[test]
     fn free_space_respects_walls_and_obstacles() {
-        let cfg = Config::default();
+        let cfg = crate::config::pre_calibration();
         let arena = Arena::new(&cfg.field, 10.0);
         let mut s = Vec::new();
         assert_eq!(
@@ -254,7 +253,7 @@ mod tests {
 
     #[test]
     fn moves_never_cross_walls() {
-        let cfg = Config::default();
+        let cfg = crate::config::pre_calibration();
         let arena = Arena::new(&cfg.field, 10.0);
         let mut near = Vec::new();
         let from = Vec2::new(20.0, 66.0);

@@ -169,12 +169,11 @@ pub fn random_free_place(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::Config;
     use rand::SeedableRng;
 
     #[test]
     fn nearest_skips_the_last_visited_and_respawn_gives_new_ids() {
-        let cfg = Config::default();
+        let cfg = crate::config::pre_calibration();
         let arena = Arena::new(&cfg.field, 10.0);
         let mut food = Food::new(&cfg.food, 100.0, 100.0);
         let p = Vec2::new(80.0, 80.0);

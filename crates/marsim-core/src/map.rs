@@ -288,10 +288,9 @@ impl SearchMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::Config;
 
     fn map() -> SearchMap {
-        let cfg = Config::default();
+        let cfg = crate::config::pre_calibration();
         SearchMap::new(&Arena::new(&cfg.field, 10.0), &cfg.map)
     }
 

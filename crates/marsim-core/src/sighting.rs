@@ -80,7 +80,6 @@ pub fn sighted_points(
 mod tests {
     use super::*;
     use crate::arena::Arena;
-    use crate::config::Config;
 
     #[test]
     fn a_wall_hides_what_lies_behind_it() {
@@ -99,7 +98,7 @@ mod tests {
 
     #[test]
     fn beams_see_the_wall_ahead_and_not_behind() {
-        let cfg = Config::default();
+        let cfg = crate::config::pre_calibration();
         let arena = Arena::new(&cfg.field, 20.0);
         let map = SearchMap::new(&arena, &cfg.map);
         let sonars = Sonars::new(15.0, 10.0);

@@ -1,8 +1,15 @@
 //! End-to-end behaviour: short runs whose outcome follows from the model's
 //! rules (eqs (3)–(10) and section 3.4), so that a wrong model fails them.
 
-use marsim_core::config::{CaReward, Config, Rect, preset};
+use marsim_core::config::{CaReward, Config, Rect};
 use marsim_core::{StepStats, World};
+
+/// Table 1's condition `name` on the pre-calibration world, where these
+/// tests' hand-computed cases are laid out.
+fn preset(name: &str) -> Result<Config, marsim_core::ConfigError> {
+    let p = marsim_core::config::find_preset(name).expect("presets 1, 2 and 3 exist");
+    Ok(p.on(marsim_core::config::pre_calibration()))
+}
 
 fn world(cfg: Config) -> World {
     World::new(cfg).expect("a valid configuration")

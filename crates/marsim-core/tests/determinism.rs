@@ -150,6 +150,24 @@ fn thread_count_does_not_change(cfg: Config) {
 const GOLDEN: [(&str, &str); 3] = [
     (
         "1",
+        "0868016ff97bdb0997c00158a1c5a3e76a1fab9ffc2e6a33692e8169e1362a97",
+    ),
+    (
+        "2",
+        "6cee9b29e1eddc0b58c862c1b85a85e04342404844608915836c79ea335a7c64",
+    ),
+    (
+        "3",
+        "bd1b89497922c6ae6edee1a597835a13e93f6227ef98897d36bd052f96e98551",
+    ),
+];
+
+/// The same on the pre-calibration world (`config::pre_calibration`): the
+/// digests pinned before issue 9, unchanged, which shows that the readings
+/// added since leave the earlier defaults' path bit for bit as it was.
+const GOLDEN_PRE_CALIBRATION: [(&str, &str); 3] = [
+    (
+        "1",
         "fad086080dc36df617749631092344ea0d25678879bbdfbe07d8dd038ff7ba1b",
     ),
     (
@@ -166,13 +184,24 @@ const GOLDEN: [(&str, &str); 3] = [
 fn golden_digests() {
     let print = std::env::var_os("MARSIM_PRINT_DIGEST").is_some();
     let mut wrong = Vec::new();
-    for (name, want) in GOLDEN {
-        let (got, _) = run(&preset_run(name, 1, 300), 300);
-        if print {
-            println!("preset {name}, seed 1, 300 steps: {got}");
-        }
-        if got != want {
-            wrong.push(format!("preset {name}: got {got}, pinned {want}"));
+    let pre = |name: &str| {
+        let p = marsim_core::config::find_preset(name).expect("presets 1, 2 and 3 exist");
+        let mut c = p.on(marsim_core::config::pre_calibration());
+        (c.run.seed, c.run.steps) = (1, 300);
+        c
+    };
+    for (pins, config) in [
+        (GOLDEN, (|n| preset_run(n, 1, 300)) as fn(&str) -> Config),
+        (GOLDEN_PRE_CALIBRATION, pre),
+    ] {
+        for (name, want) in pins {
+            let (got, _) = run(&config(name), 300);
+            if print {
+                println!("preset {name}, seed 1, 300 steps: {got}");
+            }
+            if got != want {
+                wrong.push(format!("preset {name}: got {got}, pinned {want}"));
+            }
         }
     }
     assert!(

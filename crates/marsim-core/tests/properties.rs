@@ -11,10 +11,17 @@
 
 use marsim_core::config::{
     CaReward, Config, FitnessWeights, FpRule, OnBlock, Restart, Selection, SpReward, SpTarget,
-    WallSense, preset,
+    WallSense,
 };
 use marsim_core::{StepStats, World};
 use proptest::prelude::*;
+
+/// Table 1's condition `name` on the pre-calibration world, where these
+/// tests' hand-computed cases are laid out.
+fn preset(name: &str) -> Result<Config, marsim_core::ConfigError> {
+    let p = marsim_core::config::find_preset(name).expect("presets 1, 2 and 3 exist");
+    Ok(p.on(marsim_core::config::pre_calibration()))
+}
 
 /// Relative slack for the geometric checks: positions are computed in
 /// floating point, the model's own checks are exact comparisons.

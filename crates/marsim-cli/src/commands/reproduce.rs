@@ -285,8 +285,11 @@ mod tests {
     const HELD: &[&str] = &[
         "1-slow",
         "1-survives",
+        "1-dumpling",
+        "2-cooperative",
         "2-by-mid",
         "3-fast-start",
+        "3-walls-crowd",
         "3-low-fitness",
     ];
 

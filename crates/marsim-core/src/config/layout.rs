@@ -151,39 +151,38 @@ fn polygons_overlap(a: &[Vec2], b: &[Vec2]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::config::Obstacle;
     use crate::config::validate::key_of;
 
     #[test]
     fn rejects_bad_geometry() {
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.field.obstacles.push(Obstacle {
             vertices: vec![[1.0, 1.0], [2.0, 2.0]],
         });
         assert_eq!(key_of(&c), "field.obstacles[5].vertices");
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.field.obstacles[0].vertices[0] = [150.0, 50.0];
         assert_eq!(key_of(&c), "field.obstacles[0].vertices[0]");
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.field.obstacles[0].vertices =
             vec![[10.0, 10.0], [20.0, 20.0], [20.0, 10.0], [10.0, 20.0]];
         assert_eq!(key_of(&c), "field.obstacles[0].vertices");
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.food.positions[1] = [30.0, 60.0];
         let e = c.validate().unwrap_err().to_string();
         assert!(
             e.contains("food.positions[1]") && e.contains("obstacles[0]"),
             "{e}"
         );
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         let o = c.field.obstacles[0].clone();
         c.field.obstacles.push(o);
         assert_eq!(key_of(&c), "field.obstacles[5]");
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.collision.rules.pop();
         assert_eq!(key_of(&c), "collision.rules");
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.map.spacing = 1e-6;
         assert_eq!(key_of(&c), "map.spacing");
     }

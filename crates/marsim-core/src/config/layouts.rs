@@ -11,7 +11,7 @@
 
 use serde::Deserialize;
 
-use super::{Config, ConfigError, Obstacle, Rect, parse_toml};
+use super::{Config, ConfigError, FieldConfig, FoodConfig, Obstacle, Rect, parse_toml};
 
 /// One named layout.
 #[derive(Clone, Copy, Debug)]
@@ -23,12 +23,19 @@ pub struct Layout {
     text: &'static str,
 }
 
-/// Every layout; the first is the default field.
+/// The layout of the default configuration, chosen by the calibration of
+/// issue 9 (docs/calibration/README.md).
+pub const DEFAULT_LAYOUT: &str = "food_behind_walls";
+
+/// The scale of the default configuration, chosen with it.
+pub const DEFAULT_SCALE: f64 = 1.3;
+
+/// Every layout.
 pub const LAYOUTS: [Layout; 4] = [
     Layout {
-        name: "default",
-        summary: "five obstacles; start lower left, food upper right",
-        text: include_str!("../../layouts/default.toml"),
+        name: "corner_food",
+        summary: "five obstacles; start lower left, food upper right (the default before issue 9)",
+        text: include_str!("../../layouts/corner_food.toml"),
     },
     Layout {
         name: "large_obstacles",
@@ -42,7 +49,7 @@ pub const LAYOUTS: [Layout; 4] = [
     },
     Layout {
         name: "food_behind_walls",
-        summary: "food in a walled pocket upper right, open by a corridor",
+        summary: "food in a walled pocket upper right, open by a corridor (the default)",
         text: include_str!("../../layouts/food_behind_walls.toml"),
     },
 ];
@@ -84,23 +91,85 @@ fn names() -> String {
     format!("one of {}", n.join(", "))
 }
 
+/// The geometry of layout `name` at scale `scale`: the field (its scale
+/// set) and the food's positions and respawn region.
+fn geometry(
+    name: &str,
+    scale: f64,
+) -> Result<(FieldConfig, Vec<[f64; 2]>, Option<Rect>), ConfigError> {
+    let layout = LAYOUTS
+        .iter()
+        .find(|l| l.name == name)
+        .ok_or_else(|| ConfigError::invalid("field.layout", name, names()))?;
+    let d: Data = parse_toml(layout.text)?;
+    let mut c = Config {
+        field: FieldConfig {
+            width: d.field.width,
+            height: d.field.height,
+            scale: 1.0,
+            obstacles: d.field.obstacles,
+            start_region: d.field.start_region,
+        },
+        food: FoodConfig {
+            positions: d.food.positions,
+            respawn_region: d.food.respawn_region,
+            ..FoodConfig::without_layout()
+        },
+        ..Config {
+            field: FieldConfig {
+                width: 0.0,
+                height: 0.0,
+                scale: 1.0,
+                obstacles: Vec::new(),
+                start_region: Rect {
+                    min: [0.0, 0.0],
+                    max: [0.0, 0.0],
+                },
+            },
+            food: FoodConfig::without_layout(),
+            run: Default::default(),
+            agents: Default::default(),
+            sonar: Default::default(),
+            steering: Default::default(),
+            collision: Default::default(),
+            energy: Default::default(),
+            learning: Default::default(),
+            evolution: Default::default(),
+            map: Default::default(),
+        }
+    };
+    c.scale_layout(scale, 1.0);
+    c.field.scale = scale;
+    Ok((c.field, c.food.positions, c.food.respawn_region))
+}
+
+/// The default field and food geometry: [`DEFAULT_LAYOUT`] at
+/// [`DEFAULT_SCALE`]. The built-in layouts parse (a test checks it); were
+/// one broken, the field would be empty rather than a panic.
+pub(super) fn default_geometry() -> (FieldConfig, Vec<[f64; 2]>, Option<Rect>) {
+    geometry(DEFAULT_LAYOUT, DEFAULT_SCALE).unwrap_or_else(|_| {
+        let field = FieldConfig {
+            width: 100.0,
+            height: 100.0,
+            scale: 1.0,
+            obstacles: Vec::new(),
+            start_region: Rect {
+                min: [3.0, 3.0],
+                max: [28.0, 28.0],
+            },
+        };
+        (field, vec![[80.0, 80.0]], None)
+    })
+}
+
 impl Config {
     /// Replaces the geometry with layout `name`, at the current
     /// `field.scale`.
     pub fn apply_layout(&mut self, name: &str) -> Result<(), ConfigError> {
-        let layout = LAYOUTS
-            .iter()
-            .find(|l| l.name == name)
-            .ok_or_else(|| ConfigError::invalid("field.layout", name, names()))?;
-        let d: Data = parse_toml(layout.text)?;
-        self.field.width = d.field.width;
-        self.field.height = d.field.height;
-        self.field.obstacles = d.field.obstacles;
-        self.field.start_region = d.field.start_region;
-        self.food.positions = d.food.positions;
-        self.food.respawn_region = d.food.respawn_region;
-        let s = self.field.scale;
-        self.scale_layout(s, 1.0);
+        let (field, positions, respawn) = geometry(name, self.field.scale)?;
+        self.field = field;
+        self.food.positions = positions;
+        self.food.respawn_region = respawn;
         Ok(())
     }
 
@@ -139,7 +208,9 @@ impl Config {
         if num == den {
             return;
         }
-        let k = |x: f64| x * num / den;
+        // Rounded to 10⁻⁹ u, so that 22 × 1.3 reads 28.6 and scaling back
+        // and forth returns the very coordinates.
+        let k = |x: f64| (x * num / den * 1e9).round() / 1e9;
         let p = |v: &mut [f64; 2]| *v = [k(v[0]), k(v[1])];
         let f = &mut self.field;
         f.width = k(f.width);
@@ -162,11 +233,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_default_layout_is_the_default_field() {
-        let mut c = Config::default();
-        c.apply_layout("default").unwrap();
-        assert_eq!(c, Config::default());
-        assert_eq!(Config::default().layout_name(), Some("default"));
+    fn the_default_field_is_a_named_layout_at_the_default_scale() {
+        for l in LAYOUTS {
+            let parsed: Result<Data, _> = parse_toml(l.text);
+            assert!(parsed.is_ok(), "{}: {:?}", l.name, parsed.err());
+        }
+        let c = Config::default();
+        assert_eq!(c.layout_name(), Some(DEFAULT_LAYOUT));
+        assert_eq!(c.field.scale, DEFAULT_SCALE);
+        let mut again = c.clone();
+        again.apply_layout(DEFAULT_LAYOUT).unwrap();
+        assert_eq!(again, c);
+        // Scaled coordinates read as written: 22 × 1.3 = 28.6.
+        assert_eq!(c.field.obstacles[0].vertices[0], [28.6, 75.4]);
     }
 
     #[test]
@@ -191,20 +270,27 @@ mod tests {
     #[test]
     fn scale_multiplies_the_layout_and_commutes_with_it() {
         let mut a = Config::default();
+        a.set("field.scale", "1").unwrap();
         a.set("field.scale", "3").unwrap();
         a.set("field.layout", "food_near_start").unwrap();
         let mut b = Config::default();
+        b.set("field.scale", "1").unwrap();
         b.set("field.layout", "food_near_start").unwrap();
         b.set("field.scale", "3").unwrap();
         assert_eq!(a, b);
         assert_eq!(a.field.width, 300.0);
         assert_eq!(a.field.obstacles[1].vertices[2], [210.0, 108.0]);
         assert_eq!(a.food.respawn_region.unwrap().max, [120.0, 120.0]);
-        assert_eq!(a.sonar.range, 10.0, "sensors keep their size");
+        assert_eq!(
+            a.sonar.range,
+            Config::default().sonar.range,
+            "sensors keep their size"
+        );
         a.validate().unwrap();
         assert_eq!(a.layout_name(), Some("food_near_start"));
         a.set("field.scale", "1").unwrap();
         let mut one = Config::default();
+        one.set("field.scale", "1").unwrap();
         one.set("field.layout", "food_near_start").unwrap();
         assert_eq!(a.field, one.field, "scaling back is exact");
         assert_eq!(a.set("field.scale", "0").unwrap_err().key(), "field.scale");

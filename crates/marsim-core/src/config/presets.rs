@@ -61,13 +61,52 @@ pub const PRESETS: [Preset; 3] = [
 impl Preset {
     /// The full configuration of this initial condition.
     pub fn config(&self) -> Config {
-        let mut c = Config::default();
+        self.on(Config::default())
+    }
+
+    /// This initial condition's Table 1 values on top of `base`.
+    pub fn on(&self, base: Config) -> Config {
+        let mut c = base;
         c.learning.e_high = self.e_high;
         c.learning.e_low = self.e_low;
         c.steering.g_sp = self.g_sp;
         c.learning.g_coldown = self.g_coldown;
         c
     }
+}
+
+/// The defaults as they were before the calibration of issue 9: the
+/// `corner_food` field at scale 1, echo-marking sonars of range 10, and the
+/// readings and constants the grid sweeps of issue 4 chose (the first part
+/// of docs/calibration/README.md). The model's unit tests lay their
+/// hand-computed cases out on this world, and the calibration compares
+/// against it.
+pub fn pre_calibration() -> Config {
+    use super::{CaReward, ColRule, FpRule, NearestAgent, Restart, SpAngle, SpTarget};
+    let mut c = Config::default();
+    c.field.scale = 1.0;
+    c.apply_layout("corner_food")
+        .unwrap_or_else(|_| c.field = super::FieldConfig::default());
+    c.agents.speed = 1.0;
+    c.sonar.range = 10.0;
+    c.sonar.mark_fraction = 1.0;
+    c.steering.g_s = 1.0;
+    c.steering.wall_r = std::f64::consts::PI;
+    c.steering.sp_angle = SpAngle::UnitSum;
+    c.collision.danger_radius = 3.0;
+    c.collision.nearest = NearestAgent::InRange;
+    c.energy.loss_per_step = 0.25;
+    c.energy.g_p = 0.005;
+    c.energy.ca_reward = CaReward::Band;
+    c.energy.e_spmax = 2.0;
+    c.food.energy = 400.0;
+    c.food.e_reumax = 50.0;
+    c.learning.fp_rule = FpRule::ThreeBand;
+    c.learning.col_rule = ColRule::Printed;
+    c.evolution.restart = Restart::InPlace;
+    c.map.spacing = 2.0;
+    c.map.sp_target = SpTarget::Centre;
+    c
 }
 
 /// The preset called `name` (its number or its alias, any case, with or

@@ -95,33 +95,10 @@ pub struct FieldConfig {
 }
 
 impl Default for FieldConfig {
+    /// The field of [`super::layouts::DEFAULT_LAYOUT`] at
+    /// [`super::layouts::DEFAULT_SCALE`] (the calibration's choice).
     fn default() -> Self {
-        let poly = |v: &[[f64; 2]]| Obstacle {
-            vertices: v.to_vec(),
-        };
-        Self {
-            width: 100.0,
-            height: 100.0,
-            scale: 1.0,
-            obstacles: vec![
-                poly(&[[22.0, 58.0], [40.0, 58.0], [40.0, 76.0], [22.0, 76.0]]),
-                poly(&[[58.0, 16.0], [82.0, 16.0], [70.0, 36.0]]),
-                poly(&[
-                    [44.0, 40.0],
-                    [62.0, 40.0],
-                    [62.0, 46.0],
-                    [50.0, 46.0],
-                    [50.0, 58.0],
-                    [44.0, 58.0],
-                ]),
-                poly(&[[6.0, 38.0], [20.0, 35.0], [23.0, 47.0], [9.0, 51.0]]),
-                poly(&[[76.0, 48.0], [94.0, 48.0], [94.0, 54.0], [76.0, 54.0]]),
-            ],
-            start_region: Rect {
-                min: [3.0, 3.0],
-                max: [28.0, 28.0],
-            },
-        }
+        super::layouts::default_geometry().0
     }
 }
 
@@ -146,7 +123,7 @@ impl Default for AgentConfig {
         Self {
             count: 20,
             radius: 1.0,
-            speed: 1.0,
+            speed: 1.2,
             initial_energy: 100.0,
             on_block: OnBlock::Slide,
         }
@@ -197,10 +174,10 @@ impl Default for SonarConfig {
     fn default() -> Self {
         Self {
             spacing_deg: 15.0,
-            range: 10.0,
+            range: 4.5,
             marks: SonarMarks::Echo,
             beam_deg: 7.5,
-            mark_fraction: 1.0,
+            mark_fraction: 0.89,
         }
     }
 }
@@ -251,12 +228,12 @@ pub enum SpAngle {
 impl Default for SteeringConfig {
     fn default() -> Self {
         Self {
-            g_s: 1.0,
+            g_s: 1.3,
             g_wall: 5.0,
             g_sp: 5.0,
-            wall_r: std::f64::consts::PI,
+            wall_r: 3.9,
             wall_sense: WallSense::Walls,
-            sp_angle: SpAngle::UnitSum,
+            sp_angle: SpAngle::VectorSum,
         }
     }
 }
@@ -300,7 +277,7 @@ pub enum NearestAgent {
 impl Default for CollisionConfig {
     fn default() -> Self {
         Self {
-            danger_radius: 3.0,
+            danger_radius: 4.9,
             perception_range: 10.0,
             distance_peaks: vec![0.0, 1.0, 2.0],
             direction_peaks_deg: vec![-90.0, 0.0, 90.0, 180.0],
@@ -309,7 +286,7 @@ impl Default for CollisionConfig {
                 vec![20.0, -30.0, -20.0, 0.0],
                 vec![0.0, 0.0, 0.0, 0.0],
             ],
-            nearest: NearestAgent::InRange,
+            nearest: NearestAgent::AnyDistance,
         }
     }
 }
@@ -359,10 +336,10 @@ impl Default for EnergyConfig {
     fn default() -> Self {
         Self {
             e_max: 200.0,
-            loss_per_step: 0.25,
-            g_p: 0.005,
-            ca_reward: CaReward::Band,
-            e_spmax: 2.0,
+            loss_per_step: 0.38,
+            g_p: 0.013,
+            ca_reward: CaReward::None,
+            e_spmax: 12.0,
             sp_reward: SpReward::PerStep,
         }
     }
@@ -386,11 +363,24 @@ pub struct FoodConfig {
 }
 
 impl Default for FoodConfig {
+    /// The food of the default layout, and the calibrated amounts.
     fn default() -> Self {
+        let (_, positions, respawn_region) = super::layouts::default_geometry();
         Self {
-            positions: vec![[82.0, 86.0], [92.0, 72.0], [68.0, 92.0], [90.0, 93.0]],
-            energy: 400.0,
-            e_reumax: 50.0,
+            positions,
+            respawn_region,
+            ..Self::without_layout()
+        }
+    }
+}
+
+impl FoodConfig {
+    /// The default amounts, with no positions (a layout sets them).
+    pub(super) fn without_layout() -> Self {
+        Self {
+            positions: Vec::new(),
+            energy: 740.0,
+            e_reumax: 23.0,
             radius: 1.0,
             respawn_region: None,
         }
@@ -463,8 +453,8 @@ impl Default for LearningConfig {
             g_coldown: 0.20,
             e_low: 0.35,
             e_high: 0.95,
-            fp_rule: FpRule::ThreeBand,
-            col_rule: ColRule::Printed,
+            fp_rule: FpRule::TwoBand,
+            col_rule: ColRule::Reversed,
         }
     }
 }
@@ -519,7 +509,7 @@ impl Default for EvolutionConfig {
     fn default() -> Self {
         Self {
             select: Selection::Fitness,
-            restart: Restart::InPlace,
+            restart: Restart::Anywhere,
             fitness_window: 10,
             fitness_weights: FitnessWeights::Linear,
         }
@@ -575,10 +565,10 @@ pub struct MapConfig {
 impl Default for MapConfig {
     fn default() -> Self {
         Self {
-            spacing: 2.0,
+            spacing: 3.6,
             areas_x: 3,
             areas_y: 3,
-            sp_target: SpTarget::Centre,
+            sp_target: SpTarget::Nearest,
             sp_area: SpArea::Highest,
             sp_distance_scale: 1.0,
         }

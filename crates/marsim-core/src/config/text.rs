@@ -321,7 +321,7 @@ mod tests {
 
     #[test]
     fn set_overrides_and_rejects() {
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.set("learning.e_low", "0.3").unwrap();
         c.set("energy.ca_reward", "on_escape").unwrap();
         c.set(
@@ -351,7 +351,12 @@ mod tests {
         assert_eq!(c.collision.rules[0][1], -50.0);
         assert_eq!(c.get("collision.rules[0][1]").unwrap(), "-50.0");
         assert_eq!(c.get("energy.ca_reward").unwrap(), "\"on_escape\"");
-        assert_eq!(Config::default().get("food.respawn_region").unwrap(), "");
+        assert_eq!(
+            crate::config::pre_calibration()
+                .get("food.respawn_region")
+                .unwrap(),
+            ""
+        );
         let mut unset = c.clone();
         unset.set("food.respawn_region", "").unwrap();
         assert!(

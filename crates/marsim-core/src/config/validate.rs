@@ -360,7 +360,7 @@ mod tests {
 
     /// The error of the default configuration broken by `f`.
     fn broken(f: Break) -> ConfigError {
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         f(&mut c);
         c.validate().unwrap_err()
     }
@@ -431,7 +431,7 @@ mod tests {
             assert!(e.to_string().contains(names), "{e}");
         }
         // The message names the limit, too.
-        let mut c = Config::default();
+        let mut c = crate::config::pre_calibration();
         c.field.width = 1e12;
         let msg = c.validate().unwrap_err().to_string();
         assert!(
