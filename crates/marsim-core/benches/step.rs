@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use marsim_core::World;
-use marsim_core::config::{Config, Obstacle, Rect, limits, preset};
+use marsim_core::config::{Config, Obstacle, Rect, find_preset, limits, pre_calibration};
 
 /// Side of the default field, and of one tile of its layout.
 const TILE: f64 = 100.0;
@@ -29,8 +29,8 @@ const WARM_UP_STEPS: usize = 50;
 /// Steps measured per run before the world is rebuilt (see [`timed_steps`]).
 const WINDOW: usize = 200;
 
-/// The default preset with `n` agents on a field of side 100·√(n/20), tiled
-/// with copies of the default layout.
+/// Preset 2 on the pre-calibration world with `n` agents on a field of side
+/// 100·√(n/20), tiled with copies of its layout (`corner_food`).
 ///
 /// The field is cut into `t × t` equal tiles, `t` = the side / 100 rounded
 /// (at least 1), and each tile holds the default obstacles and food points,
@@ -42,7 +42,11 @@ const WINDOW: usize = 200;
 /// random free places in it. Everything else, the map's 3 × 3 areas
 /// included, is the default.
 fn scaled_config(n: usize) -> Config {
-    let mut cfg = preset("2").expect("preset 2 exists");
+    // The pre-calibration world (corner_food at scale 1, 10 u sonars), on
+    // which the README's figures were measured, so they stay comparable.
+    let mut cfg = find_preset("2")
+        .expect("preset 2 exists")
+        .on(pre_calibration());
     let side = TILE * (n as f64 / DEFAULT_AGENTS).sqrt();
     let per_tile = cfg.field.obstacles.len().max(1);
     let most = ((limits::OBSTACLES / per_tile) as f64)

@@ -126,7 +126,7 @@ fn thread_count_does_not_change(cfg: Config) {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(k)
                 .build()
-                .unwrap();
+                .expect("a thread pool");
             let (digest, stats) = pool.install(|| run(&cfg, steps));
             (k, digest, bits(&stats))
         })

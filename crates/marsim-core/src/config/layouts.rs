@@ -11,7 +11,7 @@
 
 use serde::Deserialize;
 
-use super::{Config, ConfigError, FieldConfig, FoodConfig, Obstacle, Rect, parse_toml};
+use super::{Config, ConfigError, FieldConfig, Obstacle, Rect, parse_toml};
 
 /// One named layout.
 #[derive(Clone, Copy, Debug)]
@@ -91,18 +91,22 @@ fn names() -> String {
     format!("one of {}", n.join(", "))
 }
 
-/// The geometry of layout `name` at scale `scale`: the field (its scale
-/// set) and the food's positions and respawn region.
-fn geometry(
-    name: &str,
-    scale: f64,
-) -> Result<(FieldConfig, Vec<[f64; 2]>, Option<Rect>), ConfigError> {
+/// What a layout owns: the field (its scale set) and the food's positions
+/// and respawn region.
+pub(super) struct Geometry {
+    pub field: FieldConfig,
+    pub food_positions: Vec<[f64; 2]>,
+    pub respawn_region: Option<Rect>,
+}
+
+/// The geometry of layout `name` at scale `scale`.
+fn geometry(name: &str, scale: f64) -> Result<Geometry, ConfigError> {
     let layout = LAYOUTS
         .iter()
         .find(|l| l.name == name)
         .ok_or_else(|| ConfigError::invalid("field.layout", name, names()))?;
     let d: Data = parse_toml(layout.text)?;
-    let mut c = Config {
+    let mut g = Geometry {
         field: FieldConfig {
             width: d.field.width,
             height: d.field.height,
@@ -110,45 +114,46 @@ fn geometry(
             obstacles: d.field.obstacles,
             start_region: d.field.start_region,
         },
-        food: FoodConfig {
-            positions: d.food.positions,
-            respawn_region: d.food.respawn_region,
-            ..FoodConfig::without_layout()
-        },
-        ..Config {
-            field: FieldConfig {
-                width: 0.0,
-                height: 0.0,
-                scale: 1.0,
-                obstacles: Vec::new(),
-                start_region: Rect {
-                    min: [0.0, 0.0],
-                    max: [0.0, 0.0],
-                },
-            },
-            food: FoodConfig::without_layout(),
-            run: Default::default(),
-            agents: Default::default(),
-            sonar: Default::default(),
-            steering: Default::default(),
-            collision: Default::default(),
-            energy: Default::default(),
-            learning: Default::default(),
-            evolution: Default::default(),
-            map: Default::default(),
-        }
+        food_positions: d.food.positions,
+        respawn_region: d.food.respawn_region,
     };
-    c.scale_layout(scale, 1.0);
-    c.field.scale = scale;
-    Ok((c.field, c.food.positions, c.food.respawn_region))
+    g.scale(scale, 1.0);
+    g.field.scale = scale;
+    Ok(g)
+}
+
+impl Geometry {
+    /// Multiplies every length by `num / den` (as `x · num / den`, rounded
+    /// to 10⁻⁹ u, so that 22 × 1.3 reads 28.6 and scaling back and forth
+    /// returns the very coordinates).
+    fn scale(&mut self, num: f64, den: f64) {
+        if num == den {
+            return;
+        }
+        let k = |x: f64| (x * num / den * 1e9).round() / 1e9;
+        let p = |v: &mut [f64; 2]| *v = [k(v[0]), k(v[1])];
+        let f = &mut self.field;
+        f.width = k(f.width);
+        f.height = k(f.height);
+        for o in &mut f.obstacles {
+            o.vertices.iter_mut().for_each(p);
+        }
+        p(&mut f.start_region.min);
+        p(&mut f.start_region.max);
+        self.food_positions.iter_mut().for_each(p);
+        if let Some(r) = &mut self.respawn_region {
+            p(&mut r.min);
+            p(&mut r.max);
+        }
+    }
 }
 
 /// The default field and food geometry: [`DEFAULT_LAYOUT`] at
 /// [`DEFAULT_SCALE`]. The built-in layouts parse (a test checks it); were
 /// one broken, the field would be empty rather than a panic.
-pub(super) fn default_geometry() -> (FieldConfig, Vec<[f64; 2]>, Option<Rect>) {
-    geometry(DEFAULT_LAYOUT, DEFAULT_SCALE).unwrap_or_else(|_| {
-        let field = FieldConfig {
+pub(super) fn default_geometry() -> Geometry {
+    geometry(DEFAULT_LAYOUT, DEFAULT_SCALE).unwrap_or_else(|_| Geometry {
+        field: FieldConfig {
             width: 100.0,
             height: 100.0,
             scale: 1.0,
@@ -157,8 +162,9 @@ pub(super) fn default_geometry() -> (FieldConfig, Vec<[f64; 2]>, Option<Rect>) {
                 min: [3.0, 3.0],
                 max: [28.0, 28.0],
             },
-        };
-        (field, vec![[80.0, 80.0]], None)
+        },
+        food_positions: vec![[80.0, 80.0]],
+        respawn_region: None,
     })
 }
 
@@ -166,10 +172,10 @@ impl Config {
     /// Replaces the geometry with layout `name`, at the current
     /// `field.scale`.
     pub fn apply_layout(&mut self, name: &str) -> Result<(), ConfigError> {
-        let (field, positions, respawn) = geometry(name, self.field.scale)?;
-        self.field = field;
-        self.food.positions = positions;
-        self.food.respawn_region = respawn;
+        let g = geometry(name, self.field.scale)?;
+        self.field = g.field;
+        self.food.positions = g.food_positions;
+        self.food.respawn_region = g.respawn_region;
         Ok(())
     }
 
@@ -188,7 +194,15 @@ impl Config {
                 format!("{} (the scale in force)", scale_allowed()),
             ));
         }
-        self.scale_layout(scale, old);
+        let mut g = Geometry {
+            field: self.field.clone(),
+            food_positions: std::mem::take(&mut self.food.positions),
+            respawn_region: self.food.respawn_region.take(),
+        };
+        g.scale(scale, old);
+        self.field = g.field;
+        self.food.positions = g.food_positions;
+        self.food.respawn_region = g.respawn_region;
         self.field.scale = scale;
         Ok(())
     }
@@ -199,32 +213,6 @@ impl Config {
             let mut c = self.clone();
             c.apply_layout(name).is_ok() && c.field == self.field && c.food == self.food
         })
-    }
-
-    /// Multiplies every length the layout owns by `num / den` (as `x ·
-    /// num / den`, so that scaling back and forth is exact for whole
-    /// numbers).
-    fn scale_layout(&mut self, num: f64, den: f64) {
-        if num == den {
-            return;
-        }
-        // Rounded to 10⁻⁹ u, so that 22 × 1.3 reads 28.6 and scaling back
-        // and forth returns the very coordinates.
-        let k = |x: f64| (x * num / den * 1e9).round() / 1e9;
-        let p = |v: &mut [f64; 2]| *v = [k(v[0]), k(v[1])];
-        let f = &mut self.field;
-        f.width = k(f.width);
-        f.height = k(f.height);
-        for o in &mut f.obstacles {
-            o.vertices.iter_mut().for_each(p);
-        }
-        p(&mut f.start_region.min);
-        p(&mut f.start_region.max);
-        self.food.positions.iter_mut().for_each(p);
-        if let Some(r) = &mut self.food.respawn_region {
-            p(&mut r.min);
-            p(&mut r.max);
-        }
     }
 }
 

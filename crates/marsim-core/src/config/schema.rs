@@ -98,7 +98,7 @@ impl Default for FieldConfig {
     /// The field of [`super::layouts::DEFAULT_LAYOUT`] at
     /// [`super::layouts::DEFAULT_SCALE`] (the calibration's choice).
     fn default() -> Self {
-        super::layouts::default_geometry().0
+        super::layouts::default_geometry().field
     }
 }
 
@@ -365,10 +365,10 @@ pub struct FoodConfig {
 impl Default for FoodConfig {
     /// The food of the default layout, and the calibrated amounts.
     fn default() -> Self {
-        let (_, positions, respawn_region) = super::layouts::default_geometry();
+        let g = super::layouts::default_geometry();
         Self {
-            positions,
-            respawn_region,
+            positions: g.food_positions,
+            respawn_region: g.respawn_region,
             ..Self::without_layout()
         }
     }
