@@ -125,11 +125,11 @@ fn same_seed_same_bytes_at_any_thread_count() {
     let b = tmp.path().join("b");
     let wide = [
         "--set",
-        "field.width=200",
+        "field.width=300",
         "--set",
-        "field.height=200",
+        "field.height=300",
         "--set",
-        "field.start_region.max=[190.0, 30.0]",
+        "field.start_region.max=[290.0, 30.0]",
     ];
     let common = [
         &[
@@ -225,7 +225,7 @@ fn bad_keys_values_and_types_exit_2_naming_the_key() {
             "field.obstacles",
         ),
         (
-            &["--set", "food.positions=[[40.0, 85.0]]"],
+            &["--set", "food.positions=[[70.0, 160.0]]"],
             "food.positions[0]",
         ),
         (&["--agents", "2000"], "agents.count"),
@@ -256,7 +256,7 @@ fn bad_config_files_exit_2() {
             "field.obstacles[0].vertices",
         ),
         (
-            "[[field.obstacles]]\nvertices = [[90.0, 90.0], [150.0, 90.0], [100.0, 95.0]]\n",
+            "[[field.obstacles]]\nvertices = [[90.0, 90.0], [300.0, 90.0], [100.0, 95.0]]\n",
             "field.obstacles[0].vertices[1]",
         ),
         ("[learning]\ne_low = 0.9\ne_high = 0.5\n", "learning.e_low"),

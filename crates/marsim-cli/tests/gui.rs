@@ -50,6 +50,10 @@ fn the_screenshot_shows_the_field_walls_food_and_agents() {
         "gui",
         "--preset",
         "2",
+        // The 100 × 100 field of the pixel counts below, whatever the
+        // default scale.
+        "--set",
+        "field.scale=1",
         "--screenshot",
         shot.to_str().unwrap(),
         "--frames",
@@ -79,8 +83,8 @@ fn the_screenshot_shows_the_field_walls_food_and_agents() {
             && (f64::from(r) - (220.0 - 190.0 * t)).abs() <= 10.0
             && (i32::from(b) - 60).abs() <= 4
     });
-    assert!(pink > 400, "unsearched walls (pink): {pink} pixels");
-    assert!(black > 30, "searched walls (black): {black} pixels");
+    assert!(pink > 2000, "unsearched walls (pink): {pink} pixels");
+    assert!(black > 300, "searched walls (black): {black} pixels");
     assert!(food > 100, "food points (orange): {food} pixels");
     assert!(agents > 100, "agents (energy colours): {agents} pixels");
 }

@@ -157,7 +157,7 @@ mod tests {
 
     #[test]
     fn placement_is_free_apart_and_in_the_start_region() {
-        let cfg = Config::default();
+        let cfg = crate::config::pre_calibration();
         let arena = Arena::new(&cfg.field, 10.0);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let a = Agents::place(&cfg, &arena, &mut rng).unwrap();
@@ -175,7 +175,7 @@ mod tests {
 
     #[test]
     fn crowded_start_is_an_error_naming_agents_count() {
-        let mut cfg = Config::default();
+        let mut cfg = crate::config::pre_calibration();
         cfg.agents.count = 500;
         let arena = Arena::new(&cfg.field, 10.0);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);

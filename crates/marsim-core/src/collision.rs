@@ -109,7 +109,6 @@ pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::CollisionConfig;
 
     fn deg(x: f64) -> f64 {
         x.to_radians()
@@ -134,7 +133,7 @@ mod tests {
 
     #[test]
     fn default_rules_turn_away() {
-        let rb = RuleBase::new(&CollisionConfig::default());
+        let rb = RuleBase::new(&crate::config::pre_calibration().collision);
         // Nearest agent at 0.5·D_c, 30° to the left: near 0.5 / mid 0.5,
         // front 2/3 / left 1/3. Output = Σ w·y with the default table:
         // near: front −60, left −45; mid: front −30, left −20 (degrees).

@@ -172,7 +172,9 @@ mod tests {
     #[test]
     fn every_live_reading_changes_the_run() {
         // A live key the world ignored would be stamped and replayed for nothing.
-        let base = preset("3").unwrap();
+        let base = crate::config::find_preset("3")
+            .unwrap()
+            .on(crate::config::pre_calibration());
         let digest = |key: &str, value: &str| {
             let mut w = World::new(base.clone()).unwrap();
             for _ in 0..40 {

@@ -150,15 +150,15 @@ fn thread_count_does_not_change(cfg: Config) {
 const GOLDEN: [(&str, &str); 3] = [
     (
         "1",
-        "0868016ff97bdb0997c00158a1c5a3e76a1fab9ffc2e6a33692e8169e1362a97",
+        "42cf7ec1872184e528d50af3df390b62832b3eb2ae988d06763a8ecf6060963f",
     ),
     (
         "2",
-        "6cee9b29e1eddc0b58c862c1b85a85e04342404844608915836c79ea335a7c64",
+        "2fcb4905c744c36d5fdbeadc09faae3b32d16264972fd1c57f81381706661e3c",
     ),
     (
         "3",
-        "bd1b89497922c6ae6edee1a597835a13e93f6227ef98897d36bd052f96e98551",
+        "eb79b3d3a3cb115ad892789a910997b0b79211c15ed3cb99f8cc6d02986004e5",
     ),
 ];
 

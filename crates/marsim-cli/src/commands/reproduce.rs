@@ -284,13 +284,12 @@ mod tests {
     /// The claims the committed reproduction (30 seeds × 3000 steps) meets.
     const HELD: &[&str] = &[
         "1-slow",
-        "1-survives",
-        "1-dumpling",
-        "2-cooperative",
-        "2-by-mid",
+        "1-early-food",
+        "2-best",
         "3-fast-start",
         "3-walls-crowd",
         "3-low-fitness",
+        "conclusion",
     ];
 
     /// The claims the full reproduction meets, on a third of the seeds: a

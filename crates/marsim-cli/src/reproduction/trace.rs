@@ -51,7 +51,8 @@ pub struct Trace {
     pub initial_g_fp: f64,
     /// Food visits over steps 1…early, per agent.
     pub food_early: f64,
-    /// Share of the points near the start region searched by step `early`.
+    /// Share of the points near the start region searched by step `early`
+    /// (NaN when no wall is near it).
     pub near_start_early: f64,
     /// First step by which 90 % of the points near the start region were
     /// searched (`None`: never).
@@ -78,10 +79,13 @@ impl Trace {
     pub fn start(world: &World) -> Self {
         let cfg = world.config();
         let n = world.agents().len();
-        // A point is "near the initial position" when a sonar can reach it
-        // from the start region.
+        // A point is "near the initial position" when it lies within the
+        // start region's mean side of the region: a distance of the layout
+        // alone, the same whatever the sensors. (A first version used the
+        // sonar's reach, which leaves no wall near the start of the default
+        // field and made the measure vacuous.)
         let (lo, hi) = world.arena().clip(&cfg.field.start_region);
-        let reach = cfg.sonar.range + cfg.agents.radius;
+        let reach = 0.5 * ((hi.x - lo.x) + (hi.y - lo.y));
         let near_start = world
             .map()
             .points()
@@ -149,9 +153,11 @@ impl Trace {
         }
     }
 
+    /// The share of the walls near the start searched so far; NaN (not
+    /// measurable, so the claim reading it fails) when there are none.
     fn near_start_share(&self, world: &World) -> f64 {
         if self.near_start.is_empty() {
-            return 1.0;
+            return f64::NAN;
         }
         let searched = world.map().searched();
         let done = self

@@ -25,16 +25,16 @@ pub struct Layout {
 
 /// The layout of the default configuration, chosen by the calibration of
 /// issue 9 (docs/calibration/README.md).
-pub const DEFAULT_LAYOUT: &str = "food_behind_walls";
+pub const DEFAULT_LAYOUT: &str = "corner_food";
 
 /// The scale of the default configuration, chosen with it.
-pub const DEFAULT_SCALE: f64 = 1.3;
+pub const DEFAULT_SCALE: f64 = 2.2;
 
 /// Every layout.
 pub const LAYOUTS: [Layout; 4] = [
     Layout {
         name: "corner_food",
-        summary: "five obstacles; start lower left, food upper right (the default before issue 9)",
+        summary: "five obstacles; start lower left, food upper right (the default, at scale 2.2)",
         text: include_str!("../../layouts/corner_food.toml"),
     },
     Layout {
@@ -49,7 +49,7 @@ pub const LAYOUTS: [Layout; 4] = [
     },
     Layout {
         name: "food_behind_walls",
-        summary: "food in a walled pocket upper right, open by a corridor (the default)",
+        summary: "food in a walled pocket upper right, open by a corridor",
         text: include_str!("../../layouts/food_behind_walls.toml"),
     },
 ];
@@ -232,8 +232,8 @@ mod tests {
         let mut again = c.clone();
         again.apply_layout(DEFAULT_LAYOUT).unwrap();
         assert_eq!(again, c);
-        // Scaled coordinates read as written: 22 × 1.3 = 28.6.
-        assert_eq!(c.field.obstacles[0].vertices[0], [28.6, 75.4]);
+        // Scaled coordinates read as written: 22 × 2.2 = 48.4.
+        assert_eq!(c.field.obstacles[0].vertices[0], [48.4, 127.6]);
     }
 
     #[test]

@@ -106,6 +106,7 @@ pub fn pre_calibration() -> Config {
     c.evolution.restart = Restart::InPlace;
     c.map.spacing = 2.0;
     c.map.sp_target = SpTarget::Centre;
+    c.collision.rules[2] = vec![0.0; 4];
     c
 }
 

@@ -123,7 +123,7 @@ impl Default for AgentConfig {
         Self {
             count: 20,
             radius: 1.0,
-            speed: 1.2,
+            speed: 1.1,
             initial_energy: 100.0,
             on_block: OnBlock::Slide,
         }
@@ -174,10 +174,10 @@ impl Default for SonarConfig {
     fn default() -> Self {
         Self {
             spacing_deg: 15.0,
-            range: 4.5,
+            range: 5.4,
             marks: SonarMarks::Echo,
             beam_deg: 7.5,
-            mark_fraction: 0.89,
+            mark_fraction: 0.67,
         }
     }
 }
@@ -231,9 +231,9 @@ impl Default for SteeringConfig {
             g_s: 1.3,
             g_wall: 5.0,
             g_sp: 5.0,
-            wall_r: 3.9,
+            wall_r: 2.4,
             wall_sense: WallSense::Walls,
-            sp_angle: SpAngle::VectorSum,
+            sp_angle: SpAngle::UnitSum,
         }
     }
 }
@@ -277,16 +277,16 @@ pub enum NearestAgent {
 impl Default for CollisionConfig {
     fn default() -> Self {
         Self {
-            danger_radius: 4.9,
+            danger_radius: 4.5,
             perception_range: 10.0,
             distance_peaks: vec![0.0, 1.0, 2.0],
             direction_peaks_deg: vec![-90.0, 0.0, 90.0, 180.0],
             rules: vec![
                 vec![45.0, -60.0, -45.0, 0.0],
                 vec![20.0, -30.0, -20.0, 0.0],
-                vec![0.0, 0.0, 0.0, 0.0],
+                vec![-20.0, 0.0, 20.0, 0.0],
             ],
-            nearest: NearestAgent::AnyDistance,
+            nearest: NearestAgent::InRange,
         }
     }
 }
@@ -336,10 +336,10 @@ impl Default for EnergyConfig {
     fn default() -> Self {
         Self {
             e_max: 200.0,
-            loss_per_step: 0.38,
-            g_p: 0.013,
+            loss_per_step: 0.074,
+            g_p: 0.0018,
             ca_reward: CaReward::None,
-            e_spmax: 12.0,
+            e_spmax: 1.1,
             sp_reward: SpReward::PerStep,
         }
     }
@@ -358,7 +358,10 @@ pub struct FoodConfig {
     /// Radius of a food point: an agent reaches it when the centre distance
     /// is at most the agent's radius plus this, in field units.
     pub radius: f64,
-    /// Where an emptied food point reappears; absent means the whole field.
+    /// Where an emptied food point reappears; absent means the whole field
+    /// (also in a `[food]` table that leaves it out, so that a printed
+    /// configuration without it reads back the same).
+    #[serde(default)]
     pub respawn_region: Option<Rect>,
 }
 
@@ -379,8 +382,8 @@ impl FoodConfig {
     pub(super) fn without_layout() -> Self {
         Self {
             positions: Vec::new(),
-            energy: 740.0,
-            e_reumax: 23.0,
+            energy: 3400.0,
+            e_reumax: 45.0,
             radius: 1.0,
             respawn_region: None,
         }
@@ -454,7 +457,7 @@ impl Default for LearningConfig {
             e_low: 0.35,
             e_high: 0.95,
             fp_rule: FpRule::TwoBand,
-            col_rule: ColRule::Reversed,
+            col_rule: ColRule::Printed,
         }
     }
 }
@@ -509,7 +512,7 @@ impl Default for EvolutionConfig {
     fn default() -> Self {
         Self {
             select: Selection::Fitness,
-            restart: Restart::Anywhere,
+            restart: Restart::StartRegion,
             fitness_window: 10,
             fitness_weights: FitnessWeights::Linear,
         }
@@ -565,7 +568,7 @@ pub struct MapConfig {
 impl Default for MapConfig {
     fn default() -> Self {
         Self {
-            spacing: 3.6,
+            spacing: 3.0,
             areas_x: 3,
             areas_y: 3,
             sp_target: SpTarget::Nearest,

@@ -305,6 +305,24 @@ mod tests {
     }
 
     #[test]
+    fn an_unset_respawn_region_survives_set_and_toml() {
+        // A layout may respawn food in a region; one without (food anywhere)
+        // must stay so through `set` and TOML, whatever the default.
+        let mut c = Config::default();
+        c.set("field.layout", "food_behind_walls").unwrap();
+        assert!(c.food.respawn_region.is_some());
+        c.set("field.layout", "corner_food").unwrap();
+        assert!(c.food.respawn_region.is_none());
+        c.set("food.energy", "300").unwrap();
+        assert!(
+            c.food.respawn_region.is_none(),
+            "another key keeps it unset"
+        );
+        let back = Config::from_toml(&c.to_toml().unwrap()).unwrap();
+        assert_eq!(back, c);
+    }
+
+    #[test]
     fn partial_file_takes_defaults() {
         let c = Config::from_toml("[learning]\ne_low = 0.3\n").unwrap();
         assert_eq!(c.learning.e_low, 0.3);
