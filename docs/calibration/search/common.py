@@ -1,0 +1,37 @@
+"""Running `marsim reproduce --score` and turning its verdicts into a score."""
+
+import json
+import math
+import os
+import subprocess
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+MARSIM = os.environ.get("MARSIM", os.path.join(ROOT, "target", "release", "marsim"))
+
+
+def score(sets, seeds, master_seed, steps=3000):
+    """The claims of `marsim reproduce` on `seeds` seeds derived from
+    `master_seed`, with `sets` applied to all three presets. Returns the
+    parsed JSON, or None when marsim refuses the configuration."""
+    cmd = [MARSIM, "reproduce", "--score", "--seeds", str(seeds), "--steps", str(steps),
+           "--master-seed", str(master_seed)]
+    for s in sets:
+        cmd += ["--set", s]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode == 2:
+        return None
+    if r.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)}: {r.stderr}")
+    return json.loads(r.stdout)
+
+
+def objective_value(result, focus=None):
+    """Claims met, plus a smooth term in (−0.5, 0.5): the mean of
+    tanh(margin) over the claims, halved, so the search can climb between
+    whole claims but never trades a claim for margins. With `focus` (a list
+    of claim ids), only those claims count."""
+    claims = [c for c in result["claims"] if focus is None or c["id"] in focus]
+    held = sum(c["holds"] for c in claims)
+    smooth = sum(math.tanh(c["margin"]) for c in claims) / len(claims)
+    return held + 0.5 * smooth
