@@ -16,20 +16,16 @@ use crate::sonar::{SONARS, Sonars};
 /// from `from` to `to`; `walls` must hold every segment near the line.
 pub fn in_sight(segments: &[Segment], walls: &[u32], from: Vec2, to: Vec2, own: u32) -> bool {
     let d = to - from;
+    let len = d.length();
+    if len == 0.0 {
+        return true;
+    }
+    let dir = d / len;
     walls.iter().all(|&w| {
-        if w == own {
-            return true;
-        }
-        let sg = &segments[w as usize];
-        let e = sg.b - sg.a;
-        let denom = d.perp_dot(e);
-        if denom == 0.0 {
-            return true;
-        }
-        let rel = sg.a - from;
-        let s = rel.perp_dot(e) / denom;
-        let t = rel.perp_dot(d) / denom;
-        !((0.0..1.0).contains(&s) && (0.0..=1.0).contains(&t))
+        w == own
+            || segments[w as usize]
+                .ray_hit(from, dir)
+                .is_none_or(|(s, _)| s >= len)
     })
 }
 
