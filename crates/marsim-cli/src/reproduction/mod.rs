@@ -3,12 +3,14 @@
 //! checked against them, and the plots and report that show it.
 
 mod claims;
+mod measures;
 mod plots;
 mod report;
 mod stats;
 mod trace;
 
-pub use claims::{Claim, Measures, claims, measures};
+pub use claims::{Claim, claims};
+pub use measures::{Measures, measures};
 pub use plots::{FieldSnapshot, write_plots};
 pub use report::{RunInfo, report};
 pub use stats::band;

@@ -3,7 +3,8 @@
 
 use std::fmt::Write;
 
-use super::claims::{Claim, Measures};
+use super::claims::Claim;
+use super::measures::Measures;
 
 /// One cell of the measures table, for one condition.
 type Cell = fn(&Measures) -> String;
