@@ -83,8 +83,24 @@ fn comment(doc: Option<&String>) -> String {
     let Some(doc) = doc else {
         return String::new();
     };
+    // A doc comment's lines join into one paragraph; each choice of an
+    // enum (a line starting with its quoted name) starts its own.
+    // A blank line ends a paragraph too.
+    let mut paras: Vec<String> = Vec::new();
+    for l in doc.lines().map(str::trim) {
+        match paras.last_mut() {
+            _ if l.is_empty() => paras.push(String::new()),
+            Some(p) if !l.starts_with('"') => {
+                if !p.is_empty() {
+                    p.push(' ');
+                }
+                p.push_str(l);
+            }
+            _ => paras.push(l.to_string()),
+        }
+    }
     let mut out = String::new();
-    for para in doc.lines() {
+    for para in paras.iter().filter(|p| !p.is_empty()) {
         let mut line = String::from("#");
         for word in para.split_whitespace() {
             if line.len() + 1 + word.len() > WIDTH && line.len() > 1 {
