@@ -5,7 +5,6 @@
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use std::fs;
-use std::io::Write;
 use std::process::{Command, Stdio};
 
 mod common;
@@ -267,5 +266,4 @@ fn the_licence_files_exist_as_cargo_toml_says() {
     assert!(mit.contains("Permission is hereby granted"));
     let apache = fs::read_to_string(root.join("LICENSE-APACHE")).unwrap();
     assert!(apache.contains("Apache License") && apache.contains("Version 2.0"));
-    let _ = std::io::stderr().flush();
 }

@@ -159,10 +159,7 @@ fn error_key(path: &str, message: &str) -> (String, bool) {
 /// at `key` is validated, and its error kept if it is about `key`. `None`
 /// for keys validation does not bound (or that are not configuration keys).
 fn range_of(key: &str, message: &str) -> Option<String> {
-    let expected = first_line(message);
-    let expected = expected.rsplit_once("expected ")?.1;
-    let expected = expected.split(" in `").next().unwrap_or(expected);
-    let sentinel = match expected {
+    let sentinel = match expected(&first_line(message))? {
         "usize" | "u64" | "u32" | "u16" | "u8" => toml::Value::Integer(i64::MAX),
         "f64" | "f32" => toml::Value::Float(f64::NAN),
         _ => return None,
@@ -176,6 +173,13 @@ fn range_of(key: &str, message: &str) -> Option<String> {
         }) if k == key => Some(allowed),
         _ => None,
     }
+}
+
+/// What serde's one-line `message` says was expected ("usize"), without
+/// the place toml appends ("usize in `agents.count`").
+fn expected(message: &str) -> Option<&str> {
+    let e = message.rsplit_once("expected ")?.1;
+    Some(e.split(" in `").next().unwrap_or(e))
 }
 
 /// What serde expected, in the words of the range errors.
@@ -195,12 +199,7 @@ fn allowed(message: &str) -> String {
     if message.contains("untagged enum") {
         return "one of the forms in the documentation".into();
     }
-    let expected = message
-        .rsplit_once("expected ")
-        .map_or(message.as_str(), |(_, e)| e);
-    // toml appends where it was: "usize in `agents.count`".
-    let expected = expected.split(" in `").next().unwrap_or(expected);
-    match expected {
+    match expected(&message).unwrap_or(&message) {
         "usize" | "u64" | "u32" | "u16" | "u8" => "a whole number, 0 or more".into(),
         "i64" | "i32" => "a whole number".into(),
         "f64" | "f32" => "a number".into(),
