@@ -13,6 +13,7 @@ use crate::evolution::History;
 use crate::food::{FoodId, random_free_place};
 use crate::geometry::{Vec2, unit, wrap_angle};
 use crate::spatial::Grid;
+use crate::tiling::Tiling;
 
 /// The state of every agent, structure-of-arrays.
 #[derive(Clone, Debug)]
@@ -57,33 +58,48 @@ impl Agents {
 
     /// Places `agents.count` agents at random free places of the start
     /// region, not overlapping, with random headings and Table 1's initial
-    /// energy and gains.
-    pub fn place(cfg: &Config, arena: &Arena, rng: &mut impl Rng) -> Result<Self, ConfigError> {
+    /// energy and gains. Agent `i` starts in the start region of tile
+    /// [`Tiling::tile_of_agent`]`(i)`.
+    pub fn place(
+        cfg: &Config,
+        arena: &Arena,
+        tiling: &Tiling,
+        rng: &mut impl Rng,
+    ) -> Result<Self, ConfigError> {
         let n = cfg.agents.count;
         let r = cfg.agents.radius;
-        let region = arena.clip(&cfg.field.start_region);
-        let area = (region.1 - region.0).x * (region.1 - region.0).y;
+        let region = |i: usize| arena.clip(&tiling.rect(&cfg.field.start_region, i));
+        let (lo, hi) = region(0);
+        let area = (hi - lo).x * (hi - lo).y;
+        let per_tile = n.div_ceil(tiling.count());
         let crowded = || {
             ConfigError::invalid(
                 "agents.count",
                 n,
                 format!(
                     "few enough agents of radius {r} to fit, apart, in the free part of field.start_region \
-                     (its area {area} holds at most about {} at 50% cover)",
+                     ({per_tile} a tile; its area {area} holds at most about {} at 50% cover)",
                     (0.5 * area / (std::f64::consts::PI * r * r)).floor()
                 ),
             )
         };
-        if n as f64 * std::f64::consts::PI * r * r > 0.5 * area {
+        if per_tile as f64 * std::f64::consts::PI * r * r > 0.5 * area {
             return Err(crowded());
         }
-        let mut placed = PlacementGrid::new(arena.width(), arena.height(), 2.0 * r);
+        // Cells of at least the spacing, and about one agent each.
+        let cell = (2.0 * r).max((arena.width() * arena.height() / n as f64).sqrt());
+        let mut placed = PlacementGrid::new(arena.width(), arena.height(), cell);
         let mut pos = Vec::with_capacity(n);
         let mut scratch = Vec::new();
-        for _ in 0..n {
-            let p = random_free_place(arena, region, r, rng, &mut scratch, |p| {
-                !placed.overlaps(p, &pos, 2.0 * r)
-            })
+        for i in 0..n {
+            let p = random_free_place(
+                arena,
+                region(tiling.tile_of_agent(i)),
+                r,
+                rng,
+                &mut scratch,
+                |p| !placed.overlaps(p, &pos, 2.0 * r),
+            )
             .ok_or_else(crowded)?;
             placed.insert(p, pos.len() as u32);
             pos.push(p);
@@ -160,7 +176,7 @@ mod tests {
         let cfg = crate::config::pre_calibration();
         let arena = Arena::new(&cfg.field, 10.0);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        let a = Agents::place(&cfg, &arena, &mut rng).unwrap();
+        let a = Agents::place(&cfg, &arena, &Tiling::new(&cfg), &mut rng).unwrap();
         assert_eq!(a.len(), 20);
         let mut s = Vec::new();
         for (i, p) in a.pos.iter().enumerate() {
@@ -179,7 +195,7 @@ mod tests {
         cfg.agents.count = 500;
         let arena = Arena::new(&cfg.field, 10.0);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        let e = Agents::place(&cfg, &arena, &mut rng).unwrap_err();
+        let e = Agents::place(&cfg, &arena, &Tiling::new(&cfg), &mut rng).unwrap_err();
         assert_eq!(e.key(), "agents.count");
     }
 }

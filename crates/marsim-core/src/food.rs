@@ -114,13 +114,13 @@ impl Food {
         given
     }
 
-    /// Replaces every emptied point by a new one (new id, full energy) at a
-    /// random place in `region` where a disc of `clearance` is free. If no
-    /// such place is found, the new point appears where the old one was.
+    /// Replaces every emptied point `k` by a new one (new id, full energy)
+    /// at a random place in `region(k)` where a disc of `clearance` is free.
+    /// If no such place is found, the new point appears where the old one was.
     pub fn respawn(
         &mut self,
         arena: &Arena,
-        region: (Vec2, Vec2),
+        region: impl Fn(usize) -> (Vec2, Vec2),
         clearance: f64,
         energy: f64,
         rng: &mut impl Rng,
@@ -131,7 +131,7 @@ impl Food {
             if self.points[k].energy > 0.0 {
                 continue;
             }
-            let pos = random_free_place(arena, region, clearance, rng, &mut scratch, |_| true)
+            let pos = random_free_place(arena, region(k), clearance, rng, &mut scratch, |_| true)
                 .unwrap_or(self.points[k].pos);
             self.points[k] = FoodPoint {
                 id: self.next_id,
@@ -190,7 +190,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         food.respawn(
             &arena,
-            (Vec2::ZERO, Vec2::splat(100.0)),
+            |_| (Vec2::ZERO, Vec2::splat(100.0)),
             1.0,
             400.0,
             &mut rng,

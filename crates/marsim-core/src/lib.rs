@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod agents;
+pub mod area_points;
 pub mod arena;
 pub mod collision;
 pub mod config;
@@ -41,6 +42,7 @@ pub mod sighting;
 pub mod sonar;
 pub mod spatial;
 pub mod steering;
+pub mod tiling;
 pub mod world;
 
 pub use config::{Config, ConfigError};

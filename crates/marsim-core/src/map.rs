@@ -8,10 +8,40 @@
 //! non-search rate is the fraction of its points not yet searched, and the
 //! map creation rate is searched / total over the whole map.
 
+use crate::area_points::AreaPoints;
 use crate::arena::Arena;
 use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::geometry::Vec2;
 use crate::spatial::Grid;
+
+/// Most unsearched points of an area that [`SearchMap::nearest_unsearched`]
+/// scans one by one rather than through the grid.
+const AREA_SCAN: usize = 256;
+
+/// The areas sharing the highest non-search rate, as a list and as a flag
+/// per area.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BestAreas {
+    list: Vec<usize>,
+    flags: Vec<bool>,
+}
+
+impl BestAreas {
+    /// `list` (ascending, below `areas`) as the best of `areas` areas.
+    pub fn of(list: &[usize], areas: usize) -> Self {
+        let mut flags = vec![false; areas];
+        list.iter().for_each(|&a| flags[a] = true);
+        Self {
+            list: (0..areas).filter(|&a| flags[a]).collect(),
+            flags,
+        }
+    }
+
+    /// The best areas, ascending.
+    pub fn list(&self) -> &[usize] {
+        &self.list
+    }
+}
 
 /// The shared map of searched wall points.
 #[derive(Clone, Debug)]
@@ -31,6 +61,8 @@ pub struct SearchMap {
     grid: Grid,
     /// Unsearched points per grid cell, so that searches skip finished cells.
     cell_unsearched: Vec<u32>,
+    /// Each area's unsearched points.
+    area_points: AreaPoints,
 }
 
 impl SearchMap {
@@ -71,6 +103,7 @@ impl SearchMap {
             cell_unsearched[cy * grid.columns() + cx] += 1;
         }
         Self {
+            area_points: AreaPoints::new(&points, &area_of, n_areas),
             searched: vec![false; points.len()],
             points,
             offsets,
@@ -150,7 +183,9 @@ impl SearchMap {
         }
         self.searched[i] = true;
         self.searched_count += 1;
-        self.area_unsearched[self.area_of[i] as usize] -= 1;
+        let a = self.area_of[i] as usize;
+        self.area_unsearched[a] -= 1;
+        self.area_points.remove(i as u32, a);
         let (cx, cy) = self.grid.cell_of(self.points[i]);
         self.cell_unsearched[cy * self.grid.columns() + cx] -= 1;
         true
@@ -187,13 +222,16 @@ impl SearchMap {
     }
 
     /// The areas sharing the highest non-search rate, if it is above zero.
-    pub fn best_areas(&self) -> Vec<usize> {
+    pub fn best_areas(&self) -> BestAreas {
         let n = self.area_total.len();
         let best = (0..n).map(|a| self.area_rate(a)).fold(0.0, f64::max);
-        if best <= 0.0 {
-            return Vec::new();
+        let flags: Vec<bool> = (0..n)
+            .map(|a| best > 0.0 && self.area_rate(a) == best)
+            .collect();
+        BestAreas {
+            list: (0..n).filter(|&a| flags[a]).collect(),
+            flags,
         }
-        (0..n).filter(|&a| self.area_rate(a) == best).collect()
     }
 
     /// Whether `p` lies in area `a`.
@@ -205,6 +243,11 @@ impl SearchMap {
 
     /// The nearest unsearched point of area `a` to `p`.
     pub fn nearest_unsearched(&self, p: Vec2, a: usize) -> Option<Vec2> {
+        // A short list is scanned; a long one is left to the grid, whose
+        // rings stop at the nearest.
+        if self.area_points.left(a) <= AREA_SCAN {
+            return self.area_points.nearest(p, a).map(|(_, q)| q);
+        }
         let c = self.area_centre(a);
         let half = self.area_size * 0.5;
         // One cell of slack on each side: a point on an area's edge is
@@ -261,20 +304,72 @@ impl SearchMap {
         best.map(|(a, _)| a)
     }
 
+    /// The area of `best` whose centre is nearest to `p`, the lower index on a tie. A few
+    /// areas are compared directly; many are searched ring by ring outward
+    /// from `p`'s area, so that a field of thousands of areas costs a
+    /// handful of lookups per agent.
+    pub fn nearest_area(&self, p: Vec2, best: &BestAreas) -> Option<usize> {
+        let key = |a: usize| ((self.area_centres[a] - p).length_squared(), a);
+        let closer = |x: &(f64, usize), y: &(f64, usize)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
+        let scan = || {
+            best.list
+                .iter()
+                .map(|&a| key(a))
+                .min_by(closer)
+                .map(|(_, a)| a)
+        };
+        if best.list.len() <= 16 {
+            return scan();
+        }
+        let (nx, ny) = (self.areas_x as isize, self.areas_y as isize);
+        let (sx, sy) = (self.area_size.x, self.area_size.y);
+        let ax = ((p.x / sx) as isize).clamp(0, nx - 1);
+        let ay = ((p.y / sy) as isize).clamp(0, ny - 1);
+        let step = sx.min(sy);
+        let mut found: Option<(f64, usize)> = None;
+        for k in 0..nx.max(ny) {
+            // Every centre on ring k lies at least (k − ½)·step from `p`,
+            // which is in area (ax, ay); (k − 1)·step leaves slack for rounding.
+            let bound = (k - 1).max(0) as f64 * step;
+            if found.is_some_and(|(d2, _)| d2 < bound * bound) {
+                break;
+            }
+            // Rings 0..=k hold (2k + 1)² areas: past the list's length,
+            // scanning the list is cheaper.
+            if ((2 * k + 1) * (2 * k + 1)) as usize > best.list.len() {
+                return scan();
+            }
+            let mut visit = |x: isize, y: isize| {
+                let a = (y * nx + x) as usize;
+                if (0..nx).contains(&x) && best.flags[a] {
+                    let c = key(a);
+                    if found.is_none_or(|f| closer(&c, &f).is_lt()) {
+                        found = Some(c);
+                    }
+                }
+            };
+            for y in (ay - k).max(0)..=(ay + k).min(ny - 1) {
+                if y == ay - k || y == ay + k {
+                    ((ax - k).max(0)..=(ax + k).min(nx - 1)).for_each(|x| visit(x, y));
+                } else {
+                    visit(ax - k, y);
+                    visit(ax + k, y);
+                }
+            }
+        }
+        found.map(|(_, a)| a)
+    }
+
     /// The Search Point that ΔS_sp steers to from `p` (section 2.2 and
     /// 3.2), given the areas sharing the highest non-search rate: first the
     /// area (`m.sp_area`), then the point in it (`m.sp_target`). `None` once
     /// the map is complete.
-    pub fn search_target(&self, p: Vec2, best: &[usize], m: &MapConfig) -> Option<Vec2> {
+    pub fn search_target(&self, p: Vec2, best: &BestAreas, m: &MapConfig) -> Option<Vec2> {
         if m.sp_target == SpTarget::NearestAnywhere {
             return self.nearest_unsearched_anywhere(p);
         }
         let a = match m.sp_area {
-            SpArea::Highest => best.iter().copied().min_by(|&x, &y| {
-                let dx = (self.area_centre(x) - p).length_squared();
-                let dy = (self.area_centre(y) - p).length_squared();
-                dx.total_cmp(&dy).then(x.cmp(&y))
-            })?,
+            SpArea::Highest => self.nearest_area(p, best)?,
             SpArea::Weighted => self.weighted_area(p, m.sp_distance_scale)?,
         };
         match m.sp_target {
@@ -320,14 +415,17 @@ mod tests {
         assert_eq!(m.area_unsearched.iter().sum::<u32>() as usize, n - 1);
         assert_eq!(m.cell_unsearched.iter().sum::<u32>() as usize, n - 1);
         let best = m.best_areas();
-        assert!(!best.contains(&0) && best.len() == 8);
+        assert!(!best.list().contains(&0) && best.list().len() == 8);
         for i in 0..n as u32 {
             m.mark(i);
         }
         assert_eq!(m.rate(), 1.0);
-        assert!(m.best_areas().is_empty());
+        assert!(m.best_areas().list().is_empty());
         let cfg = MapConfig::default();
-        assert_eq!(m.search_target(Vec2::new(50.0, 50.0), &[], &cfg), None);
+        assert_eq!(
+            m.search_target(Vec2::new(50.0, 50.0), &BestAreas::default(), &cfg),
+            None
+        );
     }
 
     #[test]
@@ -337,18 +435,26 @@ mod tests {
             sp_target: SpTarget::CentreThenNearest,
             ..MapConfig::default()
         };
-        let from_outside = m.search_target(Vec2::new(50.0, 50.0), &[0], &cfg).unwrap();
+        let from_outside = m
+            .search_target(Vec2::new(50.0, 50.0), &BestAreas::of(&[0], 9), &cfg)
+            .unwrap();
         assert_eq!(from_outside, m.area_centre(0));
         // Inside area 0 at (5, 3): the nearest point is on the bottom wall at (5, 0).
-        let inside = m.search_target(Vec2::new(5.0, 3.0), &[0], &cfg).unwrap();
+        let inside = m
+            .search_target(Vec2::new(5.0, 3.0), &BestAreas::of(&[0], 9), &cfg)
+            .unwrap();
         assert_eq!(inside, Vec2::new(5.0, 0.0));
         // The literal reading keeps the centre inside too.
         cfg.sp_target = SpTarget::Centre;
-        let literal = m.search_target(Vec2::new(5.0, 3.0), &[0], &cfg).unwrap();
+        let literal = m
+            .search_target(Vec2::new(5.0, 3.0), &BestAreas::of(&[0], 9), &cfg)
+            .unwrap();
         assert_eq!(literal, m.area_centre(0));
         // `nearest` takes the area's nearest point from outside as well.
         cfg.sp_target = SpTarget::Nearest;
-        let far = m.search_target(Vec2::new(5.0, 60.0), &[0], &cfg).unwrap();
+        let far = m
+            .search_target(Vec2::new(5.0, 60.0), &BestAreas::of(&[0], 9), &cfg)
+            .unwrap();
         assert!(m.in_area(far, 0) && far.y < 34.0, "{far:?}");
     }
 
@@ -383,5 +489,28 @@ mod tests {
         assert_eq!(m.nearest_unsearched_anywhere(p), Some(brute));
         assert_eq!(m.segment_of(0), 0);
         assert_eq!(m.segment_of(50), 1);
+    }
+
+    proptest::proptest! {
+        /// The ring search finds what a scan of every best area finds.
+        #[test]
+        fn nearest_area_equals_a_scan(
+            best in proptest::collection::btree_set(0usize..900, 0..200),
+            x in 0.0f64..1000.0,
+            y in 0.0f64..1000.0,
+        ) {
+            let mut cfg = crate::config::pre_calibration();
+            cfg.field.tiles = [10, 10];
+            let t = crate::tiling::Tiling::new(&cfg);
+            let m = SearchMap::new(&Arena::new(&t.field(&cfg.field), 10.0), &t.map(&cfg.map));
+            let best: Vec<usize> = best.into_iter().collect();
+            let p = Vec2::new(x, y);
+            let scan = best.iter().copied().min_by(|&a, &b| {
+                let da = (m.area_centre(a) - p).length_squared();
+                let db = (m.area_centre(b) - p).length_squared();
+                da.total_cmp(&db).then(a.cmp(&b))
+            });
+            proptest::prop_assert_eq!(m.nearest_area(p, &BestAreas::of(&best, 900)), scan);
+        }
     }
 }

@@ -10,7 +10,7 @@ use crate::collision::{Inference, RuleBase};
 use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
 use crate::food::{Food, FoodId};
 use crate::geometry::{Vec2, relative_angle};
-use crate::map::SearchMap;
+use crate::map::{BestAreas, SearchMap};
 use crate::sighting::{Beams, sighted_points};
 use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
 use crate::spatial::Grid;
@@ -94,7 +94,7 @@ pub struct Snapshot<'a> {
     /// Agents indexed by position.
     pub agent_grid: &'a Grid,
     /// The areas with the highest non-search rate.
-    pub best_areas: &'a [usize],
+    pub best_areas: &'a BestAreas,
     /// Sonar angles from the heading.
     pub sonars: &'a Sonars,
 }

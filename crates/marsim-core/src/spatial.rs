@@ -222,7 +222,11 @@ impl Grid {
                 }
             }
             self.ring_cells((cx, cy), ring, (bx0, by0, bx1, by1), |x, y| {
-                if cell_ok(y * self.nx + x) {
+                // A cell wholly farther than the best so far holds nothing
+                // better (this prunes most of a far range when `p` lies
+                // outside `bounds`).
+                let far = best.is_some_and(|(_, bd)| self.cell_distance(p, x, y) > bd);
+                if !far && cell_ok(y * self.nx + x) {
                     self.cell_items(x, y)
                         .iter()
                         .for_each(|&i| consider(i, &mut best));
@@ -230,6 +234,17 @@ impl Grid {
             });
         }
         best
+    }
+
+    /// The distance from `p` to cell `(x, y)` (0 inside), less a hair, so
+    /// that it never exceeds the distance to a point filed there.
+    #[inline]
+    fn cell_distance(&self, p: Vec2, x: usize, y: usize) -> f64 {
+        let lo = Vec2::new(x as f64, y as f64) * self.cell;
+        let d = (lo - p)
+            .max(p - (lo + Vec2::splat(self.cell)))
+            .max(Vec2::ZERO);
+        d.length() * (1.0 - 1e-9) - 1e-9 * self.cell
     }
 
     /// Calls `f(x, y)` for every cell at Chebyshev distance `ring` from

@@ -27,14 +27,15 @@ use crate::record::{StateHasher, StepStats};
 use crate::rng::{ModelRng, run_rng};
 use crate::sonar::Sonars;
 use crate::spatial::Grid;
+use crate::tiling::Tiling;
 
 /// The agents' grid: cells wide enough for every neighbourhood query.
-fn agent_grid(cfg: &Config) -> Grid {
+fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
     let r = cfg.agents.radius;
     let cell = (cfg.sonar.range + 2.0 * r)
         .max(cfg.collision.perception_range)
         .max(2.0 * r + cfg.agents.speed);
-    Grid::new(cfg.field.width, cfg.field.height, cell)
+    Grid::new(arena.width(), arena.height(), cell)
 }
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
@@ -44,6 +45,7 @@ const PAR_CHUNK: usize = 256;
 pub struct World {
     cfg: Config,
     arena: Arena,
+    tiling: Tiling,
     map: SearchMap,
     food: Food,
     rules: RuleBase,
@@ -71,15 +73,17 @@ impl World {
         cfg.validate()?;
         let mut rng = run_rng(cfg.run.seed, run_index);
         let r = cfg.agents.radius;
-        let arena = Arena::new(&cfg.field, cfg.sonar.range + r);
-        let map = SearchMap::new(&arena, &cfg.map);
-        let food = Food::new(&cfg.food, cfg.field.width, cfg.field.height);
-        let agents = Agents::place(&cfg, &arena, &mut rng)?;
+        let tiling = Tiling::new(&cfg);
+        let arena = Arena::new(&tiling.field(&cfg.field), cfg.sonar.range + r);
+        let map = SearchMap::new(&arena, &tiling.map(&cfg.map));
+        let food = Food::new(&tiling.food(&cfg.food), arena.width(), arena.height());
+        let agents = Agents::place(&cfg, &arena, &tiling, &mut rng)?;
         let n = agents.len();
         Ok(Self {
             rules: RuleBase::new(&cfg.collision),
             sonars: Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range),
-            agent_grid: agent_grid(&cfg),
+            agent_grid: agent_grid(&cfg, &arena),
+            tiling,
             cfg,
             arena,
             map,
@@ -114,7 +118,7 @@ impl World {
         cfg.validate()?;
         self.rules = RuleBase::new(&cfg.collision);
         self.sonars = Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range);
-        self.agent_grid = agent_grid(&cfg);
+        self.agent_grid = agent_grid(&cfg, &self.arena);
         self.cfg = cfg;
         Ok(old)
     }
@@ -256,12 +260,16 @@ impl World {
             a.energy[i] = total_energy(e_o, loss, tr, ca, sp).min(e.e_max);
             self.payoff[i] = tr + ca + sp;
         }
-        let region = match &cfg.food.respawn_region {
-            Some(r) => self.arena.clip(r),
-            None => (Vec2::ZERO, Vec2::new(cfg.field.width, cfg.field.height)),
+        let (arena, tiling) = (&self.arena, &self.tiling);
+        let region = |k: usize| {
+            let tile = tiling.tile_of_food(k);
+            match &cfg.food.respawn_region {
+                Some(r) => arena.clip(&tiling.rect(r, tile)),
+                None => arena.clip(&tiling.tile_rect(tile)),
+            }
         };
         self.food.respawn(
-            &self.arena,
+            arena,
             region,
             cfg.food.radius,
             cfg.food.energy,
@@ -333,6 +341,7 @@ impl World {
             if let Some(p) = restart_place(
                 cfg,
                 &self.arena,
+                &self.tiling,
                 &self.agent_grid,
                 &a.pos,
                 i,
@@ -397,6 +406,11 @@ impl World {
         &self.arena
     }
 
+    /// How the layout is repeated over the field.
+    pub fn tiling(&self) -> &Tiling {
+        &self.tiling
+    }
+
     /// The map.
     pub fn map(&self) -> &SearchMap {
         &self.map
@@ -457,9 +471,11 @@ impl World {
 
 /// Where dead agent `i` restarts, if it moves (see [`Restart`]): a free
 /// place apart from every other agent; `None` keeps it where it died.
+#[allow(clippy::too_many_arguments)]
 fn restart_place(
     cfg: &Config,
     arena: &Arena,
+    tiling: &Tiling,
     grid: &Grid,
     pos: &[Vec2],
     i: usize,
@@ -468,7 +484,9 @@ fn restart_place(
 ) -> Option<Vec2> {
     let region = match cfg.evolution.restart {
         Restart::InPlace => return None,
-        Restart::StartRegion => arena.clip(&cfg.field.start_region),
+        Restart::StartRegion => {
+            arena.clip(&tiling.rect(&cfg.field.start_region, tiling.tile_of_agent(i)))
+        }
         Restart::Anywhere => (Vec2::ZERO, Vec2::new(arena.width(), arena.height())),
     };
     let r = cfg.agents.radius;

@@ -61,7 +61,7 @@ impl Config {
             ));
         }
         let mut polys: Vec<Vec<Vec2>> = Vec::with_capacity(f.obstacles.len());
-        let mut perimeter = 2.0 * (w + h);
+        let mut perimeter = 0.0;
         for (i, o) in f.obstacles.iter().enumerate() {
             let key = format!("field.obstacles[{i}].vertices");
             if o.vertices.len() < 3 {
@@ -94,6 +94,9 @@ impl Config {
             perimeter += polygon_edges(&poly).map(|e| e.length()).sum::<f64>();
             polys.push(poly);
         }
+        // Every tile's walls, and the outer walls of the whole field.
+        let [tx, ty] = f.tiles.map(|t| t as f64);
+        let perimeter = tx * ty * perimeter + 2.0 * (tx * w + ty * h);
         let points = perimeter / self.map.spacing;
         if points > limits::SEARCH_POINTS {
             return Err(ConfigError::invalid(
@@ -110,7 +113,7 @@ impl Config {
             "food.positions",
             self.food.positions.len(),
             1,
-            limits::FOOD_POINTS,
+            limits::FOOD_POINTS / (f.tiles[0] * f.tiles[1]),
         )?;
         for (i, p) in self.food.positions.iter().enumerate() {
             let key = format!("food.positions[{i}]");

@@ -113,6 +113,7 @@ fn geometry(name: &str, scale: f64) -> Result<Geometry, ConfigError> {
             scale: 1.0,
             obstacles: d.field.obstacles,
             start_region: d.field.start_region,
+            tiles: [1, 1],
         },
         food_positions: d.food.positions,
         respawn_region: d.food.respawn_region,
@@ -162,6 +163,7 @@ pub(super) fn default_geometry() -> Geometry {
                 min: [3.0, 3.0],
                 max: [28.0, 28.0],
             },
+            tiles: [1, 1],
         },
         food_positions: vec![[80.0, 80.0]],
         respawn_region: None,
@@ -173,7 +175,10 @@ impl Config {
     /// `field.scale`.
     pub fn apply_layout(&mut self, name: &str) -> Result<(), ConfigError> {
         let g = geometry(name, self.field.scale)?;
+        // A layout is one tile: the tiling stays.
+        let tiles = self.field.tiles;
         self.field = g.field;
+        self.field.tiles = tiles;
         self.food.positions = g.food_positions;
         self.food.respawn_region = g.respawn_region;
         Ok(())

@@ -92,6 +92,12 @@ pub struct FieldConfig {
     pub obstacles: Vec<Obstacle>,
     /// Where the agents start.
     pub start_region: Rect,
+    /// `[nx, ny]`: the layout above is one tile, repeated nx × ny times
+    /// over a field nx·width × ny·height with outer walls only around the
+    /// whole. Each tile has its obstacles, food points, start region (the
+    /// agents are dealt to the tiles in turn) and map areas. `[1, 1]` is the
+    /// paper's single field.
+    pub tiles: [usize; 2],
 }
 
 impl Default for FieldConfig {

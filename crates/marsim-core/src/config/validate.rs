@@ -30,8 +30,10 @@ pub mod limits {
     pub const ENERGY: f64 = 1.0e9;
     /// Largest gain.
     pub const GAIN: f64 = 1.0e6;
-    /// Most map areas per axis.
+    /// Most map areas per axis, over the whole field (tiles included).
     pub const AREAS: usize = 256;
+    /// Most tiles of the layout (`field.tiles`), in all.
+    pub const TILES: usize = 100_000;
     /// Longest fitness window, in steps.
     pub const FITNESS_WINDOW: usize = 1_000;
     /// Most fitness records kept (agents × window), about 1.6 GB.
@@ -119,6 +121,31 @@ pub(super) fn count(key: &str, v: usize, lo: usize, hi: usize) -> Result<(), Con
 }
 
 impl Config {
+    /// `field.tiles`: at least one tile each way, at most [`limits::TILES`]
+    /// in all, and a whole field no wider than [`limits::FIELD_SIDE`].
+    fn validate_tiles(&self) -> Result<(), ConfigError> {
+        let f = &self.field;
+        let [tx, ty] = f.tiles;
+        let bad = |allowed: String| {
+            ConfigError::invalid("field.tiles", format!("{:?}", f.tiles), allowed)
+        };
+        if tx == 0 || ty == 0 || tx.saturating_mul(ty) > limits::TILES {
+            return Err(bad(format!(
+                "[nx, ny], whole numbers from 1 with nx × ny ≤ {}",
+                limits::TILES
+            )));
+        }
+        let side = limits::FIELD_SIDE;
+        if tx as f64 * f.width > side || ty as f64 * f.height > side {
+            return Err(bad(format!(
+                "nx · field.width ≤ {side} and ny · field.height ≤ {side} \
+                 (field.width = {}, field.height = {})",
+                f.width, f.height
+            )));
+        }
+        Ok(())
+    }
+
     /// Checks every key; the first problem found is returned.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.validate_scalars()?;
@@ -146,6 +173,7 @@ impl Config {
         positive("field.width", f.width, FIELD_SIDE)?;
         positive("field.height", f.height, FIELD_SIDE)?;
         positive("field.scale", f.scale, super::layouts::MAX_SCALE)?;
+        self.validate_tiles()?;
         let a = &self.agents;
         count("agents.count", a.count, 1, AGENTS)?;
         let agent_steps = a.count as f64 * self.run.steps as f64;
@@ -270,8 +298,9 @@ impl Config {
         }
         let m = &self.map;
         positive("map.spacing", m.spacing, FIELD_SIDE)?;
-        count("map.areas_x", m.areas_x, 1, AREAS)?;
-        count("map.areas_y", m.areas_y, 1, AREAS)?;
+        let [tx, ty] = self.field.tiles;
+        count("map.areas_x", m.areas_x, 1, AREAS / tx)?;
+        count("map.areas_y", m.areas_y, 1, AREAS / ty)?;
         positive("map.sp_distance_scale", m.sp_distance_scale, GAIN)?;
         Ok(())
     }

@@ -1,0 +1,127 @@
+//! The unsearched search points of each map area (section 2.2), kept as one
+//! contiguous list per area, so that ΔS_sp's "nearest unsearched point of
+//! the chosen area" is a scan of that area's remaining points alone.
+//!
+//! Area `a`'s unsearched points are `ids[start[a] .. start[a] + left[a]]`,
+//! with their positions beside them in `pos`; marking a point swaps it past
+//! the end of its area's list. The order inside a list is therefore not the
+//! points' order, and [`AreaPoints::nearest`] breaks ties by point id, so
+//! its answer depends on the set alone.
+
+use crate::geometry::Vec2;
+
+/// Unsearched points per area, CSR-style.
+#[derive(Clone, Debug)]
+pub struct AreaPoints {
+    start: Vec<u32>,
+    left: Vec<u32>,
+    ids: Vec<u32>,
+    pos: Vec<Vec2>,
+    /// Where each point sits in `ids`.
+    slot: Vec<u32>,
+}
+
+impl AreaPoints {
+    /// Every point (positions `points`, areas `area_of`) unsearched, in
+    /// `areas` areas.
+    pub fn new(points: &[Vec2], area_of: &[u16], areas: usize) -> Self {
+        let mut start = vec![0u32; areas + 1];
+        for &a in area_of {
+            start[a as usize + 1] += 1;
+        }
+        for a in 0..areas {
+            start[a + 1] += start[a];
+        }
+        let left: Vec<u32> = (0..areas).map(|a| start[a + 1] - start[a]).collect();
+        let mut next = start.clone();
+        let mut ids = vec![0u32; points.len()];
+        let mut pos = vec![Vec2::ZERO; points.len()];
+        let mut slot = vec![0u32; points.len()];
+        for (k, (&a, &p)) in area_of.iter().zip(points).enumerate() {
+            let s = next[a as usize] as usize;
+            next[a as usize] += 1;
+            ids[s] = k as u32;
+            pos[s] = p;
+            slot[k] = s as u32;
+        }
+        start.pop();
+        Self {
+            start,
+            left,
+            ids,
+            pos,
+            slot,
+        }
+    }
+
+    /// Unsearched points left in area `a`.
+    pub fn left(&self, a: usize) -> usize {
+        self.left[a] as usize
+    }
+
+    /// Takes point `k` of area `a`, unsearched until now, off its list.
+    pub fn remove(&mut self, k: u32, a: usize) {
+        let s = self.slot[k as usize] as usize;
+        let last = (self.start[a] + self.left[a] - 1) as usize;
+        self.ids.swap(s, last);
+        self.pos.swap(s, last);
+        self.slot[self.ids[s] as usize] = s as u32;
+        self.slot[k as usize] = last as u32;
+        self.left[a] -= 1;
+    }
+
+    /// The unsearched point of area `a` nearest to `p` (by the same
+    /// `(q − p).length()` as the grid search), the lower id on a tie.
+    pub fn nearest(&self, p: Vec2, a: usize) -> Option<(u32, Vec2)> {
+        let s = self.start[a] as usize;
+        let range = s..s + self.left[a] as usize;
+        let mut best: Option<(u32, f64, Vec2)> = None;
+        for (&k, &q) in self.ids[range.clone()].iter().zip(&self.pos[range]) {
+            let d = (q - p).length();
+            if best.is_none_or(|(bk, bd, _)| d < bd || (d == bd && k < bk)) {
+                best = Some((k, d, q));
+            }
+        }
+        best.map(|(k, _, q)| (k, q))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// After any marks, the lists hold exactly the unsearched points of
+        /// each area, and `nearest` is a brute-force scan's answer.
+        #[test]
+        fn lists_follow_marks(
+            pts in prop::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0u16..4), 1..60),
+            marks in prop::collection::vec(0usize..60, 0..60),
+            p in (0.0f64..10.0, 0.0f64..10.0),
+        ) {
+            let points: Vec<Vec2> = pts.iter().map(|&(x, y, _)| Vec2::new(x, y)).collect();
+            let area_of: Vec<u16> = pts.iter().map(|t| t.2).collect();
+            let mut lists = AreaPoints::new(&points, &area_of, 4);
+            let mut searched = vec![false; points.len()];
+            for m in marks {
+                let k = m % points.len();
+                if !searched[k] {
+                    searched[k] = true;
+                    lists.remove(k as u32, area_of[k] as usize);
+                }
+            }
+            let p = Vec2::new(p.0, p.1);
+            for a in 0..4 {
+                let open: Vec<usize> = (0..points.len())
+                    .filter(|&k| !searched[k] && area_of[k] as usize == a)
+                    .collect();
+                prop_assert_eq!(lists.left(a), open.len());
+                let brute = open.iter().copied().min_by(|&x, &y| {
+                    (points[x] - p).length().total_cmp(&(points[y] - p).length()).then(x.cmp(&y))
+                });
+                prop_assert_eq!(lists.nearest(p, a).map(|(k, _)| k as usize), brute);
+            }
+        }
+    }
+}
