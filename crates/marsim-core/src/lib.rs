@@ -35,6 +35,7 @@ pub mod learning;
 pub mod live;
 pub mod map;
 pub mod motion;
+pub mod move_groups;
 pub mod perception;
 pub mod record;
 pub mod rng;

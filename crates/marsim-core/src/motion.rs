@@ -9,11 +9,16 @@
 //! the agent stays where it is. Either way it keeps its new heading and the
 //! block is counted. Moves are applied one agent at a time, so that no two
 //! bodies ever overlap, starting each step at a different agent
-//! (`step mod n`) so that no agent always moves first.
+//! (`step mod n`) so that no agent always moves first. (Agents too far
+//! apart to touch move side by side, see [`crate::move_groups`], with the
+//! same result.)
+
+use rayon::prelude::*;
 
 use crate::arena::Arena;
 use crate::config::OnBlock;
 use crate::geometry::{Vec2, unit};
+use crate::move_groups::MoveGroups;
 use crate::spatial::Grid;
 
 /// How many moves a step blocked, by cause.
@@ -48,10 +53,22 @@ enum Block {
     Agent(Vec2),
 }
 
+/// Reusable buffers of the move phase.
+#[derive(Clone, Debug, Default)]
+pub struct MoveScratch {
+    groups: MoveGroups,
+    /// Positions in group order while the groups move.
+    cur: Vec<Vec2>,
+}
+
+/// Groups of at most this many are moved by one task together.
+const PAR_GROUPS: usize = 64;
+
 /// Turns every agent to `theta[i]` (and `facing[i]` to its unit vector)
-/// and moves it if it can. `grid` indexes
-/// the positions as they were before any move, in cells of at least
-/// `2·radius + speed`.
+/// and moves it if it can, one agent at a time in [`move_order`]. `grid`
+/// indexes the positions as they were before any move, in cells of at
+/// least `2·radius + speed`. Groups of agents that cannot touch move in
+/// parallel ([`MoveGroups`]); the result is the sequential one, to the bit.
 #[allow(clippy::too_many_arguments)]
 pub fn apply_moves(
     first: usize,
@@ -62,19 +79,72 @@ pub fn apply_moves(
     arena: &Arena,
     grid: &Grid,
     stride: Stride,
+    scratch: &mut MoveScratch,
+) -> Blocked {
+    for ((h, f), &t) in heading.iter_mut().zip(facing.iter_mut()).zip(theta) {
+        *h = t;
+        *f = unit(t);
+    }
+    let MoveScratch { groups, cur } = scratch;
+    groups.build(first, pos, grid, stride);
+    cur.clear();
+    cur.extend(groups.members.iter().map(|&i| pos[i as usize]));
+    let mut parts: Vec<(usize, &mut [Vec2])> = Vec::with_capacity(groups.len());
+    let mut rest = &mut cur[..];
+    for w in groups.starts.windows(2) {
+        let (part, tail) = rest.split_at_mut((w[1] - w[0]) as usize);
+        parts.push((w[0] as usize, part));
+        rest = tail;
+    }
+    let (g, before, facing) = (&*groups, &*pos, &*facing);
+    let blocked = parts
+        .into_par_iter()
+        .with_min_len(PAR_GROUPS)
+        .map_init(Vec::new, |near, (base, part)| {
+            let members = &g.members[base..base + part.len()];
+            move_group(
+                members, base, part, g, before, facing, arena, grid, stride, near,
+            )
+        })
+        .reduce(Blocked::default, |a, b| Blocked {
+            wall: a.wall + b.wall,
+            agent: a.agent + b.agent,
+        });
+    for (&i, &p) in groups.members.iter().zip(cur.iter()) {
+        pos[i as usize] = p;
+    }
+    blocked
+}
+
+/// Moves one group's `members` (in move order, from `base` in the group
+/// order) whose positions `cur` are updated as they move; every other agent
+/// is read at its step-start position in `before` (none is ever near).
+#[allow(clippy::too_many_arguments)]
+fn move_group(
+    members: &[u32],
+    base: usize,
+    cur: &mut [Vec2],
+    groups: &MoveGroups,
+    before: &[Vec2],
+    facing: &[Vec2],
+    arena: &Arena,
+    grid: &Grid,
+    stride: Stride,
     near: &mut Vec<u32>,
 ) -> Blocked {
-    let n = pos.len();
     let mut blocked = Blocked::default();
-    for i in move_order(first, n) {
-        heading[i] = theta[i];
-        facing[i] = unit(theta[i]);
-        let from = pos[i];
+    for (m, &i) in members.iter().enumerate() {
+        let i = i as usize;
+        let from = cur[m];
+        let pos_of = |cur: &[Vec2], j: usize| {
+            let s = (groups.slot[j] as usize).wrapping_sub(base);
+            if s < cur.len() { cur[s] } else { before[j] }
+        };
         arena.segments_near(from, stride.speed + stride.radius, near);
         let step = facing[i] * stride.speed;
-        let normal = match check(i, from, step, pos, arena, grid, stride, near) {
+        let normal = match check(i, from, step, |j| pos_of(cur, j), arena, grid, stride, near) {
             None => {
-                pos[i] = from + step;
+                cur[m] = from + step;
                 continue;
             }
             Some(Block::Wall(n)) => {
@@ -89,9 +159,19 @@ pub fn apply_moves(
         if stride.on_block == OnBlock::Slide {
             let slide = step - normal * step.dot(normal).min(0.0);
             if slide.length_squared() > 1e-18
-                && check(i, from, slide, pos, arena, grid, stride, near).is_none()
+                && check(
+                    i,
+                    from,
+                    slide,
+                    |j| pos_of(cur, j),
+                    arena,
+                    grid,
+                    stride,
+                    near,
+                )
+                .is_none()
             {
-                pos[i] = from + slide;
+                cur[m] = from + slide;
             }
         }
     }
@@ -104,7 +184,7 @@ fn check(
     i: usize,
     from: Vec2,
     step: Vec2,
-    pos: &[Vec2],
+    pos: impl Fn(usize) -> Vec2,
     arena: &Arena,
     grid: &Grid,
     stride: Stride,
@@ -127,7 +207,7 @@ fn check(
             return;
         }
         let j = j as usize;
-        let d2 = (pos[j] - to).length_squared();
+        let d2 = (pos(j) - to).length_squared();
         if j != i
             && d2 < min * min
             && nearest.is_none_or(|(bd, bj)| d2 < bd || (d2 == bd && j < bj))
@@ -135,7 +215,7 @@ fn check(
             nearest = Some((d2, j));
         }
     });
-    nearest.map(|(_, j)| Block::Agent((from - pos[j]).normalize_or_zero()))
+    nearest.map(|(_, j)| Block::Agent((from - pos(j)).normalize_or_zero()))
 }
 
 #[cfg(test)]
@@ -175,7 +255,7 @@ mod tests {
             &arena,
             &grid,
             stride(OnBlock::Stop),
-            &mut Vec::new(),
+            &mut MoveScratch::default(),
         );
         assert_eq!(b, Blocked::default());
         assert!((pos[0] - Vec2::new(10.0, 11.0)).length() < 1e-12);
@@ -204,7 +284,7 @@ mod tests {
             &arena,
             &grid,
             stride(OnBlock::Stop),
-            &mut Vec::new(),
+            &mut MoveScratch::default(),
         );
         // Order 1, 2, 0: agent 1 would come to 11.0, 1.5 from agent 2 → blocked;
         // agent 2 moves to 13.5; agent 0 is blocked by the wall.
@@ -232,7 +312,7 @@ mod tests {
             &arena,
             &grid,
             stride(OnBlock::Slide),
-            &mut Vec::new(),
+            &mut MoveScratch::default(),
         );
         assert_eq!(b.wall, 1);
         assert!((pos[0] - Vec2::new(1.5, 10.0 + 0.5f64.sqrt())).length() < 1e-12);
@@ -246,9 +326,43 @@ mod tests {
             &arena,
             &grid,
             stride(OnBlock::Slide),
-            &mut Vec::new(),
+            &mut MoveScratch::default(),
         );
         assert_eq!(b.wall, 1);
         assert!((pos[0].x - 1.5).abs() < 1e-12);
+    }
+
+    proptest::proptest! {
+        /// Groups moved side by side give the one-at-a-time result, bit
+        /// for bit: positions, headings and blocks.
+        #[test]
+        fn grouped_moves_are_the_sequential_ones(
+            agents in proptest::collection::vec((2.0f64..98.0, 2.0f64..98.0, -PI..PI), 1..120),
+            first in 0usize..120,
+            slide in proptest::bool::ANY,
+        ) {
+            let n = agents.len();
+            let first = first % n;
+            let start: Vec<Vec2> = agents.iter().map(|a| Vec2::new(a.0, a.1)).collect();
+            let theta: Vec<f64> = agents.iter().map(|a| a.2).collect();
+            let (arena, grid) = setup(&start);
+            let s = stride(if slide { OnBlock::Slide } else { OnBlock::Stop });
+            let mut pos = start.clone();
+            let (mut heading, mut facing) = (vec![0.0; n], vec![Vec2::ZERO; n]);
+            let b = apply_moves(
+                first, &mut pos, &mut heading, &mut facing, &theta, &arena, &grid, s,
+                &mut MoveScratch::default(),
+            );
+            let one = MoveGroups::one(first, n);
+            let mut cur: Vec<Vec2> = one.members.iter().map(|&i| start[i as usize]).collect();
+            let want = move_group(
+                &one.members, 0, &mut cur, &one, &start, &facing, &arena, &grid, s,
+                &mut Vec::new(),
+            );
+            proptest::prop_assert_eq!(b, want);
+            for (&i, &p) in one.members.iter().zip(&cur) {
+                proptest::prop_assert_eq!(pos[i as usize], p);
+            }
+        }
     }
 }

@@ -21,7 +21,7 @@ use crate::food::{Food, random_free_place};
 use crate::geometry::Vec2;
 use crate::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
 use crate::map::SearchMap;
-use crate::motion::{Blocked, Stride, apply_moves, move_order};
+use crate::motion::{Blocked, MoveScratch, Stride, apply_moves, move_order};
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
 use crate::record::{StateHasher, StepStats};
 use crate::rng::{ModelRng, run_rng};
@@ -59,7 +59,7 @@ pub struct World {
     payoff: Vec<f64>,
     new_points: Vec<u32>,
     deaths: Vec<Death>,
-    near: Vec<u32>,
+    moves: MoveScratch,
 }
 
 impl World {
@@ -96,7 +96,7 @@ impl World {
             payoff: vec![0.0; n],
             new_points: vec![0; n],
             deaths: Vec::new(),
-            near: Vec::new(),
+            moves: MoveScratch::default(),
         })
     }
 
@@ -186,7 +186,7 @@ impl World {
             &self.arena,
             &self.agent_grid,
             stride,
-            &mut self.near,
+            &mut self.moves,
         )
     }
 

@@ -98,6 +98,16 @@ fn thread_count_does_not_change_the_run() {
     thread_count_does_not_change(parallel_config());
 }
 
+/// A big swarm on a tiled field: many move groups per task, and deaths.
+#[test]
+fn thread_count_does_not_change_a_tiled_swarm() {
+    let mut cfg = preset_run("2", 5, 30);
+    cfg.set("field.tiles", "[10, 10]").unwrap();
+    cfg.agents.count = 2000;
+    cfg.energy.loss_per_step = 2.0;
+    thread_count_does_not_change(cfg);
+}
+
 /// The readings of issue 9 that take other paths through sense and decide
 /// (beams, per-agent targets, the nearest agent anywhere) stay identical
 /// across thread counts too.

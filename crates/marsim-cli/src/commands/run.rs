@@ -42,9 +42,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
         Some(path) => load_changes(path, &cfg)?,
         None => Changes::default(),
     };
-    let mut world = World::new(cfg.clone())?;
     let staging = a.out.as_deref().map(Staging::new).transpose()?;
-    let summary = simulate(&mut world, &cfg, &changes, staging.as_ref(), a.agents_every)?;
+    // On a worker of the pool, so that each step's parallel phases start
+    // there rather than waking the pool from outside.
+    let summary = rayon::scope(|_| {
+        let mut world = World::new(cfg.clone())?;
+        simulate(&mut world, &cfg, &changes, staging.as_ref(), a.agents_every)
+    })?;
     let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
     match staging {
         Some(s) => {

@@ -1,0 +1,182 @@
+//! The move phase in parallel, to the bit (Figure 4, "move"; see
+//! [`crate::motion`]).
+//!
+//! Moves are applied one agent at a time in move order, and an agent's move
+//! reads the current positions of the agents near it. Two agents whose
+//! step-start positions lie farther apart than [`reach`] can never read
+//! each other's position in one step (each moves at most `speed`, and a move
+//! looks `2·radius + speed` around its end), so their moves commute. Agents
+//! linked by chains of nearer pairs form a group; groups are independent, and
+//! moving each group's members in move order, groups side by side, gives
+//! exactly the sequential result. Not a mechanism of the paper: it is what
+//! lets the move phase use every core without changing a bit.
+
+use crate::geometry::Vec2;
+use crate::motion::Stride;
+use crate::spatial::Grid;
+
+/// How far apart (step-start positions) two agents' moves may touch: the
+/// look-around of a move's end, `2·radius + speed`, plus the move, `speed`,
+/// with a hair of slack for rounding.
+pub fn reach(stride: Stride) -> f64 {
+    (2.0 * stride.radius + 2.0 * stride.speed) * (1.0 + 1e-6)
+}
+
+/// The agents cut into groups whose moves cannot touch: members in move
+/// order, group after group (by the move rank of their first member).
+#[derive(Clone, Debug, Default)]
+pub struct MoveGroups {
+    /// Union-find parents, then each agent's group root.
+    parent: Vec<u32>,
+    /// Each group's members, in move order, as CSR arrays.
+    pub starts: Vec<u32>,
+    /// The members of every group, group after group.
+    pub members: Vec<u32>,
+    /// Where each agent sits in `members`.
+    pub slot: Vec<u32>,
+    count: Vec<u32>,
+}
+
+impl MoveGroups {
+    /// Groups the agents at `pos` (indexed by `grid`, built from the same
+    /// positions) for a step whose moves start at agent `first`.
+    pub fn build(&mut self, first: usize, pos: &[Vec2], grid: &Grid, stride: Stride) {
+        let n = pos.len();
+        self.parent.clear();
+        self.parent.extend(0..n as u32);
+        let r = reach(stride);
+        for (i, &p) in pos.iter().enumerate() {
+            grid.for_each_point_near(p, r, |j, q| {
+                if (j as usize) < i && (q - p).length_squared() < r * r {
+                    self.union(i as u32, j);
+                }
+            });
+        }
+        // Each group's size, then its members in move order.
+        self.count.clear();
+        self.count.resize(n + 1, 0);
+        for i in 0..n {
+            let root = self.find(i as u32);
+            self.parent[i] = root;
+            self.count[root as usize] += 1;
+        }
+        self.starts.clear();
+        self.starts.push(0);
+        self.members.clear();
+        self.members.resize(n, 0);
+        self.slot.clear();
+        self.slot.resize(n, 0);
+        // A group's place is that of its first member in move order; the
+        // roots' counts become their groups' next free slots.
+        let mut next = 0u32;
+        for i in crate::motion::move_order(first, n) {
+            let root = self.parent[i] as usize;
+            if self.slot_is_unset(root) {
+                let size = self.count[root];
+                self.count[root] = next | HIGH;
+                next += size;
+                self.starts.push(next);
+            }
+            let s = self.count[root] & !HIGH;
+            self.count[root] += 1;
+            self.members[s as usize] = i as u32;
+            self.slot[i] = s;
+        }
+    }
+
+    /// All `n` agents in one group, in move order from `first`: the plain
+    /// sequential move phase, to test the grouping against.
+    #[cfg(test)]
+    pub fn one(first: usize, n: usize) -> Self {
+        let members: Vec<u32> = crate::motion::move_order(first, n)
+            .map(|i| i as u32)
+            .collect();
+        let mut slot = vec![0; n];
+        for (s, &i) in members.iter().enumerate() {
+            slot[i as usize] = s as u32;
+        }
+        MoveGroups {
+            parent: vec![0; n],
+            starts: vec![0, n as u32],
+            members,
+            slot,
+            count: Vec::new(),
+        }
+    }
+
+    fn slot_is_unset(&self, root: usize) -> bool {
+        self.count[root] & HIGH == 0
+    }
+
+    /// Number of groups.
+    pub fn len(&self) -> usize {
+        self.starts.len() - 1
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The group agent `i` is in (its root's id).
+    pub fn group_of(&self, i: usize) -> u32 {
+        self.parent[i]
+    }
+
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.parent[x as usize] != x {
+            let up = self.parent[self.parent[x as usize] as usize];
+            self.parent[x as usize] = up;
+            x = up;
+        }
+        x
+    }
+
+    fn union(&mut self, a: u32, b: u32) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        // The lower id becomes the root, so roots do not depend on the
+        // order in which pairs are met.
+        match ra.cmp(&rb) {
+            std::cmp::Ordering::Less => self.parent[rb as usize] = ra,
+            std::cmp::Ordering::Greater => self.parent[ra as usize] = rb,
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+}
+
+/// Marks a root's count as already turned into its group's next slot.
+const HIGH: u32 = 1 << 31;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::OnBlock;
+
+    #[test]
+    fn near_agents_share_a_group_in_move_order() {
+        // Reach is 2·1 + 2·1 = 4: 0–1 (3 apart) and 1–2 (3.5) chain up;
+        // 3 is 10 away from all.
+        let pos = [
+            Vec2::new(10.0, 10.0),
+            Vec2::new(13.0, 10.0),
+            Vec2::new(16.5, 10.0),
+            Vec2::new(30.0, 10.0),
+        ];
+        let mut grid = Grid::new(50.0, 50.0, 4.0);
+        grid.rebuild_points(&pos);
+        let stride = Stride {
+            speed: 1.0,
+            radius: 1.0,
+            on_block: OnBlock::Slide,
+        };
+        let mut g = MoveGroups::default();
+        // Moves start at agent 2: order 2, 3, 0, 1.
+        g.build(2, &pos, &grid, stride);
+        assert_eq!(g.len(), 2);
+        assert_eq!(g.starts, vec![0, 3, 4]);
+        assert_eq!(g.members, vec![2, 0, 1, 3]);
+        assert_eq!(g.slot, vec![1, 2, 0, 3]);
+        assert_eq!(g.group_of(2), g.group_of(0));
+        assert_ne!(g.group_of(3), g.group_of(0));
+    }
+}
