@@ -25,6 +25,8 @@ pub struct Arena {
     height: f64,
     obstacles: Vec<Vec<Vec2>>,
     obstacle_boxes: Vec<(Vec2, Vec2)>,
+    /// Per cell, the obstacles whose bounding box meets it.
+    obstacle_index: Grid,
     segments: Vec<Segment>,
     owners: Vec<Boundary>,
     index: Grid,
@@ -57,7 +59,9 @@ impl Arena {
                 owners.push(Boundary::Obstacle(k as u32));
             }
         }
-        let obstacle_boxes = obstacles.iter().map(|p| bounding_box(p)).collect();
+        let obstacle_boxes: Vec<_> = obstacles.iter().map(|p| bounding_box(p)).collect();
+        let mut obstacle_index = Grid::new(w, h, cell);
+        obstacle_index.rebuild_boxes(&obstacle_boxes);
         let mut index = Grid::new(w, h, cell);
         index.rebuild_segments(&segments);
         let (block_starts, block_items) = neighbourhoods(&index);
@@ -66,6 +70,7 @@ impl Arena {
             height: h,
             obstacles,
             obstacle_boxes,
+            obstacle_index,
             segments,
             owners,
             index,
@@ -132,17 +137,15 @@ impl Arena {
         if !inside {
             return false;
         }
-        let in_obstacle =
-            self.obstacles
-                .iter()
-                .zip(&self.obstacle_boxes)
-                .any(|(poly, (lo, hi))| {
-                    p.x >= lo.x
-                        && p.x <= hi.x
-                        && p.y >= lo.y
-                        && p.y <= hi.y
-                        && point_in_polygon(p, poly)
-                });
+        let (cx, cy) = self.obstacle_index.cell_of(p);
+        let in_obstacle = self.obstacle_index.cell_items(cx, cy).iter().any(|&k| {
+            let (lo, hi) = self.obstacle_boxes[k as usize];
+            p.x >= lo.x
+                && p.x <= hi.x
+                && p.y >= lo.y
+                && p.y <= hi.y
+                && point_in_polygon(p, &self.obstacles[k as usize])
+        });
         if in_obstacle {
             return false;
         }

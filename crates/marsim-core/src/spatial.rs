@@ -129,6 +129,25 @@ impl Grid {
                 }
             }
         }
+        self.fill_from(&lists);
+    }
+
+    /// Files box `i` (its corners `lo`, `hi`) in every cell it overlaps.
+    pub fn rebuild_boxes(&mut self, boxes: &[(Vec2, Vec2)]) {
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); self.nx * self.ny];
+        for (i, &(lo, hi)) in boxes.iter().enumerate() {
+            let (x0, y0, x1, y1) = self.cell_range(lo, hi);
+            for cy in y0..=y1 {
+                for list in &mut lists[cy * self.nx + x0..=cy * self.nx + x1] {
+                    list.push(i as u32);
+                }
+            }
+        }
+        self.fill_from(&lists);
+    }
+
+    /// The CSR arrays from one list of ids per cell.
+    fn fill_from(&mut self, lists: &[Vec<u32>]) {
         self.starts[0] = 0;
         self.items.clear();
         for (c, list) in lists.iter().enumerate() {

@@ -6,7 +6,9 @@
 //! The configuration describes one tile; [`Tiling`] expands it when a world
 //! is built. Tile `k` sits at column `k % nx`, row `k / nx`. Only the whole
 //! field has outer walls: agents, echoes and the map cross the tiles'
-//! borders freely. Agent `i` belongs to tile `i % (nx·ny)`: it starts (and,
+//! borders freely. The agents are dealt to the tiles in runs of consecutive
+//! indices, agent `i` of `n` to tile `⌊i·nx·ny / n⌋`, so that agents that
+//! start near each other are near in memory too: it starts (and,
 //! with `evolution.restart = "start_region"`, restarts) in that tile's start
 //! region. Food point `k` belongs to tile `k / (food points per tile)` and
 //! respawns in that tile. With `[1, 1]` every function here is the identity,
@@ -26,6 +28,8 @@ pub struct Tiling {
     pub tile: Vec2,
     /// Food points in one tile.
     food_per_tile: usize,
+    /// Agents on the whole field.
+    agents: usize,
 }
 
 impl Tiling {
@@ -37,6 +41,7 @@ impl Tiling {
             ny: f.tiles[1].max(1),
             tile: Vec2::new(f.width, f.height),
             food_per_tile: cfg.food.positions.len().max(1),
+            agents: cfg.agents.count.max(1),
         }
     }
 
@@ -59,9 +64,10 @@ impl Tiling {
         )
     }
 
-    /// The tile agent `i` belongs to.
+    /// The tile agent `i` belongs to: agents `0..n` in `nx·ny` runs of
+    /// consecutive indices, whose lengths differ by at most one.
     pub fn tile_of_agent(&self, i: usize) -> usize {
-        i % self.count()
+        (i as u128 * self.count() as u128 / self.agents as u128) as usize % self.count()
     }
 
     /// The tile food point `k` belongs to.
@@ -181,7 +187,12 @@ mod tests {
         let fp = c.food.positions.len();
         assert_eq!(food.positions.len(), 6 * fp);
         assert_eq!(t.tile_of_food(5 * fp + fp - 1), 5);
-        assert_eq!(t.tile_of_agent(13), 1);
+        // The pre-calibration's 20 agents over 6 tiles: runs of 4, 3, 3, 4, 3, 3.
+        let tiles: Vec<usize> = (0..20).map(|i| t.tile_of_agent(i)).collect();
+        assert_eq!(
+            tiles,
+            [0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 5, 5, 5]
+        );
         let m = t.map(&c.map);
         assert_eq!((m.areas_x, m.areas_y), (9, 6));
         let r = t.rect(&c.field.start_region, 5);

@@ -95,8 +95,8 @@ pub struct FieldConfig {
     /// `[nx, ny]`: the layout above is one tile, repeated nx × ny times
     /// over a field nx·width × ny·height with outer walls only around the
     /// whole. Each tile has its obstacles, food points, start region (the
-    /// agents are dealt to the tiles in turn) and map areas. `[1, 1]` is the
-    /// paper's single field.
+    /// agents are dealt to the tiles in runs of consecutive indices) and
+    /// map areas. `[1, 1]` is the paper's single field.
     pub tiles: [usize; 2],
 }
 

@@ -31,7 +31,7 @@ pub mod limits {
     /// Largest gain.
     pub const GAIN: f64 = 1.0e6;
     /// Most map areas per axis, over the whole field (tiles included).
-    pub const AREAS: usize = 256;
+    pub const AREAS: usize = 1_024;
     /// Most tiles of the layout (`field.tiles`), in all.
     pub const TILES: usize = 100_000;
     /// Longest fitness window, in steps.
@@ -299,8 +299,20 @@ impl Config {
         let m = &self.map;
         positive("map.spacing", m.spacing, FIELD_SIDE)?;
         let [tx, ty] = self.field.tiles;
-        count("map.areas_x", m.areas_x, 1, AREAS / tx)?;
-        count("map.areas_y", m.areas_y, 1, AREAS / ty)?;
+        for (axis, areas, tiles) in [("x", m.areas_x, tx), ("y", m.areas_y, ty)] {
+            if !(1..=AREAS / tiles).contains(&areas) {
+                let i = usize::from(axis == "y");
+                return Err(ConfigError::invalid(
+                    format!("map.areas_{axis}"),
+                    areas,
+                    format!(
+                        "a whole number from 1 to {} (map.areas_{axis} × field.tiles[{i}] ≤ {AREAS}, field.tiles = {:?})",
+                        AREAS / tiles,
+                        self.field.tiles
+                    ),
+                ));
+            }
+        }
         positive("map.sp_distance_scale", m.sp_distance_scale, GAIN)?;
         Ok(())
     }
