@@ -1,19 +1,10 @@
 //! `marsim`: the command line over `marsim-core`. Thin glue: it parses flags,
 //! loads and validates a configuration, runs the model and writes files.
 
-mod args;
-mod batch;
-mod commands;
-mod error;
-mod experiment;
-mod load;
-mod output;
-mod reproduction;
-mod summary;
-
 use std::process::ExitCode;
 
 use clap::Parser;
+use marsim_cli::{args, commands, error, output};
 
 fn main() -> ExitCode {
     let cli = args::Cli::parse();

@@ -5,7 +5,7 @@ mod gui;
 mod presets;
 mod reproduce;
 mod run;
-mod sweep;
+pub mod sweep;
 
 use anyhow::Result;
 

@@ -63,8 +63,6 @@ struct RunRecord {
 }
 
 pub fn sweep(a: &SweepArgs) -> Result<()> {
-    let exp = Experiment::load(&a.experiment)?;
-    let runs = exp.runs()?;
     threads(a.threads)?;
     let out = a.out.clone().unwrap_or_else(|| {
         let stem = a
@@ -73,25 +71,83 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
             .map_or("sweep".into(), |s| s.to_string_lossy());
         PathBuf::from("runs").join(format!("sweep-{stem}"))
     });
-    let manifest = open_dir(&out, &a.experiment, &exp, &runs, a.resume)?;
-    let parts = out.join("runs");
-    let todo: Vec<&RunSpec> = runs
-        .iter()
-        .filter(|r| !part(&parts, r.id, "json").is_file())
-        .collect();
+    let s = Sweep::open(&a.experiment, &out, a.resume)?;
+    let todo = s.todo();
     eprintln!(
         "marsim: sweep of {} runs ({} to do) into {}",
-        runs.len(),
+        s.runs.len(),
         todo.len(),
         out.display()
     );
-    let bar = run_bar(runs.len(), runs.len() - todo.len());
-    run_all(&todo, &bar, |r| save_part(&parts, r, exp.record_every))?;
-    assemble(&out, &exp, &runs)?;
-    let m = serde_json::to_string_pretty(&manifest)?;
-    AtomicFile::write(&out.join(MANIFEST), m.as_bytes())?;
+    let bar = run_bar(s.runs.len(), s.runs.len() - todo.len());
+    run_all(&todo, &bar, |r| s.run(r))?;
+    s.finish()?;
     eprintln!("marsim: wrote {}", out.display());
     Ok(())
+}
+
+/// A sweep in its output directory, in three parts that may run on
+/// different machines: [`Sweep::open`] (once), [`Sweep::run`] (each run to
+/// do, anywhere that sees the directory), [`Sweep::finish`] (once, last).
+pub struct Sweep {
+    exp: Experiment,
+    /// Every run of the experiment, in order.
+    pub runs: Vec<RunSpec>,
+    out: PathBuf,
+    manifest: Option<Manifest>,
+}
+
+impl Sweep {
+    /// Creates the sweep directory `out` for the experiment file, or checks
+    /// that it holds this very sweep when resuming (as `--resume`).
+    pub fn open(experiment: &Path, out: &Path, resume: bool) -> Result<Self> {
+        let exp = Experiment::load(experiment)?;
+        let runs = exp.runs()?;
+        let manifest = open_dir(out, experiment, &exp, &runs, resume)?;
+        Ok(Self {
+            exp,
+            runs,
+            out: out.to_path_buf(),
+            manifest: Some(manifest),
+        })
+    }
+
+    /// The sweep in `out`, already opened, for running some of its runs.
+    pub fn join(experiment: &Path, out: &Path) -> Result<Self> {
+        let exp = Experiment::load(experiment)?;
+        let runs = exp.runs()?;
+        Ok(Self {
+            exp,
+            runs,
+            out: out.to_path_buf(),
+            manifest: None,
+        })
+    }
+
+    /// The runs not finished yet.
+    pub fn todo(&self) -> Vec<&RunSpec> {
+        let parts = self.out.join("runs");
+        self.runs
+            .iter()
+            .filter(|r| !part(&parts, r.id, "json").is_file())
+            .collect()
+    }
+
+    /// Runs `r` into its part files (atomically: a killed run leaves none).
+    pub fn run(&self, r: &RunSpec) -> Result<()> {
+        save_part(&self.out.join("runs"), r, self.exp.record_every)
+    }
+
+    /// Writes `timeseries.csv` and `summary.csv` from every run's parts
+    /// (all must be done), and the manifest.
+    pub fn finish(&self) -> Result<()> {
+        assemble(&self.out, &self.exp, &self.runs)?;
+        if let Some(m) = &self.manifest {
+            let m = serde_json::to_string_pretty(m)?;
+            AtomicFile::write(&self.out.join(MANIFEST), m.as_bytes())?;
+        }
+        Ok(())
+    }
 }
 
 /// Creates the output directory, or checks that it holds this very sweep
