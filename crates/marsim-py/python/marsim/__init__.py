@@ -1,0 +1,363 @@
+"""marsim from Python: the Maeda (1999) multi-agent robot model.
+
+The model runs in Rust (``marsim._core``, over ``marsim-core``); this module
+is thin over it. Runs and sweeps go through the very code of the ``marsim``
+command, so they write the bytes ``marsim run`` and ``marsim sweep`` write:
+
+>>> import marsim
+>>> w = marsim.World(preset="2", seed=1)
+>>> stats = w.step(100)          # the GIL is released while it steps
+>>> a = w.agents()               # numpy arrays: x, y, heading, energy, ...
+>>> r = marsim.run(preset="2", steps=500)
+>>> r.timeseries                 # a polars DataFrame, as timeseries.csv
+
+Bad keys and values raise :class:`ConfigError` (a ``ValueError``) with the
+command line's message: the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+from . import _core
+from ._core import STEP_COLUMNS, ConfigError
+
+__all__ = [
+    "ConfigError",
+    "STEP_COLUMNS",
+    "World",
+    "RunResult",
+    "SweepResult",
+    "presets",
+    "config",
+    "run",
+    "sweep",
+    "__version__",
+]
+
+__version__: str = _core.VERSION
+
+PathLike = Union[str, "os.PathLike[str]"]
+Config = Union[Mapping[str, Any], PathLike, None]
+
+
+def presets() -> List[str]:
+    """The names of the presets (Table 1's initial conditions): ``["1", "2", "3"]``."""
+    return list(_core.presets())
+
+
+def _value_text(key: str, v: Any) -> str:
+    """A Python value as the TOML text ``--set KEY=VALUE`` takes."""
+    if hasattr(v, "item") and not isinstance(v, (str, bytes)):  # numpy scalars
+        v = v.item()
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v) if isinstance(v, int) else _float_text(v)
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_inner_text(key, x) for x in v) + "]"
+    raise ConfigError(
+        f"invalid value for `{key}`: {v!r} (allowed: a number, a bool, a string or a list of them)"
+    )
+
+
+def _inner_text(key: str, v: Any) -> str:
+    if isinstance(v, str):
+        return json.dumps(v)
+    return _value_text(key, v)
+
+
+def _float_text(x: float) -> str:
+    if x != x:
+        return "nan"
+    if x in (float("inf"), float("-inf")):
+        return "inf" if x > 0 else "-inf"
+    return repr(x)
+
+
+def _sets(set: Optional[Mapping[str, Any]]) -> List[tuple]:
+    if set is None:
+        return []
+    if not isinstance(set, Mapping):
+        raise ConfigError(
+            f"invalid value for `set`: {set!r} (allowed: a dict of dotted keys to values)"
+        )
+    return [(str(k), _value_text(str(k), v)) for k, v in set.items()]
+
+
+def _config_text(config: Config) -> Optional[str]:
+    """A configuration given as a dict or a TOML file's path, as TOML text."""
+    if config is None:
+        return None
+    if isinstance(config, Mapping):
+        return _toml_text("config", config)
+    if isinstance(config, (str, os.PathLike)):
+        try:
+            return Path(config).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as e:
+            raise ConfigError(f"invalid value for `config`: {os.fspath(config)} ({e})") from None
+    raise ConfigError(
+        f"invalid value for `config`: {config!r} (allowed: a dict, a path to a TOML file, or None)"
+    )
+
+
+def _without_none(v: Any) -> Any:
+    """TOML has no null: a key set to ``None`` is a key left out (as
+    ``marsim config`` leaves out an unset optional key)."""
+    if isinstance(v, Mapping):
+        return {str(k): _without_none(x) for k, x in v.items() if x is not None}
+    if isinstance(v, (list, tuple)):
+        return [_without_none(x) for x in v]
+    if hasattr(v, "item") and not isinstance(v, (str, bytes)):  # numpy scalars
+        return v.item()
+    return v
+
+
+def _toml_text(what: str, table: Mapping[str, Any]) -> str:
+    """A dict as TOML text, its keys in the dict's order (tomli-w)."""
+    import tomli_w
+
+    try:
+        return tomli_w.dumps(_without_none(table))
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"invalid value for `{what}`: {e}") from None
+
+
+def _resolve(
+    preset: Optional[str],
+    config: Config,
+    seed: Optional[int],
+    set: Optional[Mapping[str, Any]],
+) -> str:
+    """The validated configuration as TOML: ``config`` or else ``preset``,
+    then ``set``, then ``seed``."""
+    if preset is not None and not isinstance(preset, str):
+        preset = str(preset)
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
+        raise ConfigError(f"invalid value for `seed`: {seed!r} (allowed: a whole number, 0 or more)")
+    return _core.resolve(preset, _config_text(config), _sets(set), seed)
+
+
+def config(
+    preset: Optional[str] = "2",
+    set: Optional[Mapping[str, Any]] = None,
+    config: Config = None,
+) -> Dict[str, Any]:
+    """The full, validated configuration as a nested dict, with the keys of
+    ``marsim config`` (a preset, or ``config``, then ``set`` applied)."""
+    return json.loads(_core.config_json(_resolve(preset, config, None, set)))
+
+
+class World:
+    """One world of the model, stepped from Python.
+
+    ``config`` is a dict (the keys of :func:`config`) or a path to a TOML
+    file; without it ``preset`` is used. ``set`` maps dotted keys to values,
+    as ``--set`` does, and ``seed`` overrides ``run.seed`` (``None`` keeps
+    the configuration's). The same configuration and seed give the same
+    digest as ``marsim run`` after the same steps.
+    """
+
+    def __init__(
+        self,
+        preset: Optional[str] = "2",
+        config: Config = None,
+        seed: Optional[int] = 1,
+        set: Optional[Mapping[str, Any]] = None,
+    ) -> None:
+        self._world = _core.World(_resolve(preset, config, seed, set))
+
+    def step(self, n: int = 1) -> Optional[Dict[str, float]]:
+        """Runs ``n`` steps, without the GIL, and returns the last step's
+        statistics (the columns of ``timeseries.csv``); ``None`` if no step
+        has run yet."""
+        if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+            raise ConfigError(f"invalid value for `n`: {n!r} (allowed: a whole number, 0 or more)")
+        return self._world.step(n)
+
+    @property
+    def step_count(self) -> int:
+        """The number of steps run so far."""
+        return self._world.step_count
+
+    def digest(self) -> str:
+        """SHA-256 of the state, in hex: ``summary.json``'s ``digest``."""
+        return self._world.digest()
+
+    def agents(self) -> Dict[str, Any]:
+        """The agents as numpy arrays of one length: ``x, y, heading,
+        energy, g_fp, g_col, fitness`` (copies; the world is not shared)."""
+        return self._world.agents()
+
+    def map_points(self) -> Dict[str, Any]:
+        """The map's search points along the walls: ``x, y`` and the bool
+        array ``searched``."""
+        return self._world.map_points()
+
+    def food(self) -> Dict[str, Any]:
+        """The food points: ``id, x, y`` and the ``energy`` left in each."""
+        return self._world.food()
+
+    def set_live(self, key: str, value: Any) -> str:
+        """Changes a live key between steps, as the window's sliders (and
+        ``marsim run --events``) do; returns the old value as TOML text.
+        A key that needs a restart raises :class:`ConfigError`."""
+        return self._world.set_live(key, _value_text(key, value))
+
+    def config(self) -> Dict[str, Any]:
+        """The world's configuration (with any live changes) as a nested dict."""
+        return json.loads(_core.config_json(self._world.config_toml()))
+
+    def __repr__(self) -> str:
+        return f"<marsim.World step={self.step_count} digest={self.digest()[:12]}…>"
+
+
+def _read_csv(path: Path):
+    import polars as pl
+
+    # The whole file decides each column's type: an empty `parent` early
+    # on must not make a later number a parse error.
+    return pl.read_csv(path, infer_schema_length=None)
+
+
+@dataclass
+class RunResult:
+    """The outputs of one run, as ``marsim run --out`` writes them.
+
+    ``timeseries``, ``agents`` and ``events`` are polars DataFrames with the
+    CSVs' columns (``agents`` is empty with ``agents_every=0``); call
+    ``.to_pandas()`` on any of them for pandas. ``summary`` is
+    ``summary.json`` as a dict."""
+
+    timeseries: Any
+    agents: Any
+    events: Any
+    summary: Dict[str, Any]
+    out: Optional[Path] = None
+
+    @property
+    def digest(self) -> str:
+        """The final state's digest."""
+        return self.summary["digest"]
+
+
+def run(
+    preset: Optional[str] = "2",
+    config: Config = None,
+    seed: Optional[int] = 1,
+    steps: Optional[int] = 3000,
+    set: Optional[Mapping[str, Any]] = None,
+    agents_every: int = 0,
+    events: Optional[PathLike] = None,
+    out: Optional[PathLike] = None,
+) -> RunResult:
+    """One headless run through ``marsim run``'s own code.
+
+    ``steps`` overrides ``run.steps`` (``None`` keeps the configuration's),
+    ``agents_every`` writes the agents' rows every N steps (0: none),
+    ``events`` replays an events file recorded at the window, and ``out``
+    keeps the files there (a new directory) instead of a temporary one."""
+    text = _resolve(preset, config, seed, set)
+    tmp = tempfile.mkdtemp(prefix="marsim-")
+    try:
+        cfg = Path(tmp) / "config.toml"
+        cfg.write_text(text, encoding="utf-8")
+        target = Path(out) if out is not None else Path(tmp) / "run"
+        argv = ["run", "--config", str(cfg), "--agents-every", str(agents_every), "--out", str(target)]
+        if steps is not None:
+            argv += ["--steps", str(steps)]
+        if events is not None:
+            argv += ["--events", os.fspath(events)]
+        _core.cli(argv)
+        import polars as pl
+
+        agents_csv = target / "agents.csv"
+        return RunResult(
+            timeseries=_read_csv(target / "timeseries.csv"),
+            agents=_read_csv(agents_csv) if agents_csv.is_file() else pl.DataFrame(),
+            events=_read_csv(target / "events.csv"),
+            summary=json.loads((target / "summary.json").read_text(encoding="utf-8")),
+            out=target if out is not None else None,
+        )
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+@dataclass
+class SweepResult:
+    """A sweep's tables, as ``marsim sweep`` writes them: ``timeseries``
+    (one row per run per recorded step) and ``summary`` (one row per run),
+    polars DataFrames; ``out`` is the sweep directory."""
+
+    timeseries: Any
+    summary: Any
+    out: Path = field(default_factory=Path)
+
+
+def _experiment_file(experiment: Union[Mapping[str, Any], PathLike], out: Path) -> Path:
+    if isinstance(experiment, Mapping):
+        path = out.parent / f"{out.name}.experiment.toml"
+        out.parent.mkdir(parents=True, exist_ok=True)
+        text = _toml_text("experiment", experiment)
+        if not (path.is_file() and path.read_text(encoding="utf-8") == text):
+            path.write_text(text, encoding="utf-8")
+        return path.resolve()
+    if isinstance(experiment, (str, os.PathLike)):
+        return Path(experiment).resolve()
+    raise ConfigError(
+        f"invalid value for `experiment`: {experiment!r} (allowed: a path to an experiment file, or a dict of its content)"
+    )
+
+
+def _run_parts(experiment: str, out: str, ids: Sequence[int]) -> int:
+    """One Dask task: the runs ``ids`` of the sweep in ``out``."""
+    _core.sweep_run(experiment, out, list(ids))
+    return len(ids)
+
+
+def sweep(
+    experiment: Union[Mapping[str, Any], PathLike],
+    client: Any = None,
+    out: Optional[PathLike] = None,
+    resume: bool = False,
+) -> SweepResult:
+    """Every run of an experiment (the files ``marsim sweep`` takes, or
+    their content as a dict), into ``out`` (default
+    ``runs/sweep-<experiment name>``).
+
+    Without ``client`` the runs use all local cores. With a
+    ``dask.distributed.Client`` each run is one Dask task, on a
+    ``LocalCluster`` or a cluster from ``dask-jobqueue`` (the workers must
+    see ``out``, e.g. on a shared file system). ``resume=True`` keeps the
+    runs a stopped sweep finished, as ``--resume`` does. The tables are the
+    same bytes whatever runs them. A dict's relative paths (``base``) are
+    read from the directory that holds ``out``, where the dict is written as
+    ``<out name>.experiment.toml``."""
+    if out is None:
+        stem = Path(experiment).stem if isinstance(experiment, (str, os.PathLike)) else "sweep"
+        out = Path("runs") / f"sweep-{stem}"
+    out = Path(out).resolve()
+    path = _experiment_file(experiment, out)
+    if client is None:
+        argv = ["sweep", "--experiment", str(path), "--out", str(out)]
+        _core.cli(argv + (["--resume"] if resume else []))
+    else:
+        todo = _core.sweep_open(str(path), str(out), resume)
+        futures = client.map(
+            _run_parts, [str(path)] * len(todo), [str(out)] * len(todo), [[i] for i in todo], pure=False
+        )
+        client.gather(futures)
+        _core.sweep_finish(str(path), str(out))
+    return SweepResult(
+        timeseries=_read_csv(out / "timeseries.csv"),
+        summary=_read_csv(out / "summary.csv"),
+        out=out,
+    )

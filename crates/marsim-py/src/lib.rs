@@ -1,0 +1,276 @@
+//! `marsim._core`: the Rust half of the `marsim` Python package, thin over
+//! `marsim-core` (the model) and `marsim-cli` (configurations, runs and
+//! sweeps, so that a run from Python writes the bytes `marsim run` writes).
+//! The Python half (`python/marsim/__init__.py`) holds the documented API.
+//!
+//! Errors: anything the command line would answer with exit status 2 (a
+//! bad key, value, flag or file) raises `marsim.ConfigError`, a subclass of
+//! `ValueError`, with the command line's message; anything else raises
+//! `RuntimeError`. Nothing panics across the boundary: the model reports
+//! bad input as errors, and PyO3 turns any panic into a Python exception.
+
+use std::path::PathBuf;
+
+use marsim_cli::commands::sweep::Sweep;
+use marsim_cli::load::apply_sets;
+use marsim_core::config::{PRESETS, preset};
+use marsim_core::{Config, STEP_COLUMNS, StepStats, World as CoreWorld};
+use numpy::IntoPyArray;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+create_exception!(
+    marsim,
+    ConfigError,
+    PyValueError,
+    "A bad key, value, flag or file: the message names the key, the value and what is allowed."
+);
+
+/// An error of the command line's kinds as the Python exception for it.
+fn to_py(e: anyhow::Error) -> PyErr {
+    let msg = format!("{e:#}");
+    if marsim_cli::error::exit_code(&e) == 2 {
+        ConfigError::new_err(msg)
+    } else {
+        PyRuntimeError::new_err(msg)
+    }
+}
+
+fn config_err(e: marsim_core::ConfigError) -> PyErr {
+    ConfigError::new_err(e.to_string())
+}
+
+/// The presets' names, in order.
+#[pyfunction]
+fn presets() -> Vec<String> {
+    PRESETS.iter().map(|p| p.name.to_string()).collect()
+}
+
+/// The validated configuration as TOML: `toml` (a whole configuration) or
+/// else `preset`, then `sets` (key, value) in order as `--set` applies them,
+/// then `seed`.
+#[pyfunction]
+#[pyo3(signature = (preset_name=None, toml_text=None, sets=Vec::new(), seed=None))]
+fn resolve(
+    preset_name: Option<String>,
+    toml_text: Option<String>,
+    sets: Vec<(String, String)>,
+    seed: Option<u64>,
+) -> PyResult<String> {
+    let mut cfg = match toml_text {
+        Some(t) => Config::from_toml(&t).map_err(config_err)?,
+        None => preset(preset_name.as_deref().unwrap_or("2")).map_err(config_err)?,
+    };
+    let kv: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    apply_sets(&mut cfg, &kv).map_err(to_py)?;
+    if let Some(s) = seed {
+        cfg.run.seed = s;
+    }
+    cfg.validate().map_err(config_err)?;
+    cfg.to_toml().map_err(config_err)
+}
+
+/// The configuration `toml_text` as JSON text (for a nested dict).
+#[pyfunction]
+fn config_json(toml_text: &str) -> PyResult<String> {
+    let cfg = Config::from_toml(toml_text).map_err(config_err)?;
+    serde_json::to_string(&cfg).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// Runs `marsim` with `argv` (without the program's name) in this process.
+#[pyfunction]
+fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<()> {
+    let full = std::iter::once("marsim".to_string()).chain(argv);
+    py.allow_threads(|| marsim_cli::invoke(full)).map_err(to_py)
+}
+
+/// Opens (or, with `resume`, reopens) the sweep directory `out` for the
+/// experiment file; returns the ids of the runs still to do.
+#[pyfunction]
+fn sweep_open(
+    py: Python<'_>,
+    experiment: PathBuf,
+    out: PathBuf,
+    resume: bool,
+) -> PyResult<Vec<usize>> {
+    py.allow_threads(|| {
+        let s = Sweep::open(&experiment, &out, resume)?;
+        Ok(s.todo().iter().map(|r| r.id).collect())
+    })
+    .map_err(to_py)
+}
+
+/// Runs the runs `ids` of the sweep in `out` into their part files.
+#[pyfunction]
+fn sweep_run(py: Python<'_>, experiment: PathBuf, out: PathBuf, ids: Vec<usize>) -> PyResult<()> {
+    py.allow_threads(|| {
+        let s = Sweep::join(&experiment, &out)?;
+        for id in ids {
+            let r = s.runs.get(id).ok_or_else(|| {
+                marsim_cli::error::input(format!(
+                    "invalid value for `run`: {id} (allowed: 0 to {})",
+                    s.runs.len().saturating_sub(1)
+                ))
+            })?;
+            s.run(r)?;
+        }
+        Ok(())
+    })
+    .map_err(to_py)
+}
+
+/// Writes the sweep's `timeseries.csv` and `summary.csv` from its parts.
+#[pyfunction]
+fn sweep_finish(py: Python<'_>, experiment: PathBuf, out: PathBuf) -> PyResult<()> {
+    py.allow_threads(|| Sweep::join(&experiment, &out)?.finish())
+        .map_err(to_py)
+}
+
+/// One world of the model (see `marsim.World`).
+#[pyclass(module = "marsim._core")]
+struct World {
+    world: CoreWorld,
+    last: Option<StepStats>,
+}
+
+fn stats_dict<'py>(py: Python<'py>, s: &StepStats) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in STEP_COLUMNS.iter().zip(s.row()) {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+#[pymethods]
+impl World {
+    /// A world of the validated configuration `toml_text`.
+    #[new]
+    fn new(toml_text: &str) -> PyResult<Self> {
+        let cfg = Config::from_toml(toml_text).map_err(config_err)?;
+        let world = CoreWorld::new(cfg).map_err(config_err)?;
+        Ok(Self { world, last: None })
+    }
+
+    /// Runs `n` steps without the GIL; the last step's statistics, or
+    /// `None` when `n` is 0 and no step ran yet. (Not inside a
+    /// `rayon::scope` as `marsim run` is: entering the pool cost more per
+    /// call than it saved per step here.)
+    #[pyo3(signature = (n=1))]
+    fn step<'py>(&mut self, py: Python<'py>, n: u64) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let w = &mut self.world;
+        if let Some(s) = py.allow_threads(|| (0..n).map(|_| w.step()).last()) {
+            self.last = Some(s);
+        }
+        self.last.as_ref().map(|s| stats_dict(py, s)).transpose()
+    }
+
+    /// Steps run so far.
+    #[getter]
+    fn step_count(&self) -> u64 {
+        self.world.step_count()
+    }
+
+    /// SHA-256 of the state, as `summary.json`'s `digest`.
+    fn digest(&self) -> String {
+        self.world.digest()
+    }
+
+    /// The agents' state as numpy arrays (each one copy of the model's).
+    fn agents<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let a = self.world.agents();
+        let d = PyDict::new(py);
+        let col =
+            |f: fn(&marsim_core::geometry::Vec2) -> f64| a.pos.iter().map(f).collect::<Vec<_>>();
+        d.set_item("x", col(|p| p.x).into_pyarray(py))?;
+        d.set_item("y", col(|p| p.y).into_pyarray(py))?;
+        for (k, v) in [
+            ("heading", &a.heading),
+            ("energy", &a.energy),
+            ("g_fp", &a.g_fp),
+            ("g_col", &a.g_col),
+            ("fitness", &a.fitness),
+        ] {
+            d.set_item(k, v.clone().into_pyarray(py))?;
+        }
+        Ok(d)
+    }
+
+    /// The map's search points: x, y and whether each is searched.
+    fn map_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = self.world.map();
+        let d = PyDict::new(py);
+        let pts = m.points();
+        d.set_item(
+            "x",
+            pts.iter().map(|p| p.x).collect::<Vec<_>>().into_pyarray(py),
+        )?;
+        d.set_item(
+            "y",
+            pts.iter().map(|p| p.y).collect::<Vec<_>>().into_pyarray(py),
+        )?;
+        d.set_item("searched", m.searched().to_vec().into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// The food points: id, x, y and the energy left in each.
+    fn food<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let f = self.world.food().points();
+        let d = PyDict::new(py);
+        d.set_item(
+            "id",
+            f.iter().map(|p| p.id).collect::<Vec<_>>().into_pyarray(py),
+        )?;
+        d.set_item(
+            "x",
+            f.iter()
+                .map(|p| p.pos.x)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "y",
+            f.iter()
+                .map(|p| p.pos.y)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "energy",
+            f.iter()
+                .map(|p| p.energy)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+        )?;
+        Ok(d)
+    }
+
+    /// Changes a live key to `value` (TOML text) between steps, as the
+    /// window's sliders do; returns the old value (TOML text).
+    fn set_live(&mut self, key: &str, value: &str) -> PyResult<String> {
+        self.world.set_live(key, value).map_err(config_err)
+    }
+
+    /// The world's configuration as TOML.
+    fn config_toml(&self) -> PyResult<String> {
+        self.world.config().to_toml().map_err(config_err)
+    }
+}
+
+/// The Rust half of the `marsim` package.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ConfigError", m.py().get_type::<ConfigError>())?;
+    m.add("STEP_COLUMNS", STEP_COLUMNS.to_vec())?;
+    m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<World>()?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(resolve, m)?)?;
+    m.add_function(wrap_pyfunction!(config_json, m)?)?;
+    m.add_function(wrap_pyfunction!(cli, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_open, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_finish, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,208 @@
+"""The Python package against the command line: same digests, same tables,
+same errors. Each test runs the `marsim` binary (MARSIM_BIN, default the
+workspace's target/debug/marsim, which `.ci/run` builds) beside the package
+and compares."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+import pytest
+
+import marsim
+
+ROOT = Path(__file__).resolve().parents[3]
+BIN = Path(os.environ.get("MARSIM_BIN", ROOT / "target" / "debug" / "marsim"))
+
+
+def cli(*args, check=True):
+    assert BIN.is_file(), f"no marsim binary at {BIN}: build it (cargo build -p marsim-cli) or set MARSIM_BIN"
+    p = subprocess.run([str(BIN), *args], capture_output=True, text=True)
+    if check:
+        assert p.returncode == 0, p.stderr
+    return p
+
+
+def cli_digest(*args):
+    return json.loads(cli("run", *args).stdout)["digest"]
+
+
+def test_digest_after_500_steps_equals_marsim_run():
+    for preset, seed in [("2", 1), ("3", 7)]:
+        want = cli_digest("--preset", preset, "--seed", str(seed), "--steps", "500")
+        w = marsim.World(preset=preset, seed=seed)
+        stats = w.step(500)
+        assert w.step_count == 500
+        assert stats["step"] == 500
+        assert w.digest() == want
+        assert marsim.run(preset=preset, seed=seed, steps=500).digest == want
+
+
+def test_world_of_a_dict_or_a_file_is_the_same_world(tmp_path):
+    cfg = marsim.config(preset="1", set={"agents.count": 12})
+    assert cfg["agents"]["count"] == 12
+    path = tmp_path / "c.toml"
+    path.write_text(cli("config", "--preset", "1", "--set", "agents.count=12").stdout)
+    a = marsim.World(config=cfg, seed=4)
+    b = marsim.World(config=path, seed=4)
+    a.step(50)
+    b.step(50)
+    assert a.digest() == b.digest() == cli_digest("--config", str(path), "--seed", "4", "--steps", "50")
+
+
+def test_agents_match_agents_csv_and_energy_is_capped(tmp_path):
+    out = tmp_path / "run"
+    cli("run", "--preset", "2", "--steps", "100", "--agents-every", "100", "--out", str(out))
+    rows = pl.read_csv(out / "agents.csv", infer_schema_length=None).filter(pl.col("step") == 100)
+    w = marsim.World(preset="2", seed=1)
+    w.step(100)
+    a = w.agents()
+    n = marsim.config()["agents"]["count"]
+    assert set(a) == {"x", "y", "heading", "energy", "g_fp", "g_col", "fitness"}
+    for k, v in a.items():
+        assert isinstance(v, np.ndarray) and v.shape == (n,) and v.dtype == np.float64, k
+        np.testing.assert_allclose(v, rows[k].to_numpy(), rtol=1e-12, atol=1e-12, err_msg=k)
+    assert (a["energy"] <= marsim.config()["energy"]["e_max"]).all()
+    m = w.map_points()
+    assert m["searched"].dtype == np.bool_ and m["x"].shape == m["searched"].shape
+    searched = int(m["searched"].sum())
+    assert searched == len(m["x"]) - w.step(0)["unsearched_points"]
+    f = w.food()
+    assert f["x"].shape == f["energy"].shape and (f["energy"] >= 0).all()
+
+
+def test_run_tables_are_the_cli_files(tmp_path):
+    out = tmp_path / "cli"
+    cli("run", "--preset", "2", "--seed", "3", "--steps", "120", "--agents-every", "40", "--out", str(out))
+    r = marsim.run(preset="2", seed=3, steps=120, agents_every=40)
+    for name, frame in [("timeseries", r.timeseries), ("agents", r.agents), ("events", r.events)]:
+        want = pl.read_csv(out / f"{name}.csv", infer_schema_length=None)
+        assert frame.columns == want.columns, name
+        assert frame.equals(want), name
+    assert r.summary["digest"] == json.loads((out / "summary.json").read_text())["digest"]
+    assert r.timeseries.to_pandas().shape == (120, len(marsim.STEP_COLUMNS))
+
+
+def test_set_live_changes_the_run_as_events_do(tmp_path):
+    events = tmp_path / "events.toml"
+    events.write_text(
+        '[[change]]\nstep = 100\nkey = "steering.g_sp"\nold = "{old}"\nnew = "2.5"\n'.format(
+            old=marsim.config()["steering"]["g_sp"]
+        )
+    )
+    want = cli_digest("--preset", "2", "--steps", "300", "--events", str(events))
+    w = marsim.World(preset="2")
+    w.step(100)
+    old = w.set_live("steering.g_sp", 2.5)
+    assert float(old) == marsim.config()["steering"]["g_sp"]
+    w.step(200)
+    assert w.digest() == want
+    plain = marsim.World(preset="2")
+    plain.step(300)
+    assert plain.digest() != want, "the change must change the run"
+    assert marsim.run(preset="2", steps=300, events=events).digest == want
+
+
+@pytest.mark.parametrize(
+    "call, key",
+    [
+        (lambda: marsim.World(set={"learning.e_low": 0.99}), "learning.e_low"),
+        (lambda: marsim.World(set={"no.such_key": 1}), "no.such_key"),
+        (lambda: marsim.World(set={"field.tiles": [0, 3]}), "field.tiles"),
+        (lambda: marsim.World(config={"agents": {"count": "twenty"}}), "agents.count"),
+        (lambda: marsim.World(preset="7"), "preset"),
+        (lambda: marsim.World(config="/definitely/not/here.toml"), "config"),
+        (lambda: marsim.World(seed=-1), "seed"),
+        (lambda: marsim.World().set_live("agents.count", 5), "agents.count"),
+        (lambda: marsim.World().set_live("energy.g_p", "nan"), "energy.g_p"),
+        (lambda: marsim.World().step(-1), "n"),
+        (lambda: marsim.run(steps=0), "run.steps"),
+        (lambda: marsim.config(set={"agents.count": 0}), "agents.count"),
+        (lambda: marsim.sweep({"steps": 10, "seeds": [1], "nope": 1}, out="/tmp/marsim-bad-sweep"), "nope"),
+    ],
+)
+def test_config_error_names_the_key(call, key):
+    with pytest.raises(marsim.ConfigError) as e:
+        call()
+    assert isinstance(e.value, ValueError)
+    assert f"`{key}" in str(e.value), str(e.value)
+
+
+EXPERIMENT = """preset = "2"
+steps = 60
+record_every = 20
+seeds = [3, 4]
+[grid]
+preset = ["1", "3"]
+"learning.fp_rule" = ["three_band", "two_band"]
+"""
+
+
+def sweep_files(out):
+    return {f: (out / f).read_bytes() for f in ("timeseries.csv", "summary.csv")}
+
+
+@pytest.fixture(scope="module")
+def cli_sweep(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sweep")
+    exp = d / "exp.toml"
+    exp.write_text(EXPERIMENT)
+    cli("sweep", "--experiment", str(exp), "--out", str(d / "cli"))
+    return exp, sweep_files(d / "cli")
+
+
+def test_sweep_on_a_local_cluster_equals_the_cli(cli_sweep, tmp_path):
+    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed")
+    exp, want = cli_sweep
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+        with distributed.Client(c) as client:
+            r = marsim.sweep(exp, client=client, out=tmp_path / "dask")
+    assert sweep_files(tmp_path / "dask") == want
+    assert r.summary.height == 8 and r.timeseries.height == 8 * 3
+    local = marsim.sweep(exp, out=tmp_path / "local")
+    assert sweep_files(tmp_path / "local") == want
+    assert local.summary.equals(r.summary) and local.timeseries.equals(r.timeseries)
+
+
+def test_a_stopped_sweep_resumes(cli_sweep, tmp_path):
+    exp, want = cli_sweep
+    out = tmp_path / "s"
+    marsim.sweep(exp, out=out)
+    # Stop it after a few runs: the later runs' parts and the tables gone.
+    for f in ["timeseries.csv", "summary.csv"] + [f"runs/{i:06}.{e}" for i in range(5, 8) for e in ("csv", "json")]:
+        (out / f).unlink()
+    with pytest.raises(marsim.ConfigError, match="--resume"):
+        marsim.sweep(exp, out=out)
+    # A resumed run reruns only what is missing: a kept part stays as it was.
+    kept = (out / "runs/000002.json").stat().st_mtime_ns
+    marsim.sweep(exp, out=out, resume=True)
+    assert sweep_files(out) == want
+    assert (out / "runs/000002.json").stat().st_mtime_ns == kept
+
+
+def test_a_dict_experiment_is_the_file(cli_sweep, tmp_path):
+    exp, want = cli_sweep
+    spec = {
+        "preset": "2",
+        "steps": 60,
+        "record_every": 20,
+        "seeds": [3, 4],
+        "grid": {"preset": ["1", "3"], "learning.fp_rule": ["three_band", "two_band"]},
+    }
+    marsim.sweep(spec, out=tmp_path / "d")
+    assert sweep_files(tmp_path / "d") == want
+
+
+def test_examples_run(tmp_path):
+    ex = ROOT / "examples"
+    png = tmp_path / "map_rate.png"
+    subprocess.run([sys.executable, str(ex / "quickstart.py"), "--steps", "300", "--out", str(png)], check=True)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    subprocess.run([sys.executable, str(ex / "sweep_dask.py"), "--out", str(tmp_path / "sw")], check=True)
+    assert (tmp_path / "sw" / "summary.csv").is_file()
+    shutil.rmtree(tmp_path / "sw")
