@@ -24,7 +24,7 @@ pub struct AreaPoints {
 impl AreaPoints {
     /// Every point (positions `points`, areas `area_of`) unsearched, in
     /// `areas` areas.
-    pub fn new(points: &[Vec2], area_of: &[u16], areas: usize) -> Self {
+    pub fn new(points: &[Vec2], area_of: &[u32], areas: usize) -> Self {
         let mut start = vec![0u32; areas + 1];
         for &a in area_of {
             start[a as usize + 1] += 1;
@@ -96,12 +96,12 @@ mod tests {
         /// each area, and `nearest` is a brute-force scan's answer.
         #[test]
         fn lists_follow_marks(
-            pts in prop::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0u16..4), 1..60),
+            pts in prop::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0u32..4), 1..60),
             marks in prop::collection::vec(0usize..60, 0..60),
             p in (0.0f64..10.0, 0.0f64..10.0),
         ) {
             let points: Vec<Vec2> = pts.iter().map(|&(x, y, _)| Vec2::new(x, y)).collect();
-            let area_of: Vec<u16> = pts.iter().map(|t| t.2).collect();
+            let area_of: Vec<u32> = pts.iter().map(|t| t.2).collect();
             let mut lists = AreaPoints::new(&points, &area_of, 4);
             let mut searched = vec![false; points.len()];
             for m in marks {

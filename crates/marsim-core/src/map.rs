@@ -50,7 +50,7 @@ pub struct SearchMap {
     /// First point of each segment, plus one past the end.
     offsets: Vec<u32>,
     searched: Vec<bool>,
-    area_of: Vec<u16>,
+    area_of: Vec<u32>,
     area_total: Vec<u32>,
     area_unsearched: Vec<u32>,
     area_size: Vec2,
@@ -83,9 +83,9 @@ impl SearchMap {
         let area_index = |p: Vec2| {
             let ax = ((p.x / area_size.x) as usize).min(cfg.areas_x - 1);
             let ay = ((p.y / area_size.y) as usize).min(cfg.areas_y - 1);
-            (ay * cfg.areas_x + ax) as u16
+            (ay * cfg.areas_x + ax) as u32
         };
-        let area_of: Vec<u16> = points.iter().map(|p| area_index(*p)).collect();
+        let area_of: Vec<u32> = points.iter().map(|p| area_index(*p)).collect();
         let mut area_total = vec![0u32; n_areas];
         for &a in &area_of {
             area_total[a as usize] += 1;
@@ -489,6 +489,23 @@ mod tests {
         assert_eq!(m.nearest_unsearched_anywhere(p), Some(brute));
         assert_eq!(m.segment_of(0), 0);
         assert_eq!(m.segment_of(50), 1);
+    }
+
+    /// More areas than a u16 can number (300 × 300 on a tiled field):
+    /// each point's own area lists it, and only points of that area.
+    #[test]
+    fn many_areas_keep_their_own_points() {
+        let mut cfg = crate::config::pre_calibration();
+        cfg.field.tiles = [100, 100];
+        let t = crate::tiling::Tiling::new(&cfg);
+        let m = SearchMap::new(&Arena::new(&t.field(&cfg.field), 10.0), &t.map(&cfg.map));
+        assert_eq!(m.areas(), (300, 300));
+        let (w, h) = (t.size().x / 300.0, t.size().y / 300.0);
+        for (k, &p) in m.points().iter().enumerate().step_by(7) {
+            let a = (p.y / h).min(299.0) as usize * 300 + (p.x / w).min(299.0) as usize;
+            let q = m.nearest_unsearched(p, a).expect("its own area lists it");
+            assert_eq!(q, p, "point {k}");
+        }
     }
 
     proptest::proptest! {
