@@ -123,6 +123,9 @@ pub struct RunArgs {
     /// Replay live parameter changes recorded at the window (events TOML).
     #[arg(long, value_name = "FILE")]
     pub events: Option<PathBuf>,
+    /// Print nothing on standard error but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -152,6 +155,9 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores; results are identical for any number).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Print nothing on standard error but errors (no progress bar either).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

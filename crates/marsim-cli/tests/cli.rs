@@ -325,3 +325,44 @@ fn too_many_agent_rows_are_refused_before_running() {
     ]);
     assert_rejected(&o, "--agents-every", Some(&out));
 }
+
+#[test]
+fn quiet_runs_and_sweeps_print_nothing_but_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("q");
+    let o = marsim(&[
+        "run",
+        "--steps",
+        "5",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success() && o.stderr.is_empty(), "{}", stderr(&o));
+    assert!(out.join("summary.json").is_file());
+    let loud = marsim(&[
+        "run",
+        "--steps",
+        "5",
+        "--out",
+        tmp.path().join("l").to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&loud).contains("wrote"),
+        "without --quiet the run says where it wrote"
+    );
+    let exp = tmp.path().join("e.toml");
+    fs::write(&exp, "steps = 5\nseeds = [1, 2]\n").unwrap();
+    let s = marsim(&[
+        "sweep",
+        "--quiet",
+        "--experiment",
+        exp.to_str().unwrap(),
+        "--out",
+        tmp.path().join("s").to_str().unwrap(),
+    ]);
+    assert!(s.status.success() && s.stderr.is_empty(), "{}", stderr(&s));
+    let bad = marsim(&["run", "--quiet", "--steps", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("run.steps"), "errors still print");
+}

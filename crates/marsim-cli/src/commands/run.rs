@@ -54,7 +54,9 @@ pub fn run(a: &RunArgs) -> Result<()> {
         Some(s) => {
             s.write("summary.json", json.as_bytes())?;
             let dir = s.commit()?;
-            eprintln!("marsim: wrote {}", dir.display());
+            if !a.quiet {
+                eprintln!("marsim: wrote {}", dir.display());
+            }
         }
         None => print_stdout(&format!("{json}\n"))?,
     }

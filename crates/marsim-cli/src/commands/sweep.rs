@@ -73,16 +73,24 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     });
     let s = Sweep::open(&a.experiment, &out, a.resume)?;
     let todo = s.todo();
-    eprintln!(
-        "marsim: sweep of {} runs ({} to do) into {}",
-        s.runs.len(),
-        todo.len(),
-        out.display()
-    );
-    let bar = run_bar(s.runs.len(), s.runs.len() - todo.len());
+    if !a.quiet {
+        eprintln!(
+            "marsim: sweep of {} runs ({} to do) into {}",
+            s.runs.len(),
+            todo.len(),
+            out.display()
+        );
+    }
+    let bar = if a.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        run_bar(s.runs.len(), s.runs.len() - todo.len())
+    };
     run_all(&todo, &bar, |r| s.run(r))?;
     s.finish()?;
-    eprintln!("marsim: wrote {}", out.display());
+    if !a.quiet {
+        eprintln!("marsim: wrote {}", out.display());
+    }
     Ok(())
 }
 

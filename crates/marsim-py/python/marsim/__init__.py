@@ -271,7 +271,7 @@ def run(
         cfg = Path(tmp) / "config.toml"
         cfg.write_text(text, encoding="utf-8")
         target = Path(out) if out is not None else Path(tmp) / "run"
-        argv = ["run", "--config", str(cfg), "--agents-every", str(agents_every), "--out", str(target)]
+        argv = ["run", "--quiet", "--config", str(cfg), "--agents-every", str(agents_every), "--out", str(target)]
         if steps is not None:
             argv += ["--steps", str(steps)]
         if events is not None:
@@ -347,7 +347,7 @@ def sweep(
     out = Path(out).resolve()
     path = _experiment_file(experiment, out)
     if client is None:
-        argv = ["sweep", "--experiment", str(path), "--out", str(out)]
+        argv = ["sweep", "--quiet", "--experiment", str(path), "--out", str(out)]
         _core.cli(argv + (["--resume"] if resume else []))
     else:
         todo = _core.sweep_open(str(path), str(out), resume)
