@@ -152,7 +152,9 @@ def config(
     config: Config = None,
 ) -> Dict[str, Any]:
     """The full, validated configuration as a nested dict, with the keys of
-    ``marsim config`` (a preset, or ``config``, then ``set`` applied)."""
+    ``marsim config`` (a preset, or ``config``, then ``set`` applied); an
+    optional key left unset (``food.respawn_region``) is ``None``. The dict
+    can be edited and given back as ``config=``."""
     return json.loads(_core.config_json(_resolve(preset, config, None, set)))
 
 
