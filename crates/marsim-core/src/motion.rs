@@ -59,10 +59,16 @@ pub struct MoveScratch {
     groups: MoveGroups,
     /// Positions in group order while the groups move.
     cur: Vec<Vec2>,
+    /// Groups even below [`SMALL_SWARM`] (for the tests).
+    always_group: bool,
 }
 
 /// Groups of at most this many are moved by one task together.
 const PAR_GROUPS: usize = 64;
+
+/// Below this many agents the move phase is one group: splitting costs more
+/// than moving side by side saves (the result is the same either way).
+const SMALL_SWARM: usize = 256;
 
 /// Turns every agent to `theta[i]` (and `facing[i]` to its unit vector)
 /// and moves it if it can, one agent at a time in [`move_order`]. `grid`
@@ -85,8 +91,16 @@ pub fn apply_moves(
         *h = t;
         *f = unit(t);
     }
-    let MoveScratch { groups, cur } = scratch;
-    groups.build(first, pos, grid, stride);
+    let MoveScratch {
+        groups,
+        cur,
+        always_group,
+    } = scratch;
+    if pos.len() < SMALL_SWARM && !*always_group {
+        groups.one(first, pos.len());
+    } else {
+        groups.build(first, pos, grid, stride);
+    }
     cur.clear();
     cur.extend(groups.members.iter().map(|&i| pos[i as usize]));
     let mut parts: Vec<(usize, &mut [Vec2])> = Vec::with_capacity(groups.len());
@@ -349,11 +363,13 @@ mod tests {
             let s = stride(if slide { OnBlock::Slide } else { OnBlock::Stop });
             let mut pos = start.clone();
             let (mut heading, mut facing) = (vec![0.0; n], vec![Vec2::ZERO; n]);
+            let mut scratch = MoveScratch { always_group: true, ..MoveScratch::default() };
             let b = apply_moves(
                 first, &mut pos, &mut heading, &mut facing, &theta, &arena, &grid, s,
-                &mut MoveScratch::default(),
+                &mut scratch,
             );
-            let one = MoveGroups::one(first, n);
+            let mut one = MoveGroups::default();
+            one.one(first, n);
             let mut cur: Vec<Vec2> = one.members.iter().map(|&i| start[i as usize]).collect();
             let want = move_group(
                 &one.members, 0, &mut cur, &one, &start, &facing, &arena, &grid, s,

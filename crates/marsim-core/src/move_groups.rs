@@ -85,22 +85,20 @@ impl MoveGroups {
     }
 
     /// All `n` agents in one group, in move order from `first`: the plain
-    /// sequential move phase, to test the grouping against.
-    #[cfg(test)]
-    pub fn one(first: usize, n: usize) -> Self {
-        let members: Vec<u32> = crate::motion::move_order(first, n)
-            .map(|i| i as u32)
-            .collect();
-        let mut slot = vec![0; n];
-        for (s, &i) in members.iter().enumerate() {
-            slot[i as usize] = s as u32;
-        }
-        MoveGroups {
-            parent: vec![0; n],
-            starts: vec![0, n as u32],
-            members,
-            slot,
-            count: Vec::new(),
+    /// sequential move phase (for swarms too small to gain from groups, and
+    /// to test the grouping against).
+    pub fn one(&mut self, first: usize, n: usize) {
+        self.parent.clear();
+        self.parent.resize(n, 0);
+        self.starts.clear();
+        self.starts.extend([0, n as u32]);
+        self.members.clear();
+        self.members
+            .extend(crate::motion::move_order(first, n).map(|i| i as u32));
+        self.slot.clear();
+        self.slot.resize(n, 0);
+        for (s, &i) in self.members.iter().enumerate() {
+            self.slot[i as usize] = s as u32;
         }
     }
 
