@@ -183,6 +183,20 @@ def test_a_stopped_sweep_resumes(cli_sweep, tmp_path):
     marsim.sweep(exp, out=out, resume=True)
     assert sweep_files(out) == want
     assert (out / "runs/000002.json").stat().st_mtime_ns == kept
+    assert len(json.loads((out / "manifest.json").read_text())["resumed_at"]) == 1
+
+
+def test_a_stopped_dask_sweep_resumes_and_says_so(cli_sweep, tmp_path):
+    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed")
+    exp, want = cli_sweep
+    out = tmp_path / "s"
+    marsim.sweep(exp, out=out)
+    for f in ["timeseries.csv", "summary.csv", "runs/000007.csv", "runs/000007.json"]:
+        (out / f).unlink()
+    with distributed.Client(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as client:
+        marsim.sweep(exp, client=client, out=out, resume=True)
+    assert sweep_files(out) == want
+    assert len(json.loads((out / "manifest.json").read_text())["resumed_at"]) == 1
 
 
 def test_a_dict_experiment_is_the_file(cli_sweep, tmp_path):

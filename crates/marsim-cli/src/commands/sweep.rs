@@ -112,6 +112,12 @@ impl Sweep {
         let exp = Experiment::load(experiment)?;
         let runs = exp.runs()?;
         let manifest = open_dir(out, experiment, &exp, &runs, resume)?;
+        if resume {
+            // Said at once, for a sweep whose runs and finish happen
+            // elsewhere (a Dask sweep finishes without a manifest in hand).
+            let m = serde_json::to_string_pretty(&manifest)?;
+            AtomicFile::write(&out.join(MANIFEST), m.as_bytes())?;
+        }
         Ok(Self {
             exp,
             runs,
