@@ -106,8 +106,14 @@ impl MarsimApp {
         self.session.advance(FRAME_BUDGET);
         self.view.follow(self.session.world());
         self.screenshots(ctx);
-        egui::TopBottomPanel::top("controls").show(ctx, |ui| self.controls(ui));
+        // Panels without fills of their own: the clear colour is theirs
+        // ([`panel_fill`]), so software GL fills each pixel once less.
+        let bare = egui::Frame::side_top_panel(&ctx.style()).fill(Color32::TRANSPARENT);
+        egui::TopBottomPanel::top("controls")
+            .frame(bare)
+            .show(ctx, |ui| self.controls(ui));
         egui::SidePanel::right("side")
+            .frame(bare)
             .resizable(true)
             .default_width(380.0)
             .show(ctx, |ui| {
@@ -117,20 +123,24 @@ impl MarsimApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side(ui));
             });
         egui::TopBottomPanel::bottom("timeline")
+            .frame(bare)
             .resizable(true)
             .default_height(230.0)
             .show(ctx, |ui| {
                 ui.label("Fitness and map creation rate");
                 graphs::timeline(ui, &self.session, self.selected, ui.available_height());
             });
-        egui::CentralPanel::default().show(ctx, |ui| {
-            let s = &self.session;
-            if let Some(i) = self.view.show(ui, s.world(), &s.sensed_from, self.selected) {
-                self.selected = Some(i);
-            }
-            let watch = self.selected.filter(|_| !self.session.traces.per_agent());
-            self.session.traces.watch(watch);
-        });
+        let central = egui::Frame::central_panel(&ctx.style()).fill(Color32::TRANSPARENT);
+        egui::CentralPanel::default()
+            .frame(central)
+            .show(ctx, |ui| {
+                let s = &self.session;
+                if let Some(i) = self.view.show(ui, s.world(), &s.sensed_from, self.selected) {
+                    self.selected = Some(i);
+                }
+                let watch = self.selected.filter(|_| !self.session.traces.per_agent());
+                self.session.traces.watch(watch);
+            });
         if let Some(i) = self.selected {
             let mut open = true;
             inspect::window(ctx, &self.session, i, &mut open);
@@ -346,6 +356,11 @@ impl MarsimApp {
     }
 }
 
+/// The window's clear colour: the panels' fill, which they leave to it.
+pub fn panel_fill(visuals: &egui::Visuals) -> [f32; 4] {
+    visuals.panel_fill.to_normalized_gamma_f32()
+}
+
 /// A seed typed into the seed field.
 pub fn parse_seed(text: &str) -> Result<u64, String> {
     text.trim()
@@ -363,5 +378,9 @@ pub fn parse_seed(text: &str) -> Result<u64, String> {
 impl eframe::App for MarsimApp {
     fn update(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         self.ui(ctx);
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        panel_fill(visuals)
     }
 }

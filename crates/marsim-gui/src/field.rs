@@ -10,13 +10,20 @@ use eframe::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec
 use marsim_core::World;
 use marsim_core::geometry::Vec2 as V;
 
+use crate::batch::{Batch, runs};
+
 /// The paper's colours: pink for unsearched wall, black for searched.
 pub const PINK: Color32 = Color32::from_rgb(255, 105, 180);
 pub const WALL: Color32 = Color32::BLACK;
 /// Points kept per trail.
 const TRAIL: usize = 300;
-/// Largest group whose sonar rays and D_c circles are all drawn.
+/// Largest group whose sonar rays and D_c circles are all drawn, and whose
+/// agents are drawn one shape each, outlined; bigger swarms are batched.
 const DRAW_ALL_MAX: usize = 300;
+/// Most wall segments drawn one shape per piece; more are batched.
+const FINE_SEGMENTS: usize = 400;
+/// Narrowest area, in screen points, whose non-search rate is written in it.
+const LABEL_MIN_WIDTH: f32 = 40.0;
 
 /// How the field is shown.
 pub struct FieldView {
@@ -130,7 +137,8 @@ impl FieldView {
         let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
         let rect = resp.rect;
         self.last_rect = rect;
-        painter.rect_filled(rect, 0.0, Color32::from_gray(250));
+        // No background of its own: the window's clear colour shows through,
+        // which saves filling the field's pixels a second time.
         let before = self.frame(rect, w);
         let centre = before.centre;
         if resp.hovered() {
@@ -167,9 +175,18 @@ impl FieldView {
         if self.areas {
             self.draw_areas(&painter, &frame, w);
         }
-        draw_walls(&painter, &frame, w);
-        self.draw_food(&painter, &frame, w);
-        self.draw_agents(&painter, &frame, w, sensed, selected);
+        // Big swarms and tiled fields: one mesh, level of detail.
+        let fine = w.agents().len() <= DRAW_ALL_MAX && w.arena().segments().len() <= FINE_SEGMENTS;
+        let mut batch = (!fine).then(|| Batch::new(rect));
+        draw_walls(&painter, batch.as_mut(), &frame, w);
+        self.draw_food(&painter, batch.as_mut(), &frame, w);
+        self.draw_agents(&painter, batch.as_mut(), &frame, w, sensed, selected);
+        if let Some(b) = batch {
+            b.paint(&painter);
+        }
+        if let Some(i) = selected.filter(|_| !fine) {
+            draw_agent(&painter, &frame, w, i, true);
+        }
         let clicked = resp
             .clicked()
             .then(|| resp.interact_pointer_pos())
@@ -205,6 +222,9 @@ impl FieldView {
                 grid,
             );
         }
+        if (aw as f32) * f.scale < LABEL_MIN_WIDTH {
+            return;
+        }
         for a in 0..nx * ny {
             let corner = V::new(aw * (a % nx) as f64, ah * (a / nx + 1) as f64);
             painter.text(
@@ -217,21 +237,25 @@ impl FieldView {
         }
     }
 
-    fn draw_food(&self, painter: &egui::Painter, f: &Frame, w: &World) {
+    fn draw_food(&self, painter: &egui::Painter, batch: Option<&mut Batch>, f: &Frame, w: &World) {
         let full = w.config().food.energy.max(1e-9);
-        for p in w.food().points() {
+        let colour = Color32::from_rgb(255, 165, 0);
+        let radii = w.food().points().iter().map(|p| {
             let r = (w.config().food.radius * (p.energy / full).clamp(0.05, 1.0).sqrt()).max(0.3);
-            painter.circle_filled(
-                f.to_screen(p.pos),
-                (r as f32 * f.scale).max(2.0),
-                Color32::from_rgb(255, 165, 0),
-            );
+            (f.to_screen(p.pos), (r as f32 * f.scale).max(2.0))
+        });
+        match batch {
+            Some(b) => radii.for_each(|(c, r)| b.diamond(c, r, colour)),
+            None => radii.for_each(|(c, r)| {
+                painter.circle_filled(c, r, colour);
+            }),
         }
     }
 
     fn draw_agents(
         &self,
         painter: &egui::Painter,
+        mut batch: Option<&mut Batch>,
         f: &Frame,
         w: &World,
         sensed: &[(V, f64)],
@@ -239,7 +263,6 @@ impl FieldView {
     ) {
         let a = w.agents();
         let cfg = w.config();
-        let r = cfg.agents.radius as f32 * f.scale;
         if self.trails {
             for t in &self.trail {
                 let pts: Vec<Pos2> = t.iter().map(|p| f.to_screen(*p)).collect();
@@ -263,26 +286,13 @@ impl FieldView {
             if self.sonar && show {
                 self.draw_sonar(painter, f, w, sensed, i);
             }
-            let h = a.heading[i];
-            let (s, co) = (h.sin() as f32, h.cos() as f32);
-            let fwd = Vec2::new(co, -s);
-            let side = Vec2::new(s, co);
-            let size = r.max(3.0);
-            let tri = vec![
-                c + fwd * size * 1.6,
-                c - fwd * size + side * size,
-                c - fwd * size - side * size,
-            ];
-            let stroke = if selected == Some(i) {
-                Stroke::new(2.0, Color32::from_rgb(20, 60, 220))
-            } else {
-                Stroke::new(0.5, Color32::BLACK)
-            };
-            painter.add(egui::Shape::convex_polygon(
-                tri,
-                energy_colour(a.energy[i], cfg.energy.e_max),
-                stroke,
-            ));
+            match batch.as_deref_mut() {
+                Some(b) => b.triangle(
+                    agent_triangle(f, w, i),
+                    energy_colour(a.energy[i], cfg.energy.e_max),
+                ),
+                None => draw_agent(painter, f, w, i, selected == Some(i)),
+            }
         }
     }
 
@@ -314,21 +324,56 @@ impl FieldView {
     }
 }
 
-/// Walls piece by piece, each piece pink or black by its search point.
-fn draw_walls(painter: &egui::Painter, f: &Frame, w: &World) {
+/// Agent `i`'s marker: a triangle pointing along its heading.
+fn agent_triangle(f: &Frame, w: &World, i: usize) -> [Pos2; 3] {
+    let a = w.agents();
+    let c = f.to_screen(a.pos[i]);
+    let h = a.heading[i];
+    let (s, co) = (h.sin() as f32, h.cos() as f32);
+    let fwd = Vec2::new(co, -s);
+    let side = Vec2::new(s, co);
+    let size = (w.config().agents.radius as f32 * f.scale).max(3.0);
+    [
+        c + fwd * size * 1.6,
+        c - fwd * size + side * size,
+        c - fwd * size - side * size,
+    ]
+}
+
+/// Agent `i`'s marker as a shape of its own, outlined (blue when selected).
+fn draw_agent(painter: &egui::Painter, f: &Frame, w: &World, i: usize, selected: bool) {
+    let stroke = if selected {
+        Stroke::new(2.0, Color32::from_rgb(20, 60, 220))
+    } else {
+        Stroke::new(0.5, Color32::BLACK)
+    };
+    let e = w.agents().energy[i];
+    painter.add(egui::Shape::convex_polygon(
+        agent_triangle(f, w, i).to_vec(),
+        energy_colour(e, w.config().energy.e_max),
+        stroke,
+    ));
+}
+
+/// Walls, each stretch of equal colour pink (unsearched) or black (searched)
+/// by its search points, drawn as one stroke.
+fn draw_walls(painter: &egui::Painter, mut batch: Option<&mut Batch>, f: &Frame, w: &World) {
     let map = w.map();
     let searched = map.searched();
     let width = (0.35 * f.scale).clamp(1.5, 4.0);
     for (s, seg) in w.arena().segments().iter().enumerate() {
         let range = map.segment_points(s as u32);
         let n = range.len().max(1);
-        for (k, j) in range.enumerate() {
-            let t0 = k as f64 / n as f64;
-            let t1 = (k + 1) as f64 / n as f64;
-            let a = seg.a + (seg.b - seg.a) * t0;
-            let b = seg.a + (seg.b - seg.a) * t1;
-            let col = if searched[j] { WALL } else { PINK };
-            painter.line_segment([f.to_screen(a), f.to_screen(b)], Stroke::new(width, col));
+        let at = |k: usize| f.to_screen(seg.a + (seg.b - seg.a) * (k as f64 / n as f64));
+        for (run, done) in runs(&searched[range]) {
+            let col = if done { WALL } else { PINK };
+            let (a, b) = (at(run.start), at(run.end));
+            match batch.as_deref_mut() {
+                Some(bt) => bt.line(a, b, width, col),
+                None => {
+                    painter.line_segment([a, b], Stroke::new(width, col));
+                }
+            }
         }
     }
 }

@@ -114,6 +114,10 @@ struct Reporting {
 }
 
 impl eframe::App for Reporting {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        self.app.clear_color(visuals)
+    }
+
     fn update(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         self.app.ui(ctx);
         if let Ok(mut r) = self.report.lock() {

@@ -9,6 +9,7 @@
 //! change is stamped so that `marsim run --events` can replay a session.
 
 mod app;
+mod batch;
 mod export;
 mod field;
 mod graphs;
