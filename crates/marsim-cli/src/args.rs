@@ -52,10 +52,15 @@ Examples:
   marsim run --set steering.g_sp=8 --set learning.e_low=0.3 --out runs/gsp8
   marsim config --explain > my.toml; marsim run --config my.toml --out runs/mine
   marsim run --preset 2 --agents-every 1 --out runs/all   agents.csv at every step
+  marsim run --preset 2 --checkpoint-every 500 --out runs/long
+  marsim run --resume runs/long/checkpoints/step-1500.ckpt --out runs/long
+  marsim run --resume runs/long/checkpoints/step-1500.ckpt --set steering.g_sp=8 --out runs/fork
 
 Every key --set takes, with its meaning and default: `marsim config --explain`.
 Outputs in --out: timeseries.csv (one row per step), agents.csv (every
---agents-every steps, default 50), events.csv (deaths), summary.json.";
+--agents-every steps, default 50), events.csv (deaths), summary.json, and
+with --checkpoint-every, checkpoints/step-<step>.ckpt (they survive a kill).
+A resumed run writes the rows after its checkpoint.";
 
 const CONFIG_HELP: &str = "\
 Examples:
@@ -123,6 +128,13 @@ pub struct RunArgs {
     /// Replay live parameter changes recorded at the window (events TOML).
     #[arg(long, value_name = "FILE")]
     pub events: Option<PathBuf>,
+    /// Write a checkpoint every N steps: DIR/checkpoints/step-<step>.ckpt.
+    #[arg(long, value_name = "N", requires = "out")]
+    pub checkpoint_every: Option<u64>,
+    /// Go on from a checkpoint, with its configuration; --set then takes
+    /// live keys only (a fork), and --steps is the run's last step.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["preset", "config", "seed", "agents"])]
+    pub resume: Option<PathBuf>,
     /// Print nothing on standard error but errors.
     #[arg(long, short)]
     pub quiet: bool,

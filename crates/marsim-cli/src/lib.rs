@@ -5,6 +5,7 @@
 
 pub mod args;
 pub mod batch;
+pub mod checkpoints;
 pub mod commands;
 pub mod error;
 pub mod experiment;

@@ -14,11 +14,16 @@ use crate::error::input;
 pub struct Staging {
     target: PathBuf,
     tmp: PathBuf,
+    /// Subdirectories written into the target itself, which the finished
+    /// output takes over.
+    carried: Vec<String>,
     committed: bool,
 }
 
 /// Files that mark a directory as a marsim output we may replace.
 const MARKER: &str = "summary.json";
+/// What a run killed before its end leaves in its output: its checkpoints.
+const INTERRUPTED: &str = "checkpoints";
 
 /// Checks that `target` can be written (absent, empty, or an earlier marsim
 /// output) before any work is done.
@@ -32,11 +37,13 @@ pub fn check_target(target: &Path) -> Result<()> {
             target.display()
         )));
     }
-    let empty = fs::read_dir(target)
+    let names = fs::read_dir(target)
         .map_err(|e| unwritable(target, &e))?
-        .next()
-        .is_none();
-    if empty || target.join(MARKER).is_file() {
+        .map(|e| e.map(|e| e.file_name()))
+        .collect::<std::io::Result<Vec<_>>>()
+        .map_err(|e| unwritable(target, &e))?;
+    let interrupted = names.len() == 1 && target.join(INTERRUPTED).is_dir();
+    if names.is_empty() || interrupted || target.join(MARKER).is_file() {
         return Ok(());
     }
     Err(input(format!(
@@ -58,6 +65,7 @@ impl Staging {
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."));
         fs::create_dir_all(parent).map_err(|e| unwritable(target, &e))?;
+        remove_stale(parent, &name);
         let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
         if tmp.exists() {
             fs::remove_dir_all(&tmp)?;
@@ -66,8 +74,15 @@ impl Staging {
         Ok(Self {
             target: target.to_path_buf(),
             tmp,
+            carried: Vec::new(),
             committed: false,
         })
+    }
+
+    /// Keeps the target's subdirectory `name`, written there directly, in
+    /// the finished output.
+    pub fn carry(&mut self, name: &str) {
+        self.carried.push(name.to_string());
     }
 
     /// The directory being written.
@@ -93,6 +108,13 @@ impl Staging {
     /// Moves the finished directory into place, replacing an earlier output.
     pub fn commit(mut self) -> Result<PathBuf> {
         check_target(&self.target)?;
+        for name in &self.carried {
+            let kept = self.target.join(name);
+            if kept.is_dir() {
+                fs::rename(&kept, self.tmp.join(name))
+                    .with_context(|| format!("keeping {}", kept.display()))?;
+            }
+        }
         if self.target.exists() {
             fs::remove_dir_all(&self.target)
                 .with_context(|| format!("replacing {}", self.target.display()))?;
@@ -108,6 +130,28 @@ impl Drop for Staging {
     fn drop(&mut self) {
         if !self.committed {
             let _ = fs::remove_dir_all(&self.tmp);
+        }
+    }
+}
+
+/// Removes the staging directories `.NAME.tmp-PID` of `name` left beside
+/// it by runs that were killed: those whose process is gone (where the
+/// system lists processes in /proc).
+fn remove_stale(parent: &Path, name: &str) {
+    let prefix = format!(".{name}.tmp-");
+    let (Ok(entries), true) = (fs::read_dir(parent), Path::new("/proc/self").exists()) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let pid = file
+            .strip_prefix(&prefix)
+            .and_then(|p| p.parse::<u32>().ok());
+        if let Some(pid) = pid
+            && pid != std::process::id()
+            && !Path::new("/proc").join(pid.to_string()).exists()
+        {
+            let _ = fs::remove_dir_all(entry.path());
         }
     }
 }

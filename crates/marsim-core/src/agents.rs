@@ -6,6 +6,7 @@
 //! so on." All agents start with the same parameters (section 4.2).
 
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 
 use crate::arena::Arena;
 use crate::config::{Config, ConfigError};
@@ -16,7 +17,7 @@ use crate::spatial::Grid;
 use crate::tiling::Tiling;
 
 /// The state of every agent, structure-of-arrays.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Agents {
     /// Centre positions.
     pub pos: Vec<Vec2>,

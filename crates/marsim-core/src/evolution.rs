@@ -5,11 +5,13 @@
 //! highest fitness value" are copied to it. The parameters are the learnt
 //! gains G_fp and G_col; G_s, G_wall and G_sp are the same for all agents.
 
+use serde::{Deserialize, Serialize};
+
 use crate::config::{FitnessWeights, Selection};
 
 /// Each agent's last `window` energies and payoffs, oldest first, in one
 /// contiguous block per quantity (a push shifts the window by one).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct History {
     window: usize,
     energy: Vec<f64>,
@@ -42,6 +44,30 @@ impl History {
         };
         self.energy[i * w + at] = energy;
         self.payoff[i * w + at] = payoff;
+    }
+
+    /// The window length, steps.
+    pub fn window(&self) -> usize {
+        self.window
+    }
+
+    /// Agents held.
+    pub fn len(&self) -> usize {
+        self.len.len()
+    }
+
+    /// Whether it holds no agents.
+    pub fn is_empty(&self) -> bool {
+        self.len.is_empty()
+    }
+
+    /// Whether the blocks fit `len()` agents over `window()` steps, each
+    /// with at most `window()` records (a check on restored histories).
+    pub fn is_consistent(&self) -> bool {
+        let n = self.len.len() * self.window;
+        self.energy.len() == n
+            && self.payoff.len() == n
+            && self.len.iter().all(|&l| l as usize <= self.window)
     }
 
     /// Forgets agent `i`'s past (a new life).

@@ -3,6 +3,7 @@
 //! emptied point vanishes and a new one appears at a random free place.
 
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 
 use crate::arena::Arena;
 use crate::config::FoodConfig;
@@ -13,7 +14,7 @@ use crate::spatial::Grid;
 pub type FoodId = u64;
 
 /// One food point.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FoodPoint {
     /// Its identity.
     pub id: FoodId,
@@ -55,6 +56,14 @@ impl Food {
         };
         food.reindex();
         food
+    }
+
+    /// Food points as a checkpoint held them: `points` in their order, and
+    /// the id the next respawned point gets.
+    pub fn restore(&mut self, points: Vec<FoodPoint>, next_id: FoodId) {
+        self.points = points;
+        self.next_id = next_id;
+        self.reindex();
     }
 
     fn reindex(&mut self) {

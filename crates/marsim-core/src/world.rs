@@ -10,6 +10,7 @@ use rayon::prelude::*;
 
 use crate::agents::Agents;
 use crate::arena::Arena;
+use crate::checkpoint::{CheckpointError, RngState, State, check_agents, pack_bits, set_bits};
 use crate::collision::RuleBase;
 use crate::config::{Config, ConfigError, Restart, SpReward};
 use crate::energy::{
@@ -36,6 +37,16 @@ fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
         .max(cfg.collision.perception_range)
         .max(2.0 * r + cfg.agents.speed);
     Grid::new(arena.width(), arena.height(), cell)
+}
+
+/// The field of `cfg`: its tiling and walls.
+fn layout(cfg: &Config) -> (Tiling, Arena) {
+    let tiling = Tiling::new(cfg);
+    let arena = Arena::new(
+        &tiling.field(&cfg.field),
+        cfg.sonar.range + cfg.agents.radius,
+    );
+    (tiling, arena)
 }
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
@@ -72,14 +83,65 @@ impl World {
     pub fn with_run_index(cfg: Config, run_index: u64) -> Result<Self, ConfigError> {
         cfg.validate()?;
         let mut rng = run_rng(cfg.run.seed, run_index);
-        let r = cfg.agents.radius;
-        let tiling = Tiling::new(&cfg);
-        let arena = Arena::new(&tiling.field(&cfg.field), cfg.sonar.range + r);
+        let (tiling, arena) = layout(&cfg);
+        let agents = Agents::place(&cfg, &arena, &tiling, &mut rng)?;
+        Ok(Self::assemble(cfg, tiling, arena, agents, rng))
+    }
+
+    /// The world of a checkpoint: `cfg` in force and `state` reached (see
+    /// [`crate::checkpoint`]). Stepping it goes on exactly as the world that
+    /// was saved would have.
+    pub fn resume(cfg: Config, state: State) -> Result<Self, CheckpointError> {
+        cfg.validate()?;
+        check_agents(&cfg, &state.agents)?;
+        let malformed = CheckpointError::Malformed;
+        let (tiling, arena) = layout(&cfg);
+        let mut world = Self::assemble(cfg, tiling, arena, state.agents, state.rng.rng());
+        let points = world.map.len();
+        let searched = set_bits(&state.searched, points).ok_or_else(|| {
+            malformed(format!(
+                "the map's flags do not fit its {points} search points"
+            ))
+        })?;
+        for k in searched {
+            world.map.mark(k);
+        }
+        if state.food.len() != world.food.points().len() {
+            return Err(malformed(format!(
+                "{} food points where the layout has {}",
+                state.food.len(),
+                world.food.points().len()
+            )));
+        }
+        world.food.restore(state.food, state.next_food_id);
+        world.step = state.step;
+        Ok(world)
+    }
+
+    /// The world's state at the end of the last step, for a checkpoint.
+    pub fn state(&self) -> State {
+        State {
+            step: self.step,
+            agents: self.agents.clone(),
+            searched: pack_bits(self.map.searched()),
+            food: self.food.points().to_vec(),
+            next_food_id: self.food.next_id(),
+            rng: RngState::of(&self.rng),
+        }
+    }
+
+    /// The checkpoint file of this world now, carrying the application's
+    /// running totals `app` (JSON, or "").
+    pub fn checkpoint(&self, app: &str) -> Result<Vec<u8>, CheckpointError> {
+        crate::checkpoint::encode(&self.cfg, &self.state(), app)
+    }
+
+    /// The parts every world has, around its agents and RNG.
+    fn assemble(cfg: Config, tiling: Tiling, arena: Arena, agents: Agents, rng: ModelRng) -> Self {
         let map = SearchMap::new(&arena, &tiling.map(&cfg.map));
         let food = Food::new(&tiling.food(&cfg.food), arena.width(), arena.height());
-        let agents = Agents::place(&cfg, &arena, &tiling, &mut rng)?;
         let n = agents.len();
-        Ok(Self {
+        Self {
             rules: RuleBase::new(&cfg.collision),
             sonars: Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range),
             agent_grid: agent_grid(&cfg, &arena),
@@ -97,7 +159,7 @@ impl World {
             new_points: vec![0; n],
             deaths: Vec::new(),
             moves: MoveScratch::default(),
-        })
+        }
     }
 
     /// Changes the live parameter `key` to `value` (TOML) between steps, as

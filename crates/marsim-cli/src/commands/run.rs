@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use crate::args::RunArgs;
 use crate::batch::threads;
+use crate::checkpoints::{self, Checkpoints};
 use crate::error::input;
 use crate::load::resolve;
 use crate::output::{Staging, check_target, print_stdout};
@@ -24,10 +25,18 @@ const AGENT_COLUMNS: &str = "step,agent,x,y,heading,energy,g_fp,g_col,fitness,pa
 const EVENT_COLUMNS: &str = "step,event,agent,parent,parent_fitness,g_fp,g_col\n";
 
 pub fn run(a: &RunArgs) -> Result<()> {
-    let cfg = configure(a)?;
+    let resumed = match &a.resume {
+        Some(file) => Some(checkpoints::resume(file, a.steps, &a.source.set)?),
+        None => None,
+    };
+    let cfg = match &resumed {
+        Some(r) => r.cfg.clone(),
+        None => configure(a)?,
+    };
+    let from = resumed.as_ref().map_or(0, |r| r.step);
     threads(a.threads)?;
     if a.out.is_some() && a.agents_every > 0 {
-        let rows = cfg.agents.count as f64 * (cfg.run.steps / a.agents_every) as f64;
+        let rows = cfg.agents.count as f64 * ((cfg.run.steps - from) / a.agents_every) as f64;
         if rows > MAX_AGENT_ROWS {
             return Err(input(format!(
                 "invalid value for `--agents-every`: {} (allowed: 0, or large enough that agents × steps / N ≤ {MAX_AGENT_ROWS:e} rows; here {rows:e})",
@@ -39,15 +48,45 @@ pub fn run(a: &RunArgs) -> Result<()> {
         check_target(dir)?;
     }
     let changes = match &a.events {
-        Some(path) => load_changes(path, &cfg)?,
+        Some(path) => load_changes(path, &cfg, from)?,
         None => Changes::default(),
     };
-    let staging = a.out.as_deref().map(Staging::new).transpose()?;
+    // A resume into the output it came from keeps that output's
+    // checkpoints up to its own step.
+    let in_place = match (&a.resume, &a.out) {
+        (Some(f), Some(o)) => checkpoints::is_inside(f, o),
+        _ => false,
+    };
+    let mut staging = a.out.as_deref().map(Staging::new).transpose()?;
+    if let Some(s) = &mut staging
+        && (in_place || a.checkpoint_every.is_some())
+    {
+        s.carry(checkpoints::SUBDIR);
+    }
     // On a worker of the pool, so that each step's parallel phases start
     // there rather than waking the pool from outside.
     let summary = rayon::scope(|_| {
-        let mut world = World::new(cfg.clone())?;
-        simulate(&mut world, &cfg, &changes, staging.as_ref(), a.agents_every)
+        let (mut world, outcome) = match resumed {
+            Some(r) => (r.world, r.outcome),
+            None => (World::new(cfg.clone())?, Outcome::default()),
+        };
+        let ckpts = match (&a.out, a.checkpoint_every) {
+            (Some(dir), Some(n)) => {
+                Some(Checkpoints::open(dir, n, if in_place { from } else { 0 })?)
+            }
+            _ => None,
+        };
+        let run = Course {
+            changes: &changes,
+            out: staging.as_ref(),
+            agents_every: a.agents_every,
+            checkpoints: ckpts.as_ref(),
+            resumed_from: a.resume.as_ref().map(|f| ResumedFrom {
+                file: f.display().to_string(),
+                step: from,
+            }),
+        };
+        simulate(&mut world, &cfg, outcome, run)
     })?;
     let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
     match staging {
@@ -64,16 +103,19 @@ pub fn run(a: &RunArgs) -> Result<()> {
 }
 
 /// Reads an events file and checks every change in turn against `cfg`, so
-/// a bad file is refused before anything runs.
-fn load_changes(path: &Path, cfg: &Config) -> Result<Changes> {
+/// a bad file is refused before anything runs. A run resumed at step
+/// `from` takes the changes before it as made (they are in its checkpoint's
+/// configuration) and replays the rest.
+fn load_changes(path: &Path, cfg: &Config, from: u64) -> Result<Changes> {
     let text = std::fs::read_to_string(path).map_err(|e| {
         input(format!(
             "invalid value for `--events`: {} ({e})",
             path.display()
         ))
     })?;
-    let changes =
+    let mut changes =
         Changes::from_toml(&text).with_context(|| format!("in events {}", path.display()))?;
+    changes.change.retain(|c| c.step >= from);
     let mut c = cfg.clone();
     for (i, ch) in changes.change.iter().enumerate() {
         if ch.step >= cfg.run.steps {
@@ -132,19 +174,38 @@ struct Summary {
     digest: String,
     /// Live changes replayed from `--events`.
     live_changes: usize,
+    /// The checkpoint a resumed run went on from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    resumed_from: Option<ResumedFrom>,
     wall_time_s: f64,
     agent_steps_per_s: f64,
     config: Config,
 }
 
-fn simulate(
-    world: &mut World,
-    cfg: &Config,
-    changes: &Changes,
-    out: Option<&Staging>,
+#[derive(Serialize)]
+struct ResumedFrom {
+    file: String,
+    step: u64,
+}
+
+/// How a run goes beyond its configuration: changes, outputs, checkpoints.
+struct Course<'a> {
+    changes: &'a Changes,
+    out: Option<&'a Staging>,
     agents_every: u64,
-) -> Result<Summary> {
+    checkpoints: Option<&'a Checkpoints>,
+    resumed_from: Option<ResumedFrom>,
+}
+
+fn simulate(world: &mut World, cfg: &Config, mut outcome: Outcome, run: Course) -> Result<Summary> {
+    let Course {
+        changes,
+        out,
+        agents_every,
+        ..
+    } = run;
     let steps = cfg.run.steps;
+    let from = world.step_count();
     let mut series = out.map(|s| s.create("timeseries.csv")).transpose()?;
     let mut agents = out
         .filter(|_| agents_every > 0)
@@ -160,16 +221,15 @@ fn simulate(
     if let Some(w) = &mut events {
         w.write_all(EVENT_COLUMNS.as_bytes())?;
     }
-    let bar = ProgressBar::new(steps).with_style(
+    let bar = ProgressBar::new(steps - from).with_style(
         ProgressStyle::with_template(
             "{spinner} step {pos}/{len} [{bar:30}] {elapsed_precise} elapsed, ETA {eta}",
         )
         .map(|s| s.progress_chars("=> "))
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut outcome = Outcome::default();
     let start = Instant::now();
-    for _ in 0..steps {
+    for _ in from..steps {
         for ch in changes.due(world.step_count()) {
             world.set_live(&ch.key, &ch.new)?;
         }
@@ -182,6 +242,9 @@ fn simulate(
             && last.step % agents_every == 0
         {
             write_agents(w, world)?;
+        }
+        if let Some(c) = run.checkpoints {
+            c.after_step(world, &outcome)?;
         }
         if let Some(w) = &mut events {
             for d in world.deaths() {
@@ -211,8 +274,9 @@ fn simulate(
         outcome,
         digest: world.digest(),
         live_changes: changes.change.len(),
+        resumed_from: run.resumed_from,
         wall_time_s: wall,
-        agent_steps_per_s: (steps as f64 * cfg.agents.count as f64) / wall.max(1e-9),
+        agent_steps_per_s: ((steps - from) as f64 * cfg.agents.count as f64) / wall.max(1e-9),
         config: cfg.clone(),
     })
 }
