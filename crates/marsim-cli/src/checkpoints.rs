@@ -73,8 +73,7 @@ impl Checkpoints {
         if step % self.every != 0 {
             return Ok(());
         }
-        let app = serde_json::to_string(outcome).context("encoding the run's totals")?;
-        let bytes = world.checkpoint(&app)?;
+        let bytes = world.checkpoint(outcome)?;
         AtomicFile::write(&self.dir.join(file_name(step)), &bytes)
     }
 }
@@ -104,11 +103,7 @@ pub fn resume(path: &Path, steps: Option<u64>, sets: &[String]) -> Result<Resume
     let bytes = fs::read(path).map_err(|e| bad(e.to_string()))?;
     let (mut cfg, body) = decode(&bytes).map_err(|e| bad(e.to_string()))?;
     let step = body.step;
-    let outcome: Outcome = if body.app.is_empty() {
-        Outcome::default()
-    } else {
-        serde_json::from_str(&body.app).map_err(|e| bad(format!("its run totals: {e}")))?
-    };
+    let outcome = body.outcome;
     if let Some(n) = steps {
         if n <= step {
             return Err(input(format!(

@@ -12,6 +12,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use marsim_core::World;
 use marsim_core::checkpoint::decode;
 use marsim_core::config::find_preset;
+use marsim_core::outcome::Outcome;
 
 fn world(n: usize, tiles: [usize; 2]) -> World {
     let mut cfg = find_preset("2").expect("preset 2 exists").config();
@@ -27,10 +28,10 @@ fn world(n: usize, tiles: [usize; 2]) -> World {
 fn checkpoints(c: &mut Criterion) {
     for (n, tiles) in [(20, [1, 1]), (10_000, [20, 25])] {
         let w = world(n, tiles);
-        let file = w.checkpoint("").expect("encodes");
+        let file = w.checkpoint(&Outcome::default()).expect("encodes");
         println!("checkpoint of {n} agents: {} bytes", file.len());
         c.bench_function(&format!("checkpoint/write_{n}_agents"), |b| {
-            b.iter(|| black_box(w.checkpoint("").expect("encodes")))
+            b.iter(|| black_box(w.checkpoint(&Outcome::default()).expect("encodes")))
         });
         c.bench_function(&format!("checkpoint/resume_{n}_agents"), |b| {
             b.iter(|| {

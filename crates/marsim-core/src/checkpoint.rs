@@ -14,8 +14,8 @@
 //!
 //! The body carries the marsim version that wrote it, the configuration in
 //! force (as TOML, live changes included) with its SHA-256, the step, the
-//! state, and the writing application's own running totals (JSON, opaque to
-//! the model). What is derived from the state (the grids, the map's per-area
+//! state, and the run's [`Outcome`] so far, so that a resumed run reports
+//! the whole run. What is derived from the state (the grids, the map's per-area
 //! lists and counts) is rebuilt on resume, not stored.
 
 use rand::SeedableRng;
@@ -25,6 +25,7 @@ use sha2::{Digest, Sha256};
 use crate::agents::Agents;
 use crate::config::{Config, ConfigError};
 use crate::food::{FoodId, FoodPoint};
+use crate::outcome::Outcome;
 use crate::rng::ModelRng;
 
 /// The file's first bytes.
@@ -81,8 +82,8 @@ pub struct Body {
     pub step: u64,
     /// The model's state.
     pub state: State,
-    /// The writing application's own running totals, as JSON ("" if none).
-    pub app: String,
+    /// The run's totals, milestones and last statistics up to `step`.
+    pub outcome: Outcome,
 }
 
 /// What a world is at the end of a step, beyond its configuration.
@@ -213,9 +214,8 @@ fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
-/// The checkpoint file of `state` under `cfg`, with the application's
-/// totals `app` (JSON, or "").
-pub fn encode(cfg: &Config, state: &State, app: &str) -> Result<Vec<u8>, CheckpointError> {
+/// The checkpoint file of `state` under `cfg`, with the run's `outcome`.
+pub fn encode(cfg: &Config, state: &State, outcome: &Outcome) -> Result<Vec<u8>, CheckpointError> {
     let config = cfg.to_toml()?;
     let body = Body {
         marsim_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -223,7 +223,7 @@ pub fn encode(cfg: &Config, state: &State, app: &str) -> Result<Vec<u8>, Checkpo
         config,
         step: state.step,
         state: state.clone(),
-        app: app.to_string(),
+        outcome: outcome.clone(),
     };
     let bytes =
         postcard::to_stdvec(&body).map_err(|e| CheckpointError::Malformed(e.to_string()))?;

@@ -37,6 +37,7 @@ pub mod live;
 pub mod map;
 pub mod motion;
 pub mod move_groups;
+pub mod outcome;
 pub mod perception;
 pub mod record;
 pub mod rng;

@@ -23,6 +23,7 @@ use crate::geometry::Vec2;
 use crate::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
 use crate::map::SearchMap;
 use crate::motion::{Blocked, MoveScratch, Stride, apply_moves, move_order};
+use crate::outcome::Outcome;
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
 use crate::record::{StateHasher, StepStats};
 use crate::rng::{ModelRng, run_rng};
@@ -130,10 +131,10 @@ impl World {
         }
     }
 
-    /// The checkpoint file of this world now, carrying the application's
-    /// running totals `app` (JSON, or "").
-    pub fn checkpoint(&self, app: &str) -> Result<Vec<u8>, CheckpointError> {
-        crate::checkpoint::encode(&self.cfg, &self.state(), app)
+    /// The checkpoint file of this world now, carrying the run's `outcome`
+    /// so far.
+    pub fn checkpoint(&self, outcome: &Outcome) -> Result<Vec<u8>, CheckpointError> {
+        crate::checkpoint::encode(&self.cfg, &self.state(), outcome)
     }
 
     /// The parts every world has, around its agents and RNG.

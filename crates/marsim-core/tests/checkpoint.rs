@@ -3,6 +3,7 @@
 
 use marsim_core::checkpoint::{CheckpointError, FORMAT, decode};
 use marsim_core::config::{Restart, preset};
+use marsim_core::outcome::Outcome;
 use marsim_core::{Config, StepStats, World};
 use proptest::prelude::*;
 
@@ -30,7 +31,7 @@ fn interrupted(cfg: &Config, at: u64, steps: u64) -> ([(String, Vec<StepStats>);
     for _ in 0..at {
         world.step();
     }
-    let file = world.checkpoint("").expect("encodes");
+    let file = world.checkpoint(&Outcome::default()).expect("encodes");
     let respawned = world.food().next_id();
     let tail: Vec<StepStats> = (at..steps).map(|_| world.step()).collect();
     let (cfg2, body) = decode(&file).expect("decodes");
@@ -62,8 +63,10 @@ fn the_state_at_the_checkpoint_has_the_same_digest() {
     for _ in 0..90 {
         world.step();
     }
-    let (cfg, body) = decode(&world.checkpoint("{\"x\":1}").expect("encodes")).expect("decodes");
-    assert_eq!(body.app, "{\"x\":1}");
+    let mut outcome = Outcome::default();
+    outcome.totals.deaths = 7;
+    let (cfg, body) = decode(&world.checkpoint(&outcome).expect("encodes")).expect("decodes");
+    assert_eq!(body.outcome, outcome);
     assert_eq!(body.marsim_version, env!("CARGO_PKG_VERSION"));
     let resumed = World::resume(cfg, body.state).expect("resumes");
     assert_eq!(resumed.digest(), world.digest());
@@ -79,7 +82,8 @@ fn the_configuration_in_force_is_saved_with_its_live_changes() {
         world.step();
     }
     world.set_live("steering.g_sp", "2.5").expect("live");
-    let (cfg2, _) = decode(&world.checkpoint("").expect("encodes")).expect("decodes");
+    let (cfg2, _) =
+        decode(&world.checkpoint(&Outcome::default()).expect("encodes")).expect("decodes");
     assert_eq!(cfg2, *world.config());
     assert_eq!(cfg2.steering.g_sp, 2.5);
 }
@@ -89,7 +93,7 @@ fn saved() -> Vec<u8> {
     for _ in 0..20 {
         world.step();
     }
-    world.checkpoint("").expect("encodes")
+    world.checkpoint(&Outcome::default()).expect("encodes")
 }
 
 #[test]
