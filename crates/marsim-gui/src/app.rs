@@ -32,6 +32,8 @@ pub struct MarsimApp {
     pub selected: Option<usize>,
     pub status: String,
     pub export_dir: String,
+    /// The checkpoint Load state reads (Save state and Fork here set it).
+    pub state_file: String,
     seed_text: String,
     steps_per_frame: u32,
     fastest: bool,
@@ -66,6 +68,7 @@ impl MarsimApp {
             selected: None,
             status: String::new(),
             export_dir: "marsim-export".into(),
+            state_file: String::new(),
             seed_text,
             steps_per_frame: 1,
             fastest: false,
@@ -175,6 +178,8 @@ impl MarsimApp {
                 self.restart(true);
             }
             ui.separator();
+            self.states(ui);
+            ui.separator();
             ui.add_enabled(
                 !self.fastest,
                 egui::Slider::new(&mut self.steps_per_frame, 1..=1000)
@@ -279,11 +284,24 @@ impl MarsimApp {
             ui.label("folder");
             ui.text_edit_singleline(&mut self.export_dir);
         });
+        ui.horizontal(|ui| {
+            ui.label("state file");
+            ui.text_edit_singleline(&mut self.state_file);
+        });
         ui.horizontal_wrapped(|ui| {
             let dir = PathBuf::from(&self.export_dir);
             if ui.button("config + events").clicked() {
                 self.status = match export::config_and_events(&self.session, &dir) {
-                    Ok(p) => format!("wrote {} and {}", p[0].display(), p[1].display()),
+                    Ok(p) => match &self.session.origin {
+                        None => format!("wrote {} and {}", p[0].display(), p[1].display()),
+                        Some((f, _)) => format!(
+                            "wrote {}; this run went on from a checkpoint: marsim run --resume {} --events {} --steps {}",
+                            p[1].display(),
+                            f.display(),
+                            p[1].display(),
+                            self.session.step_count()
+                        ),
+                    },
                     Err(e) => e.to_string(),
                 };
             }
@@ -311,7 +329,7 @@ impl MarsimApp {
         }
     }
 
-    fn after_restart(&mut self) {
+    pub(crate) fn after_restart(&mut self) {
         self.view.reset();
         self.selected = None;
         self.seed_text = self.session.world().config().run.seed.to_string();

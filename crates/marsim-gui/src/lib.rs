@@ -17,6 +17,7 @@ mod inspect;
 mod launch;
 mod params;
 mod session;
+mod states;
 mod traces;
 
 pub use app::{Autopilot, MarsimApp, parse_seed};

@@ -3,10 +3,13 @@
 //! stamped for replay. No drawing here, and no random numbers: the window
 //! only reads the model, so it follows `marsim run` step for step.
 
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use marsim_core::checkpoint::{CheckpointError, decode};
 use marsim_core::config::preset;
 use marsim_core::live::{Change, Changes, is_live};
+use marsim_core::outcome::Outcome;
 use marsim_core::rng::derive_seed;
 use marsim_core::{Config, ConfigError, StepStats, World};
 
@@ -53,6 +56,13 @@ pub struct Session {
     pub sensed_from: Vec<(marsim_core::geometry::Vec2, f64)>,
     pub state: RunState,
     pub speed: Speed,
+    /// The run's totals and milestones, as `marsim run` reports them.
+    pub outcome: Outcome,
+    /// The checkpoint this run was loaded from, and its step.
+    pub origin: Option<(PathBuf, u64)>,
+    /// Edits that did not take effect when made (restart-only keys, or
+    /// any key once the run had ended), in order.
+    waiting: Vec<(String, String)>,
     restarts: u64,
 }
 
@@ -71,6 +81,9 @@ impl Session {
             sensed_from: Vec::new(),
             state: RunState::Paused,
             speed: Speed::PerFrame(1),
+            outcome: Outcome::default(),
+            origin: None,
+            waiting: Vec::new(),
             restarts: 0,
         })
     }
@@ -117,6 +130,7 @@ impl Session {
         self.sensed_from
             .extend(a.pos.iter().copied().zip(a.heading.iter().copied()));
         let s = self.world.step();
+        self.outcome.update(&s);
         self.traces.record(&self.world);
         self.history.push(s);
         if self.step_count() >= self.world.config().run.steps {
@@ -161,15 +175,69 @@ impl Session {
     /// Replaces the run with a fresh one of `cfg`, paused.
     pub fn load(&mut self, cfg: Config, preset: &str) -> Result<(), ConfigError> {
         let world = World::new(cfg.clone())?;
-        self.traces = Traces::new(world.agents().len());
-        self.world = world;
-        self.pending = cfg;
+        self.replace(world, Outcome::default(), None);
         self.preset = preset.to_string();
+        Ok(())
+    }
+
+    /// Replaces the run with the one checkpoint file `bytes` holds (read
+    /// from `origin`), paused at its step, as `marsim run --resume` does.
+    pub fn resume(&mut self, bytes: &[u8], origin: PathBuf) -> Result<(), CheckpointError> {
+        let (cfg, body) = decode(bytes)?;
+        let world = World::resume(cfg, body.state)?;
+        let step = world.step_count();
+        self.replace(world, body.outcome, Some((origin, step)));
+        self.preset.clear();
+        Ok(())
+    }
+
+    fn replace(&mut self, world: World, outcome: Outcome, origin: Option<(PathBuf, u64)>) {
+        self.traces = Traces::new(world.agents().len());
+        self.pending = world.config().clone();
+        self.world = world;
         self.history.clear();
         self.sensed_from.clear();
         self.changes = Changes::default();
+        self.outcome = outcome;
+        self.origin = origin;
+        self.waiting.clear();
         self.state = RunState::Paused;
-        Ok(())
+    }
+
+    /// The checkpoint file of the run now (`marsim run --resume` takes it).
+    pub fn checkpoint(&self) -> Result<Vec<u8>, CheckpointError> {
+        self.world.checkpoint(&self.outcome)
+    }
+
+    /// Fork here: returns the checkpoint of the state now (the branch
+    /// point, to keep), then makes the edits that waited because the run
+    /// had ended, stamped at this step, and pauses. Refused, with nothing
+    /// changed, while a restart-only edit waits: a fork keeps the state.
+    pub fn fork(&mut self) -> Result<Vec<u8>, String> {
+        let restart_only: Vec<&str> = self
+            .waiting
+            .iter()
+            .map(|(k, _)| k.as_str())
+            .filter(|k| !is_live(k))
+            .collect();
+        if !restart_only.is_empty() {
+            return Err(format!(
+                "Fork here keeps the state, and {} take effect only on Restart: Restart, or set them back",
+                restart_only.join(", ")
+            ));
+        }
+        let bytes = self.checkpoint().map_err(|e| e.to_string())?;
+        for (key, value) in std::mem::take(&mut self.waiting) {
+            let old = self
+                .world
+                .set_live(&key, &value)
+                .map_err(|e| e.to_string())?;
+            self.stamp(&key, old, &value);
+        }
+        if self.step_count() < self.world.config().run.steps {
+            self.state = RunState::Paused;
+        }
+        Ok(bytes)
     }
 
     /// Loads preset `name` with the seed `seed`.
@@ -189,10 +257,17 @@ impl Session {
         // An ended run takes no more steps: its edits are for the next one.
         if !is_live(key) || self.state == RunState::Ended {
             self.pending = next;
+            self.waiting.push((key.to_string(), value.to_string()));
             return Ok(false);
         }
         let old = self.world.set_live(key, value)?;
         self.pending = next;
+        self.stamp(key, old, value);
+        Ok(true)
+    }
+
+    /// Records a live change made now.
+    fn stamp(&mut self, key: &str, old: String, value: &str) {
         let step = self.step_count();
         match self.changes.change.last_mut() {
             // A slider dragged within one step: one change, first old, last new.
@@ -204,7 +279,6 @@ impl Session {
                 new: value.to_string(),
             }),
         }
-        Ok(true)
     }
 
     /// The configuration the run started from: its live keys as they were

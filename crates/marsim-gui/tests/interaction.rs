@@ -3,40 +3,15 @@
 
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
+mod common;
+
+use common::{click, harness, headless};
 use eframe::egui;
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use marsim_core::World;
 use marsim_core::config::preset;
 use marsim_core::live::Changes;
-use marsim_gui::{Autopilot, MarsimApp, RunState, agent_screen_pos};
-
-fn harness() -> Harness<'static, MarsimApp> {
-    let app = MarsimApp::new(preset("2").unwrap(), "2", Autopilot::default()).unwrap();
-    let mut h = Harness::builder()
-        .with_size(egui::Vec2::new(1400.0, 900.0))
-        .build_state(|ctx, app: &mut MarsimApp| app.ui(ctx), app);
-    h.run_steps(2);
-    h
-}
-
-fn click(h: &mut Harness<'static, MarsimApp>, label: &str) {
-    h.get_by_label(label).click();
-    h.run_steps(1);
-}
-
-/// The digest of a headless world of `cfg` after `steps` steps with
-/// `changes` replayed, as `marsim run --events` does.
-fn headless(cfg: marsim_core::Config, steps: u64, changes: &Changes) -> String {
-    let mut w = World::new(cfg).unwrap();
-    for _ in 0..steps {
-        for c in changes.due(w.step_count()) {
-            w.set_live(&c.key, &c.new).unwrap();
-        }
-        w.step();
-    }
-    w.digest()
-}
+use marsim_gui::{RunState, agent_screen_pos};
 
 #[test]
 fn start_pause_step_and_restart_drive_the_simulation() {

@@ -1,0 +1,38 @@
+//! Helpers shared by the window's headless tests.
+
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use marsim_core::World;
+use marsim_core::config::preset;
+use marsim_core::live::Changes;
+use marsim_gui::{Autopilot, MarsimApp};
+
+/// The window on preset 2, after its first frames.
+pub fn harness() -> Harness<'static, MarsimApp> {
+    let app = MarsimApp::new(preset("2").unwrap(), "2", Autopilot::default()).unwrap();
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .build_state(|ctx, app: &mut MarsimApp| app.ui(ctx), app);
+    h.run_steps(2);
+    h
+}
+
+/// Clicks the widget labelled `label`, then draws a frame.
+pub fn click(h: &mut Harness<'static, MarsimApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.run_steps(1);
+}
+
+/// The digest of a headless world of `cfg` after `steps` steps with
+/// `changes` replayed, as `marsim run --events` does.
+pub fn headless(cfg: marsim_core::Config, steps: u64, changes: &Changes) -> String {
+    let mut w = World::new(cfg).unwrap();
+    for _ in 0..steps {
+        for c in changes.due(w.step_count()) {
+            w.set_live(&c.key, &c.new).unwrap();
+        }
+        w.step();
+    }
+    w.digest()
+}
