@@ -29,6 +29,9 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Open the interactive window (the paper's simulator, live).
     Gui(GuiArgs),
+    /// Open the window on a recorded run (`marsim run --out DIR`), with a
+    /// timeline to seek any of its steps.
+    Replay(ReplayArgs),
 }
 
 /// Where the configuration comes from, and what overrides it.
@@ -197,6 +200,22 @@ pub struct ReproduceArgs {
     /// Worker threads (default: all cores; results are identical for any number).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// The output directory of a `marsim run --out DIR`.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Open at this step of the run.
+    #[arg(long, value_name = "N")]
+    pub at: Option<u64>,
+    /// Run --frames frames (paused at --at), save the window as this PNG and exit.
+    #[arg(long, value_name = "FILE.png")]
+    pub screenshot: Option<PathBuf>,
+    /// Frames to run before the screenshot (with --screenshot).
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    pub frames: u32,
 }
 
 #[derive(Debug, Args)]

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use marsim_core::checkpoint::decode;
+use marsim_core::live::Change;
 use marsim_core::{Config, World};
 
 use crate::error::input;
@@ -89,6 +90,9 @@ pub struct Resumed {
     pub outcome: Outcome,
     /// The checkpoint's step.
     pub step: u64,
+    /// The `--set` changes, stamped at the checkpoint's step as `--events`
+    /// would have them.
+    pub forks: Vec<Change>,
 }
 
 /// Reads checkpoint `path` for `--resume`, sets run.steps to `steps` if
@@ -121,6 +125,7 @@ pub fn resume(path: &Path, steps: Option<u64>, sets: &[String]) -> Result<Resume
         )));
     }
     let mut world = World::resume(cfg, body.state).map_err(|e| bad(e.to_string()))?;
+    let mut forks = Vec::new();
     for kv in sets {
         let (key, value) = split_set(kv)?;
         if !marsim_core::live::is_live(key) {
@@ -128,9 +133,15 @@ pub fn resume(path: &Path, steps: Option<u64>, sets: &[String]) -> Result<Resume
                 "invalid value for `--set`: {kv} (allowed with --resume: a live key, one that can change while running, as in the window; `{key}` takes effect only on restart, so start a new run instead)"
             )));
         }
-        world
+        let old = world
             .set_live(key, value)
             .with_context(|| format!("in --set {kv}"))?;
+        forks.push(Change {
+            step,
+            key: key.to_string(),
+            old,
+            new: value.to_string(),
+        });
     }
     let cfg = world.config().clone();
     Ok(Resumed {
@@ -138,6 +149,7 @@ pub fn resume(path: &Path, steps: Option<u64>, sets: &[String]) -> Result<Resume
         cfg,
         outcome,
         step,
+        forks,
     })
 }
 

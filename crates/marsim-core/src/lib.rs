@@ -46,6 +46,7 @@ pub mod sonar;
 pub mod spatial;
 pub mod steering;
 pub mod tiling;
+pub mod timeline;
 pub mod world;
 
 pub use config::{Config, ConfigError};

@@ -23,6 +23,8 @@ pub struct Autopilot {
     pub screenshot: Option<PathBuf>,
     /// Frames to run (the simulation runs meanwhile).
     pub frames: u32,
+    /// Keep the session paused meanwhile (a replay's picture of one step).
+    pub hold: bool,
 }
 
 /// The whole window's state.
@@ -34,10 +36,12 @@ pub struct MarsimApp {
     pub export_dir: String,
     /// The checkpoint Load state reads (Save state and Fork here set it).
     pub state_file: String,
+    /// The step typed into the timeline's "go to".
+    pub goto: String,
     seed_text: String,
     steps_per_frame: u32,
     fastest: bool,
-    autopilot: Autopilot,
+    pub(crate) autopilot: Autopilot,
     /// Frames drawn, and when the first was.
     pub frames: u32,
     started: Option<Instant>,
@@ -57,18 +61,23 @@ impl MarsimApp {
         preset: &str,
         autopilot: Autopilot,
     ) -> Result<Self, marsim_core::ConfigError> {
-        let seed_text = cfg.run.seed.to_string();
-        let mut session = Session::new(cfg, preset)?;
-        if autopilot.screenshot.is_some() {
+        Ok(Self::with_session(Session::new(cfg, preset)?, autopilot))
+    }
+
+    /// A window over `session` (e.g. a replay, [`Session::replaying`]).
+    pub fn with_session(mut session: Session, autopilot: Autopilot) -> Self {
+        let seed_text = session.world().config().run.seed.to_string();
+        if autopilot.screenshot.is_some() && !autopilot.hold {
             session.start();
         }
-        Ok(Self {
+        Self {
             session,
             view: FieldView::default(),
             selected: None,
             status: String::new(),
             export_dir: "marsim-export".into(),
             state_file: String::new(),
+            goto: String::new(),
             seed_text,
             steps_per_frame: 1,
             fastest: false,
@@ -80,7 +89,7 @@ impl MarsimApp {
             shot_path: None,
             done: false,
             failure: None,
-        })
+        }
     }
 
     /// Mean frames per second since the first frame.
@@ -130,6 +139,7 @@ impl MarsimApp {
             .resizable(true)
             .default_height(230.0)
             .show(ctx, |ui| {
+                crate::replay::controls(ui, &mut self.session, &mut self.goto, &mut self.status);
                 ui.label("Fitness and map creation rate");
                 graphs::timeline(ui, &self.session, self.selected, ui.available_height());
             });

@@ -7,6 +7,7 @@ use eframe::egui;
 use marsim_core::Config;
 
 use crate::app::{Autopilot, MarsimApp};
+use crate::session::Session;
 
 /// What an unattended run measured.
 #[derive(Clone, Debug, Default)]
@@ -43,8 +44,20 @@ pub fn run(cfg: Config, preset: &str, autopilot: Autopilot) -> Result<Report, Gu
     if !has_display() {
         return Err(GuiError::NoDisplay);
     }
-    let wants_shot = autopilot.screenshot.is_some();
-    let app = MarsimApp::new(cfg, preset, autopilot)?;
+    open(MarsimApp::new(cfg, preset, autopilot)?)
+}
+
+/// Opens the window on a prepared session (a replay) and returns when it
+/// closes.
+pub fn run_session(session: Session, autopilot: Autopilot) -> Result<Report, GuiError> {
+    if !has_display() {
+        return Err(GuiError::NoDisplay);
+    }
+    open(MarsimApp::with_session(session, autopilot))
+}
+
+fn open(app: MarsimApp) -> Result<Report, GuiError> {
+    let wants_shot = app.autopilot.screenshot.is_some();
     let report = Arc::new(Mutex::new(Report::default()));
     let shared = Arc::clone(&report);
     let options = eframe::NativeOptions {

@@ -13,6 +13,7 @@ use marsim_core::outcome::Outcome;
 use marsim_core::rng::derive_seed;
 use marsim_core::{Config, ConfigError, StepStats, World};
 
+use crate::replay::Replay;
 use crate::traces::Traces;
 
 /// Whether the simulation advances by itself.
@@ -63,6 +64,9 @@ pub struct Session {
     /// Edits that did not take effect when made (restart-only keys, or
     /// any key once the run had ended), in order.
     waiting: Vec<(String, String)>,
+    /// A recorded run being replayed: stepping follows its course, and any
+    /// step of it can be sought.
+    pub replay: Option<Replay>,
     restarts: u64,
 }
 
@@ -84,6 +88,7 @@ impl Session {
             outcome: Outcome::default(),
             origin: None,
             waiting: Vec::new(),
+            replay: None,
             restarts: 0,
         })
     }
@@ -129,8 +134,17 @@ impl Session {
         self.sensed_from.clear();
         self.sensed_from
             .extend(a.pos.iter().copied().zip(a.heading.iter().copied()));
-        let s = self.world.step();
-        self.outcome.update(&s);
+        let course = self.replay.as_ref().map(|r| r.timeline.changes());
+        let due = course.is_some_and(|c| !c.due(self.world.step_count()).is_empty());
+        let s = marsim_core::timeline::advance(
+            &mut self.world,
+            course.unwrap_or(&Changes::default()),
+            &mut self.outcome,
+        );
+        if due {
+            // The course changed a live key, as a slider would have.
+            self.pending = self.world.config().clone();
+        }
         self.traces.record(&self.world);
         self.history.push(s);
         if self.step_count() >= self.world.config().run.steps {
@@ -201,7 +215,50 @@ impl Session {
         self.outcome = outcome;
         self.origin = origin;
         self.waiting.clear();
+        self.replay = None;
         self.state = RunState::Paused;
+    }
+
+    /// A session replaying `replay` from its first step, paused.
+    pub fn replaying(replay: Replay) -> Result<Self, CheckpointError> {
+        let (world, outcome) = replay.timeline.keyframe(0)?;
+        let mut s = Self::new(world.config().clone(), "")?;
+        s.replace(world, outcome, None);
+        s.changes = replay.timeline.changes().clone();
+        s.replay = Some(replay);
+        Ok(s)
+    }
+
+    /// Goes to step `t` of the replayed course (clamped to it), paused: the
+    /// nearest keyframe before it, stepped forward. Returns whether there
+    /// is a course to seek in.
+    pub fn seek(&mut self, t: u64) -> Result<bool, CheckpointError> {
+        let Some(r) = self.replay.take() else {
+            return Ok(false);
+        };
+        let tl = &r.timeline;
+        let t = t.clamp(tl.start(), tl.end());
+        let (k, _) = tl.keyframe_before(t);
+        let found = tl.keyframe(k);
+        let Ok((world, outcome)) = found else {
+            self.replay = Some(r);
+            return found.map(|_| true);
+        };
+        self.world = world;
+        self.outcome = outcome;
+        self.traces = r.traces[k].clone();
+        self.history = tl.history()[..(self.world.step_count() - tl.start()) as usize].to_vec();
+        self.sensed_from.clear();
+        self.pending = self.world.config().clone();
+        self.replay = Some(r);
+        self.state = RunState::Paused;
+        while self.step_count() < t {
+            self.advance_one();
+        }
+        if self.step_count() >= self.world.config().run.steps {
+            self.state = RunState::Ended;
+        }
+        Ok(true)
     }
 
     /// The checkpoint file of the run now (`marsim run --resume` takes it).
@@ -262,6 +319,11 @@ impl Session {
         }
         let old = self.world.set_live(key, value)?;
         self.pending = next;
+        if self.replay.take().is_some() {
+            // A new course from here: the recorded one's later changes go.
+            let now = self.step_count();
+            self.changes.change.retain(|c| c.step < now);
+        }
         self.stamp(key, old, value);
         Ok(true)
     }

@@ -3,7 +3,8 @@
 
 use anyhow::Result;
 
-use crate::args::GuiArgs;
+use crate::args::{GuiArgs, ReplayArgs};
+use crate::commands::replay::Course;
 use crate::error::input;
 use crate::load::resolve;
 
@@ -19,20 +20,7 @@ pub fn gui(a: &GuiArgs) -> Result<()> {
         cfg.run.seed = s;
     }
     cfg.validate()?;
-    if !(1..=MAX_FRAMES).contains(&a.frames) {
-        return Err(input(format!(
-            "invalid value for `--frames`: {} (allowed: 1 to {MAX_FRAMES})",
-            a.frames
-        )));
-    }
-    if let Some(p) = &a.screenshot
-        && p.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png"))
-    {
-        return Err(input(format!(
-            "invalid value for `--screenshot`: {} (allowed: a path ending in .png)",
-            p.display()
-        )));
-    }
+    check_shot(a.screenshot.as_deref(), a.frames)?;
     if cfg.run.steps > MAX_WINDOW_STEPS {
         return Err(input(format!(
             "invalid value for `run.steps`: {} (allowed: 1 to {MAX_WINDOW_STEPS} in the window, which keeps every step's statistics; use `marsim run` for longer runs)",
@@ -49,11 +37,79 @@ pub fn gui(a: &GuiArgs) -> Result<()> {
     open(cfg, &preset, a)
 }
 
+/// Checks `--screenshot` and `--frames`.
+fn check_shot(screenshot: Option<&std::path::Path>, frames: u32) -> Result<()> {
+    if !(1..=MAX_FRAMES).contains(&frames) {
+        return Err(input(format!(
+            "invalid value for `--frames`: {frames} (allowed: 1 to {MAX_FRAMES})"
+        )));
+    }
+    if let Some(p) = screenshot
+        && p.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png"))
+    {
+        return Err(input(format!(
+            "invalid value for `--screenshot`: {} (allowed: a path ending in .png)",
+            p.display()
+        )));
+    }
+    Ok(())
+}
+
+/// `marsim replay`: the window on `course`, its timeline recorded first
+/// and checked against the run's digest.
+pub fn replay(course: Course, a: &ReplayArgs) -> Result<()> {
+    check_shot(a.screenshot.as_deref(), a.frames)?;
+    let end = course.world.config().run.steps;
+    if let Some(t) = a.at.filter(|&t| t < course.world.step_count() || t > end) {
+        return Err(input(format!(
+            "invalid value for `--at`: {t} (allowed: a step of the run, {} to {end})",
+            course.world.step_count()
+        )));
+    }
+    open_replay(course, a)
+}
+
+#[cfg(feature = "gui")]
+fn open_replay(c: Course, a: &ReplayArgs) -> Result<()> {
+    let source = a.dir.display().to_string();
+    let replay = marsim_gui::Replay::record(c.world, c.outcome, c.changes, &source);
+    if replay.final_digest() != c.digest {
+        eprintln!(
+            "marsim: warning: {source} does not replay to its recorded digest (made by another marsim version, or edited?); showing the course as this marsim runs it"
+        );
+    }
+    let mut session = marsim_gui::Session::replaying(replay).map_err(|e| input(e.to_string()))?;
+    if let Some(t) = a.at {
+        session.seek(t).map_err(|e| input(e.to_string()))?;
+    }
+    let autopilot = marsim_gui::Autopilot {
+        screenshot: a.screenshot.clone(),
+        frames: a.frames,
+        hold: true,
+    };
+    let r = marsim_gui::run_session(session, autopilot).map_err(|e| match e {
+        marsim_gui::GuiError::NoDisplay => input(e.to_string()),
+        e => e.into(),
+    })?;
+    if let Some(p) = &a.screenshot {
+        eprintln!("marsim: wrote {} at step {}", p.display(), r.steps);
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "gui"))]
+fn open_replay(_c: Course, _a: &ReplayArgs) -> Result<()> {
+    Err(input(
+        "invalid command `replay`: this marsim was built without the window (--no-default-features); rebuild with the default features",
+    ))
+}
+
 #[cfg(feature = "gui")]
 fn open(cfg: marsim_core::Config, preset: &str, a: &GuiArgs) -> Result<()> {
     let autopilot = marsim_gui::Autopilot {
         screenshot: a.screenshot.clone(),
         frames: a.frames,
+        hold: false,
     };
     let r = marsim_gui::run(cfg, preset, autopilot).map_err(|e| match e {
         // The user can mend this one: exit 2, one line.

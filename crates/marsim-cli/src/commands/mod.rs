@@ -3,6 +3,7 @@
 mod config;
 mod gui;
 mod presets;
+mod replay;
 mod reproduce;
 mod run;
 pub mod sweep;
@@ -20,5 +21,6 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Sweep(a) => sweep::sweep(&a),
         Command::Reproduce(a) => reproduce::reproduce(&a),
         Command::Gui(a) => gui::gui(&a),
+        Command::Replay(a) => replay::replay(&a),
     }
 }

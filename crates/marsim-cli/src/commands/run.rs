@@ -22,6 +22,8 @@ use crate::summary::Outcome;
 const MAX_AGENT_ROWS: f64 = 2.0e8;
 
 const AGENT_COLUMNS: &str = "step,agent,x,y,heading,energy,g_fp,g_col,fitness,parent\n";
+/// The course's live changes (forks and `--events`), for `marsim replay`.
+pub const LIVE_CHANGES: &str = "live_changes.toml";
 const EVENT_COLUMNS: &str = "step,event,agent,parent,parent_fitness,g_fp,g_col\n";
 
 pub fn run(a: &RunArgs) -> Result<()> {
@@ -51,6 +53,11 @@ pub fn run(a: &RunArgs) -> Result<()> {
         Some(path) => load_changes(path, &cfg, from)?,
         None => Changes::default(),
     };
+    // The live changes of this course, forks first, for `marsim replay`.
+    let mut course = Changes {
+        change: resumed.as_ref().map_or(Vec::new(), |r| r.forks.clone()),
+    };
+    course.change.extend(changes.change.iter().cloned());
     // A resume into the output it came from keeps that output's
     // checkpoints up to its own step.
     let in_place = match (&a.resume, &a.out) {
@@ -91,6 +98,9 @@ pub fn run(a: &RunArgs) -> Result<()> {
     let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
     match staging {
         Some(s) => {
+            if !course.change.is_empty() {
+                s.write(LIVE_CHANGES, course.to_toml()?.as_bytes())?;
+            }
             s.write("summary.json", json.as_bytes())?;
             let dir = s.commit()?;
             if !a.quiet {

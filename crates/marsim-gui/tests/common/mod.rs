@@ -1,5 +1,8 @@
 //! Helpers shared by the window's headless tests.
 
+// Each test file uses some of them.
+#![allow(dead_code)]
+
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;

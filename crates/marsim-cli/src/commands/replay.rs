@@ -1,0 +1,100 @@
+//! `marsim replay DIR`: the window on a recorded run, from the
+//! configuration, seed, live changes and checkpoint its output holds, with
+//! a timeline to seek any of its steps. The course is checked against the
+//! run's digest first.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use marsim_core::live::Changes;
+use marsim_core::outcome::Outcome;
+use marsim_core::{Config, World};
+
+use crate::args::ReplayArgs;
+use crate::checkpoints;
+use crate::commands::run::LIVE_CHANGES;
+use crate::error::input;
+
+/// A recorded run, ready to step along again.
+#[cfg_attr(not(feature = "gui"), allow(dead_code))] // only the window reads it
+pub struct Course {
+    /// The world where the run began (step 0, or its checkpoint).
+    pub world: World,
+    /// The run's outcome there.
+    pub outcome: Outcome,
+    /// Its live changes.
+    pub changes: Changes,
+    /// The digest the run ended with.
+    pub digest: String,
+}
+
+fn bad(dir: &Path, why: impl std::fmt::Display) -> anyhow::Error {
+    input(format!(
+        "invalid value for `DIR`: {} ({why})",
+        dir.display()
+    ))
+}
+
+/// Reads the course of the run recorded in `dir` (`marsim run --out DIR`).
+pub fn course(dir: &Path) -> Result<Course> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).map_err(|e| {
+        bad(
+            dir,
+            format!("allowed: the output of `marsim run --out DIR`; summary.json: {e}"),
+        )
+    })?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(dir, format!("summary.json: {e}")))?;
+    let field = |k: &str| {
+        summary
+            .get(k)
+            .ok_or_else(|| bad(dir, format!("summary.json has no `{k}`")))
+    };
+    let cfg: Config = serde_json::from_value(field("config")?.clone())
+        .map_err(|e| bad(dir, format!("summary.json's config: {e}")))?;
+    cfg.validate()?;
+    let digest = field("digest")?.as_str().unwrap_or_default().to_string();
+    let changes = match std::fs::read_to_string(dir.join(LIVE_CHANGES)) {
+        Ok(t) => Changes::from_toml(&t)
+            .with_context(|| format!("in {}", dir.join(LIVE_CHANGES).display()))?,
+        Err(_)
+            if field("live_changes")?.as_u64() == Some(0)
+                || summary.get("resumed_from").is_some() =>
+        {
+            Changes::default()
+        }
+        Err(e) => {
+            return Err(bad(
+                dir,
+                format!("the run replayed live changes, but {LIVE_CHANGES}: {e}"),
+            ));
+        }
+    };
+    let (world, outcome) = match summary.get("resumed_from") {
+        None => (World::new(cfg)?, Outcome::default()),
+        Some(from) => {
+            let step = from["step"].as_u64().unwrap_or_default();
+            let own = dir
+                .join(checkpoints::SUBDIR)
+                .join(checkpoints::file_name(step));
+            let file = if own.is_file() {
+                own
+            } else {
+                PathBuf::from(from["file"].as_str().unwrap_or_default())
+            };
+            let r = checkpoints::resume(&file, Some(cfg.run.steps), &[])?;
+            (r.world, r.outcome)
+        }
+    };
+    Ok(Course {
+        world,
+        outcome,
+        changes,
+        digest,
+    })
+}
+
+pub fn replay(a: &ReplayArgs) -> Result<()> {
+    let c = course(&a.dir)?;
+    crate::commands::gui::replay(c, a)
+}

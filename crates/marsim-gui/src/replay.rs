@@ -1,0 +1,97 @@
+//! A recorded run in the window: its course as a [`Timeline`], with the
+//! graphs' traces kept at every keyframe, so that a seek to any step shows
+//! the field, the bars and the graphs as they were at that step.
+
+use eframe::egui;
+use marsim_core::World;
+use marsim_core::live::Changes;
+use marsim_core::outcome::Outcome;
+use marsim_core::timeline::{KEYFRAME_EVERY, Timeline};
+
+use crate::session::Session;
+use crate::traces::Traces;
+
+/// A recorded course and the traces at each of its keyframes.
+pub struct Replay {
+    /// The course.
+    pub timeline: Timeline,
+    /// The traces as they were at each keyframe.
+    pub traces: Vec<Traces>,
+    /// Where the run was recorded (shown in the window).
+    pub source: String,
+    /// The digest of the course's last state.
+    final_digest: String,
+}
+
+impl Replay {
+    /// Records the course of `world` (at its step, with the run's
+    /// `outcome` so far) to `run.steps`, replaying `changes`.
+    pub fn record(world: World, outcome: Outcome, changes: Changes, source: &str) -> Self {
+        let end = world.config().run.steps;
+        let mut traces = Traces::new(world.agents().len());
+        let mut kept = vec![traces.clone()];
+        let mut final_digest = world.digest();
+        let timeline =
+            Timeline::record(world, outcome, changes, end, KEYFRAME_EVERY, |w, _, key| {
+                if w.step_count() == end {
+                    final_digest = w.digest();
+                }
+                traces.record(w);
+                if key {
+                    kept.push(traces.clone());
+                }
+            });
+        Self {
+            timeline,
+            traces: kept,
+            source: source.to_string(),
+            final_digest,
+        }
+    }
+
+    /// The digest of the course's last state, to check a recording by.
+    pub fn final_digest(&self) -> &str {
+        &self.final_digest
+    }
+}
+
+/// The timeline's controls, above the graphs while a run is replayed: a
+/// slider over the course's steps, a step back, and a step to go to.
+pub fn controls(ui: &mut egui::Ui, s: &mut Session, goto: &mut String, status: &mut String) {
+    let Some(r) = &s.replay else {
+        return;
+    };
+    let (start, end, source) = (r.timeline.start(), r.timeline.end(), r.source.clone());
+    let mut target = None;
+    ui.horizontal(|ui| {
+        ui.label(format!("replay of {source}"));
+        let mut t = s.step_count();
+        ui.spacing_mut().slider_width = (ui.available_width() - 420.0).max(150.0);
+        let slider = egui::Slider::new(&mut t, start..=end).text("timeline step");
+        if ui.add(slider).changed() {
+            target = Some(t);
+        }
+        if ui.button("◀ step back").clicked() {
+            target = Some(s.step_count().saturating_sub(1));
+        }
+        let label = ui.label("go to");
+        let edit = ui
+            .add(egui::TextEdit::singleline(goto).desired_width(70.0))
+            .labelled_by(label.id);
+        if edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
+            match goto.trim().parse::<u64>() {
+                Ok(t) => target = Some(t),
+                Err(_) => {
+                    *status = format!(
+                        "invalid value for `go to`: {goto:?} (allowed: a step from {start} to {end})"
+                    )
+                }
+            }
+        }
+    });
+    if let Some(t) = target
+        && let Err(e) = s.seek(t)
+    {
+        *status = e.to_string();
+    }
+}
