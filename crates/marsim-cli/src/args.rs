@@ -32,6 +32,9 @@ pub enum Command {
     /// Open the window on a recorded run (`marsim run --out DIR`), with a
     /// timeline to seek any of its steps.
     Replay(ReplayArgs),
+    /// The genealogy of a recorded run's group evolution: lineages.csv,
+    /// copies.csv and a lineage plot (SVG and PNG).
+    Lineage(LineageArgs),
 }
 
 /// Where the configuration comes from, and what overrides it.
@@ -216,6 +219,19 @@ pub struct ReplayArgs {
     /// Frames to run before the screenshot (with --screenshot).
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub frames: u32,
+}
+
+#[derive(Debug, Args)]
+pub struct LineageArgs {
+    /// The output directory of a `marsim run --out DIR`.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Write the files here instead of into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print nothing on standard error but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

@@ -33,6 +33,7 @@ pub mod food;
 pub mod geometry;
 pub mod grouping;
 pub mod learning;
+pub mod lineage;
 pub mod live;
 pub mod map;
 pub mod motion;

@@ -1,10 +1,11 @@
 //! The agent inspector: what one agent sensed and decided in the last step
 //! (its eight sonar readings, the four steering angles of eq (2), the fuzzy
-//! rules that fired for ΔS_col), its gains, and its energy and fitness
-//! history with the agent it was last copied from.
+//! rules that fired for ΔS_col), its gains, its energy and fitness
+//! history, and its genealogy (section 3.3): its ancestry chain of copies
+//! and its founding lineage among those left.
 
 use eframe::egui;
-use egui_plot::{Legend, Line, Plot, PlotPoints};
+use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints};
 use marsim_core::sonar::Echo;
 
 use crate::session::Session;
@@ -23,6 +24,8 @@ pub fn describe(s: &Session, i: usize) -> Vec<String> {
             a.deaths[i],
             a.parent[i].map_or("no one".to_string(), |p| format!("agent {p}"))
         ),
+        lineage_line(s, i),
+        ancestry_line(s, i),
     ];
     let Some(p) = w.perceptions().get(i) else {
         out.push("no step taken yet".into());
@@ -65,6 +68,78 @@ pub fn describe(s: &Session, i: usize) -> Vec<String> {
     out
 }
 
+/// Agent `i`'s founding lineage and its size, among those left.
+fn lineage_line(s: &Session, i: usize) -> String {
+    let l = &s.lineages;
+    if i >= l.sizes().len() {
+        return String::new();
+    }
+    let k = l.lineage_of(i) as usize;
+    format!(
+        "lineage of agent {k}: {} of {} agents   founding lineages left {} of {}",
+        l.sizes()[k],
+        l.sizes().len(),
+        l.surviving(),
+        l.sizes().len()
+    )
+}
+
+/// Agent `i`'s ancestry: whom it copied at which step, and so on back.
+fn ancestry_line(s: &Session, i: usize) -> String {
+    if i >= s.lineages.sizes().len() {
+        return String::new();
+    }
+    let chain = s.lineages.ancestry(i);
+    if chain.is_empty() {
+        return "ancestry: a founder, never copied".into();
+    }
+    let links: Vec<String> = chain
+        .iter()
+        .map(|(step, p)| match p {
+            Some(p) => format!("agent {p} (step {step})"),
+            None => format!("the initial gains (step {step})"),
+        })
+        .collect();
+    format!("ancestry: copied {}", links.join(" ← "))
+}
+
+/// The lineages' sizes now, largest first, as a bar each.
+fn lineage_view(ui: &mut egui::Ui, s: &Session, i: usize) {
+    let l = &s.lineages;
+    if i >= l.sizes().len() {
+        return;
+    }
+    let mine = l.lineage_of(i) as usize;
+    let mut live: Vec<(usize, u32)> = l
+        .sizes()
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|x| x.1 > 0)
+        .collect();
+    live.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    let bars: Vec<Bar> = live
+        .iter()
+        .take(30)
+        .enumerate()
+        .map(|(x, &(k, n))| {
+            let bar = Bar::new(x as f64, f64::from(n)).name(format!("lineage of agent {k}"));
+            if k == mine {
+                bar.fill(egui::Color32::from_rgb(20, 60, 220))
+            } else {
+                bar
+            }
+        })
+        .collect();
+    Plot::new(("lineages", i))
+        .height(90.0)
+        .allow_scroll(false)
+        .show_axes([false, true])
+        .show(ui, |p| {
+            p.bar_chart(BarChart::new("agents per lineage (its own in blue)", bars))
+        });
+}
+
 /// The inspector window for agent `i`; `open` turns false when closed.
 pub fn window(ctx: &egui::Context, s: &Session, i: usize, open: &mut bool) {
     egui::Window::new(format!("Agent {i}"))
@@ -74,6 +149,7 @@ pub fn window(ctx: &egui::Context, s: &Session, i: usize, open: &mut bool) {
             for line in describe(s, i) {
                 ui.label(line);
             }
+            lineage_view(ui, s, i);
             let t = &s.traces;
             if t.per_agent() {
                 Plot::new(("agent history", i))

@@ -4,6 +4,7 @@
 
 use eframe::egui;
 use marsim_core::World;
+use marsim_core::lineage::Lineages;
 use marsim_core::live::Changes;
 use marsim_core::outcome::Outcome;
 use marsim_core::timeline::{KEYFRAME_EVERY, Timeline};
@@ -17,6 +18,8 @@ pub struct Replay {
     pub timeline: Timeline,
     /// The traces as they were at each keyframe.
     pub traces: Vec<Traces>,
+    /// The lineages likewise.
+    pub lineages: Vec<Lineages>,
     /// Where the run was recorded (shown in the window).
     pub source: String,
     /// The digest of the course's last state.
@@ -30,6 +33,8 @@ impl Replay {
         let end = world.config().run.steps;
         let mut traces = Traces::new(world.agents().len());
         let mut kept = vec![traces.clone()];
+        let mut lineages = Lineages::new(world.agents().len());
+        let mut kept_lineages = vec![lineages.clone()];
         let mut final_digest = world.digest();
         let timeline =
             Timeline::record(world, outcome, changes, end, KEYFRAME_EVERY, |w, _, key| {
@@ -37,13 +42,16 @@ impl Replay {
                     final_digest = w.digest();
                 }
                 traces.record(w);
+                lineages.record(w.deaths());
                 if key {
                     kept.push(traces.clone());
+                    kept_lineages.push(lineages.clone());
                 }
             });
         Self {
             timeline,
             traces: kept,
+            lineages: kept_lineages,
             source: source.to_string(),
             final_digest,
         }

@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 
 use marsim_core::checkpoint::{CheckpointError, decode};
 use marsim_core::config::preset;
+use marsim_core::lineage::Lineages;
 use marsim_core::live::{Change, Changes, is_live};
 use marsim_core::outcome::Outcome;
 use marsim_core::rng::derive_seed;
@@ -59,6 +60,8 @@ pub struct Session {
     pub speed: Speed,
     /// The run's totals and milestones, as `marsim run` reports them.
     pub outcome: Outcome,
+    /// Who copied whom (section 3.3), since this run began (or was loaded).
+    pub lineages: Lineages,
     /// The checkpoint this run was loaded from, and its step.
     pub origin: Option<(PathBuf, u64)>,
     /// Edits that did not take effect when made (restart-only keys, or
@@ -75,6 +78,7 @@ impl Session {
     pub fn new(cfg: Config, preset: &str) -> Result<Self, ConfigError> {
         let world = World::new(cfg.clone())?;
         let traces = Traces::new(world.agents().len());
+        let lineages = Lineages::new(world.agents().len());
         Ok(Self {
             preset: preset.to_string(),
             pending: cfg,
@@ -86,6 +90,7 @@ impl Session {
             state: RunState::Paused,
             speed: Speed::PerFrame(1),
             outcome: Outcome::default(),
+            lineages,
             origin: None,
             waiting: Vec::new(),
             replay: None,
@@ -146,6 +151,7 @@ impl Session {
             self.pending = self.world.config().clone();
         }
         self.traces.record(&self.world);
+        self.lineages.record(self.world.deaths());
         self.history.push(s);
         if self.step_count() >= self.world.config().run.steps {
             self.state = RunState::Ended;
@@ -207,6 +213,7 @@ impl Session {
 
     fn replace(&mut self, world: World, outcome: Outcome, origin: Option<(PathBuf, u64)>) {
         self.traces = Traces::new(world.agents().len());
+        self.lineages = Lineages::new(world.agents().len());
         self.pending = world.config().clone();
         self.world = world;
         self.history.clear();
@@ -247,6 +254,7 @@ impl Session {
         self.world = world;
         self.outcome = outcome;
         self.traces = r.traces[k].clone();
+        self.lineages = r.lineages[k].clone();
         self.history = tl.history()[..(self.world.step_count() - tl.start()) as usize].to_vec();
         self.sensed_from.clear();
         self.pending = self.world.config().clone();

@@ -127,3 +127,35 @@ fn loading_a_damaged_state_says_why_and_keeps_the_run() {
     assert!(app.status.contains("truncated"), "{}", app.status);
     assert_eq!(app.session.world().digest(), before);
 }
+
+#[test]
+fn the_inspector_traces_an_agents_ancestry_and_lineage() {
+    let mut cfg = preset("2").unwrap();
+    cfg.energy.loss_per_step = 1.5;
+    let mut s = marsim_gui::Session::new(cfg, "2").unwrap();
+    for _ in 0..300 {
+        s.step_once();
+    }
+    let a = s.world().agents();
+    let n = a.len();
+    assert!(s.outcome.totals.deaths > 0, "the run should have deaths");
+    let i = (0..n).find(|&i| a.parent[i].is_some()).unwrap();
+    let lines = marsim_gui::describe(&s, i);
+    let ancestry = lines.iter().find(|l| l.starts_with("ancestry")).unwrap();
+    let first = format!("ancestry: copied agent {} (step ", a.parent[i].unwrap());
+    assert!(ancestry.starts_with(&first), "{ancestry}");
+    // Every agent is in one lineage; the sizes add up to the group.
+    let l = &s.lineages;
+    assert_eq!(l.sizes().iter().sum::<u32>() as usize, n);
+    assert_eq!(
+        l.copies().len() as u64,
+        s.outcome.totals.deaths,
+        "one copy a death"
+    );
+    let lineage = lines.iter().find(|l| l.starts_with("lineage")).unwrap();
+    let k = l.lineage_of(i);
+    assert!(
+        lineage.starts_with(&format!("lineage of agent {k}: ")),
+        "{lineage}"
+    );
+}

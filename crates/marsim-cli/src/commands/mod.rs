@@ -2,6 +2,7 @@
 
 mod config;
 mod gui;
+pub mod lineage;
 mod presets;
 mod replay;
 mod reproduce;
@@ -22,5 +23,6 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Reproduce(a) => reproduce::reproduce(&a),
         Command::Gui(a) => gui::gui(&a),
         Command::Replay(a) => replay::replay(&a),
+        Command::Lineage(a) => lineage::lineage(&a),
     }
 }

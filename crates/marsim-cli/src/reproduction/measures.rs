@@ -53,6 +53,8 @@ pub struct Measures {
     pub nearest_late: Band,
     /// Second half: moves blocked by walls per agent-step.
     pub wall_late: Band,
+    /// Founding lineages with an agent left at the end.
+    pub lineages_final: Band,
 }
 
 fn at(xs: &[f64], step: u64) -> f64 {
@@ -142,6 +144,7 @@ pub fn measures(c: &Condition) -> Measures {
         largest_late: over(runs, |r| r.trace.largest_late),
         nearest_late: over(runs, |r| r.trace.nearest_late),
         wall_late: over(runs, |r| r.trace.wall_late),
+        lineages_final: over(runs, |r| r.trace.lineages.surviving() as f64),
     }
 }
 

@@ -11,6 +11,7 @@ mod trace;
 
 pub use claims::{Claim, claims};
 pub use measures::{Measures, measures};
+pub(crate) use plots::{FONT, err as plot_error, font};
 pub use plots::{FieldSnapshot, write_plots};
 pub use report::{RunInfo, report};
 pub use stats::band;

@@ -57,10 +57,10 @@ const COLOURS: [RGBColor; 3] = [
 ];
 /// The paper's colours for walls: pink while unsearched, black once searched.
 const PINK: RGBColor = RGBColor(255, 105, 180);
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Registers the font the figures use (Hack, shipped inside the binary).
-fn font() -> Result<()> {
+pub(crate) fn font() -> Result<()> {
     plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::HACK_REGULAR)
         .map_err(|_| anyhow!("the built-in plot font did not load"))
 }
@@ -118,7 +118,7 @@ pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
     Ok(())
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+pub(crate) fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing a plot: {e:?}")
 }
 

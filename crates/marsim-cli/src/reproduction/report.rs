@@ -128,6 +128,9 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
         ("deaths per agent".into(), |m| {
             m.deaths_per_agent.to_string()
         }),
+        ("founding lineages surviving at the end".into(), |m| {
+            m.lineages_final.to_string()
+        }),
         ("mean energy at the end".into(), |m| {
             m.energy_final.to_string()
         }),

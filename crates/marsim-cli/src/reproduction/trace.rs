@@ -4,6 +4,7 @@
 //! new points, how the agents grouped late in the run).
 
 use marsim_core::grouping::grouping;
+use marsim_core::lineage::Lineages;
 use marsim_core::{StepStats, World};
 
 /// Late in the run, the grouping is sampled every this many steps.
@@ -67,6 +68,8 @@ pub struct Trace {
     pub wall_late: f64,
     /// Unsearched points after the last step.
     pub unsearched_final: u32,
+    /// The founding lineages (section 3.3's copies), as of the last step.
+    pub lineages: Lineages,
     windows: Option<Windows>,
     near_start: Vec<u32>,
     samples: u64,
@@ -109,6 +112,7 @@ impl Trace {
             found_soon: vec![0; n],
             windows: Some(Windows::of(cfg.run.steps)),
             near_start,
+            lineages: Lineages::new(n),
             ..Self::default()
         }
     }
@@ -116,6 +120,7 @@ impl Trace {
     /// Takes in step `s`, just done by `world`.
     pub fn update(&mut self, s: &StepStats, world: &World) {
         let Some(w) = self.windows else { return };
+        self.lineages.record(world.deaths());
         let n = world.agents().len().max(1) as f64;
         self.map_rate.push(s.map_rate);
         self.mean_fitness.push(s.mean_fitness);

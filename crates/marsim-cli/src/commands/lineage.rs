@@ -1,0 +1,170 @@
+//! `marsim lineage DIR`: the genealogy of a recorded run's group evolution
+//! (section 3.3), from its `events.csv`: `lineages.csv` (each founding
+//! lineage's size whenever it changes), `copies.csv` (who copied whom, at
+//! which step) and `lineages.svg`/`.png`, a plot with time along x and each
+//! founding lineage a band as high as its number of agents.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use marsim_core::evolution::Death;
+use marsim_core::lineage::Lineages;
+
+use crate::args::LineageArgs;
+use crate::error::input;
+use crate::output::AtomicFile;
+
+/// A recorded run's genealogy.
+pub struct Genealogy {
+    /// Agents in the group.
+    pub agents: usize,
+    /// The run's first step (0, or the checkpoint it resumed from) and last.
+    pub start: u64,
+    pub end: u64,
+    /// The deaths, grouped by step, in order.
+    pub steps: Vec<(u64, Vec<Death>)>,
+}
+
+fn bad(what: &Path, why: impl std::fmt::Display) -> anyhow::Error {
+    input(format!(
+        "invalid value for `DIR`: {} ({why})",
+        what.display()
+    ))
+}
+
+/// Reads the deaths of the run in `dir` (its `summary.json` and `events.csv`).
+pub fn read(dir: &Path) -> Result<Genealogy> {
+    let summary = dir.join("summary.json");
+    let text = std::fs::read_to_string(&summary).map_err(|e| {
+        bad(
+            dir,
+            format!("allowed: the output of `marsim run --out DIR`; summary.json: {e}"),
+        )
+    })?;
+    let s: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(&summary, e))?;
+    let number = |k: &str| {
+        s.get(k)
+            .and_then(serde_json::Value::as_u64)
+            .ok_or_else(|| bad(&summary, format!("no whole number `{k}`")))
+    };
+    let (agents, end) = (number("agents")? as usize, number("steps")?);
+    let start = s["resumed_from"]["step"].as_u64().unwrap_or(0);
+    let events = dir.join("events.csv");
+    let text = std::fs::read_to_string(&events).map_err(|e| bad(&events, e))?;
+    let mut steps: Vec<(u64, Vec<Death>)> = Vec::new();
+    for (k, line) in text.lines().enumerate().skip(1) {
+        let d =
+            parse(line, agents).map_err(|why| bad(&events, format!("line {}: {why}", k + 1)))?;
+        match steps.last_mut() {
+            Some((step, ds)) if *step == d.step => ds.push(d),
+            Some((step, _)) if *step > d.step => {
+                return Err(bad(
+                    &events,
+                    format!("line {}: step {} after step {step}", k + 1, d.step),
+                ));
+            }
+            _ => steps.push((d.step, vec![d])),
+        }
+    }
+    Ok(Genealogy {
+        agents,
+        start,
+        end,
+        steps,
+    })
+}
+
+/// One `events.csv` row: `step,death,agent,parent,parent_fitness,g_fp,g_col`.
+fn parse(line: &str, agents: usize) -> Result<Death, String> {
+    let f: Vec<&str> = line.split(',').collect();
+    if f.len() != 7 || f[1] != "death" {
+        return Err(format!(
+            "{line:?} is not step,death,agent,parent,parent_fitness,g_fp,g_col"
+        ));
+    }
+    let id = |s: &str| {
+        s.parse::<u32>()
+            .ok()
+            .filter(|&i| (i as usize) < agents)
+            .ok_or_else(|| format!("{s:?} is not an agent (0 to {})", agents.saturating_sub(1)))
+    };
+    let num = |s: &str| {
+        s.parse::<f64>()
+            .map_err(|_| format!("{s:?} is not a number"))
+    };
+    Ok(Death {
+        step: f[0]
+            .parse()
+            .map_err(|_| format!("step {:?} is not a whole number", f[0]))?,
+        agent: id(f[2])?,
+        parent: if f[3].is_empty() {
+            None
+        } else {
+            Some(id(f[3])?)
+        },
+        parent_fitness: num(f[4])?,
+        g_fp: num(f[5])?,
+        g_col: num(f[6])?,
+    })
+}
+
+impl Genealogy {
+    /// The lineages after every step, in order: `visit(step, lineages,
+    /// changed)` sees each step with deaths, `changed` the lineages whose
+    /// size it changed.
+    pub fn replay(&self, mut visit: impl FnMut(u64, &Lineages, &[u32])) -> Lineages {
+        let mut l = Lineages::new(self.agents);
+        for (step, deaths) in &self.steps {
+            let before = l.sizes().to_vec();
+            l.record(deaths);
+            let changed: Vec<u32> = (0..self.agents as u32)
+                .filter(|&k| l.sizes()[k as usize] != before[k as usize])
+                .collect();
+            visit(*step, &l, &changed);
+        }
+        l
+    }
+}
+
+pub fn lineage(a: &LineageArgs) -> Result<()> {
+    let g = read(&a.dir)?;
+    let out: PathBuf = a.out.clone().unwrap_or_else(|| a.dir.clone());
+    std::fs::create_dir_all(&out).map_err(|e| crate::output::unwritable(&out, &e))?;
+    if g.start > 0 && !a.quiet {
+        eprintln!(
+            "marsim: {} resumed from step {}: its lineages are counted from there, each agent founding its own",
+            a.dir.display(),
+            g.start
+        );
+    }
+    let mut sizes = String::from("step,lineage,size\n");
+    for k in 0..g.agents {
+        sizes.push_str(&format!("{},{k},1\n", g.start));
+    }
+    let l = g.replay(|step, l, changed| {
+        for &k in changed {
+            sizes.push_str(&format!("{step},{k},{}\n", l.sizes()[k as usize]));
+        }
+    });
+    let mut copies = String::from("step,agent,parent,from_lineage,to_lineage\n");
+    for c in l.copies() {
+        let parent = c.parent.map_or(String::new(), |p| p.to_string());
+        copies.push_str(&format!(
+            "{},{},{parent},{},{}\n",
+            c.step, c.agent, c.from, c.to
+        ));
+    }
+    AtomicFile::write(&out.join("lineages.csv"), sizes.as_bytes())?;
+    AtomicFile::write(&out.join("copies.csv"), copies.as_bytes())?;
+    crate::lineage_plot::write(&out, &g).context("drawing the lineage plot")?;
+    if !a.quiet {
+        eprintln!(
+            "marsim: wrote lineages.csv, copies.csv, lineages.svg and lineages.png in {}: {} of {} founding lineages survive at step {}",
+            out.display(),
+            l.surviving(),
+            g.agents,
+            g.end
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,213 @@
+//! The lineage plot of `marsim lineage`, as SVG and PNG via plotters: time
+//! along x, each founding lineage a band as high as its number of agents
+//! (stacked, so the bands fill the group), and each copy a branch, a thin
+//! line from the band the dead agent left to the band it joined.
+
+use std::path::Path;
+
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::commands::lineage::Genealogy;
+use crate::reproduction::{FONT, font, plot_error as err};
+
+/// Most x samples of the bands.
+const SAMPLES: usize = 800;
+/// Most lineages drawn with a colour of their own; the rest share grey.
+const COLOURED: usize = 24;
+/// Most copies drawn as branches (evenly chosen among those that change
+/// lineage).
+const BRANCHES: usize = 400;
+
+/// The bands' data: sample steps and each lineage's size at each.
+struct Bands {
+    steps: Vec<u64>,
+    /// `sizes[s][k]`: lineage k's size at sample s.
+    sizes: Vec<Vec<u32>>,
+    /// The lineages drawn, largest first by agent-steps; the rest are one
+    /// grey band on top.
+    shown: Vec<usize>,
+    /// Each copy: (step, from, to).
+    copies: Vec<(u64, u32, u32)>,
+    surviving: usize,
+}
+
+fn bands(g: &Genealogy) -> Bands {
+    let span = g.end.saturating_sub(g.start).max(1);
+    let stride = span.div_ceil(SAMPLES as u64).max(1);
+    let steps: Vec<u64> = (g.start..=g.end)
+        .step_by(stride as usize)
+        .chain([g.end])
+        .collect();
+    let mut sizes: Vec<Vec<u32>> = Vec::with_capacity(steps.len());
+    let mut current = vec![1u32; g.agents];
+    let mut next = 0;
+    let mut copies = Vec::new();
+    let mut push_until = |t: u64, current: &[u32], sizes: &mut Vec<Vec<u32>>| {
+        while next < steps.len() && steps[next] < t {
+            sizes.push(current.to_vec());
+            next += 1;
+        }
+    };
+    let l = g.replay(|step, l, _| {
+        push_until(step, &current, &mut sizes);
+        current.copy_from_slice(l.sizes());
+    });
+    push_until(u64::MAX, &current, &mut sizes);
+    // A copy within its own lineage draws no branch.
+    for c in l.copies().iter().filter(|c| c.from != c.to) {
+        copies.push((c.step, c.from, c.to));
+    }
+    let mut weight: Vec<(u64, usize)> = (0..g.agents)
+        .map(|k| (sizes.iter().map(|s| u64::from(s[k])).sum(), k))
+        .collect();
+    weight.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+    let shown = weight.iter().take(COLOURED).map(|&(_, k)| k).collect();
+    Bands {
+        steps,
+        sizes,
+        shown,
+        copies,
+        surviving: l.surviving(),
+    }
+}
+
+/// Writes `lineages.svg` and `lineages.png` into `dir`, each whole.
+pub fn write(dir: &Path, g: &Genealogy) -> Result<()> {
+    font()?;
+    let b = bands(g);
+    for ext in ["svg", "png"] {
+        let path = dir.join(format!("lineages.{ext}"));
+        // The image encoder goes by the extension, so the hidden name keeps it.
+        let tmp = dir.join(format!(".lineages.tmp-{}.{ext}", std::process::id()));
+        let drawn = if ext == "svg" {
+            draw(
+                &SVGBackend::new(&tmp, (1100, 560)).into_drawing_area(),
+                g,
+                &b,
+            )
+        } else {
+            draw(
+                &BitMapBackend::new(&tmp, (1100, 560)).into_drawing_area(),
+                g,
+                &b,
+            )
+        };
+        if let Err(e) = drawn.and_then(|()| Ok(std::fs::rename(&tmp, &path)?)) {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
+fn colour(rank: usize) -> RGBColor {
+    let h = (rank as f64 * 0.618_034).fract();
+    let c = HSLColor(h, 0.65, 0.55);
+    let (r, g, b) = c.rgb();
+    RGBColor(r, g, b)
+}
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, g: &Genealogy, b: &Bands) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(err)?;
+    let title = format!(
+        "Lineages of group evolution: {} founders, {} surviving at step {}",
+        g.agents, b.surviving, g.end
+    );
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(
+            g.start as f64..g.end.max(g.start + 1) as f64,
+            0.0..g.agents as f64,
+        )
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("step")
+        .y_desc("agents, by founding lineage")
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .label_style((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    // Stacked from the bottom: the shown lineages, then the rest in grey.
+    let mut order: Vec<Option<usize>> = b.shown.iter().map(|&k| Some(k)).collect();
+    if b.shown.len() < g.agents {
+        order.push(None);
+    }
+    let height = |s: &[u32], k: Option<usize>| -> f64 {
+        match k {
+            Some(k) => f64::from(s[k]),
+            None => {
+                s.iter().map(|&x| f64::from(x)).sum::<f64>()
+                    - b.shown.iter().map(|&k| f64::from(s[k])).sum::<f64>()
+            }
+        }
+    };
+    let mut base = vec![0.0; b.steps.len()];
+    // Each lineage's band centre at each sample, for the branches.
+    let mut centre = vec![vec![0.0; b.steps.len()]; g.agents];
+    for (rank, &k) in order.iter().enumerate() {
+        let top: Vec<f64> = base
+            .iter()
+            .zip(&b.sizes)
+            .map(|(lo, s)| lo + height(s, k))
+            .collect();
+        let mut outline: Vec<(f64, f64)> = b
+            .steps
+            .iter()
+            .zip(&top)
+            .map(|(&t, &y)| (t as f64, y))
+            .collect();
+        outline.extend(
+            b.steps
+                .iter()
+                .zip(&base)
+                .rev()
+                .map(|(&t, &y)| (t as f64, y)),
+        );
+        let fill = k.map_or(RGBColor(200, 200, 200), |_| colour(rank));
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                outline,
+                fill.mix(0.85).filled(),
+            )))
+            .map_err(err)?;
+        let mid: Vec<f64> = base
+            .iter()
+            .zip(&top)
+            .map(|(lo, hi)| (lo + hi) / 2.0)
+            .collect();
+        match k {
+            Some(k) => centre[k] = mid,
+            None => {
+                for j in (0..g.agents).filter(|j| !b.shown.contains(j)) {
+                    centre[j] = mid.clone();
+                }
+            }
+        }
+        base = top;
+    }
+    let every = b.copies.len().div_ceil(BRANCHES).max(1);
+    let at = |t: u64| b.steps.partition_point(|&s| s < t).min(b.steps.len() - 1);
+    let branches = b.copies.iter().step_by(every).map(|&(t, from, to)| {
+        let s = at(t);
+        let (y0, y1) = (
+            centre[from as usize][s.saturating_sub(1)],
+            centre[to as usize][s],
+        );
+        PathElement::new(
+            vec![(t as f64, y0), (t as f64, y1)],
+            BLACK.mix(0.35).stroke_width(1),
+        )
+    });
+    chart.draw_series(branches).map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
