@@ -13,13 +13,15 @@ use std::path::PathBuf;
 
 use marsim_cli::commands::sweep::Sweep;
 use marsim_cli::load::apply_sets;
+use marsim_core::checkpoint::{CheckpointError, decode};
 use marsim_core::config::{PRESETS, preset};
+use marsim_core::outcome::Outcome;
 use marsim_core::{Config, STEP_COLUMNS, StepStats, World as CoreWorld};
 use numpy::IntoPyArray;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 create_exception!(
     marsim,
@@ -133,6 +135,8 @@ fn sweep_finish(py: Python<'_>, experiment: PathBuf, out: PathBuf) -> PyResult<(
 struct World {
     world: CoreWorld,
     last: Option<StepStats>,
+    /// The run's totals and milestones, which a checkpoint carries.
+    outcome: Outcome,
 }
 
 fn stats_dict<'py>(py: Python<'py>, s: &StepStats) -> PyResult<Bound<'py, PyDict>> {
@@ -150,7 +154,34 @@ impl World {
     fn new(toml_text: &str) -> PyResult<Self> {
         let cfg = Config::from_toml(toml_text).map_err(config_err)?;
         let world = CoreWorld::new(cfg).map_err(config_err)?;
-        Ok(Self { world, last: None })
+        Ok(Self {
+            world,
+            last: None,
+            outcome: Outcome::default(),
+        })
+    }
+
+    /// The world of a checkpoint file's bytes (as `marsim run --resume`
+    /// reads them).
+    #[staticmethod]
+    fn resume(bytes: &[u8]) -> PyResult<Self> {
+        let bad = |e: CheckpointError| ConfigError::new_err(format!("invalid checkpoint: {e}"));
+        let (cfg, body) = decode(bytes).map_err(bad)?;
+        let world = CoreWorld::resume(cfg, body.state).map_err(bad)?;
+        Ok(Self {
+            world,
+            last: Some(body.outcome.final_metrics).filter(|_| body.step > 0),
+            outcome: body.outcome,
+        })
+    }
+
+    /// The checkpoint file of the world now, as bytes.
+    fn checkpoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = self
+            .world
+            .checkpoint(&self.outcome)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(PyBytes::new(py, &bytes))
     }
 
     /// Runs `n` steps without the GIL; the last step's statistics, or
@@ -159,8 +190,17 @@ impl World {
     /// call than it saved per step here.)
     #[pyo3(signature = (n=1))]
     fn step<'py>(&mut self, py: Python<'py>, n: u64) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let w = &mut self.world;
-        if let Some(s) = py.allow_threads(|| (0..n).map(|_| w.step()).last()) {
+        let (w, o) = (&mut self.world, &mut self.outcome);
+        let run = || {
+            (0..n)
+                .map(|_| {
+                    let s = w.step();
+                    o.update(&s);
+                    s
+                })
+                .last()
+        };
+        if let Some(s) = py.allow_threads(run) {
             self.last = Some(s);
         }
         self.last.as_ref().map(|s| stats_dict(py, s)).transpose()

@@ -220,3 +220,57 @@ def test_examples_run(tmp_path):
     subprocess.run([sys.executable, str(ex / "sweep_dask.py"), "--out", str(tmp_path / "sw")], check=True)
     assert (tmp_path / "sw" / "summary.csv").is_file()
     shutil.rmtree(tmp_path / "sw")
+
+
+def test_a_saved_world_loads_and_goes_on_to_the_bit(tmp_path):
+    busy = {"energy.loss_per_step": 1.5}
+    w = marsim.World(preset="2", seed=3, set=busy)
+    w.step(120)
+    path = w.save(tmp_path / "w.ckpt")
+    loaded = marsim.World.load(path)
+    assert loaded.step_count == 120 and loaded.digest() == w.digest()
+    w.step(80)
+    loaded.step(80)
+    whole = cli_digest("--preset", "2", "--seed", "3", "--set", "energy.loss_per_step=1.5", "--steps", "200")
+    assert w.digest() == loaded.digest() == whole
+    # The file is the CLI's: it resumes there to the same end, totals too.
+    out = tmp_path / "resumed"
+    cli("run", "--resume", str(path), "--steps", "200", "--out", str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["digest"] == whole
+    full = json.loads(cli("run", "--preset", "2", "--seed", "3", "--set", "energy.loss_per_step=1.5", "--steps", "200").stdout)
+    assert summary["totals"] == full["totals"]
+
+
+def test_run_checkpoints_and_resumes_and_forks(tmp_path):
+    base = marsim.run(preset="2", steps=300, out=tmp_path / "base", checkpoint_every=100)
+    ckpt = tmp_path / "base" / "checkpoints" / "step-100.ckpt"
+    assert ckpt.is_file()
+    assert marsim.World.load(ckpt).digest() == cli_digest("--preset", "2", "--steps", "100")
+    again = marsim.run(resume=ckpt, steps=300)
+    assert again.digest == base.digest
+    assert again.timeseries["step"][0] == 101
+    assert again.timeseries.equals(base.timeseries.filter(pl.col("step") > 100))
+    fork = marsim.run(resume=ckpt, steps=300, set={"steering.g_sp": 8})
+    assert fork.digest != base.digest
+    with pytest.raises(marsim.ConfigError, match="agents.count"):
+        marsim.run(resume=ckpt, set={"agents.count": 30})
+    with pytest.raises(marsim.ConfigError, match="checkpoint_every"):
+        marsim.run(steps=10, checkpoint_every=5)
+
+
+def test_a_damaged_checkpoint_raises_config_error(tmp_path):
+    w = marsim.World(preset="2")
+    w.step(5)
+    data = w.save(tmp_path / "w.ckpt").read_bytes()
+    for name, bad, why in [
+        ("cut", data[: len(data) // 2], "truncated"),
+        ("flip", data[:100] + bytes([data[100] ^ 1]) + data[101:], "corrupted"),
+        ("csv", b"step,map_rate\n", "not a marsim checkpoint"),
+    ]:
+        p = tmp_path / name
+        p.write_bytes(bad)
+        with pytest.raises(marsim.ConfigError, match=why):
+            marsim.World.load(p)
+    with pytest.raises(marsim.ConfigError, match="path"):
+        marsim.World.load(tmp_path / "missing.ckpt")

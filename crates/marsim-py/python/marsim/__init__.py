@@ -218,6 +218,33 @@ class World:
         """The world's configuration (with any live changes) as a nested dict."""
         return json.loads(_core.config_json(self._world.config_toml()))
 
+    def save(self, path: PathLike) -> Path:
+        """Writes a checkpoint of the world now to ``path`` (whole: a hidden
+        file renamed into place), in the format ``marsim run --resume`` and
+        the window's *Load state* read. Returns the path."""
+        target = Path(path)
+        tmp = target.with_name(f".{target.name}.tmp-{os.getpid()}")
+        try:
+            tmp.write_bytes(self._world.checkpoint())
+            os.replace(tmp, target)
+        finally:
+            tmp.unlink(missing_ok=True)
+        return target
+
+    @classmethod
+    def load(cls, path: PathLike) -> "World":
+        """The world of a checkpoint file (written by :meth:`save`,
+        ``marsim run --checkpoint-every`` or the window's *Save state*): it
+        goes on to the bit as the world that was saved. A truncated,
+        corrupted or newer-format file raises :class:`ConfigError`."""
+        try:
+            data = Path(path).read_bytes()
+        except OSError as e:
+            raise ConfigError(f"invalid value for `path`: {os.fspath(path)} ({e})") from None
+        w = cls.__new__(cls)
+        w._world = _core.World.resume(data)
+        return w
+
     def __repr__(self) -> str:
         return f"<marsim.World step={self.step_count} digest={self.digest()[:12]}…>"
 
@@ -260,20 +287,37 @@ def run(
     agents_every: int = 0,
     events: Optional[PathLike] = None,
     out: Optional[PathLike] = None,
+    checkpoint_every: Optional[int] = None,
+    resume: Optional[PathLike] = None,
 ) -> RunResult:
     """One headless run through ``marsim run``'s own code.
 
     ``steps`` overrides ``run.steps`` (``None`` keeps the configuration's),
     ``agents_every`` writes the agents' rows every N steps (0: none),
     ``events`` replays an events file recorded at the window, and ``out``
-    keeps the files there (a new directory) instead of a temporary one."""
-    text = _resolve(preset, config, seed, set)
+    keeps the files there (a new directory) instead of a temporary one.
+    ``checkpoint_every`` writes ``out/checkpoints/step-<step>.ckpt`` every N
+    steps (it needs ``out``). ``resume`` goes on from a checkpoint file, as
+    ``marsim run --resume`` does: its configuration is the checkpoint's
+    (``preset``, ``config`` and ``seed`` are not used), ``set`` may change
+    live keys only (a fork), ``steps`` is the run's last step, and the
+    tables hold the steps after the checkpoint."""
     tmp = tempfile.mkdtemp(prefix="marsim-")
     try:
-        cfg = Path(tmp) / "config.toml"
-        cfg.write_text(text, encoding="utf-8")
         target = Path(out) if out is not None else Path(tmp) / "run"
-        argv = ["run", "--quiet", "--config", str(cfg), "--agents-every", str(agents_every), "--out", str(target)]
+        if resume is None:
+            cfg = Path(tmp) / "config.toml"
+            cfg.write_text(_resolve(preset, config, seed, set), encoding="utf-8")
+            source = ["--config", str(cfg)]
+        else:
+            source = ["--resume", os.fspath(resume)]
+            for k, v in _sets(set):
+                source += ["--set", f"{k}={v}"]
+        argv = ["run", "--quiet", *source, "--agents-every", str(agents_every), "--out", str(target)]
+        if checkpoint_every is not None:
+            if out is None:
+                raise ConfigError("invalid value for `checkpoint_every`: needs `out`, where the checkpoints go")
+            argv += ["--checkpoint-every", str(checkpoint_every)]
         if steps is not None:
             argv += ["--steps", str(steps)]
         if events is not None:

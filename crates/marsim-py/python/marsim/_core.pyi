@@ -45,6 +45,11 @@ class World:
     """One world of the model."""
 
     def __init__(self, toml_text: str) -> None: ...
+    @staticmethod
+    def resume(data: bytes) -> "World":
+        """The world of a checkpoint file's bytes."""
+    def checkpoint(self) -> bytes:
+        """The checkpoint file of the world now."""
     def step(self, n: int = 1) -> Optional[Dict[str, float]]:
         """Runs ``n`` steps without the GIL; the last step's statistics."""
     @property
