@@ -9,6 +9,7 @@ use std::time::Instant;
 use eframe::egui::{self, Color32, RichText};
 use marsim_core::Config;
 
+use crate::edit_view::EditView;
 use crate::export;
 use crate::field::FieldView;
 use crate::graphs;
@@ -38,6 +39,8 @@ pub struct MarsimApp {
     pub state_file: String,
     /// The step typed into the timeline's "go to".
     pub goto: String,
+    /// The scenario editor, while in Edit mode.
+    pub edit: Option<EditView>,
     seed_text: String,
     steps_per_frame: u32,
     fastest: bool,
@@ -78,6 +81,7 @@ impl MarsimApp {
             export_dir: "marsim-export".into(),
             state_file: String::new(),
             goto: String::new(),
+            edit: None,
             seed_text,
             steps_per_frame: 1,
             fastest: false,
@@ -147,6 +151,9 @@ impl MarsimApp {
         egui::CentralPanel::default()
             .frame(central)
             .show(ctx, |ui| {
+                if self.edit_panel(ui) {
+                    return;
+                }
                 let s = &self.session;
                 if let Some(i) = self.view.show(ui, s.world(), &s.sensed_from, self.selected) {
                     self.selected = Some(i);
@@ -188,6 +195,7 @@ impl MarsimApp {
                 self.restart(true);
             }
             ui.separator();
+            self.edit_toggle(ui);
             self.states(ui);
             ui.separator();
             ui.add_enabled(

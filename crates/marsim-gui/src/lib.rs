@@ -10,6 +10,8 @@
 
 mod app;
 mod batch;
+mod edit_view;
+mod editor;
 mod export;
 mod field;
 mod graphs;
@@ -22,6 +24,7 @@ mod states;
 mod traces;
 
 pub use app::{Autopilot, MarsimApp, parse_seed};
+pub use edit_view::{EditView, Tool};
 pub use export::{ExportError, config_and_events, timeseries_csv};
 pub use field::{FieldView, PINK, WALL, agent_screen_pos, energy_colour, pick};
 pub use inspect::describe;

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{click, harness, headless};
+use common::{click, click_at, harness, headless};
 use eframe::egui;
 use egui_kittest::kittest::Queryable;
 use marsim_core::World;
@@ -144,17 +144,7 @@ fn clicking_an_agent_opens_its_inspector() {
     click(&mut h, "Step");
     let target = 7;
     let pos = agent_screen_pos(h.state().session.world(), target, &h.state().view);
-    h.input_mut().events.push(egui::Event::PointerMoved(pos));
-    h.run_steps(1);
-    for pressed in [true, false] {
-        h.input_mut().events.push(egui::Event::PointerButton {
-            pos,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        });
-        h.run_steps(1);
-    }
+    click_at(&mut h, pos);
     h.run_steps(1);
     assert_eq!(h.state().selected, Some(target));
     assert!(

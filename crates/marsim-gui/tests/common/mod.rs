@@ -27,6 +27,21 @@ pub fn click(h: &mut Harness<'static, MarsimApp>, label: &str) {
     h.run_steps(1);
 }
 
+/// A primary click at screen point `pos`.
+pub fn click_at(h: &mut Harness<'static, MarsimApp>, pos: egui::Pos2) {
+    h.input_mut().events.push(egui::Event::PointerMoved(pos));
+    h.run_steps(1);
+    for pressed in [true, false] {
+        h.input_mut().events.push(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+}
+
 /// The digest of a headless world of `cfg` after `steps` steps with
 /// `changes` replayed, as `marsim run --events` does.
 pub fn headless(cfg: marsim_core::Config, steps: u64, changes: &Changes) -> String {

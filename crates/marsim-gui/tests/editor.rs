@@ -1,0 +1,109 @@
+//! The scenario editor, driven headless with egui_kittest: a triangle drawn
+//! vertex by vertex and a food point placed are saved as TOML that a
+//! headless run takes, with that obstacle and that food point; an
+//! overlapping obstacle is refused with a message and cannot run.
+
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+mod common;
+
+use common::{click, click_at, harness};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use marsim_core::{Config, World};
+use marsim_gui::MarsimApp;
+
+/// A click at field point `p` of the editor's view.
+fn click_field(h: &mut Harness<'static, MarsimApp>, p: [f64; 2]) {
+    let pos = h.state().edit.as_ref().unwrap().to_screen(p);
+    click_at(h, pos);
+}
+
+fn near(a: [f64; 2], b: [f64; 2]) -> bool {
+    (a[0] - b[0]).abs() < 0.5 && (a[1] - b[1]).abs() < 0.5
+}
+
+#[test]
+fn a_drawn_triangle_and_food_point_run_headless_from_the_saved_file() {
+    let t = tempfile::tempdir().unwrap();
+    let mut h = harness();
+    click(&mut h, "Edit field");
+    let before = h.state().session.pending.clone();
+    click(&mut h, "add obstacle vertices");
+    let tri = [[75.0, 20.0], [105.0, 20.0], [90.0, 45.0]];
+    for p in tri {
+        click_field(&mut h, p);
+    }
+    click(&mut h, "close obstacle");
+    click(&mut h, "place food");
+    let food = [100.0, 180.0];
+    click_field(&mut h, food);
+    let ev = h.state().edit.as_ref().unwrap();
+    assert!(ev.editor.is_valid(), "{:?}", ev.editor.problem);
+    assert!(h.query_by_label("layout OK").is_some());
+    let file = t.path().join("layout.toml");
+    h.state_mut().edit.as_mut().unwrap().file = file.display().to_string();
+    click(&mut h, "Save TOML");
+
+    let cfg = Config::from_toml(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let n = before.field.obstacles.len();
+    assert_eq!(cfg.field.obstacles.len(), n + 1);
+    let drawn = &cfg.field.obstacles[n].vertices;
+    assert!(drawn.iter().zip(tri).all(|(&a, b)| near(a, b)), "{drawn:?}");
+    assert_eq!(cfg.food.positions.len(), before.food.positions.len() + 1);
+    assert!(near(*cfg.food.positions.last().unwrap(), food));
+    // Everything else as it was; a headless run takes the file.
+    let mut same = cfg.clone();
+    same.field.obstacles.truncate(n);
+    same.food.positions.pop();
+    assert_eq!(same, before);
+    let mut w = World::new(cfg.clone()).unwrap();
+    w.step();
+    assert_eq!(w.arena().obstacles().len(), n + 1);
+    assert_eq!(w.food().points().len(), cfg.food.positions.len());
+
+    // Run this layout: the window restarts on it.
+    click(&mut h, "Run this layout");
+    assert!(h.state().edit.is_none());
+    assert_eq!(
+        h.state().session.world().config().field.obstacles.len(),
+        n + 1
+    );
+}
+
+#[test]
+fn an_overlapping_obstacle_is_refused_with_a_message() {
+    let t = tempfile::tempdir().unwrap();
+    let mut h = harness();
+    click(&mut h, "Edit field");
+    click(&mut h, "add obstacle vertices");
+    // Across the edge x = 88 of the square at [48.4, 88] × [127.6, 167.2].
+    for p in [[80.0, 135.0], [100.0, 135.0], [90.0, 150.0]] {
+        click_field(&mut h, p);
+    }
+    click(&mut h, "close obstacle");
+    let problem = h
+        .state()
+        .edit
+        .as_ref()
+        .unwrap()
+        .editor
+        .problem
+        .clone()
+        .unwrap();
+    assert!(problem.contains("overlap"), "{problem}");
+    assert!(
+        h.query_by_label_contains("cannot run").is_some(),
+        "the message is shown beside the field"
+    );
+    let file = t.path().join("bad.toml");
+    h.state_mut().edit.as_mut().unwrap().file = file.display().to_string();
+    click(&mut h, "Save TOML");
+    assert!(!file.exists(), "an invalid layout is not saved");
+    let digest = h.state().session.world().digest();
+    click(&mut h, "Run this layout");
+    assert!(h.state().edit.is_some(), "an invalid layout cannot run");
+    assert_eq!(h.state().session.world().digest(), digest);
+    click(&mut h, "Undo");
+    assert!(h.state().edit.as_ref().unwrap().editor.is_valid());
+}
