@@ -41,6 +41,8 @@ pub struct MarsimApp {
     pub goto: String,
     /// The scenario editor, while in Edit mode.
     pub edit: Option<EditView>,
+    /// The digest shown under Run info, and the step it is of.
+    pub(crate) digest: Option<(u64, String)>,
     seed_text: String,
     steps_per_frame: u32,
     fastest: bool,
@@ -82,6 +84,7 @@ impl MarsimApp {
             state_file: String::new(),
             goto: String::new(),
             edit: None,
+            digest: None,
             seed_text,
             steps_per_frame: 1,
             fastest: false,
@@ -285,6 +288,7 @@ impl MarsimApp {
     }
 
     fn side(&mut self, ui: &mut egui::Ui) {
+        self.run_info(ui);
         ui.heading("Field");
         ui.horizontal_wrapped(|ui| {
             ui.checkbox(&mut self.view.sonar, "sonar rays");
@@ -348,6 +352,7 @@ impl MarsimApp {
     }
 
     pub(crate) fn after_restart(&mut self) {
+        self.digest = None;
         self.view.reset();
         self.selected = None;
         self.seed_text = self.session.world().config().run.seed.to_string();

@@ -218,8 +218,11 @@ impl EditView {
 
     fn input(&mut self, resp: &egui::Response) {
         if self.tool == Tool::Move {
+            // From where the button went down, not where the drag was
+            // recognised (a few points further).
+            let origin = resp.ctx.input(|i| i.pointer.press_origin());
             if resp.drag_started()
-                && let Some(q) = resp.interact_pointer_pos()
+                && let Some(q) = origin.or(resp.interact_pointer_pos())
             {
                 let [x, y] = self.to_field(q);
                 let st = self.editor.draft.start;

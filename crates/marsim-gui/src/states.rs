@@ -1,5 +1,6 @@
 //! Save state, Load state and Fork here (the window's checkpoints): files
-//! that `marsim run --resume` takes too, written into the export folder.
+//! that `marsim run --resume` takes too, written into the export folder;
+//! and Run info, the state's digest, to compare with `marsim run`'s.
 
 use std::path::{Path, PathBuf};
 
@@ -72,5 +73,25 @@ impl MarsimApp {
             }
             Err(e) => e.to_string(),
         }
+    }
+
+    /// Run info: the seed, the step and the state's digest (as
+    /// `summary.json` has it after the same steps), computed when the step
+    /// changes while it is shown. Open by default up to 1000 agents.
+    pub(crate) fn run_info(&mut self, ui: &mut egui::Ui) {
+        let w = self.session.world();
+        let open = w.agents().len() <= 1000;
+        egui::CollapsingHeader::new("Run info")
+            .default_open(open)
+            .show(ui, |ui| {
+                let step = w.step_count();
+                if self.digest.as_ref().is_none_or(|(s, _)| *s != step) {
+                    self.digest = Some((step, w.digest()));
+                }
+                let digest = self.digest.as_ref().map_or("", |(_, d)| d.as_str());
+                ui.label(format!("seed {}   step {step}", w.config().run.seed));
+                ui.label(format!("digest {digest}"))
+                    .on_hover_text("marsim run --steps <step> gives this digest for the same configuration, seed and changes");
+            });
     }
 }

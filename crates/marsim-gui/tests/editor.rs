@@ -8,6 +8,7 @@
 mod common;
 
 use common::{click, click_at, harness};
+use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use marsim_core::{Config, World};
@@ -106,4 +107,55 @@ fn an_overlapping_obstacle_is_refused_with_a_message() {
     assert_eq!(h.state().session.world().digest(), digest);
     click(&mut h, "Undo");
     assert!(h.state().edit.as_ref().unwrap().editor.is_valid());
+}
+
+#[test]
+fn delete_and_move_edit_what_they_touch() {
+    let mut h = harness();
+    click(&mut h, "Edit field");
+    let before = h.state().edit.as_ref().unwrap().editor.draft.clone();
+    click(&mut h, "delete");
+    click_field(&mut h, [48.4, 127.6]); // a corner of the square: a vertex goes
+    click_field(&mut h, [154.0, 50.0]); // inside the triangle: it goes
+    click_field(&mut h, [180.4, 189.2]); // a food point goes
+    let d = h.state().edit.as_ref().unwrap().editor.draft.clone();
+    assert_eq!(d.obstacles[0].len(), 3);
+    assert_eq!(d.obstacles.len(), before.obstacles.len() - 1);
+    assert_eq!(d.food.len(), before.food.len() - 1);
+    assert!(!d.food.contains(&[180.4, 189.2]));
+
+    click(&mut h, "move");
+    let ev = h.state().edit.as_ref().unwrap();
+    let (from, to) = (ev.to_screen([30.0, 30.0]), ev.to_screen([40.0, 35.0]));
+    h.input_mut().events.push(egui::Event::PointerMoved(from));
+    h.run_steps(1);
+    let press = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.input_mut().events.push(press(from, true));
+    h.run_steps(1);
+    for k in 1..=5 {
+        let p = from + (to - from) * (k as f32 / 5.0);
+        h.input_mut().events.push(egui::Event::PointerMoved(p));
+        h.run_steps(1);
+    }
+    h.input_mut().events.push(press(to, false));
+    h.run_steps(2);
+    let st = h.state().edit.as_ref().unwrap().editor.draft.start;
+    let moved = [
+        st.min[0] - before.start.min[0],
+        st.min[1] - before.start.min[1],
+    ];
+    assert!(
+        near(moved, [10.0, 5.0]),
+        "the start region moved by {moved:?}"
+    );
+    click(&mut h, "Undo");
+    assert_eq!(
+        h.state().edit.as_ref().unwrap().editor.draft.start,
+        before.start
+    );
 }

@@ -8,6 +8,7 @@ mod common;
 
 use common::click;
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 use marsim_core::World;
 use marsim_core::checkpoint::decode;
 use marsim_core::config::preset;
@@ -157,5 +158,21 @@ fn the_inspector_traces_an_agents_ancestry_and_lineage() {
     assert!(
         lineage.starts_with(&format!("lineage of agent {k}: ")),
         "{lineage}"
+    );
+}
+
+#[test]
+fn run_info_shows_the_digest_of_marsim_run() {
+    let t = tempfile::tempdir().unwrap();
+    let mut h = harness(t.path());
+    steps(&mut h, 9);
+    let want = format!("digest {}", headless(9, &Changes::default()));
+    assert!(h.query_by_label(&want).is_some(), "Run info shows {want}");
+    click(&mut h, "Restart (new seed)");
+    let now = format!("digest {}", h.state().session.world().digest());
+    h.run_steps(1);
+    assert!(
+        h.query_by_label(&now).is_some(),
+        "a restart shows its own digest"
     );
 }
