@@ -20,54 +20,83 @@ const COLOURED: usize = 24;
 /// lineage).
 const BRANCHES: usize = 400;
 
-/// The bands' data: sample steps and each lineage's size at each.
+/// The bands' data: sample steps and each band's size at each. Bands are
+/// the shown lineages, then one for the rest, so memory goes with the
+/// samples, not with the number of founders.
 struct Bands {
     steps: Vec<u64>,
-    /// `sizes[s][k]`: lineage k's size at sample s.
+    /// `sizes[s][b]`: band b's agents at sample s (band `shown.len()` is
+    /// the rest).
     sizes: Vec<Vec<u32>>,
-    /// The lineages drawn, largest first by agent-steps; the rest are one
-    /// grey band on top.
+    /// The lineages drawn, largest first by agent-steps.
     shown: Vec<usize>,
-    /// Each copy: (step, from, to).
+    /// Each lineage's band.
+    band: Vec<usize>,
+    /// Each copy that changed lineage: (step, from, to).
     copies: Vec<(u64, u32, u32)>,
     surviving: usize,
 }
 
 fn bands(g: &Genealogy) -> Bands {
+    let n = g.agents;
     let span = g.end.saturating_sub(g.start).max(1);
     let stride = span.div_ceil(SAMPLES as u64).max(1);
     let steps: Vec<u64> = (g.start..=g.end)
         .step_by(stride as usize)
         .chain([g.end])
         .collect();
+    // First pass: each lineage's agent-steps, from its changes of size.
+    let (mut size, mut since, mut weight) = (vec![1u32; n], vec![g.start; n], vec![0u64; n]);
+    let l = g.replay(|step, l, changed| {
+        for &k in changed {
+            let k = k as usize;
+            weight[k] += u64::from(size[k]) * (step - since[k]);
+            (size[k], since[k]) = (l.sizes()[k], step);
+        }
+    });
+    for k in 0..n {
+        weight[k] += u64::from(size[k]) * (g.end.max(since[k]) - since[k]);
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| weight[b].cmp(&weight[a]).then(a.cmp(&b)));
+    let shown: Vec<usize> = order.into_iter().take(COLOURED).collect();
+    let mut band = vec![shown.len(); n];
+    for (b, &k) in shown.iter().enumerate() {
+        band[k] = b;
+    }
+    // Second pass: the bands' sizes at every sample.
+    let mut current = vec![0u32; shown.len() + 1];
+    for &b in &band {
+        current[b] += 1;
+    }
+    size.fill(1);
     let mut sizes: Vec<Vec<u32>> = Vec::with_capacity(steps.len());
-    let mut current = vec![1u32; g.agents];
-    let mut next = 0;
-    let mut copies = Vec::new();
-    let mut push_until = |t: u64, current: &[u32], sizes: &mut Vec<Vec<u32>>| {
-        while next < steps.len() && steps[next] < t {
+    let sample_until = |t: u64, current: &[u32], sizes: &mut Vec<Vec<u32>>| {
+        while sizes.len() < steps.len() && steps[sizes.len()] < t {
             sizes.push(current.to_vec());
-            next += 1;
         }
     };
-    let l = g.replay(|step, l, _| {
-        push_until(step, &current, &mut sizes);
-        current.copy_from_slice(l.sizes());
+    g.replay(|step, l, changed| {
+        sample_until(step, &current, &mut sizes);
+        for &k in changed {
+            let k = k as usize;
+            current[band[k]] = current[band[k]] + l.sizes()[k] - size[k];
+            size[k] = l.sizes()[k];
+        }
     });
-    push_until(u64::MAX, &current, &mut sizes);
-    // A copy within its own lineage draws no branch.
-    for c in l.copies().iter().filter(|c| c.from != c.to) {
-        copies.push((c.step, c.from, c.to));
-    }
-    let mut weight: Vec<(u64, usize)> = (0..g.agents)
-        .map(|k| (sizes.iter().map(|s| u64::from(s[k])).sum(), k))
+    sample_until(u64::MAX, &current, &mut sizes);
+    // A copy within its own band draws no branch.
+    let copies = l
+        .copies()
+        .iter()
+        .filter(|c| band[c.from as usize] != band[c.to as usize])
+        .map(|c| (c.step, c.from, c.to))
         .collect();
-    weight.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-    let shown = weight.iter().take(COLOURED).map(|&(_, k)| k).collect();
     Bands {
         steps,
         sizes,
         shown,
+        band,
         copies,
         surviving: l.surviving(),
     }
@@ -137,27 +166,15 @@ where
         .draw()
         .map_err(err)?;
     // Stacked from the bottom: the shown lineages, then the rest in grey.
-    let mut order: Vec<Option<usize>> = b.shown.iter().map(|&k| Some(k)).collect();
-    if b.shown.len() < g.agents {
-        order.push(None);
-    }
-    let height = |s: &[u32], k: Option<usize>| -> f64 {
-        match k {
-            Some(k) => f64::from(s[k]),
-            None => {
-                s.iter().map(|&x| f64::from(x)).sum::<f64>()
-                    - b.shown.iter().map(|&k| f64::from(s[k])).sum::<f64>()
-            }
-        }
-    };
+    let bands = b.shown.len() + usize::from(b.shown.len() < g.agents);
     let mut base = vec![0.0; b.steps.len()];
-    // Each lineage's band centre at each sample, for the branches.
-    let mut centre = vec![vec![0.0; b.steps.len()]; g.agents];
-    for (rank, &k) in order.iter().enumerate() {
+    // Each band's centre at each sample, for the branches.
+    let mut centre = Vec::with_capacity(bands);
+    for k in 0..bands {
         let top: Vec<f64> = base
             .iter()
             .zip(&b.sizes)
-            .map(|(lo, s)| lo + height(s, k))
+            .map(|(lo, s)| lo + f64::from(s[k]))
             .collect();
         let mut outline: Vec<(f64, f64)> = b
             .steps
@@ -172,26 +189,23 @@ where
                 .rev()
                 .map(|(&t, &y)| (t as f64, y)),
         );
-        let fill = k.map_or(RGBColor(200, 200, 200), |_| colour(rank));
+        let fill = if k < b.shown.len() {
+            colour(k)
+        } else {
+            RGBColor(200, 200, 200)
+        };
         chart
             .draw_series(std::iter::once(Polygon::new(
                 outline,
                 fill.mix(0.85).filled(),
             )))
             .map_err(err)?;
-        let mid: Vec<f64> = base
-            .iter()
-            .zip(&top)
-            .map(|(lo, hi)| (lo + hi) / 2.0)
-            .collect();
-        match k {
-            Some(k) => centre[k] = mid,
-            None => {
-                for j in (0..g.agents).filter(|j| !b.shown.contains(j)) {
-                    centre[j] = mid.clone();
-                }
-            }
-        }
+        centre.push(
+            base.iter()
+                .zip(&top)
+                .map(|(lo, hi)| (lo + hi) / 2.0)
+                .collect::<Vec<f64>>(),
+        );
         base = top;
     }
     let every = b.copies.len().div_ceil(BRANCHES).max(1);
@@ -199,8 +213,8 @@ where
     let branches = b.copies.iter().step_by(every).map(|&(t, from, to)| {
         let s = at(t);
         let (y0, y1) = (
-            centre[from as usize][s.saturating_sub(1)],
-            centre[to as usize][s],
+            centre[b.band[from as usize]][s.saturating_sub(1)],
+            centre[b.band[to as usize]][s],
         );
         PathElement::new(
             vec![(t as f64, y0), (t as f64, y1)],

@@ -76,26 +76,29 @@ pub struct Session {
 impl Session {
     /// A paused session of `cfg` (validated).
     pub fn new(cfg: Config, preset: &str) -> Result<Self, ConfigError> {
-        let world = World::new(cfg.clone())?;
-        let traces = Traces::new(world.agents().len());
-        let lineages = Lineages::new(world.agents().len());
-        Ok(Self {
+        Ok(Self::of(World::new(cfg)?, Outcome::default(), preset))
+    }
+
+    /// A paused session of `world`, whose run has come to `outcome`.
+    fn of(world: World, outcome: Outcome, preset: &str) -> Self {
+        let n = world.agents().len();
+        Self {
             preset: preset.to_string(),
-            pending: cfg,
+            pending: world.config().clone(),
             world,
             history: Vec::new(),
-            traces,
+            traces: Traces::new(n),
             changes: Changes::default(),
             sensed_from: Vec::new(),
             state: RunState::Paused,
             speed: Speed::PerFrame(1),
-            outcome: Outcome::default(),
-            lineages,
+            outcome,
+            lineages: Lineages::new(n),
             origin: None,
             waiting: Vec::new(),
             replay: None,
             restarts: 0,
-        })
+        }
     }
 
     /// The world as of the last step.
@@ -229,8 +232,7 @@ impl Session {
     /// A session replaying `replay` from its first step, paused.
     pub fn replaying(replay: Replay) -> Result<Self, CheckpointError> {
         let (world, outcome) = replay.timeline.keyframe(0)?;
-        let mut s = Self::new(world.config().clone(), "")?;
-        s.replace(world, outcome, None);
+        let mut s = Self::of(world, outcome, "");
         s.changes = replay.timeline.changes().clone();
         s.replay = Some(replay);
         Ok(s)

@@ -114,12 +114,19 @@ impl Genealogy {
     /// size it changed.
     pub fn replay(&self, mut visit: impl FnMut(u64, &Lineages, &[u32])) -> Lineages {
         let mut l = Lineages::new(self.agents);
+        let mut changed = Vec::new();
         for (step, deaths) in &self.steps {
-            let before = l.sizes().to_vec();
+            let done = l.copies().len();
             l.record(deaths);
-            let changed: Vec<u32> = (0..self.agents as u32)
-                .filter(|&k| l.sizes()[k as usize] != before[k as usize])
-                .collect();
+            // The lineages this step's copies left or joined, but for those
+            // that lost as many as they gained.
+            let mut net: std::collections::BTreeMap<u32, i64> = Default::default();
+            for c in &l.copies()[done..] {
+                *net.entry(c.from).or_default() -= 1;
+                *net.entry(c.to).or_default() += 1;
+            }
+            changed.clear();
+            changed.extend(net.into_iter().filter(|&(_, d)| d != 0).map(|(k, _)| k));
             visit(*step, &l, &changed);
         }
         l
