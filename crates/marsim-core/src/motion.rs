@@ -96,7 +96,9 @@ pub fn apply_moves(
         cur,
         always_group,
     } = scratch;
-    if pos.len() < SMALL_SWARM && !*always_group {
+    // One worker gains nothing from groups (the result is the same).
+    let one_worker = rayon::current_num_threads() == 1;
+    if (pos.len() < SMALL_SWARM || one_worker) && !*always_group {
         groups.one(first, pos.len());
     } else {
         groups.build(first, pos, grid, stride);
@@ -154,7 +156,17 @@ fn move_group(
             let s = (groups.slot[j] as usize).wrapping_sub(base);
             if s < cur.len() { cur[s] } else { before[j] }
         };
-        arena.segments_near(from, stride.speed + stride.radius, near);
+        // The walls of the 3 × 3 cells around `from` when a move fits in a
+        // cell: a superset of `segments_near`'s, in the same order, and the
+        // walls a move can meet are in both.
+        let reach = stride.speed + stride.radius;
+        let near: &[u32] = match arena.walls_around(from, reach) {
+            Some(w) => w,
+            None => {
+                arena.segments_near(from, reach, near);
+                near
+            }
+        };
         let step = facing[i] * stride.speed;
         let normal = match check(i, from, step, |j| pos_of(cur, j), arena, grid, stride, near) {
             None => {
