@@ -72,11 +72,24 @@ impl AreaPoints {
 
     /// The unsearched point of area `a` nearest to `p` (by the same
     /// `(q − p).length()` as the grid search), the lower id on a tie.
+    ///
+    /// Squared distances are compared first, without a square root: only
+    /// the points whose squared distance is within rounding of the least can
+    /// tie with it in `length()`, and those are compared as the grid search
+    /// compares them.
     pub fn nearest(&self, p: Vec2, a: usize) -> Option<(u32, Vec2)> {
         let s = self.start[a] as usize;
         let range = s..s + self.left[a] as usize;
+        let (ids, pos) = (&self.ids[range.clone()], &self.pos[range]);
+        let least = min_distance_squared(pos, p)?;
+        // sqrt is monotonic: a point whose length() equals the least one's
+        // has a squared distance within a few ulps of `least`.
+        let near = least * (1.0 + 1e-12);
         let mut best: Option<(u32, f64, Vec2)> = None;
-        for (&k, &q) in self.ids[range.clone()].iter().zip(&self.pos[range]) {
+        for (&k, &q) in ids.iter().zip(pos) {
+            if (q - p).length_squared() > near {
+                continue;
+            }
             let d = (q - p).length();
             if best.is_none_or(|(bk, bd, _)| d < bd || (d == bd && k < bk)) {
                 best = Some((k, d, q));
@@ -84,6 +97,22 @@ impl AreaPoints {
         }
         best.map(|(k, _, q)| (k, q))
     }
+}
+
+/// The least `|q − p|²` over `pos`, four lanes at a time (`None` if empty).
+fn min_distance_squared(pos: &[Vec2], p: Vec2) -> Option<f64> {
+    let d2 = |q: &Vec2| (*q - p).length_squared();
+    let mut lanes = [f64::INFINITY; 4];
+    let mut chunks = pos.chunks_exact(4);
+    for c in &mut chunks {
+        for (l, q) in lanes.iter_mut().zip(c) {
+            let d = d2(q);
+            *l = if d < *l { d } else { *l };
+        }
+    }
+    let rest = chunks.remainder().iter().map(d2);
+    let least = lanes.into_iter().chain(rest).fold(f64::INFINITY, f64::min);
+    (!pos.is_empty()).then_some(least)
 }
 
 #[cfg(test)]
