@@ -10,6 +10,7 @@
 
 use crate::area_points::AreaPoints;
 use crate::arena::Arena;
+use crate::best_areas::BestAreas;
 use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::geometry::Vec2;
 use crate::spatial::Grid;
@@ -17,31 +18,6 @@ use crate::spatial::Grid;
 /// Most unsearched points of an area that [`SearchMap::nearest_unsearched`]
 /// scans one by one rather than through the grid.
 const AREA_SCAN: usize = 256;
-
-/// The areas sharing the highest non-search rate, as a list and as a flag
-/// per area.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct BestAreas {
-    list: Vec<usize>,
-    flags: Vec<bool>,
-}
-
-impl BestAreas {
-    /// `list` (ascending, below `areas`) as the best of `areas` areas.
-    pub fn of(list: &[usize], areas: usize) -> Self {
-        let mut flags = vec![false; areas];
-        list.iter().for_each(|&a| flags[a] = true);
-        Self {
-            list: (0..areas).filter(|&a| flags[a]).collect(),
-            flags,
-        }
-    }
-
-    /// The best areas, ascending.
-    pub fn list(&self) -> &[usize] {
-        &self.list
-    }
-}
 
 /// The shared map of searched wall points.
 #[derive(Clone, Debug)]
@@ -225,13 +201,14 @@ impl SearchMap {
     pub fn best_areas(&self) -> BestAreas {
         let n = self.area_total.len();
         let best = (0..n).map(|a| self.area_rate(a)).fold(0.0, f64::max);
-        let flags: Vec<bool> = (0..n)
-            .map(|a| best > 0.0 && self.area_rate(a) == best)
-            .collect();
-        BestAreas {
-            list: (0..n).filter(|&a| flags[a]).collect(),
-            flags,
-        }
+        self.best_of((0..n).filter(|&a| best > 0.0 && self.area_rate(a) == best))
+    }
+
+    /// The areas `list` as the best, indexed for [`SearchMap::nearest_area`].
+    pub fn best_of(&self, list: impl IntoIterator<Item = usize>) -> BestAreas {
+        let list: Vec<usize> = list.into_iter().collect();
+        let centres = list.iter().map(|&a| self.area_centres[a]).collect();
+        BestAreas::new(list, centres, (self.areas_x, self.areas_y), self.area_size)
     }
 
     /// Whether `p` lies in area `a`.
@@ -304,60 +281,10 @@ impl SearchMap {
         best.map(|(a, _)| a)
     }
 
-    /// The area of `best` whose centre is nearest to `p`, the lower index on a tie. A few
-    /// areas are compared directly; many are searched ring by ring outward
-    /// from `p`'s area, so that a field of thousands of areas costs a
-    /// handful of lookups per agent.
+    /// The area of `best` whose centre is nearest to `p`, the lower index
+    /// on a tie (see [`BestAreas::nearest`]).
     pub fn nearest_area(&self, p: Vec2, best: &BestAreas) -> Option<usize> {
-        let key = |a: usize| ((self.area_centres[a] - p).length_squared(), a);
-        let closer = |x: &(f64, usize), y: &(f64, usize)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
-        let scan = || {
-            best.list
-                .iter()
-                .map(|&a| key(a))
-                .min_by(closer)
-                .map(|(_, a)| a)
-        };
-        if best.list.len() <= 16 {
-            return scan();
-        }
-        let (nx, ny) = (self.areas_x as isize, self.areas_y as isize);
-        let (sx, sy) = (self.area_size.x, self.area_size.y);
-        let ax = ((p.x / sx) as isize).clamp(0, nx - 1);
-        let ay = ((p.y / sy) as isize).clamp(0, ny - 1);
-        let step = sx.min(sy);
-        let mut found: Option<(f64, usize)> = None;
-        for k in 0..nx.max(ny) {
-            // Every centre on ring k lies at least (k − ½)·step from `p`,
-            // which is in area (ax, ay); (k − 1)·step leaves slack for rounding.
-            let bound = (k - 1).max(0) as f64 * step;
-            if found.is_some_and(|(d2, _)| d2 < bound * bound) {
-                break;
-            }
-            // Rings 0..=k hold (2k + 1)² areas: past the list's length,
-            // scanning the list is cheaper.
-            if ((2 * k + 1) * (2 * k + 1)) as usize > best.list.len() {
-                return scan();
-            }
-            let mut visit = |x: isize, y: isize| {
-                let a = (y * nx + x) as usize;
-                if (0..nx).contains(&x) && best.flags[a] {
-                    let c = key(a);
-                    if found.is_none_or(|f| closer(&c, &f).is_lt()) {
-                        found = Some(c);
-                    }
-                }
-            };
-            for y in (ay - k).max(0)..=(ay + k).min(ny - 1) {
-                if y == ay - k || y == ay + k {
-                    ((ax - k).max(0)..=(ax + k).min(nx - 1)).for_each(|x| visit(x, y));
-                } else {
-                    visit(ax - k, y);
-                    visit(ax + k, y);
-                }
-            }
-        }
-        found.map(|(_, a)| a)
+        best.nearest(p)
     }
 
     /// The Search Point that ΔS_sp steers to from `p` (section 2.2 and
@@ -436,24 +363,24 @@ mod tests {
             ..MapConfig::default()
         };
         let from_outside = m
-            .search_target(Vec2::new(50.0, 50.0), &BestAreas::of(&[0], 9), &cfg)
+            .search_target(Vec2::new(50.0, 50.0), &m.best_of([0]), &cfg)
             .unwrap();
         assert_eq!(from_outside, m.area_centre(0));
         // Inside area 0 at (5, 3): the nearest point is on the bottom wall at (5, 0).
         let inside = m
-            .search_target(Vec2::new(5.0, 3.0), &BestAreas::of(&[0], 9), &cfg)
+            .search_target(Vec2::new(5.0, 3.0), &m.best_of([0]), &cfg)
             .unwrap();
         assert_eq!(inside, Vec2::new(5.0, 0.0));
         // The literal reading keeps the centre inside too.
         cfg.sp_target = SpTarget::Centre;
         let literal = m
-            .search_target(Vec2::new(5.0, 3.0), &BestAreas::of(&[0], 9), &cfg)
+            .search_target(Vec2::new(5.0, 3.0), &m.best_of([0]), &cfg)
             .unwrap();
         assert_eq!(literal, m.area_centre(0));
         // `nearest` takes the area's nearest point from outside as well.
         cfg.sp_target = SpTarget::Nearest;
         let far = m
-            .search_target(Vec2::new(5.0, 60.0), &BestAreas::of(&[0], 9), &cfg)
+            .search_target(Vec2::new(5.0, 60.0), &m.best_of([0]), &cfg)
             .unwrap();
         assert!(m.in_area(far, 0) && far.y < 34.0, "{far:?}");
     }
@@ -505,29 +432,6 @@ mod tests {
             let a = (p.y / h).min(299.0) as usize * 300 + (p.x / w).min(299.0) as usize;
             let q = m.nearest_unsearched(p, a).expect("its own area lists it");
             assert_eq!(q, p, "point {k}");
-        }
-    }
-
-    proptest::proptest! {
-        /// The ring search finds what a scan of every best area finds.
-        #[test]
-        fn nearest_area_equals_a_scan(
-            best in proptest::collection::btree_set(0usize..900, 0..200),
-            x in 0.0f64..1000.0,
-            y in 0.0f64..1000.0,
-        ) {
-            let mut cfg = crate::config::pre_calibration();
-            cfg.field.tiles = [10, 10];
-            let t = crate::tiling::Tiling::new(&cfg);
-            let m = SearchMap::new(&Arena::new(&t.field(&cfg.field), 10.0), &t.map(&cfg.map));
-            let best: Vec<usize> = best.into_iter().collect();
-            let p = Vec2::new(x, y);
-            let scan = best.iter().copied().min_by(|&a, &b| {
-                let da = (m.area_centre(a) - p).length_squared();
-                let db = (m.area_centre(b) - p).length_squared();
-                da.total_cmp(&db).then(a.cmp(&b))
-            });
-            proptest::prop_assert_eq!(m.nearest_area(p, &BestAreas::of(&best, 900)), scan);
         }
     }
 }

@@ -6,11 +6,12 @@
 //! cannot bias the result, and the agents can be processed in parallel.
 
 use crate::arena::Arena;
+use crate::best_areas::BestAreas;
 use crate::collision::{Inference, RuleBase};
 use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
 use crate::food::{Food, FoodId};
 use crate::geometry::{Vec2, relative_angle};
-use crate::map::{BestAreas, SearchMap};
+use crate::map::SearchMap;
 use crate::sighting::{Beams, sighted_points};
 use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
 use crate::spatial::Grid;

@@ -25,6 +25,8 @@ pub struct Grid {
     /// With [`Grid::rebuild_points`], each item's position, in item order,
     /// so that neighbourhood scans read memory in sequence.
     item_pos: Vec<Vec2>,
+    /// With [`Grid::rebuild_points`], each point's cell (a reused buffer).
+    item_cell: Vec<u32>,
 }
 
 impl Grid {
@@ -45,6 +47,7 @@ impl Grid {
             starts: vec![0; nx * ny + 1],
             items: Vec::new(),
             item_pos: Vec::new(),
+            item_cell: Vec::new(),
         }
     }
 
@@ -73,29 +76,33 @@ impl Grid {
         (cx, cy)
     }
 
-    /// Files point `i` in the cell of `points[i]` (counting sort, O(n + cells)).
+    /// Files point `i` in the cell of `points[i]` (counting sort, O(n + cells)),
+    /// ids ascending within a cell. Reuses its buffers: no allocation once
+    /// the grid has held as many points.
     pub fn rebuild_points(&mut self, points: &[Vec2]) {
+        let cells = self.nx * self.ny;
         self.starts.iter_mut().for_each(|s| *s = 0);
-        let cells: Vec<usize> = points
-            .iter()
-            .map(|p| {
-                let (cx, cy) = self.cell_of(*p);
-                cy * self.nx + cx
-            })
-            .collect();
-        for &c in &cells {
-            self.starts[c + 1] += 1;
+        self.item_cell.clear();
+        for p in points {
+            let (cx, cy) = self.cell_of(*p);
+            let c = cy * self.nx + cx;
+            self.item_cell.push(c as u32);
+            self.starts[c] += 1;
         }
-        for i in 1..self.starts.len() {
-            self.starts[i] += self.starts[i - 1];
+        // Each cell's end, then, filling from the back, each cell's start.
+        let mut end = 0;
+        for s in &mut self.starts[..cells] {
+            end += *s;
+            *s = end;
         }
+        self.starts[cells] = end;
         self.items.resize(points.len(), 0);
         self.item_pos.resize(points.len(), Vec2::ZERO);
-        let mut next = self.starts.clone();
-        for (i, &c) in cells.iter().enumerate() {
-            self.items[next[c] as usize] = i as u32;
-            self.item_pos[next[c] as usize] = points[i];
-            next[c] += 1;
+        for (i, &c) in self.item_cell.iter().enumerate().rev() {
+            let s = &mut self.starts[c as usize];
+            *s -= 1;
+            self.items[*s as usize] = i as u32;
+            self.item_pos[*s as usize] = points[i];
         }
     }
 
@@ -161,6 +168,15 @@ impl Grid {
     pub fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
         let c = cy * self.nx + cx;
         &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+
+    /// The ids filed in cell `(cx, cy)` of a grid built by
+    /// [`Grid::rebuild_points`], and their positions.
+    #[inline]
+    pub fn cell_points(&self, cx: usize, cy: usize) -> (&[u32], &[Vec2]) {
+        let c = cy * self.nx + cx;
+        let r = self.starts[c] as usize..self.starts[c + 1] as usize;
+        (&self.items[r.clone()], &self.item_pos[r])
     }
 
     /// The ranges of `items` filed in the cells that meet the square of

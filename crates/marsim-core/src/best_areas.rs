@@ -1,0 +1,229 @@
+//! The areas with the highest non-search rate (section 2.2: "the center in
+//! a area with the highest non-search rate"), and, for an agent, the nearest
+//! of them.
+//!
+//! Several areas can share the highest rate (all of them at the start; a
+//! few, scattered over a tiled field, later on). The step lists them once
+//! and indexes them for the agents' "nearest best area": a few are scanned;
+//! many, filling an eighth of the field or more, are flagged on the area
+//! lattice and searched ring by ring from the agent's own area; fewer are
+//! filed in a coarse grid of about one centre a cell, so that an agent far
+//! from all of them still looks at a few cells. Not a mechanism of the
+//! paper: the answer is that of a scan of the whole list, to the bit.
+
+use crate::geometry::Vec2;
+use crate::spatial::Grid;
+
+/// Below this many best areas, a query scans the list.
+const SCAN: usize = 16;
+
+/// How the best areas are searched.
+#[derive(Clone, Debug, Default)]
+enum Index {
+    /// A scan of the list.
+    #[default]
+    Scan,
+    /// A flag per area of the lattice.
+    Lattice(Vec<bool>),
+    /// The centres (ids: places in the list) in cells of about one centre.
+    Buckets(Grid),
+}
+
+/// The areas sharing the highest non-search rate, ascending, with their
+/// centres indexed.
+#[derive(Clone, Debug, Default)]
+pub struct BestAreas {
+    list: Vec<usize>,
+    centres: Vec<Vec2>,
+    /// Areas across and up.
+    lattice: (usize, usize),
+    area_size: Vec2,
+    index: Index,
+}
+
+impl BestAreas {
+    /// The areas `list` (ascending) with their `centres` (in the same
+    /// order), on a lattice of `areas_x × areas_y` areas of `area_size`.
+    pub fn new(
+        list: Vec<usize>,
+        centres: Vec<Vec2>,
+        (areas_x, areas_y): (usize, usize),
+        area_size: Vec2,
+    ) -> Self {
+        let areas = areas_x * areas_y;
+        let index = if list.len() <= SCAN {
+            Index::Scan
+        } else if list.len() * 8 >= areas {
+            let mut flags = vec![false; areas];
+            list.iter().for_each(|&a| flags[a] = true);
+            Index::Lattice(flags)
+        } else {
+            let size = area_size * Vec2::new(areas_x as f64, areas_y as f64);
+            let cell = (size.x * size.y / list.len() as f64)
+                .sqrt()
+                .max(area_size.x.min(area_size.y));
+            let mut g = Grid::new(size.x, size.y, cell);
+            g.rebuild_points(&centres);
+            Index::Buckets(g)
+        };
+        Self {
+            list,
+            centres,
+            lattice: (areas_x, areas_y),
+            area_size,
+            index,
+        }
+    }
+
+    /// The best areas, ascending.
+    pub fn list(&self) -> &[usize] {
+        &self.list
+    }
+
+    /// The best area whose centre is nearest to `p` (least squared
+    /// distance), the lower index on a tie.
+    pub fn nearest(&self, p: Vec2) -> Option<usize> {
+        match &self.index {
+            Index::Scan => self.scan(p),
+            Index::Lattice(flags) => self.nearest_on_lattice(p, flags),
+            Index::Buckets(g) => self.nearest_in_buckets(p, g),
+        }
+    }
+
+    /// Every best area in turn.
+    fn scan(&self, p: Vec2) -> Option<usize> {
+        self.centres
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| ((c - p).length_squared(), k))
+            .min_by(closer)
+            .map(|(_, k)| self.list[k])
+    }
+
+    /// Ring by ring over the area lattice from `p`'s own area.
+    fn nearest_on_lattice(&self, p: Vec2, flags: &[bool]) -> Option<usize> {
+        let (nx, ny) = (self.lattice.0 as isize, self.lattice.1 as isize);
+        let (sx, sy) = (self.area_size.x, self.area_size.y);
+        let ax = ((p.x / sx) as isize).clamp(0, nx - 1);
+        let ay = ((p.y / sy) as isize).clamp(0, ny - 1);
+        let step = sx.min(sy);
+        let centre = |a: usize| {
+            let (x, y) = ((a % self.lattice.0) as f64, (a / self.lattice.0) as f64);
+            Vec2::new((x + 0.5) * sx, (y + 0.5) * sy)
+        };
+        let mut found: Option<(f64, usize)> = None;
+        for k in 0..nx.max(ny) {
+            // Every centre on ring k lies at least (k − ½)·step from `p`,
+            // which is in area (ax, ay); (k − 1)·step leaves slack for rounding.
+            let bound = (k - 1).max(0) as f64 * step;
+            if found.is_some_and(|(d2, _)| d2 < bound * bound) {
+                break;
+            }
+            // Rings 0..=k hold (2k + 1)² areas: past the list's length,
+            // scanning the list is cheaper.
+            if ((2 * k + 1) * (2 * k + 1)) as usize > self.list.len() {
+                return self.scan(p);
+            }
+            let mut visit = |x: isize, y: isize| {
+                let a = (y * nx + x) as usize;
+                if (0..nx).contains(&x) && flags[a] {
+                    let c = ((centre(a) - p).length_squared(), a);
+                    if found.is_none_or(|f| closer(&c, &f).is_lt()) {
+                        found = Some(c);
+                    }
+                }
+            };
+            for y in (ay - k).max(0)..=(ay + k).min(ny - 1) {
+                if y == ay - k || y == ay + k {
+                    ((ax - k).max(0)..=(ax + k).min(nx - 1)).for_each(|x| visit(x, y));
+                } else {
+                    visit(ax - k, y);
+                    visit(ax + k, y);
+                }
+            }
+        }
+        found.map(|(_, a)| a)
+    }
+
+    /// Ring by ring over the buckets from `p`'s own.
+    fn nearest_in_buckets(&self, p: Vec2, g: &Grid) -> Option<usize> {
+        let (cx, cy) = g.cell_of(p);
+        let all = g.all_cells();
+        let (_, _, x1, y1) = all;
+        let max_ring = cx.max(x1 - cx).max(cy).max(y1 - cy);
+        let mut found: Option<(f64, usize)> = None;
+        for ring in 0..=max_ring {
+            // `p` lies in cell (cx, cy): every centre filed in ring k is at
+            // least (k − 1) cells away, less a hair for rounding.
+            let bound = ring.saturating_sub(1) as f64 * g.cell_size() * (1.0 - 1e-9);
+            if found.is_some_and(|(d2, _)| d2 < bound * bound) {
+                break;
+            }
+            g.ring_cells((cx, cy), ring, all, |x, y| {
+                let (ids, pos) = g.cell_points(x, y);
+                for (&k, &c) in ids.iter().zip(pos) {
+                    let c = ((c - p).length_squared(), k as usize);
+                    if found.is_none_or(|f| closer(&c, &f).is_lt()) {
+                        found = Some(c);
+                    }
+                }
+            });
+        }
+        found.map(|(_, k)| self.list[k])
+    }
+}
+
+/// The order of candidates: squared distance, then index (an area, or a
+/// place in the ascending list, which orders alike).
+fn closer(x: &(f64, usize), y: &(f64, usize)) -> std::cmp::Ordering {
+    x.0.total_cmp(&y.0).then(x.1.cmp(&y.1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The bucket search finds what a scan of every best area finds,
+        /// for any number of best areas on a 30 × 30-area field.
+        #[test]
+        fn nearest_equals_a_scan(
+            best in proptest::collection::btree_set(0usize..900, 0..300),
+            x in 0.0f64..1000.0,
+            y in 0.0f64..1000.0,
+        ) {
+            let side = 1000.0 / 30.0;
+            let centre = |a: usize| Vec2::new((a % 30) as f64 + 0.5, (a / 30) as f64 + 0.5) * side;
+            let list: Vec<usize> = best.into_iter().collect();
+            let centres = list.iter().map(|&a| centre(a)).collect();
+            let b = BestAreas::new(list.clone(), centres, (30, 30), Vec2::splat(side));
+            let p = Vec2::new(x, y);
+            let scan = list.iter().copied().min_by(|&a, &b| {
+                let (da, db) = ((centre(a) - p).length_squared(), (centre(b) - p).length_squared());
+                da.total_cmp(&db).then(a.cmp(&b))
+            });
+            prop_assert_eq!(b.nearest(p), scan);
+        }
+    }
+
+    #[test]
+    fn a_tie_goes_to_the_lower_area() {
+        // Areas 0 and 2 of a 3 × 1 field, both 1 area away from (1.5, 0.5).
+        let centres = vec![Vec2::new(0.5, 0.5), Vec2::new(2.5, 0.5)];
+        let b = BestAreas::new(vec![0, 2], centres, (3, 1), Vec2::ONE);
+        assert_eq!(b.nearest(Vec2::new(1.5, 0.5)), Some(0));
+        assert_eq!(b.nearest(Vec2::new(1.6, 0.5)), Some(2));
+        assert_eq!(BestAreas::default().nearest(Vec2::ZERO), None);
+        // All 900 areas of a 30 × 30 field (buckets): (1, 1) is the corner
+        // of areas 0, 1, 30 and 31, all √0.5 away.
+        let all: Vec<usize> = (0..900).collect();
+        let centres = all
+            .iter()
+            .map(|&a| Vec2::new((a % 30) as f64 + 0.5, (a / 30) as f64 + 0.5))
+            .collect();
+        let b = BestAreas::new(all, centres, (30, 30), Vec2::ONE);
+        assert_eq!(b.nearest(Vec2::new(1.0, 1.0)), Some(0));
+        assert_eq!(b.nearest(Vec2::new(1.0, 1.01)), Some(30));
+    }
+}
