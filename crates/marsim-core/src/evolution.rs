@@ -5,6 +5,7 @@
 //! highest fitness value" are copied to it. The parameters are the learnt
 //! gains G_fp and G_col; G_s, G_wall and G_sp are the same for all agents.
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{FitnessWeights, Selection};
@@ -32,18 +33,38 @@ impl History {
 
     /// Records agent `i`'s energy and payoff (rewards + punishments) of a step.
     pub fn push(&mut self, i: usize, energy: f64, payoff: f64) {
-        let (w, len) = (self.window, self.len[i] as usize);
-        let block = i * w..(i + 1) * w;
-        let at = if len < w {
-            self.len[i] += 1;
-            len
-        } else {
-            self.energy[block.clone()].copy_within(1.., 0);
-            self.payoff[block].copy_within(1.., 0);
-            w - 1
-        };
-        self.energy[i * w + at] = energy;
-        self.payoff[i * w + at] = payoff;
+        let block = i * self.window..(i + 1) * self.window;
+        push_block(
+            &mut self.energy[block.clone()],
+            &mut self.payoff[block],
+            &mut self.len[i],
+            energy,
+            payoff,
+        );
+    }
+
+    /// [`History::push`] of every agent's `energy` and `payoff`, then
+    /// [`History::fitness`] into `fitness`, agents in parallel.
+    pub fn record_all(
+        &mut self,
+        energy: &[f64],
+        payoff: &[f64],
+        weights: FitnessWeights,
+        fitness: &mut [f64],
+    ) {
+        let w = self.window;
+        self.energy
+            .par_chunks_mut(w)
+            .zip(self.payoff.par_chunks_mut(w))
+            .zip(&mut self.len)
+            .zip(energy)
+            .zip(payoff)
+            .zip(fitness)
+            .with_min_len(1024)
+            .for_each(|(((((eb, pb), len), &e), &p), f)| {
+                push_block(eb, pb, len, e, p);
+                *f = block_fitness(&eb[..*len as usize], &pb[..*len as usize], weights);
+            });
     }
 
     /// The window length, steps.
@@ -88,22 +109,43 @@ impl History {
     /// Eq (10) for agent `i` (0 with no record).
     pub fn fitness(&self, i: usize, weights: FitnessWeights) -> f64 {
         let (w, len) = (self.window, self.len[i] as usize);
-        let (e, p) = (
+        block_fitness(
             &self.energy[i * w..i * w + len],
             &self.payoff[i * w..i * w + len],
-        );
-        let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
-        for (k, (e, p)) in e.iter().zip(p).enumerate() {
-            let wk = weight(weights, k);
-            we += wk * e;
-            wp += wk * p;
-            sw += wk;
-        }
-        if sw > 0.0 {
-            fitness(we / sw, wp / sw)
-        } else {
-            0.0
-        }
+            weights,
+        )
+    }
+}
+
+/// Appends a record to one agent's window (`len` records held in the
+/// blocks `energy`, `payoff`), dropping the oldest when it is full.
+fn push_block(energy: &mut [f64], payoff: &mut [f64], len: &mut u32, e: f64, p: f64) {
+    let w = energy.len();
+    let at = if (*len as usize) < w {
+        *len += 1;
+        *len as usize - 1
+    } else {
+        energy.copy_within(1.., 0);
+        payoff.copy_within(1.., 0);
+        w - 1
+    };
+    energy[at] = e;
+    payoff[at] = p;
+}
+
+/// Eq (10) over one agent's records `e`, `p`, oldest first (0 with none).
+fn block_fitness(e: &[f64], p: &[f64], weights: FitnessWeights) -> f64 {
+    let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
+    for (k, (e, p)) in e.iter().zip(p).enumerate() {
+        let wk = weight(weights, k);
+        we += wk * e;
+        wp += wk * p;
+        sw += wk;
+    }
+    if sw > 0.0 {
+        fitness(we / sw, wp / sw)
+    } else {
+        0.0
     }
 }
 

@@ -12,17 +12,11 @@ use crate::agents::Agents;
 use crate::arena::Arena;
 use crate::checkpoint::{CheckpointError, RngState, State, check_agents, pack_bits, set_bits};
 use crate::collision::RuleBase;
-use crate::config::{Config, ConfigError, Restart, SpReward};
-use crate::energy::{
-    collision_avoidance_energy, locomotion_loss, map_creation_reward, target_reaching_reward,
-    total_energy,
-};
-use crate::evolution::{Death, select_parent};
-use crate::food::{Food, random_free_place};
-use crate::geometry::Vec2;
-use crate::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
+use crate::config::{Config, ConfigError};
+use crate::evolution::Death;
+use crate::food::Food;
 use crate::map::SearchMap;
-use crate::motion::{Blocked, MoveScratch, Stride, apply_moves, move_order};
+use crate::motion::{Blocked, MoveScratch, Stride, apply_moves};
 use crate::outcome::Outcome;
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
 use crate::record::{StateHasher, StepStats};
@@ -30,6 +24,8 @@ use crate::rng::{ModelRng, run_rng};
 use crate::sonar::Sonars;
 use crate::spatial::Grid;
 use crate::tiling::Tiling;
+
+mod life;
 
 /// The agents' grid: cells wide enough for every neighbourhood query.
 fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
@@ -266,165 +262,6 @@ impl World {
         }
     }
 
-    /// Eqs (3)–(7) in the order of eq (7), each capped reward computed on
-    /// the energy reached so far; food points are visited in move order.
-    fn update_energy(&mut self) -> u32 {
-        let (cfg, n) = (&self.cfg, self.agents.len());
-        let e = &cfg.energy;
-        let reach = cfg.agents.radius + cfg.food.radius;
-        let mut visits = 0;
-        for i in move_order(self.first_mover(), n) {
-            let a = &mut self.agents;
-            let e_o = a.energy[i];
-            let loss = locomotion_loss(e.loss_per_step, 1.0);
-            let mut tr = 0.0;
-            // A food point other than the last visited lay at least
-            // `food_distance` away when sensed, and the agent has moved at
-            // most `speed` since: nothing nearer than that can be reached
-            // (with a hair of slack for rounding).
-            let may_reach =
-                self.perceptions[i].food_distance <= (reach + cfg.agents.speed) * (1.0 + 1e-9);
-            if let Some(f) = may_reach
-                .then(|| self.food.reached(a.pos[i], reach, a.last_food[i]))
-                .flatten()
-            {
-                let want = target_reaching_reward(e_o + loss, cfg.food.e_reumax, e.e_max);
-                tr = self.food.take(f, want);
-                a.last_food[i] = Some(self.food.points()[f].id);
-                visits += 1;
-            }
-            let (ca, danger) = match self.perceptions[i].nearest {
-                Some(nb) => {
-                    let escaped = a.in_danger[i];
-                    let ca = collision_avoidance_energy(
-                        e.g_p,
-                        e.e_max,
-                        cfg.collision.danger_radius,
-                        nb.distance,
-                        e.ca_reward,
-                        escaped,
-                    );
-                    (ca, nb.distance < cfg.collision.danger_radius)
-                }
-                None => (0.0, false),
-            };
-            a.in_danger[i] = danger;
-            let new = self.new_points[i];
-            let sp = match (new, e.sp_reward) {
-                (0, _) => 0.0,
-                (_, SpReward::PerStep) => {
-                    map_creation_reward(e_o + loss + tr + ca, e.e_spmax, e.e_max)
-                }
-                (m, SpReward::PerPoint) => {
-                    map_creation_reward(e_o + loss + tr + ca, m as f64 * e.e_spmax, e.e_max)
-                }
-            };
-            // A band reward of eq (5) can exceed E_max: energy is capped there.
-            a.energy[i] = total_energy(e_o, loss, tr, ca, sp).min(e.e_max);
-            self.payoff[i] = tr + ca + sp;
-        }
-        let (arena, tiling) = (&self.arena, &self.tiling);
-        let region = |k: usize| {
-            let tile = tiling.tile_of_food(k);
-            match &cfg.food.respawn_region {
-                Some(r) => arena.clip(&tiling.rect(r, tile)),
-                None => arena.clip(&tiling.tile_rect(tile)),
-            }
-        };
-        self.food.respawn(
-            arena,
-            region,
-            cfg.food.radius,
-            cfg.food.energy,
-            &mut self.rng,
-        );
-        visits
-    }
-
-    /// "An agent without its self-energy evolves and that with some
-    /// self-energy learns": eqs (8) and (9) for the living.
-    fn learn(&mut self) {
-        let (cfg, a) = (&self.cfg, &mut self.agents);
-        let l = &cfg.learning;
-        let fp = FpLearning {
-            up: l.g_fpup,
-            down: l.g_fpdown,
-            e_low: l.e_low * cfg.energy.e_max,
-            e_high: l.e_high * cfg.energy.e_max,
-            max: l.g_fpmax,
-            rule: l.fp_rule,
-        };
-        let col = ColLearning {
-            up: l.g_colup,
-            down: l.g_coldown,
-            max: l.g_colmax,
-            rule: l.col_rule,
-        };
-        for i in 0..a.len() {
-            if a.energy[i] < 0.0 {
-                continue;
-            }
-            a.g_fp[i] = food_point_gain(a.g_fp[i], a.energy[i], &fp);
-            if let Some(nb) = self.perceptions[i].nearest {
-                let d_c = cfg.collision.danger_radius;
-                a.g_col[i] = collision_gain(a.g_col[i], d_c, nb.distance, &col);
-            }
-        }
-    }
-
-    /// Fitness by eq (10) for all, then every agent with E_all < 0 takes the
-    /// gains of the fittest living agent and restarts with the initial energy.
-    fn evolve(&mut self) {
-        let (cfg, a) = (&self.cfg, &mut self.agents);
-        for i in 0..a.len() {
-            a.history.push(i, a.energy[i], self.payoff[i]);
-            a.fitness[i] = a.history.fitness(i, cfg.evolution.fitness_weights);
-        }
-        self.deaths.clear();
-        let alive: Vec<bool> = a.energy.iter().map(|&e| e >= 0.0).collect();
-        if alive.iter().all(|&x| x) {
-            return;
-        }
-        let parent = select_parent(cfg.evolution.select, &alive, &a.fitness, &a.energy);
-        let mut moved: Vec<usize> = Vec::new();
-        for i in (0..a.len()).filter(|&i| !alive[i]) {
-            let (g_fp, g_col, parent_fitness) = match parent {
-                Some(p) => (a.g_fp[p], a.g_col[p], a.fitness[p]),
-                None => (cfg.learning.g_fp, cfg.learning.g_col, 0.0),
-            };
-            a.g_fp[i] = g_fp;
-            a.g_col[i] = g_col;
-            a.energy[i] = cfg.agents.initial_energy;
-            a.history.clear(i);
-            a.history.push(i, cfg.agents.initial_energy, 0.0);
-            a.fitness[i] = cfg.agents.initial_energy;
-            a.in_danger[i] = false;
-            a.parent[i] = parent.map(|p| p as u32);
-            a.deaths[i] += 1;
-            if let Some(p) = restart_place(
-                cfg,
-                &self.arena,
-                &self.tiling,
-                &self.agent_grid,
-                &a.pos,
-                i,
-                &moved,
-                &mut self.rng,
-            ) {
-                a.pos[i] = p;
-                moved.push(i);
-            }
-            self.deaths.push(Death {
-                step: self.step + 1,
-                agent: i as u32,
-                parent: parent.map(|p| p as u32),
-                parent_fitness,
-                g_fp,
-                g_col,
-            });
-        }
-    }
-
     fn record(&self, blocked: Blocked, food_visits: u32) -> StepStats {
         let a = &self.agents;
         let n = a.len() as f64;
@@ -530,37 +367,4 @@ impl World {
         h.ints([word as u64, (word >> 64) as u64]);
         h.hex()
     }
-}
-
-/// Where dead agent `i` restarts, if it moves (see [`Restart`]): a free
-/// place apart from every other agent; `None` keeps it where it died.
-#[allow(clippy::too_many_arguments)]
-fn restart_place(
-    cfg: &Config,
-    arena: &Arena,
-    tiling: &Tiling,
-    grid: &Grid,
-    pos: &[Vec2],
-    i: usize,
-    moved: &[usize],
-    rng: &mut ModelRng,
-) -> Option<Vec2> {
-    let region = match cfg.evolution.restart {
-        Restart::InPlace => return None,
-        Restart::StartRegion => {
-            arena.clip(&tiling.rect(&cfg.field.start_region, tiling.tile_of_agent(i)))
-        }
-        Restart::Anywhere => (Vec2::ZERO, Vec2::new(arena.width(), arena.height())),
-    };
-    let r = cfg.agents.radius;
-    let min = 2.0 * r;
-    let apart = |p: Vec2| {
-        let mut clear = moved.iter().all(|&j| (pos[j] - p).length() >= min);
-        // The grid holds positions from before this step's moves.
-        grid.for_each_near(p, min + cfg.agents.speed, |j| {
-            clear &= j as usize == i || (pos[j as usize] - p).length() >= min;
-        });
-        clear
-    };
-    random_free_place(arena, region, r, rng, &mut Vec::new(), apart)
 }
