@@ -63,6 +63,9 @@ pub struct MoveScratch {
     always_group: bool,
 }
 
+/// Agents turned by one task.
+const TURN_CHUNK: usize = 1024;
+
 /// Groups of at most this many are moved by one task together.
 const PAR_GROUPS: usize = 64;
 
@@ -87,10 +90,15 @@ pub fn apply_moves(
     stride: Stride,
     scratch: &mut MoveScratch,
 ) -> Blocked {
-    for ((h, f), &t) in heading.iter_mut().zip(facing.iter_mut()).zip(theta) {
-        *h = t;
-        *f = unit(t);
-    }
+    heading
+        .par_iter_mut()
+        .zip(facing.par_iter_mut())
+        .zip(theta)
+        .with_min_len(TURN_CHUNK)
+        .for_each(|((h, f), &t)| {
+            *h = t;
+            *f = unit(t);
+        });
     let MoveScratch {
         groups,
         cur,

@@ -11,6 +11,8 @@
 //! exactly the sequential result. Not a mechanism of the paper: it is what
 //! lets the move phase use every core without changing a bit.
 
+use rayon::prelude::*;
+
 use crate::geometry::Vec2;
 use crate::motion::Stride;
 use crate::spatial::Grid;
@@ -45,12 +47,26 @@ impl MoveGroups {
         self.parent.clear();
         self.parent.extend(0..n as u32);
         let r = reach(stride);
-        for (i, &p) in pos.iter().enumerate() {
-            grid.for_each_point_near(p, r, |j, q| {
-                if (j as usize) < i && (q - p).length_squared() < r * r {
-                    self.union(i as u32, j);
+        // The pairs within reach, found in parallel (the grid queries are
+        // the work), then joined; the groups do not depend on the order.
+        let pairs: Vec<Vec<(u32, u32)>> = pos
+            .par_chunks(PAIR_CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut out = Vec::new();
+                for (k, &p) in chunk.iter().enumerate() {
+                    let i = c * PAIR_CHUNK + k;
+                    grid.for_each_point_near(p, r, |j, q| {
+                        if (j as usize) < i && (q - p).length_squared() < r * r {
+                            out.push((i as u32, j));
+                        }
+                    });
                 }
-            });
+                out
+            })
+            .collect();
+        for &(i, j) in pairs.iter().flatten() {
+            self.union(i, j);
         }
         // Each group's size, then its members in move order.
         self.count.clear();
@@ -141,6 +157,9 @@ impl MoveGroups {
         }
     }
 }
+
+/// Agents whose pairs one task finds.
+const PAIR_CHUNK: usize = 1024;
 
 /// Marks a root's count as already turned into its group's next slot.
 const HIGH: u32 = 1 << 31;
