@@ -245,6 +245,14 @@ pub fn scan(
 /// the compiler can keep the rays in vector registers.
 pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets) -> Scan {
     let range = sonars.range;
+    let nothing = Scan {
+        dist: [range; SONARS],
+        echo: [Echo::Nothing; SONARS],
+    };
+    // Most agents of a sparse swarm have nothing in range.
+    if targets.walls.is_empty() && targets.agents.is_empty() {
+        return nothing;
+    }
     let forward = targets.forward;
     let mut dx = [0.0; SONARS];
     let mut dy = [0.0; SONARS];
@@ -289,10 +297,7 @@ pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets) -> Scan {
             id[k] = if hit { a.id } else { id[k] };
         }
     }
-    let mut out = Scan {
-        dist: [range; SONARS],
-        echo: [Echo::Nothing; SONARS],
-    };
+    let mut out = nothing;
     for k in 0..SONARS {
         out.echo[k] = match kind[k] {
             1 => Echo::Wall {
