@@ -1,6 +1,8 @@
 //! The unsearched search points of each map area (section 2.2), kept as one
-//! contiguous list per area, so that ΔS_sp's "nearest unsearched point of
-//! the chosen area" is a scan of that area's remaining points alone.
+//! contiguous list per area and in a 2-d tree per area ([`PointTree`]), so
+//! that ΔS_sp's "nearest unsearched point of the chosen area" looks at that
+//! area's points alone: a short list is scanned (branch-free, the faster on
+//! this machine), a long one searched in the tree, in O(log n).
 //!
 //! Area `a`'s unsearched points are `ids[start[a] .. start[a] + left[a]]`,
 //! with their positions beside them in `pos`; marking a point swaps it past
@@ -9,6 +11,12 @@
 //! its answer depends on the set alone.
 
 use crate::geometry::Vec2;
+use crate::tree::{Metric, PointTree};
+
+/// Up to this many unsearched points, an area's list is scanned; beyond,
+/// its tree is searched (measured on preset 2 tiled 20 × 20: a scan of 60 to
+/// 100 points beats the tree, a long list does not).
+const SCAN: usize = 128;
 
 /// Unsearched points per area, CSR-style.
 #[derive(Clone, Debug)]
@@ -19,6 +27,12 @@ pub struct AreaPoints {
     pos: Vec<Vec2>,
     /// Where each point sits in `ids`.
     slot: Vec<u32>,
+    /// Each area's points, unsearched ones live; tree ids are places in
+    /// the area's first `ids` order, `tree_ids[start[a]..]`.
+    trees: Vec<PointTree>,
+    tree_ids: Vec<u32>,
+    /// Each point's id in its area's tree.
+    local: Vec<u32>,
 }
 
 impl AreaPoints {
@@ -44,6 +58,13 @@ impl AreaPoints {
             pos[s] = p;
             slot[k] = s as u32;
         }
+        let trees = (0..areas)
+            .map(|a| PointTree::new(&pos[start[a] as usize..start[a + 1] as usize]))
+            .collect();
+        let local = (0..points.len())
+            .map(|k| slot[k] - start[area_of[k] as usize])
+            .collect();
+        let tree_ids = ids.clone();
         start.pop();
         Self {
             start,
@@ -51,6 +72,9 @@ impl AreaPoints {
             ids,
             pos,
             slot,
+            trees,
+            tree_ids,
+            local,
         }
     }
 
@@ -68,6 +92,7 @@ impl AreaPoints {
         self.slot[self.ids[s] as usize] = s as u32;
         self.slot[k as usize] = last as u32;
         self.left[a] -= 1;
+        self.trees[a].kill(self.local[k as usize]);
     }
 
     /// The unsearched point of area `a` nearest to `p` (by the same
@@ -79,6 +104,11 @@ impl AreaPoints {
     /// compares them.
     pub fn nearest(&self, p: Vec2, a: usize) -> Option<(u32, Vec2)> {
         let s = self.start[a] as usize;
+        if self.left[a] as usize > SCAN {
+            let (l, _) = self.trees[a].nearest(p, Metric::Length, |_| true)?;
+            let k = self.tree_ids[s + l as usize];
+            return Some((k, self.pos[self.slot[k as usize] as usize]));
+        }
         let range = s..s + self.left[a] as usize;
         let (ids, pos) = (&self.ids[range.clone()], &self.pos[range]);
         let least = min_distance_squared(pos, p)?;
@@ -122,11 +152,12 @@ mod tests {
 
     proptest! {
         /// After any marks, the lists hold exactly the unsearched points of
-        /// each area, and `nearest` is a brute-force scan's answer.
+        /// each area, and `nearest` is a brute-force scan's answer, whether
+        /// it scans (a short list) or searches the tree (a long one).
         #[test]
         fn lists_follow_marks(
-            pts in prop::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0u32..4), 1..60),
-            marks in prop::collection::vec(0usize..60, 0..60),
+            pts in prop::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0u32..4), 1..700),
+            marks in prop::collection::vec(0usize..700, 0..500),
             p in (0.0f64..10.0, 0.0f64..10.0),
         ) {
             let points: Vec<Vec2> = pts.iter().map(|&(x, y, _)| Vec2::new(x, y)).collect();

@@ -49,6 +49,7 @@ pub mod spatial;
 pub mod steering;
 pub mod tiling;
 pub mod timeline;
+pub mod tree;
 pub mod world;
 
 pub use config::{Config, ConfigError};

@@ -15,10 +15,6 @@ use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::geometry::Vec2;
 use crate::spatial::Grid;
 
-/// Most unsearched points of an area that [`SearchMap::nearest_unsearched`]
-/// scans one by one rather than through the grid.
-const AREA_SCAN: usize = 256;
-
 /// The shared map of searched wall points.
 #[derive(Clone, Debug)]
 pub struct SearchMap {
@@ -218,31 +214,10 @@ impl SearchMap {
         (p.x - c.x).abs() <= half.x && (p.y - c.y).abs() <= half.y
     }
 
-    /// The nearest unsearched point of area `a` to `p`.
+    /// The nearest unsearched point of area `a` to `p`, the lower point on
+    /// a tie.
     pub fn nearest_unsearched(&self, p: Vec2, a: usize) -> Option<Vec2> {
-        // A short list is scanned; a long one is left to the grid, whose
-        // rings stop at the nearest.
-        if self.area_points.left(a) <= AREA_SCAN {
-            return self.area_points.nearest(p, a).map(|(_, q)| q);
-        }
-        let c = self.area_centre(a);
-        let half = self.area_size * 0.5;
-        // One cell of slack on each side: a point on an area's edge is
-        // filed by rounding on either side (the area test below decides).
-        let cell = Vec2::splat(self.grid.cell_size());
-        let bounds = self.grid.cell_range(c - half - cell, c + half + cell);
-        self.grid
-            .nearest(
-                p,
-                Some(bounds),
-                |c| self.cell_unsearched[c] > 0,
-                |i| {
-                    let i = i as usize;
-                    (!self.searched[i] && self.area_of[i] as usize == a)
-                        .then(|| (self.points[i] - p).length())
-                },
-            )
-            .map(|(i, _)| self.points[i as usize])
+        self.area_points.nearest(p, a).map(|(_, q)| q)
     }
 
     /// The unsearched point nearest to `p` on the whole map.
