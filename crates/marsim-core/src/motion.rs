@@ -61,6 +61,19 @@ pub struct MoveScratch {
     cur: Vec<Vec2>,
     /// Groups even below [`SMALL_SWARM`] (for the tests).
     always_group: bool,
+    /// For the next step only: whether each agent may have another within
+    /// the move groups' reach (see [`MoveScratch::hint`]).
+    may_pair: Vec<bool>,
+}
+
+impl MoveScratch {
+    /// Tells the next move phase which agents may have another within
+    /// [`crate::move_groups::reach`] of them (false only where none has),
+    /// so that grouping skips the others' neighbourhood queries.
+    pub fn hint(&mut self, may_pair: impl IntoIterator<Item = bool>) {
+        self.may_pair.clear();
+        self.may_pair.extend(may_pair);
+    }
 }
 
 /// Agents turned by one task.
@@ -103,14 +116,16 @@ pub fn apply_moves(
         groups,
         cur,
         always_group,
+        may_pair,
     } = scratch;
     // One worker gains nothing from groups (the result is the same).
     let one_worker = rayon::current_num_threads() == 1;
     if (pos.len() < SMALL_SWARM || one_worker) && !*always_group {
         groups.one(first, pos.len());
     } else {
-        groups.build(first, pos, grid, stride);
+        groups.build(first, pos, grid, stride, may_pair);
     }
+    may_pair.clear();
     cur.clear();
     cur.extend(groups.members.iter().map(|&i| pos[i as usize]));
     let mut parts: Vec<(usize, &mut [Vec2])> = Vec::with_capacity(groups.len());

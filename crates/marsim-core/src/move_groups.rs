@@ -8,7 +8,8 @@
 //! looks `2·radius + speed` around its end), so their moves commute. Agents
 //! linked by chains of nearer pairs form a group; groups are independent, and
 //! moving each group's members in move order, groups side by side, gives
-//! exactly the sequential result. Not a mechanism of the paper: it is what
+//! exactly the sequential result. Most agents of a sparse swarm have no
+//! other within reach at all: they skip the grouping and move in runs. Not a mechanism of the paper: it is what
 //! lets the move phase use every core without changing a bit.
 
 use rayon::prelude::*;
@@ -25,7 +26,9 @@ pub fn reach(stride: Stride) -> f64 {
 }
 
 /// The agents cut into groups whose moves cannot touch: members in move
-/// order, group after group (by the move rank of their first member).
+/// order, group after group (by the move rank of their first member); then
+/// the agents with no other within reach, in runs of [`LONE_RUN`] (they
+/// touch nobody, so a run moves as separate groups would).
 #[derive(Clone, Debug, Default)]
 pub struct MoveGroups {
     /// Union-find parents, then each agent's group root.
@@ -37,41 +40,64 @@ pub struct MoveGroups {
     /// Where each agent sits in `members`.
     pub slot: Vec<u32>,
     count: Vec<u32>,
+    /// Whether each agent has another within reach.
+    paired: Vec<bool>,
 }
 
 impl MoveGroups {
     /// Groups the agents at `pos` (indexed by `grid`, built from the same
-    /// positions) for a step whose moves start at agent `first`.
-    pub fn build(&mut self, first: usize, pos: &[Vec2], grid: &Grid, stride: Stride) {
+    /// positions) for a step whose moves start at agent `first`. If
+    /// `may_pair` is not empty, agent `i` can have another within [`reach`]
+    /// only if `may_pair[i]` (a hint from sensing, which saves the grid
+    /// queries of the others).
+    pub fn build(
+        &mut self,
+        first: usize,
+        pos: &[Vec2],
+        grid: &Grid,
+        stride: Stride,
+        may_pair: &[bool],
+    ) {
         let n = pos.len();
         self.parent.clear();
         self.parent.extend(0..n as u32);
         let r = reach(stride);
         // The pairs within reach, found in parallel (the grid queries are
         // the work), then joined; the groups do not depend on the order.
+        let pairs_of = |c: usize, chunk: &[Vec2]| {
+            let mut out = Vec::new();
+            for (k, &p) in chunk.iter().enumerate() {
+                let i = c * PAIR_CHUNK + k;
+                if may_pair.get(i) == Some(&false) {
+                    continue;
+                }
+                grid.for_each_point_near(p, r, |j, q| {
+                    if (j as usize) < i && (q - p).length_squared() < r * r {
+                        out.push((i as u32, j));
+                    }
+                });
+            }
+            out
+        };
         let pairs: Vec<Vec<(u32, u32)>> = pos
             .par_chunks(PAIR_CHUNK)
             .enumerate()
-            .map(|(c, chunk)| {
-                let mut out = Vec::new();
-                for (k, &p) in chunk.iter().enumerate() {
-                    let i = c * PAIR_CHUNK + k;
-                    grid.for_each_point_near(p, r, |j, q| {
-                        if (j as usize) < i && (q - p).length_squared() < r * r {
-                            out.push((i as u32, j));
-                        }
-                    });
-                }
-                out
-            })
+            .map(|(c, chunk)| pairs_of(c, chunk))
             .collect();
+        self.paired.clear();
+        self.paired.resize(n, false);
         for &(i, j) in pairs.iter().flatten() {
             self.union(i, j);
+            self.paired[i as usize] = true;
+            self.paired[j as usize] = true;
         }
         // Each group's size, then its members in move order.
         self.count.clear();
         self.count.resize(n + 1, 0);
         for i in 0..n {
+            if !self.paired[i] {
+                continue;
+            }
             let root = self.find(i as u32);
             self.parent[i] = root;
             self.count[root as usize] += 1;
@@ -86,6 +112,9 @@ impl MoveGroups {
         // roots' counts become their groups' next free slots.
         let mut next = 0u32;
         for i in crate::motion::move_order(first, n) {
+            if !self.paired[i] {
+                continue;
+            }
             let root = self.parent[i] as usize;
             if self.slot_is_unset(root) {
                 let size = self.count[root];
@@ -97,6 +126,19 @@ impl MoveGroups {
             self.count[root] += 1;
             self.members[s as usize] = i as u32;
             self.slot[i] = s;
+        }
+        // Agents with no other within reach touch nobody: in any order, a
+        // run of them moves as one group would, so they go in runs.
+        for (k, i) in (0..n).filter(|&i| !self.paired[i]).enumerate() {
+            if k % LONE_RUN == 0 && next > *self.starts.last().unwrap_or(&0) {
+                self.starts.push(next);
+            }
+            self.members[next as usize] = i as u32;
+            self.slot[i] = next;
+            next += 1;
+        }
+        if next > *self.starts.last().unwrap_or(&0) {
+            self.starts.push(next);
         }
     }
 
@@ -161,6 +203,9 @@ impl MoveGroups {
 /// Agents whose pairs one task finds.
 const PAIR_CHUNK: usize = 1024;
 
+/// Agents with no other within reach moved by one task, one after another.
+const LONE_RUN: usize = 16;
+
 /// Marks a root's count as already turned into its group's next slot.
 const HIGH: u32 = 1 << 31;
 
@@ -188,7 +233,10 @@ mod tests {
         };
         let mut g = MoveGroups::default();
         // Moves start at agent 2: order 2, 3, 0, 1.
-        g.build(2, &pos, &grid, stride);
+        g.build(2, &pos, &grid, stride, &[]);
+        let mut hinted = MoveGroups::default();
+        hinted.build(2, &pos, &grid, stride, &[true, true, true, false]);
+        assert_eq!((&hinted.starts, &hinted.members), (&g.starts, &g.members));
         assert_eq!(g.len(), 2);
         assert_eq!(g.starts, vec![0, 3, 4]);
         assert_eq!(g.members, vec![2, 0, 1, 3]);

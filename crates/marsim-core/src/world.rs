@@ -235,6 +235,14 @@ impl World {
             on_block: ag.on_block,
         };
         let first = self.first_mover();
+        // Sensing found each agent's nearest other within the perception
+        // range: one farther than the groups' reach has none within it.
+        let reach = crate::move_groups::reach(stride) * (1.0 + 1e-9);
+        if self.cfg.collision.perception_range >= reach {
+            let near = self.perceptions.iter();
+            self.moves
+                .hint(near.map(|p| p.nearest.is_some_and(|nb| nb.distance < reach)));
+        }
         let a = &mut self.agents;
         apply_moves(
             first,
