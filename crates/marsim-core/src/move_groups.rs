@@ -9,8 +9,9 @@
 //! linked by chains of nearer pairs form a group; groups are independent, and
 //! moving each group's members in move order, groups side by side, gives
 //! exactly the sequential result. Most agents of a sparse swarm have no
-//! other within reach at all: they skip the grouping and move in runs. Not a mechanism of the paper: it is what
-//! lets the move phase use every core without changing a bit.
+//! other within reach at all: they skip the grouping and move in runs. Not
+//! a mechanism of the paper: it is what lets the move phase use every core
+//! without changing a bit.
 
 use rayon::prelude::*;
 
