@@ -34,6 +34,9 @@ pub struct Arena {
     /// once (CSR: `block_starts`, `block_items`).
     block_starts: Vec<u32>,
     block_items: Vec<u32>,
+    /// A bit per cell: whether its 3 × 3 neighbourhood holds any segment
+    /// (small enough to stay in cache, unlike `block_starts` on a big field).
+    block_any: Vec<u64>,
 }
 
 impl Arena {
@@ -65,6 +68,12 @@ impl Arena {
         let mut index = Grid::new(w, h, cell);
         index.rebuild_segments(&segments);
         let (block_starts, block_items) = neighbourhoods(&index);
+        let mut block_any = vec![0u64; block_starts.len().div_ceil(64)];
+        for (c, w) in block_starts.windows(2).enumerate() {
+            if w[1] > w[0] {
+                block_any[c / 64] |= 1 << (c % 64);
+            }
+        }
         Self {
             width: w,
             height: h,
@@ -76,6 +85,7 @@ impl Arena {
             index,
             block_starts,
             block_items,
+            block_any,
         }
     }
 
@@ -124,6 +134,9 @@ impl Arena {
         }
         let (cx, cy) = self.index.cell_of(p);
         let c = cy * self.index.columns() + cx;
+        if self.block_any[c / 64] & (1 << (c % 64)) == 0 {
+            return Some(&[]);
+        }
         Some(&self.block_items[self.block_starts[c] as usize..self.block_starts[c + 1] as usize])
     }
 
@@ -252,6 +265,21 @@ mod tests {
         );
         assert_eq!(arena.owner(0), Boundary::Outer);
         assert_eq!(arena.owner(4), Boundary::Obstacle(0));
+    }
+
+    #[test]
+    fn the_block_around_a_point_holds_every_wall_near_it() {
+        let cfg = crate::config::pre_calibration();
+        let arena = Arena::new(&cfg.field, 6.0);
+        let (mut near, mut empty) = (Vec::new(), 0);
+        for k in 0..10_000 {
+            let p = Vec2::new((k % 100) as f64 + 0.31, (k / 100) as f64 + 0.57);
+            let block = arena.walls_around(p, 6.0).expect("6 fits a cell");
+            arena.segments_near(p, 6.0, &mut near);
+            assert!(near.iter().all(|i| block.contains(i)), "{p:?}");
+            empty += block.is_empty() as usize;
+        }
+        assert!(empty > 0, "some points are far from every wall");
     }
 
     #[test]
