@@ -91,7 +91,7 @@ impl Food {
                 |_| true,
                 |i| {
                     let f = &self.points[i as usize];
-                    (Some(f.id) != except && f.energy > 0.0).then(|| (f.pos - p).length())
+                    (Some(f.id) != except && f.energy > 0.0).then(|| (f.pos - p).length_squared())
                 },
             )
             .map(|(i, _)| i as usize)

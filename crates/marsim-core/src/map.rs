@@ -227,7 +227,10 @@ impl SearchMap {
                 p,
                 None,
                 |c| self.cell_unsearched[c] > 0,
-                |i| (!self.searched[i as usize]).then(|| (self.points[i as usize] - p).length()),
+                |i| {
+                    (!self.searched[i as usize])
+                        .then(|| (self.points[i as usize] - p).length_squared())
+                },
             )
             .map(|(i, _)| self.points[i as usize])
     }

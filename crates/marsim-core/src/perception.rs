@@ -183,7 +183,7 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbo
                 p,
                 None,
                 |_| true,
-                |j| (j as usize != i).then(|| (s.pos[j as usize] - p).length()),
+                |j| (j as usize != i).then(|| (s.pos[j as usize] - p).length_squared()),
             )
             .map(|(j, _)| {
                 let q = s.pos[j as usize];

@@ -211,33 +211,40 @@ impl Grid {
         }
     }
 
-    /// The id minimising `dist(id)` over ids for which it is `Some`, searched
+    /// The id minimising the distance `√dist2(id)` over ids for which
+    /// `dist2` is `Some`, and that distance, searched
     /// ring by ring around `p` within the cell range `bounds` (inclusive
     /// `(x0, y0, x1, y1)`, or the whole grid). Ties go to the lower id.
     /// Cells for which `cell_ok(cy · columns + cx)` is false are skipped.
-    /// `dist` must return a true distance from `p`, so that a ring whose cells
-    /// are all farther than the best so far ends the search.
+    /// `dist2` must return a true squared distance from `p`, so that a ring
+    /// whose cells are all farther than the best so far ends the search. Only
+    /// a candidate within rounding of the best so far costs a square root.
     pub fn nearest(
         &self,
         p: Vec2,
         bounds: Option<(usize, usize, usize, usize)>,
         cell_ok: impl Fn(usize) -> bool,
-        mut dist: impl FnMut(u32) -> Option<f64>,
+        mut dist2: impl FnMut(u32) -> Option<f64>,
     ) -> Option<(u32, f64)> {
         let (bx0, by0, bx1, by1) = bounds.unwrap_or(self.all_cells());
         let (cx, cy) = self.cell_of(p);
         let (cx, cy) = (cx.clamp(bx0, bx1), cy.clamp(by0, by1));
         let max_ring = (cx - bx0).max(bx1 - cx).max(cy - by0).max(by1 - cy);
         let mut best: Option<(u32, f64)> = None;
+        // Squared distances beyond `limit` cannot beat or tie the best.
+        let mut limit = f64::INFINITY;
         let mut consider = |i: u32, best: &mut Option<(u32, f64)>| {
-            if let Some(d) = dist(i) {
-                let better = match *best {
-                    None => true,
-                    Some((bi, bd)) => d < bd || (d == bd && i < bi),
-                };
-                if better {
-                    *best = Some((i, d));
-                }
+            let Some(d2) = dist2(i).filter(|&d2| d2 <= limit) else {
+                return;
+            };
+            let d = d2.sqrt();
+            let better = match *best {
+                None => true,
+                Some((bi, bd)) => d < bd || (d == bd && i < bi),
+            };
+            if better {
+                *best = Some((i, d));
+                limit = d2 * (1.0 + 1e-12);
             }
         };
         // Rings 0 and 1 together, the 3 × 3 block, a row of cells at a time
@@ -380,7 +387,7 @@ mod tests {
             let q = Vec2::new(q.0, q.1);
             let mut g = Grid::new(50.0, 30.0, cell);
             g.rebuild_points(&pts);
-            let (id, d) = g.nearest(q, None, |_| true, |i| Some((pts[i as usize] - q).length())).unwrap();
+            let (id, d) = g.nearest(q, None, |_| true, |i| Some((pts[i as usize] - q).length_squared())).unwrap();
             let brute = pts.iter().map(|p| (*p - q).length()).fold(f64::INFINITY, f64::min);
             prop_assert_eq!(d, brute);
             prop_assert_eq!((pts[id as usize] - q).length(), brute);
