@@ -7,7 +7,7 @@
 //! and indexes them for the agents' "nearest best area": a few are scanned;
 //! many, filling an eighth of the field or more, are flagged on the area
 //! lattice and searched ring by ring from the agent's own area; fewer are
-//! filed in a coarse grid of about one centre a cell, so that an agent far
+//! filed in a coarse grid of a few centres a cell, so that an agent far
 //! from all of them still looks at a few cells. Not a mechanism of the
 //! paper: the answer is that of a scan of the whole list, to the bit.
 
@@ -17,6 +17,10 @@ use crate::spatial::Grid;
 /// Below this many best areas, a query scans the list.
 const SCAN: usize = 16;
 
+/// Best-area centres per bucket, on average (3 measured faster than 1 for
+/// 100–200 clustered best areas on preset 2 tiled 20 × 20).
+const BUCKET_LOAD: f64 = 3.0;
+
 /// How the best areas are searched.
 #[derive(Clone, Debug, Default)]
 enum Index {
@@ -25,7 +29,7 @@ enum Index {
     Scan,
     /// A flag per area of the lattice.
     Lattice(Vec<bool>),
-    /// The centres (ids: places in the list) in cells of about one centre.
+    /// The centres (ids: places in the list) in cells of a few centres.
     Buckets(Grid),
 }
 
@@ -59,7 +63,7 @@ impl BestAreas {
             Index::Lattice(flags)
         } else {
             let size = area_size * Vec2::new(areas_x as f64, areas_y as f64);
-            let cell = (size.x * size.y / list.len() as f64)
+            let cell = (BUCKET_LOAD * size.x * size.y / list.len() as f64)
                 .sqrt()
                 .max(area_size.x.min(area_size.y));
             let mut g = Grid::new(size.x, size.y, cell);
