@@ -11,7 +11,7 @@
 //! its answer depends on the set alone.
 
 use crate::geometry::Vec2;
-use crate::tree::{Metric, PointTree};
+use crate::tree::PointTree;
 
 /// Up to this many unsearched points, an area's list is scanned; beyond,
 /// its tree is searched (measured on preset 2 tiled 20 × 20: a scan of 60 to
@@ -105,7 +105,7 @@ impl AreaPoints {
     pub fn nearest(&self, p: Vec2, a: usize) -> Option<(u32, Vec2)> {
         let s = self.start[a] as usize;
         if self.left[a] as usize > SCAN {
-            let (l, _) = self.trees[a].nearest(p, Metric::Length, |_| true)?;
+            let (l, _) = self.trees[a].nearest(p, |_| true)?;
             let k = self.tree_ids[s + l as usize];
             return Some((k, self.pos[self.slot[k as usize] as usize]));
         }

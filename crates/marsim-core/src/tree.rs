@@ -1,14 +1,15 @@
 //! A static 2-d tree over a fixed set of points, some of them live: exact
-//! nearest-live-point queries in O(log n) for ΔS_sp's best area and
-//! unsearched point (section 2.2) and the food point steered to (section
-//! 3.3).
+//! nearest-live-point queries in O(log n), for ΔS_sp's nearest unsearched
+//! point of an area with many points left (section 2.2; see
+//! [`crate::area_points`]). (For the few best areas and food points, a scan
+//! or a grid measured faster: a tree's descent mispredicts.)
 //!
 //! The points are split at the median of their wider side down to leaves of
 //! at most [`LEAF`]; every node keeps its bounding box and how many of its
 //! points are live, so a query skips dead and distant subtrees. Killing a
 //! point (a search point searched) updates the counts on its path. Not a
-//! mechanism of the paper: the answer is that of a scan of the live points,
-//! to the bit, ties included (see [`Metric`]).
+//! mechanism of the paper: the answer is that of a scan of the live points
+//! by `(q − p).length()`, to the bit, ties (to the lower id) included.
 
 use crate::geometry::Vec2;
 
@@ -18,16 +19,6 @@ const LEAF: usize = 8;
 /// Slack on a subtree's least distance, so that rounding never prunes a
 /// subtree that holds a point as near as the best (or tied with it).
 const SLACK: f64 = 1e-12;
-
-/// How candidates are ordered; ties go to the lower id either way.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Metric {
-    /// By `(q − p).length_squared()`.
-    Squared,
-    /// By `(q − p).length()` (points whose squared distances differ can
-    /// tie once rounded).
-    Length,
-}
 
 #[derive(Clone, Copy, Debug)]
 struct Node {
@@ -85,11 +76,6 @@ impl PointTree {
         self.nodes.first().map_or(0, |n| n.live as usize)
     }
 
-    /// Whether point `id` is live.
-    pub fn is_live(&self, id: u32) -> bool {
-        self.alive[self.slot[id as usize] as usize]
-    }
-
     /// Makes point `id` dead (nothing if it is already).
     pub fn kill(&mut self, id: u32) {
         let s = self.slot[id as usize] as usize;
@@ -106,40 +92,15 @@ impl PointTree {
         }
     }
 
-    /// Makes exactly the points `ids` live.
-    pub fn set_live(&mut self, ids: &[u32]) {
-        self.alive.iter_mut().for_each(|a| *a = false);
-        for &id in ids {
-            self.alive[self.slot[id as usize] as usize] = true;
-        }
-        // Children come after their parents: count from the back.
-        for k in (0..self.nodes.len()).rev() {
-            let n = self.nodes[k];
-            self.nodes[k].live = if n.left == 0 {
-                self.alive[n.start as usize..n.end as usize]
-                    .iter()
-                    .filter(|&&a| a)
-                    .count() as u32
-            } else {
-                let l = n.left as usize;
-                self.nodes[l].live + self.nodes[l + 1].live
-            };
-        }
-    }
-
-    /// The live point nearest to `p` among those `keep` accepts, by
-    /// `metric`, the lower id on a tie: its id and squared distance.
-    pub fn nearest(
-        &self,
-        p: Vec2,
-        metric: Metric,
-        keep: impl Fn(u32) -> bool,
-    ) -> Option<(u32, f64)> {
+    /// The live point nearest to `p` (by `(q − p).length()`) among those
+    /// `keep` accepts, the lower id on a tie: its id and squared distance.
+    pub fn nearest(&self, p: Vec2, keep: impl Fn(u32) -> bool) -> Option<(u32, f64)> {
         if self.live() == 0 {
             return None;
         }
-        // Best so far: id, squared distance, the metric's value; nodes and
-        // points beyond `limit` can neither beat nor tie it.
+        // Best so far: id, squared distance, distance; nodes and points
+        // beyond `limit` can neither beat nor tie it (points whose squared
+        // distances differ can tie once rounded to a distance).
         let mut best: Option<(u32, f64, f64)> = None;
         let mut limit = f64::INFINITY;
         let mut stack = [0u32; 64];
@@ -167,10 +128,7 @@ impl PointTree {
                     if d2 > limit || !keep(id) {
                         continue;
                     }
-                    let v = match metric {
-                        Metric::Squared => d2,
-                        Metric::Length => d2.sqrt(),
-                    };
+                    let v = d2.sqrt();
                     if best.is_none_or(|(bid, _, bv)| v < bv || (v == bv && id < bid)) {
                         best = Some((id, d2, v));
                         limit = d2 * (1.0 + SLACK);
@@ -242,61 +200,43 @@ mod tests {
     use proptest::prelude::*;
 
     /// The scan the tree must agree with.
-    fn scan(pts: &[Vec2], live: &[bool], p: Vec2, metric: Metric) -> Option<u32> {
+    fn scan(pts: &[Vec2], live: &[bool], p: Vec2) -> Option<u32> {
         (0..pts.len())
             .filter(|&k| live[k])
-            .map(|k| {
-                let d2 = (pts[k] - p).length_squared();
-                let v = if metric == Metric::Squared {
-                    d2
-                } else {
-                    d2.sqrt()
-                };
-                (v, k as u32)
-            })
+            .map(|k| ((pts[k] - p).length(), k as u32))
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
             .map(|(_, k)| k)
     }
 
     proptest! {
-        /// After any kills, or a new live set, the tree answers as a scan
-        /// of the live points, for either metric; points on a coarse
-        /// lattice make ties common.
+        /// After any kills the tree answers as a scan of the live points;
+        /// points on a coarse lattice make ties common.
         #[test]
         fn nearest_equals_a_scan(
             pts in prop::collection::vec((0u8..12, 0u8..12), 0..120),
             kills in prop::collection::vec(0usize..120, 0..100),
-            reset in prop::option::of(prop::collection::vec(0usize..120, 0..60)),
             p in (0.0f64..12.0, 0.0f64..12.0),
         ) {
             let pts: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x as f64, y as f64) * 0.7).collect();
             let mut t = PointTree::new(&pts);
             let mut live = vec![true; pts.len()];
-            if let Some(ids) = reset {
-                let ids: Vec<u32> = ids.into_iter().filter(|&k| k < pts.len()).map(|k| k as u32).collect();
-                t.set_live(&ids);
-                live = (0..pts.len()).map(|k| ids.contains(&(k as u32))).collect();
-            }
             for k in kills.into_iter().filter(|&k| k < pts.len()) {
                 t.kill(k as u32);
                 live[k] = false;
             }
             prop_assert_eq!(t.live(), live.iter().filter(|&&l| l).count());
             let p = Vec2::new(p.0, p.1);
-            for metric in [Metric::Squared, Metric::Length] {
-                let got = t.nearest(p, metric, |_| true).map(|(k, _)| k);
-                prop_assert_eq!(got, scan(&pts, &live, p, metric));
-            }
+            prop_assert_eq!(t.nearest(p, |_| true).map(|(k, _)| k), scan(&pts, &live, p));
             // `keep` excludes as a dead point would.
             let odd: Vec<bool> = (0..pts.len()).map(|k| live[k] && k % 2 == 1).collect();
-            let got = t.nearest(p, Metric::Length, |k| k % 2 == 1).map(|(k, _)| k);
-            prop_assert_eq!(got, scan(&pts, &odd, p, Metric::Length));
+            let got = t.nearest(p, |k| k % 2 == 1).map(|(k, _)| k);
+            prop_assert_eq!(got, scan(&pts, &odd, p));
         }
     }
 
     #[test]
     fn a_tie_goes_to_the_lower_id() {
-        // Four points at distance 1 from the origin's neighbour (1, 1).
+        // Four points at distance 1 from (1, 1).
         let pts = [
             Vec2::new(2.0, 1.0),
             Vec2::new(1.0, 2.0),
@@ -304,23 +244,15 @@ mod tests {
             Vec2::new(1.0, 0.0),
         ];
         let mut t = PointTree::new(&pts);
-        assert_eq!(
-            t.nearest(Vec2::ONE, Metric::Squared, |_| true),
-            Some((0, 1.0))
-        );
+        assert_eq!(t.nearest(Vec2::ONE, |_| true), Some((0, 1.0)));
         t.kill(0);
         t.kill(0);
         assert_eq!(t.live(), 3);
-        assert_eq!(
-            t.nearest(Vec2::ONE, Metric::Length, |_| true),
-            Some((1, 1.0))
-        );
-        assert!(!t.is_live(0) && t.is_live(1));
-        t.set_live(&[]);
-        assert_eq!(t.nearest(Vec2::ONE, Metric::Length, |_| true), None);
-        assert_eq!(
-            PointTree::new(&[]).nearest(Vec2::ONE, Metric::Length, |_| true),
-            None
-        );
+        assert_eq!(t.nearest(Vec2::ONE, |_| true), Some((1, 1.0)));
+        for k in 1..4 {
+            t.kill(k);
+        }
+        assert_eq!(t.nearest(Vec2::ONE, |_| true), None);
+        assert_eq!(PointTree::new(&[]).nearest(Vec2::ONE, |_| true), None);
     }
 }
