@@ -28,7 +28,7 @@ pub fn reach(stride: Stride) -> f64 {
 
 /// The agents cut into groups whose moves cannot touch: members in move
 /// order, group after group (by the move rank of their first member); then
-/// the agents with no other within reach, in runs of [`LONE_RUN`] (they
+/// the agents with no other within reach, in runs of `LONE_RUN` (they
 /// touch nobody, so a run moves as separate groups would).
 #[derive(Clone, Debug, Default)]
 pub struct MoveGroups {

@@ -5,7 +5,7 @@
 //! or a grid measured faster: a tree's descent mispredicts.)
 //!
 //! The points are split at the median of their wider side down to leaves of
-//! at most [`LEAF`]; every node keeps its bounding box and how many of its
+//! at most `LEAF`; every node keeps its bounding box and how many of its
 //! points are live, so a query skips dead and distant subtrees. Killing a
 //! point (a search point searched) updates the counts on its path. Not a
 //! mechanism of the paper: the answer is that of a scan of the live points
