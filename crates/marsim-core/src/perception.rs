@@ -31,7 +31,7 @@ pub struct Neighbour {
 }
 
 /// Everything one agent sensed and decided in a step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Perception {
     /// The eight sonar readings.
     pub scan: Scan,
@@ -109,14 +109,14 @@ pub struct Scratch {
     sighted: Vec<u32>,
 }
 
-/// Sense, then decide, for agent `i` (Figure 4's first two boxes).
-pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch) -> Perception {
+/// Sense, then decide, for agent `i` (Figure 4's first two boxes), into
+/// `out` (written in place: a `Perception` is large, and its `sighted` list
+/// keeps its allocation from step to step).
+pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) {
     let (scan, nearest) = sense(s, i, scratch);
-    let mut p = decide(s, i, scan, nearest);
-    if !scratch.sighted.is_empty() {
-        p.sighted = scratch.sighted.clone();
-    }
-    p
+    decide(s, i, scan, nearest, out);
+    out.sighted.clear();
+    out.sighted.extend_from_slice(&scratch.sighted);
 }
 
 /// Sense: the eight sonars and the nearest other agent, from the snapshot.
@@ -198,8 +198,9 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbo
     (sc, nearest)
 }
 
-/// Decide: the four steering angles, then θ by eq (2).
-fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>) -> Perception {
+/// Decide: the four steering angles, then θ by eq (2), into `out` (all but
+/// `sighted`).
+fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>, out: &mut Perception) {
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let range = cfg.sonar.range;
@@ -238,21 +239,19 @@ fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>) -> Perce
     };
     let theta = steering_angle(heading, cfg.steering.g_s, angles, gains);
 
-    Perception {
-        scan: sc,
-        nearest,
-        food_target,
-        food_distance: food_target.map_or(f64::INFINITY, |k| (s.food.points()[k].pos - p).length()),
-        sp_target,
-        angles,
-        fuzzy,
-        theta,
-        new_points: match cfg.sonar.marks {
-            SonarMarks::Echo => new_points(&sc, s.map, cfg.sonar.mark_fraction * range),
-            SonarMarks::Beam => [u32::MAX; SONARS],
-        },
-        sighted: Vec::new(),
-    }
+    out.scan = sc;
+    out.nearest = nearest;
+    out.food_target = food_target;
+    out.food_distance =
+        food_target.map_or(f64::INFINITY, |k| (s.food.points()[k].pos - p).length());
+    out.sp_target = sp_target;
+    out.angles = angles;
+    out.fuzzy = fuzzy;
+    out.theta = theta;
+    out.new_points = match cfg.sonar.marks {
+        SonarMarks::Echo => new_points(&sc, s.map, cfg.sonar.mark_fraction * range),
+        SonarMarks::Beam => [u32::MAX; SONARS],
+    };
 }
 
 /// The unsearched points the scan's wall echoes within `limit` of the body

@@ -14,9 +14,10 @@ use crate::geometry::{Segment, Vec2, unit};
 pub const SONARS: usize = 8;
 
 /// What a sonar's ray met first.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Echo {
     /// Nothing within range.
+    #[default]
     Nothing,
     /// Wall segment `segment`, at position `t ∈ [0, 1]` along it.
     Wall {
@@ -30,7 +31,7 @@ pub enum Echo {
 }
 
 /// One reading of all eight sonars.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Scan {
     /// Distance from the body's surface to the echo, or the range if none.
     pub dist: [f64; SONARS],

@@ -213,11 +213,13 @@ impl World {
             best_areas: &best_areas,
             sonars: &self.sonars,
         };
-        (0..self.agents.len())
-            .into_par_iter()
+        self.perceptions
+            .resize_with(self.agents.len(), Perception::default);
+        self.perceptions
+            .par_iter_mut()
+            .enumerate()
             .with_min_len(PAR_CHUNK)
-            .map_init(Scratch::default, |s, i| perceive(&snap, i, s))
-            .collect_into_vec(&mut self.perceptions);
+            .for_each_init(Scratch::default, |s, (i, out)| perceive(&snap, i, s, out));
         for (t, p) in self.theta.iter_mut().zip(&self.perceptions) {
             *t = p.theta;
         }
