@@ -139,11 +139,16 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbo
     // The nearest within the perception range, found on the way: the lower
     // id on a tie.
     let range2 = cfg.collision.perception_range.powi(2);
+    // A ray meets no body whose centre lies beyond range + 2r (a hair of
+    // slack for rounding): only nearer agents are sonar candidates.
+    let seen2 = ((range + 2.0 * r) * (1.0 + 1e-9)).powi(2);
     let mut closest: Option<(u32, Vec2, f64)> = None;
     s.agent_grid.for_each_point_near(p, reach, |j, q| {
         let d2 = (q - p).length_squared();
         if j as usize != i && d2 <= reach * reach {
-            scratch.agents.push((j, q));
+            if d2 <= seen2 {
+                scratch.agents.push((j, q));
+            }
             if d2 <= range2 && closest.is_none_or(|(bj, _, bd)| d2 < bd || (d2 == bd && j < bj)) {
                 closest = Some((j, q, d2));
             }
