@@ -14,6 +14,9 @@
 use crate::geometry::Vec2;
 use crate::spatial::Grid;
 
+/// The lattice's mark for an area that is not among the best.
+const NOT_BEST: u32 = u32::MAX;
+
 /// Below this many best areas, a query scans the list.
 const SCAN: usize = 16;
 
@@ -27,8 +30,8 @@ enum Index {
     /// A scan of the list.
     #[default]
     Scan,
-    /// A flag per area of the lattice.
-    Lattice(Vec<bool>),
+    /// Per area of the lattice, its place in the list (`NOT_BEST` if none).
+    Lattice(Vec<u32>),
     /// The centres (ids: places in the list) in cells of a few centres.
     Buckets(Grid),
 }
@@ -58,9 +61,11 @@ impl BestAreas {
         let index = if list.len() <= SCAN {
             Index::Scan
         } else if list.len() * 8 >= areas {
-            let mut flags = vec![false; areas];
-            list.iter().for_each(|&a| flags[a] = true);
-            Index::Lattice(flags)
+            let mut places = vec![NOT_BEST; areas];
+            list.iter()
+                .enumerate()
+                .for_each(|(k, &a)| places[a] = k as u32);
+            Index::Lattice(places)
         } else {
             let size = area_size * Vec2::new(areas_x as f64, areas_y as f64);
             let cell = (BUCKET_LOAD * size.x * size.y / list.len() as f64)
@@ -89,7 +94,7 @@ impl BestAreas {
     pub fn nearest(&self, p: Vec2) -> Option<usize> {
         match &self.index {
             Index::Scan => self.scan(p),
-            Index::Lattice(flags) => self.nearest_on_lattice(p, flags),
+            Index::Lattice(places) => self.nearest_on_lattice(p, places),
             Index::Buckets(g) => self.nearest_in_buckets(p, g),
         }
     }
@@ -105,16 +110,12 @@ impl BestAreas {
     }
 
     /// Ring by ring over the area lattice from `p`'s own area.
-    fn nearest_on_lattice(&self, p: Vec2, flags: &[bool]) -> Option<usize> {
+    fn nearest_on_lattice(&self, p: Vec2, places: &[u32]) -> Option<usize> {
         let (nx, ny) = (self.lattice.0 as isize, self.lattice.1 as isize);
         let (sx, sy) = (self.area_size.x, self.area_size.y);
         let ax = ((p.x / sx) as isize).clamp(0, nx - 1);
         let ay = ((p.y / sy) as isize).clamp(0, ny - 1);
         let step = sx.min(sy);
-        let centre = |a: usize| {
-            let (x, y) = ((a % self.lattice.0) as f64, (a / self.lattice.0) as f64);
-            Vec2::new((x + 0.5) * sx, (y + 0.5) * sy)
-        };
         let mut found: Option<(f64, usize)> = None;
         for k in 0..nx.max(ny) {
             // Every centre on ring k lies at least (k − ½)·step from `p`,
@@ -130,8 +131,8 @@ impl BestAreas {
             }
             let mut visit = |x: isize, y: isize| {
                 let a = (y * nx + x) as usize;
-                if (0..nx).contains(&x) && flags[a] {
-                    let c = ((centre(a) - p).length_squared(), a);
+                if (0..nx).contains(&x) && places[a] != NOT_BEST {
+                    let c = ((self.centres[places[a] as usize] - p).length_squared(), a);
                     if found.is_none_or(|f| closer(&c, &f).is_lt()) {
                         found = Some(c);
                     }
