@@ -17,6 +17,9 @@ use crate::spatial::Grid;
 /// The lattice's mark for an area that is not among the best.
 const NOT_BEST: u32 = u32::MAX;
 
+/// No place of the list: nothing skipped.
+const NONE: usize = usize::MAX;
+
 /// Below this many best areas, a query scans the list.
 const SCAN: usize = 16;
 
@@ -42,6 +45,7 @@ enum Index {
 pub struct BestAreas {
     list: Vec<usize>,
     centres: Vec<Vec2>,
+    level: f64,
     /// Areas across and up.
     lattice: (usize, usize),
     area_size: Vec2,
@@ -50,10 +54,12 @@ pub struct BestAreas {
 
 impl BestAreas {
     /// The areas `list` (ascending) with their `centres` (in the same
-    /// order), on a lattice of `areas_x × areas_y` areas of `area_size`.
+    /// order), sharing the non-search rate `level`, on a lattice of
+    /// `areas_x × areas_y` areas of `area_size`.
     pub fn new(
         list: Vec<usize>,
         centres: Vec<Vec2>,
+        level: f64,
         (areas_x, areas_y): (usize, usize),
         area_size: Vec2,
     ) -> Self {
@@ -78,6 +84,7 @@ impl BestAreas {
         Self {
             list,
             centres,
+            level,
             lattice: (areas_x, areas_y),
             area_size,
             index,
@@ -92,25 +99,44 @@ impl BestAreas {
     /// The best area whose centre is nearest to `p` (least squared
     /// distance), the lower index on a tie.
     pub fn nearest(&self, p: Vec2) -> Option<usize> {
+        self.nearest_other(p, NONE).map(|(_, k)| self.list[k])
+    }
+
+    /// The nearest best area as [`BestAreas::nearest`] finds it, its
+    /// distance, and the distance of the next nearest (infinite if none).
+    pub fn nearest_two(&self, p: Vec2) -> Option<(usize, f64, f64)> {
+        let (d2, k) = self.nearest_other(p, NONE)?;
+        let next = self.nearest_other(p, k).map_or(f64::INFINITY, |(d2, _)| d2);
+        Some((self.list[k], d2.sqrt(), next.sqrt()))
+    }
+
+    /// The highest non-search rate, that the listed areas share.
+    pub fn level(&self) -> f64 {
+        self.level
+    }
+
+    /// The nearest best area other than the one at place `skip` of the
+    /// list: its squared distance and place.
+    fn nearest_other(&self, p: Vec2, skip: usize) -> Option<(f64, usize)> {
         match &self.index {
-            Index::Scan => self.scan(p),
-            Index::Lattice(places) => self.nearest_on_lattice(p, places),
-            Index::Buckets(g) => self.nearest_in_buckets(p, g),
+            Index::Scan => self.scan(p, skip),
+            Index::Lattice(places) => self.nearest_on_lattice(p, places, skip),
+            Index::Buckets(g) => self.nearest_in_buckets(p, g, skip),
         }
     }
 
     /// Every best area in turn.
-    fn scan(&self, p: Vec2) -> Option<usize> {
+    fn scan(&self, p: Vec2, skip: usize) -> Option<(f64, usize)> {
         self.centres
             .iter()
             .enumerate()
+            .filter(|&(k, _)| k != skip)
             .map(|(k, &c)| ((c - p).length_squared(), k))
             .min_by(closer)
-            .map(|(_, k)| self.list[k])
     }
 
     /// Ring by ring over the area lattice from `p`'s own area.
-    fn nearest_on_lattice(&self, p: Vec2, places: &[u32]) -> Option<usize> {
+    fn nearest_on_lattice(&self, p: Vec2, places: &[u32], skip: usize) -> Option<(f64, usize)> {
         let (nx, ny) = (self.lattice.0 as isize, self.lattice.1 as isize);
         let (sx, sy) = (self.area_size.x, self.area_size.y);
         let ax = ((p.x / sx) as isize).clamp(0, nx - 1);
@@ -127,12 +153,13 @@ impl BestAreas {
             // Rings 0..=k hold (2k + 1)² areas: past the list's length,
             // scanning the list is cheaper.
             if ((2 * k + 1) * (2 * k + 1)) as usize > self.list.len() {
-                return self.scan(p);
+                return self.scan(p, skip);
             }
             let mut visit = |x: isize, y: isize| {
                 let a = (y * nx + x) as usize;
-                if (0..nx).contains(&x) && places[a] != NOT_BEST {
-                    let c = ((self.centres[places[a] as usize] - p).length_squared(), a);
+                if (0..nx).contains(&x) && places[a] != NOT_BEST && places[a] as usize != skip {
+                    let k = places[a] as usize;
+                    let c = ((self.centres[k] - p).length_squared(), k);
                     if found.is_none_or(|f| closer(&c, &f).is_lt()) {
                         found = Some(c);
                     }
@@ -147,11 +174,11 @@ impl BestAreas {
                 }
             }
         }
-        found.map(|(_, a)| a)
+        found
     }
 
     /// Ring by ring over the buckets from `p`'s own.
-    fn nearest_in_buckets(&self, p: Vec2, g: &Grid) -> Option<usize> {
+    fn nearest_in_buckets(&self, p: Vec2, g: &Grid, skip: usize) -> Option<(f64, usize)> {
         let (cx, cy) = g.cell_of(p);
         let all = g.all_cells();
         let (_, _, x1, y1) = all;
@@ -168,13 +195,13 @@ impl BestAreas {
                 let (ids, pos) = g.cell_points(x, y);
                 for (&k, &c) in ids.iter().zip(pos) {
                     let c = ((c - p).length_squared(), k as usize);
-                    if found.is_none_or(|f| closer(&c, &f).is_lt()) {
+                    if c.1 != skip && found.is_none_or(|f| closer(&c, &f).is_lt()) {
                         found = Some(c);
                     }
                 }
             });
         }
-        found.map(|(_, k)| self.list[k])
+        found
     }
 }
 
@@ -191,7 +218,8 @@ mod tests {
 
     proptest! {
         /// The bucket search finds what a scan of every best area finds,
-        /// for any number of best areas on a 30 × 30-area field.
+        /// for any number of best areas on a 30 × 30-area field, and so
+        /// does the search for the next nearest.
         #[test]
         fn nearest_equals_a_scan(
             best in proptest::collection::btree_set(0usize..900, 0..300),
@@ -202,13 +230,23 @@ mod tests {
             let centre = |a: usize| Vec2::new((a % 30) as f64 + 0.5, (a / 30) as f64 + 0.5) * side;
             let list: Vec<usize> = best.into_iter().collect();
             let centres = list.iter().map(|&a| centre(a)).collect();
-            let b = BestAreas::new(list.clone(), centres, (30, 30), Vec2::splat(side));
+            let b = BestAreas::new(list.clone(), centres, 1.0, (30, 30), Vec2::splat(side));
             let p = Vec2::new(x, y);
             let scan = list.iter().copied().min_by(|&a, &b| {
                 let (da, db) = ((centre(a) - p).length_squared(), (centre(b) - p).length_squared());
                 da.total_cmp(&db).then(a.cmp(&b))
             });
             prop_assert_eq!(b.nearest(p), scan);
+            // The next nearest: the least distance over the others.
+            let next = list
+                .iter()
+                .filter(|&&a| Some(a) != scan)
+                .map(|&a| (centre(a) - p).length_squared())
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
+            let two = b.nearest_two(p);
+            prop_assert_eq!(two.map(|t| t.0), scan);
+            prop_assert_eq!(two.map(|t| t.2), scan.map(|_| next));
         }
     }
 
@@ -216,7 +254,7 @@ mod tests {
     fn a_tie_goes_to_the_lower_area() {
         // Areas 0 and 2 of a 3 × 1 field, both 1 area away from (1.5, 0.5).
         let centres = vec![Vec2::new(0.5, 0.5), Vec2::new(2.5, 0.5)];
-        let b = BestAreas::new(vec![0, 2], centres, (3, 1), Vec2::ONE);
+        let b = BestAreas::new(vec![0, 2], centres, 1.0, (3, 1), Vec2::ONE);
         assert_eq!(b.nearest(Vec2::new(1.5, 0.5)), Some(0));
         assert_eq!(b.nearest(Vec2::new(1.6, 0.5)), Some(2));
         assert_eq!(BestAreas::default().nearest(Vec2::ZERO), None);
@@ -227,7 +265,7 @@ mod tests {
             .iter()
             .map(|&a| Vec2::new((a % 30) as f64 + 0.5, (a / 30) as f64 + 0.5))
             .collect();
-        let b = BestAreas::new(all, centres, (30, 30), Vec2::ONE);
+        let b = BestAreas::new(all, centres, 1.0, (30, 30), Vec2::ONE);
         assert_eq!(b.nearest(Vec2::new(1.0, 1.0)), Some(0));
         assert_eq!(b.nearest(Vec2::new(1.0, 1.01)), Some(30));
     }

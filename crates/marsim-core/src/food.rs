@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::arena::Arena;
 use crate::config::FoodConfig;
 use crate::geometry::Vec2;
+use crate::kept::{KeptFood, Lease};
 use crate::spatial::Grid;
 
 /// Identity of a food point; a respawned point gets a new one.
@@ -30,6 +31,10 @@ pub struct Food {
     points: Vec<FoodPoint>,
     next_id: FoodId,
     grid: Grid,
+    /// Calls of [`Food::respawn`] so far (two more for a restore).
+    generation: u64,
+    /// Where the latest respawn placed new points.
+    appeared: Vec<Vec2>,
 }
 
 /// Attempts at finding a free place before giving up.
@@ -53,6 +58,8 @@ impl Food {
             next_id: points.len() as FoodId,
             points,
             grid: Grid::new(width, height, cell),
+            generation: 0,
+            appeared: Vec::new(),
         };
         food.reindex();
         food
@@ -63,6 +70,9 @@ impl Food {
     pub fn restore(&mut self, points: Vec<FoodPoint>, next_id: FoodId) {
         self.points = points;
         self.next_id = next_id;
+        // No kept answer survives a restore.
+        self.generation += 2;
+        self.appeared.clear();
         self.reindex();
     }
 
@@ -84,17 +94,67 @@ impl Food {
     /// The nearest food point to `p` other than the one with id `except`
     /// ("Agent robot never go toward the previous food point"), as an index.
     pub fn nearest_except(&self, p: Vec2, except: Option<FoodId>) -> Option<usize> {
-        self.grid
-            .nearest(
-                p,
-                None,
-                |_| true,
-                |i| {
-                    let f = &self.points[i as usize];
-                    (Some(f.id) != except && f.energy > 0.0).then(|| (f.pos - p).length_squared())
-                },
-            )
+        self.nearest_other(p, except, u32::MAX)
             .map(|(i, _)| i as usize)
+    }
+
+    /// [`Food::nearest_except`], kept in `kept` from step to step while it
+    /// provably holds (see [`crate::kept`]).
+    pub fn nearest_kept(
+        &self,
+        p: Vec2,
+        except: Option<FoodId>,
+        kept: &mut Option<KeptFood>,
+    ) -> Option<usize> {
+        if let Some(k) = kept.as_mut().filter(|k| self.still_holds(k, p, except)) {
+            k.generation = self.generation;
+            debug_assert_eq!(Some(k.index), self.nearest_except(p, except));
+            return Some(k.index);
+        }
+        let (i, d1) = self.nearest_other(p, except, u32::MAX)?;
+        let d2 = self
+            .nearest_other(p, except, i)
+            .map_or(f64::INFINITY, |(_, d)| d);
+        *kept = Lease::new(p, d1, d2).map(|lease| KeptFood {
+            except,
+            index: i as usize,
+            id: self.points[i as usize].id,
+            generation: self.generation,
+            lease,
+        });
+        Some(i as usize)
+    }
+
+    /// Whether `k` is still the answer for an agent at `p`: the same point
+    /// excluded, the agent within the lease, the point still there with
+    /// energy, and no point placed since within the lease's guard.
+    fn still_holds(&self, k: &KeptFood, p: Vec2, except: Option<FoodId>) -> bool {
+        let f = &self.points[k.index];
+        let placed_since = match self.generation - k.generation {
+            0 => &[][..],
+            1 => &self.appeared[..],
+            _ => return false,
+        };
+        k.except == except
+            && f.id == k.id
+            && f.energy > 0.0
+            && k.lease.holds(p)
+            && placed_since.iter().all(|&q| k.lease.survives(q))
+    }
+
+    /// The nearest food point to `p` other than the one with id `except` and
+    /// index `skip`, holding energy: its index and distance.
+    fn nearest_other(&self, p: Vec2, except: Option<FoodId>, skip: u32) -> Option<(u32, f64)> {
+        self.grid.nearest(
+            p,
+            None,
+            |_| true,
+            |i| {
+                let f = &self.points[i as usize];
+                (i != skip && Some(f.id) != except && f.energy > 0.0)
+                    .then(|| (f.pos - p).length_squared())
+            },
+        )
     }
 
     /// The nearest food point within `reach` of `p` that still holds energy
@@ -136,6 +196,8 @@ impl Food {
     ) {
         let mut changed = false;
         let mut scratch = Vec::new();
+        self.generation += 1;
+        self.appeared.clear();
         for k in 0..self.points.len() {
             if self.points[k].energy > 0.0 {
                 continue;
@@ -148,6 +210,7 @@ impl Food {
                 energy,
             };
             self.next_id += 1;
+            self.appeared.push(pos);
             changed = true;
         }
         if changed {

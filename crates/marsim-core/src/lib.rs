@@ -33,6 +33,7 @@ pub mod evolution;
 pub mod food;
 pub mod geometry;
 pub mod grouping;
+pub mod kept;
 pub mod learning;
 pub mod lineage;
 pub mod live;

@@ -204,7 +204,9 @@ impl SearchMap {
     pub fn best_of(&self, list: impl IntoIterator<Item = usize>) -> BestAreas {
         let list: Vec<usize> = list.into_iter().collect();
         let centres = list.iter().map(|&a| self.area_centres[a]).collect();
-        BestAreas::new(list, centres, (self.areas_x, self.areas_y), self.area_size)
+        let level = list.first().map_or(0.0, |&a| self.area_rate(a));
+        let lattice = (self.areas_x, self.areas_y);
+        BestAreas::new(list, centres, level, lattice, self.area_size)
     }
 
     /// Whether `p` lies in area `a`.

@@ -11,6 +11,7 @@ use crate::collision::{Inference, RuleBase};
 use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
 use crate::food::{Food, FoodId};
 use crate::geometry::{Vec2, relative_angle};
+use crate::kept::Kept;
 use crate::map::SearchMap;
 use crate::sighting::{Beams, sighted_points};
 use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
@@ -111,10 +112,17 @@ pub struct Scratch {
 
 /// Sense, then decide, for agent `i` (Figure 4's first two boxes), into
 /// `out` (written in place: a `Perception` is large, and its `sighted` list
-/// keeps its allocation from step to step).
-pub fn perceive(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) {
+/// keeps its allocation from step to step). `kept` holds the agent's
+/// nearest answers of the step before (see [`crate::kept`]).
+pub fn perceive(
+    s: &Snapshot,
+    i: usize,
+    scratch: &mut Scratch,
+    kept: &mut Kept,
+    out: &mut Perception,
+) {
     let (scan, nearest) = sense(s, i, scratch);
-    decide(s, i, scan, nearest, out);
+    decide(s, i, scan, nearest, kept, out);
     out.sighted.clear();
     out.sighted.extend_from_slice(&scratch.sighted);
 }
@@ -205,11 +213,18 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbo
 
 /// Decide: the four steering angles, then θ by eq (2), into `out` (all but
 /// `sighted`).
-fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>, out: &mut Perception) {
+fn decide(
+    s: &Snapshot,
+    i: usize,
+    sc: Scan,
+    nearest: Option<Neighbour>,
+    kept: &mut Kept,
+    out: &mut Perception,
+) {
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let range = cfg.sonar.range;
-    let food_target = s.food.nearest_except(p, s.last_food[i]);
+    let food_target = s.food.nearest_kept(p, s.last_food[i], &mut kept.food);
     let fp = food_target.map_or(0.0, |k| {
         food_point_angle(p, heading, s.food.points()[k].pos)
     });
@@ -226,7 +241,7 @@ fn decide(s: &Snapshot, i: usize, sc: Scan, nearest: Option<Neighbour>, out: &mu
     .map_or(0.0, |(el, d)| {
         wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
     });
-    let sp_target = s.map.search_target(p, s.best_areas, &cfg.map);
+    let sp_target = s.map.search_target_kept(p, s.best_areas, &cfg.map, kept);
     let sp = sp_target.map_or(0.0, |t| {
         map_search_angle(p, heading, cfg.agents.speed, t, cfg.steering.sp_angle)
     });

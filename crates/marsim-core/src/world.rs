@@ -15,6 +15,7 @@ use crate::collision::RuleBase;
 use crate::config::{Config, ConfigError};
 use crate::evolution::Death;
 use crate::food::Food;
+use crate::kept::Kept;
 use crate::map::SearchMap;
 use crate::motion::{Blocked, MoveScratch, Stride, apply_moves};
 use crate::outcome::Outcome;
@@ -63,6 +64,9 @@ pub struct World {
     agent_grid: Grid,
     sonars: Sonars,
     perceptions: Vec<Perception>,
+    /// Each agent's nearest answers, kept while they hold (not state: a
+    /// resumed run finds them again).
+    kept: Vec<Kept>,
     theta: Vec<f64>,
     payoff: Vec<f64>,
     new_points: Vec<u32>,
@@ -151,6 +155,7 @@ impl World {
             rng,
             step: 0,
             perceptions: Vec::with_capacity(n),
+            kept: Vec::with_capacity(n),
             theta: vec![0.0; n],
             payoff: vec![0.0; n],
             new_points: vec![0; n],
@@ -179,6 +184,8 @@ impl World {
         self.sonars = Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range);
         self.agent_grid = agent_grid(&cfg, &self.arena);
         self.cfg = cfg;
+        // A kept answer may rest on the old value.
+        self.kept.clear();
         Ok(old)
     }
 
@@ -213,13 +220,17 @@ impl World {
             best_areas: &best_areas,
             sonars: &self.sonars,
         };
-        self.perceptions
-            .resize_with(self.agents.len(), Perception::default);
+        let n = self.agents.len();
+        self.perceptions.resize_with(n, Perception::default);
+        self.kept.resize(n, Kept::default());
         self.perceptions
             .par_iter_mut()
+            .zip(&mut self.kept)
             .enumerate()
             .with_min_len(PAR_CHUNK)
-            .for_each_init(Scratch::default, |s, (i, out)| perceive(&snap, i, s, out));
+            .for_each_init(Scratch::default, |s, (i, (out, kept))| {
+                perceive(&snap, i, s, kept, out)
+            });
         for (t, p) in self.theta.iter_mut().zip(&self.perceptions) {
             *t = p.theta;
         }

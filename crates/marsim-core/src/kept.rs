@@ -1,0 +1,259 @@
+//! Nearest answers kept from one step to the next while they provably still
+//! hold. Not a mechanism of the paper: a shortcut that gives the same bits.
+//!
+//! Each step every agent asks nearest questions of section 3.2. Two of
+//! them usually get the answer of the step before, because the agent moved
+//! 1.1 and the candidates stayed or went away:
+//! - the food point to steer to;
+//! - the best area (the highest non-search rate).
+//!
+//! A [`Lease`] records where an answer was found (the anchor), how far it
+//! was (d₁), and how far the next candidate was (d₂). While the agent stays
+//! within ρ = (d₂ − d₁)/2 of the anchor, less a hair for rounding, every
+//! other candidate lies at least d₂ − ρ away and the answer at most d₁ + ρ.
+//! So the answer is strictly the nearest, and no tie rule is involved.
+//!
+//! Two things end a lease early:
+//! - the answer leaves the candidates (a food point emptied, an area no
+//!   longer the best);
+//! - a new candidate appears within d₂ of the anchor (only respawned food
+//!   points can).
+//!
+//! Other candidates leaving only make d₂ larger. The owners of the
+//! candidates check both before a kept answer is used; see
+//! [`crate::food::Food::nearest_kept`] and
+//! [`crate::map::SearchMap::search_target_kept`]. In debug builds each kept
+//! answer is compared with a fresh search.
+//!
+//! The third question, the nearest unsearched point of the area, is asked
+//! anew each step. Kept too, it held in 0–50 % of the steps on preset 2
+//! tiled 20 × 25 with 10 000 agents (points are 3 apart along a wall, so
+//! d₂ − d₁ is small), and finding d₂ cost what the kept steps saved.
+
+use crate::best_areas::BestAreas;
+use crate::config::{MapConfig, SpArea, SpTarget};
+use crate::food::FoodId;
+use crate::geometry::Vec2;
+use crate::map::SearchMap;
+
+/// Relative slack for rounding. A computed distance is within a few ulps
+/// (about 1e-16 relative) of the true one; this is far wider.
+const SLACK: f64 = 1e-9;
+
+/// Where an answer holds: within `reach` of `anchor`, while nothing new
+/// appears within `guard` of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lease {
+    anchor: Vec2,
+    reach2: f64,
+    guard: f64,
+}
+
+impl Lease {
+    /// The lease of an answer found from `anchor` at distance `d1`, the next
+    /// candidate at `d2` (infinite if there is none). `None` if the two are
+    /// within rounding of a tie: such an answer is searched again next time.
+    pub fn new(anchor: Vec2, d1: f64, d2: f64) -> Option<Self> {
+        if d2 == f64::INFINITY {
+            return Some(Self {
+                anchor,
+                reach2: f64::INFINITY,
+                guard: f64::INFINITY,
+            });
+        }
+        let reach = 0.5 * (d2 - d1) - SLACK * (1.0 + d2);
+        (reach > 0.0).then_some(Self {
+            anchor,
+            reach2: reach * reach,
+            guard: d2 * (1.0 + SLACK) + SLACK,
+        })
+    }
+
+    /// Whether an agent at `p` is still within reach.
+    pub fn holds(&self, p: Vec2) -> bool {
+        (p - self.anchor).length_squared() <= self.reach2
+    }
+
+    /// Whether a candidate appearing at `q` leaves the answer standing:
+    /// from anywhere within reach, it lies farther than the answer.
+    pub fn survives(&self, q: Vec2) -> bool {
+        (q - self.anchor).length() > self.guard
+    }
+}
+
+/// A kept food point: [`crate::food::Food::nearest_kept`]'s answer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeptFood {
+    /// The food point excluded (the last visited) when it was found.
+    pub except: Option<FoodId>,
+    /// Its index and identity.
+    pub index: usize,
+    /// Its identity: a respawned point at the same index is another one.
+    pub id: FoodId,
+    /// The food's respawn count when the lease was last checked.
+    pub generation: u64,
+    /// Where it holds.
+    pub lease: Lease,
+}
+
+/// A kept best area.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeptArea {
+    /// The highest non-search rate when it was found.
+    pub level: f64,
+    /// The area.
+    pub area: usize,
+    /// Where it holds.
+    pub lease: Lease,
+}
+
+/// One agent's kept answers.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Kept {
+    /// The food point steered to.
+    pub food: Option<KeptFood>,
+    /// The best area.
+    pub area: Option<KeptArea>,
+}
+
+impl SearchMap {
+    /// [`SearchMap::search_target`], with the best area kept in `kept` from
+    /// step to step while it provably holds. With
+    /// `sp_area = "weighted"` or `sp_target = "nearest_anywhere"` nothing is
+    /// kept.
+    pub fn search_target_kept(
+        &self,
+        p: Vec2,
+        best: &BestAreas,
+        m: &MapConfig,
+        kept: &mut Kept,
+    ) -> Option<Vec2> {
+        if m.sp_area != SpArea::Highest || m.sp_target == SpTarget::NearestAnywhere {
+            return self.search_target(p, best, m);
+        }
+        let a = self.kept_area(p, best, &mut kept.area)?;
+        let target = match m.sp_target {
+            SpTarget::CentreThenNearest if self.in_area(p, a) => self.nearest_unsearched(p, a),
+            SpTarget::Nearest => self.nearest_unsearched(p, a),
+            _ => Some(self.area_centre(a)),
+        };
+        debug_assert_eq!(target, self.search_target(p, best, m));
+        target
+    }
+
+    /// The nearest best area. A kept one holds while the highest rate is
+    /// the same and the area still has it: areas only lose unsearched
+    /// points, so at the same level none can have joined the best.
+    fn kept_area(&self, p: Vec2, best: &BestAreas, kept: &mut Option<KeptArea>) -> Option<usize> {
+        let level = best.level();
+        if let Some(k) =
+            kept.filter(|k| k.level == level && self.area_rate(k.area) == level && k.lease.holds(p))
+        {
+            return Some(k.area);
+        }
+        let (area, d1, d2) = best.nearest_two(p)?;
+        *kept = Lease::new(p, d1, d2).map(|lease| KeptArea { level, area, lease });
+        Some(area)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arena::Arena;
+    use crate::config::find_preset;
+    use crate::food::Food;
+    use proptest::prelude::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn a_lease_holds_within_half_the_gap() {
+        // Answer 3 away, the next 7: reach (7 − 3)/2 = 2, less a hair.
+        let l = Lease::new(Vec2::ZERO, 3.0, 7.0).unwrap();
+        assert!(l.holds(Vec2::new(1.999_999, 0.0)));
+        assert!(!l.holds(Vec2::new(2.0, 0.0)));
+        // A new candidate must lie beyond d₂ = 7 of the anchor.
+        assert!(l.survives(Vec2::new(0.0, 7.001)));
+        assert!(!l.survives(Vec2::new(0.0, 7.0)));
+        // A tie, or within rounding of one, gives no lease.
+        assert_eq!(Lease::new(Vec2::ZERO, 3.0, 3.0), None);
+        assert_eq!(Lease::new(Vec2::ZERO, 3.0, 3.0 + 1e-12), None);
+        // A lone candidate holds anywhere, until another appears.
+        let lone = Lease::new(Vec2::ZERO, 3.0, f64::INFINITY).unwrap();
+        assert!(lone.holds(Vec2::splat(1e9)));
+        assert!(!lone.survives(Vec2::splat(1e9)));
+    }
+
+    /// A walk of `steps` moves of up to `stride` over preset 2's field.
+    fn walk(seed: u64, steps: usize, stride: f64) -> Vec<Vec2> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut p = Vec2::splat(110.0);
+        (0..steps)
+            .map(|_| {
+                let d = Vec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                p = (p + d * stride).clamp(Vec2::ZERO, Vec2::splat(220.0));
+                p
+            })
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// Along any walk, with points drained and respawned and the
+        /// excluded point changing, the kept food point is the fresh
+        /// search's, and the lease does get used.
+        #[test]
+        fn kept_food_is_the_fresh_answer(seed in 0u64..1000, stride in 0.1f64..4.0) {
+            let mut cfg = find_preset("2").unwrap().config();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            cfg.food.positions = (0..12)
+                .map(|_| [rng.random_range(5.0..215.0), rng.random_range(5.0..215.0)])
+                .collect();
+            let arena = Arena::new(&cfg.field, 10.0);
+            let mut food = Food::new(&cfg.food, 220.0, 220.0);
+            let (mut kept, mut except, mut held) = (None, None, 0);
+            for (t, p) in walk(seed, 300, stride).into_iter().enumerate() {
+                if t % 7 == 3 {
+                    let k = rng.random_range(0..food.points().len());
+                    food.take(k, f64::INFINITY);
+                }
+                if t % 11 == 5 {
+                    except = Some(food.points()[rng.random_range(0..12)].id);
+                }
+                let region = |_| (Vec2::ZERO, Vec2::splat(220.0));
+                food.respawn(&arena, region, 1.0, 100.0, &mut rng);
+                let before: Option<KeptFood> = kept;
+                let got = food.nearest_kept(p, except, &mut kept);
+                prop_assert_eq!(got, food.nearest_except(p, except));
+                held += usize::from(before.is_some_and(|b| kept.is_some_and(|k| k.lease == b.lease)));
+            }
+            prop_assert!(held > 0, "no lease ever held");
+        }
+
+        /// Along any walk, with points searched at random, the kept best
+        /// area gives the fresh search's target, and the lease does get used.
+        #[test]
+        fn kept_area_is_the_fresh_answer(seed in 0u64..1000, stride in 0.1f64..4.0) {
+            let cfg = find_preset("2").unwrap().config();
+            let arena = Arena::new(&cfg.field, 10.0);
+            let mut map = SearchMap::new(&arena, &cfg.map);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let (mut kept, mut held) = (Kept::default(), 0);
+            for p in walk(seed, 300, stride) {
+                for _ in 0..3 {
+                    map.mark(rng.random_range(0..map.len() as u32));
+                }
+                let best = map.best_areas();
+                let before = kept.area;
+                for target in [SpTarget::Nearest, SpTarget::Centre] {
+                    let m = MapConfig { sp_target: target, ..cfg.map.clone() };
+                    let got = map.search_target_kept(p, &best, &m, &mut kept);
+                    prop_assert_eq!(got, map.search_target(p, &best, &m));
+                }
+                held += usize::from(before.is_some_and(|b| kept.area == Some(b)));
+            }
+            prop_assert!(held > 0, "no lease ever held");
+        }
+    }
+}
