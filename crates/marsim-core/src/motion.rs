@@ -18,8 +18,7 @@ use rayon::prelude::*;
 use crate::arena::Arena;
 use crate::config::OnBlock;
 use crate::geometry::{Vec2, unit};
-use crate::move_groups::MoveGroups;
-use crate::spatial::Grid;
+use crate::move_groups::{MoveGroups, Near};
 
 /// How many moves a step blocked, by cause.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -61,19 +60,6 @@ pub struct MoveScratch {
     cur: Vec<Vec2>,
     /// Groups even below [`SMALL_SWARM`] (for the tests).
     always_group: bool,
-    /// For the next step only: whether each agent may have another within
-    /// the move groups' reach (see [`MoveScratch::hint`]).
-    may_pair: Vec<bool>,
-}
-
-impl MoveScratch {
-    /// Tells the next move phase which agents may have another within
-    /// [`crate::move_groups::reach`] of them (false only where none has),
-    /// so that grouping skips the others' neighbourhood queries.
-    pub fn hint(&mut self, may_pair: impl IntoIterator<Item = bool>) {
-        self.may_pair.clear();
-        self.may_pair.extend(may_pair);
-    }
 }
 
 /// Agents turned by one task.
@@ -87,9 +73,9 @@ const PAR_GROUPS: usize = 64;
 const SMALL_SWARM: usize = 256;
 
 /// Turns every agent to `theta[i]` (and `facing[i]` to its unit vector)
-/// and moves it if it can, one agent at a time in [`move_order`]. `grid`
-/// indexes the positions as they were before any move, in cells of at
-/// least `2·radius + speed`. Groups of agents that cannot touch move in
+/// and moves it if it can, one agent at a time in [`move_order`]. `near`
+/// finds the agents near each one from the positions as they were before
+/// any move. Groups of agents that cannot touch move in
 /// parallel ([`MoveGroups`]); the result is the sequential one, to the bit.
 #[allow(clippy::too_many_arguments)]
 pub fn apply_moves(
@@ -99,7 +85,7 @@ pub fn apply_moves(
     facing: &mut [Vec2],
     theta: &[f64],
     arena: &Arena,
-    grid: &Grid,
+    near: Near,
     stride: Stride,
     scratch: &mut MoveScratch,
 ) -> Blocked {
@@ -116,16 +102,14 @@ pub fn apply_moves(
         groups,
         cur,
         always_group,
-        may_pair,
     } = scratch;
     // One worker gains nothing from groups (the result is the same).
     let one_worker = rayon::current_num_threads() == 1;
     if (pos.len() < SMALL_SWARM || one_worker) && !*always_group {
         groups.one(first, pos.len());
     } else {
-        groups.build(first, pos, grid, stride, may_pair);
+        groups.build(first, pos, near, stride);
     }
-    may_pair.clear();
     cur.clear();
     cur.extend(groups.members.iter().map(|&i| pos[i as usize]));
     let mut parts: Vec<(usize, &mut [Vec2])> = Vec::with_capacity(groups.len());
@@ -139,10 +123,10 @@ pub fn apply_moves(
     let blocked = parts
         .into_par_iter()
         .with_min_len(PAR_GROUPS)
-        .map_init(Vec::new, |near, (base, part)| {
+        .map_init(Vec::new, |walls, (base, part)| {
             let members = &g.members[base..base + part.len()];
             move_group(
-                members, base, part, g, before, facing, arena, grid, stride, near,
+                members, base, part, g, before, facing, arena, near, stride, walls,
             )
         })
         .reduce(Blocked::default, |a, b| Blocked {
@@ -167,9 +151,9 @@ fn move_group(
     before: &[Vec2],
     facing: &[Vec2],
     arena: &Arena,
-    grid: &Grid,
+    agents: Near,
     stride: Stride,
-    near: &mut Vec<u32>,
+    walls: &mut Vec<u32>,
 ) -> Blocked {
     let mut blocked = Blocked::default();
     for (m, &i) in members.iter().enumerate() {
@@ -183,15 +167,16 @@ fn move_group(
         // cell: a superset of `segments_near`'s, in the same order, and the
         // walls a move can meet are in both.
         let reach = stride.speed + stride.radius;
-        let near: &[u32] = match arena.walls_around(from, reach) {
+        let walls: &[u32] = match arena.walls_around(from, reach) {
             Some(w) => w,
             None => {
-                arena.segments_near(from, reach, near);
-                near
+                arena.segments_near(from, reach, walls);
+                walls
             }
         };
+        let pos = |j| pos_of(cur, j);
         let step = facing[i] * stride.speed;
-        let normal = match check(i, from, step, |j| pos_of(cur, j), arena, grid, stride, near) {
+        let normal = match check(i, from, step, pos, before, arena, agents, stride, walls) {
             None => {
                 cur[m] = from + step;
                 continue;
@@ -207,18 +192,9 @@ fn move_group(
         };
         if stride.on_block == OnBlock::Slide {
             let slide = step - normal * step.dot(normal).min(0.0);
+            let pos = |j| pos_of(cur, j);
             if slide.length_squared() > 1e-18
-                && check(
-                    i,
-                    from,
-                    slide,
-                    |j| pos_of(cur, j),
-                    arena,
-                    grid,
-                    stride,
-                    near,
-                )
-                .is_none()
+                && check(i, from, slide, pos, before, arena, agents, stride, walls).is_none()
             {
                 cur[m] = from + slide;
             }
@@ -227,20 +203,23 @@ fn move_group(
     blocked
 }
 
-/// What, if anything, blocks agent `i` moving by `step` from `from`.
+/// What, if anything, blocks agent `i` moving by `step` from `from`: the
+/// walls `walls`, or the agents near it (current positions `pos`, step-start
+/// positions `before`).
 #[allow(clippy::too_many_arguments)]
 fn check(
     i: usize,
     from: Vec2,
     step: Vec2,
     pos: impl Fn(usize) -> Vec2,
+    before: &[Vec2],
     arena: &Arena,
-    grid: &Grid,
+    agents: Near,
     stride: Stride,
-    near: &[u32],
+    walls: &[u32],
 ) -> Option<Block> {
     let to = from + step;
-    if let Some(wall) = arena.blocking_wall(from, to, stride.radius, near) {
+    if let Some(wall) = arena.blocking_wall(from, to, stride.radius, walls) {
         return Some(Block::Wall(
             (from - wall.closest_point(from)).normalize_or_zero(),
         ));
@@ -251,7 +230,7 @@ fn check(
     // farther than `min + speed` from `to` is not within `min` now (with a
     // hair of slack for the rounding of a step's length).
     let far = (min + stride.speed) * (1.0 + 1e-9);
-    grid.for_each_point_near(to, far, |j, filed| {
+    agents.for_each(i, to, far, before, |j, filed| {
         if (filed - to).length_squared() >= far * far {
             return;
         }
@@ -271,6 +250,8 @@ fn check(
 mod tests {
     use super::*;
     use crate::config::Config;
+    use crate::perception::Perception;
+    use crate::spatial::Grid;
     use std::f64::consts::{FRAC_PI_2, PI};
 
     fn setup(pos: &[Vec2]) -> (Arena, Grid) {
@@ -302,7 +283,7 @@ mod tests {
             &mut facing,
             &[FRAC_PI_2],
             &arena,
-            &grid,
+            Near::Grid(&grid),
             stride(OnBlock::Stop),
             &mut MoveScratch::default(),
         );
@@ -331,7 +312,7 @@ mod tests {
             &mut facing,
             &theta,
             &arena,
-            &grid,
+            Near::Grid(&grid),
             stride(OnBlock::Stop),
             &mut MoveScratch::default(),
         );
@@ -359,7 +340,7 @@ mod tests {
             &mut facing,
             &[0.75 * PI],
             &arena,
-            &grid,
+            Near::Grid(&grid),
             stride(OnBlock::Slide),
             &mut MoveScratch::default(),
         );
@@ -373,7 +354,7 @@ mod tests {
             &mut facing,
             &[PI],
             &arena,
-            &grid,
+            Near::Grid(&grid),
             stride(OnBlock::Slide),
             &mut MoveScratch::default(),
         );
@@ -400,20 +381,41 @@ mod tests {
             let (mut heading, mut facing) = (vec![0.0; n], vec![Vec2::ZERO; n]);
             let mut scratch = MoveScratch { always_group: true, ..MoveScratch::default() };
             let b = apply_moves(
-                first, &mut pos, &mut heading, &mut facing, &theta, &arena, &grid, s,
+                first, &mut pos, &mut heading, &mut facing, &theta, &arena, Near::Grid(&grid), s,
                 &mut scratch,
             );
             let mut one = MoveGroups::default();
             one.one(first, n);
             let mut cur: Vec<Vec2> = one.members.iter().map(|&i| start[i as usize]).collect();
             let want = move_group(
-                &one.members, 0, &mut cur, &one, &start, &facing, &arena, &grid, s,
+                &one.members, 0, &mut cur, &one, &start, &facing, &arena, Near::Grid(&grid), s,
                 &mut Vec::new(),
             );
             proptest::prop_assert_eq!(b, want);
             for (&i, &p) in one.members.iter().zip(&cur) {
                 proptest::prop_assert_eq!(pos[i as usize], p);
             }
+            // Sensing's lists of the others within reach, in place of the
+            // grid, give the same moves.
+            let r2 = crate::move_groups::reach(s).powi(2);
+            let sensed: Vec<Perception> = start
+                .iter()
+                .enumerate()
+                .map(|(i, &p)| Perception {
+                    close: (0..n as u32)
+                        .filter(|&j| j as usize != i && (start[j as usize] - p).length_squared() < r2)
+                        .collect(),
+                    ..Perception::default()
+                })
+                .collect();
+            let mut listed = start.clone();
+            let b = apply_moves(
+                first, &mut listed, &mut heading, &mut facing, &theta, &arena,
+                Near::Sensed(&sensed), s,
+                &mut MoveScratch { always_group: true, ..MoveScratch::default() },
+            );
+            proptest::prop_assert_eq!(b, want);
+            proptest::prop_assert_eq!(listed, pos);
         }
     }
 }

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 
 use crate::geometry::Vec2;
 use crate::motion::Stride;
+use crate::perception::Perception;
 use crate::spatial::Grid;
 
 /// How far apart (step-start positions) two agents' moves may touch: the
@@ -24,6 +25,38 @@ use crate::spatial::Grid;
 /// with a hair of slack for rounding.
 pub fn reach(stride: Stride) -> f64 {
     (2.0 * stride.radius + 2.0 * stride.speed) * (1.0 + 1e-6)
+}
+
+/// Where the move phase finds the agents near each one.
+#[derive(Clone, Copy, Debug)]
+pub enum Near<'a> {
+    /// The step-start positions, indexed in cells of at least
+    /// `2·radius + speed`.
+    Grid(&'a Grid),
+    /// What sensing found: each agent's others within [`reach`] at the
+    /// step's start ([`Perception::close`]).
+    Sensed(&'a [Perception]),
+}
+
+impl Near<'_> {
+    /// Calls `f(j, start[j])` for every agent `j` that may lie within `r`
+    /// of `around` at the step's start, given that `around` lies within
+    /// `speed` of agent `i`'s start and `r + speed` is within [`reach`]: all
+    /// such agents, and maybe others, and maybe `i` itself.
+    #[inline]
+    pub fn for_each(
+        &self,
+        i: usize,
+        around: Vec2,
+        r: f64,
+        start: &[Vec2],
+        mut f: impl FnMut(u32, Vec2),
+    ) {
+        match self {
+            Near::Grid(g) => g.for_each_point_near(around, r, f),
+            Near::Sensed(p) => p[i].close.iter().for_each(|&j| f(j, start[j as usize])),
+        }
+    }
 }
 
 /// The agents cut into groups whose moves cannot touch: members in move
@@ -46,19 +79,9 @@ pub struct MoveGroups {
 }
 
 impl MoveGroups {
-    /// Groups the agents at `pos` (indexed by `grid`, built from the same
-    /// positions) for a step whose moves start at agent `first`. If
-    /// `may_pair` is not empty, agent `i` can have another within [`reach`]
-    /// only if `may_pair[i]` (a hint from sensing, which saves the grid
-    /// queries of the others).
-    pub fn build(
-        &mut self,
-        first: usize,
-        pos: &[Vec2],
-        grid: &Grid,
-        stride: Stride,
-        may_pair: &[bool],
-    ) {
+    /// Groups the agents at `pos` (their neighbours found by `near`, from
+    /// the same positions) for a step whose moves start at agent `first`.
+    pub fn build(&mut self, first: usize, pos: &[Vec2], near: Near, stride: Stride) {
         let n = pos.len();
         self.parent.clear();
         self.parent.extend(0..n as u32);
@@ -69,10 +92,7 @@ impl MoveGroups {
             let mut out = Vec::new();
             for (k, &p) in chunk.iter().enumerate() {
                 let i = c * PAIR_CHUNK + k;
-                if may_pair.get(i) == Some(&false) {
-                    continue;
-                }
-                grid.for_each_point_near(p, r, |j, q| {
+                near.for_each(i, p, r, pos, |j, q| {
                     if (j as usize) < i && (q - p).length_squared() < r * r {
                         out.push((i as u32, j));
                     }
@@ -234,10 +254,16 @@ mod tests {
         };
         let mut g = MoveGroups::default();
         // Moves start at agent 2: order 2, 3, 0, 1.
-        g.build(2, &pos, &grid, stride, &[]);
-        let mut hinted = MoveGroups::default();
-        hinted.build(2, &pos, &grid, stride, &[true, true, true, false]);
-        assert_eq!((&hinted.starts, &hinted.members), (&g.starts, &g.members));
+        g.build(2, &pos, Near::Grid(&grid), stride);
+        // Sensing's lists of the others within reach give the same groups.
+        let sensed = |close: Vec<u32>| Perception {
+            close,
+            ..Perception::default()
+        };
+        let lists = [vec![1], vec![0, 2], vec![1], vec![]].map(sensed);
+        let mut listed = MoveGroups::default();
+        listed.build(2, &pos, Near::Sensed(&lists), stride);
+        assert_eq!((&listed.starts, &listed.members), (&g.starts, &g.members));
         assert_eq!(g.len(), 2);
         assert_eq!(g.starts, vec![0, 3, 4]);
         assert_eq!(g.members, vec![2, 0, 1, 3]);

@@ -56,6 +56,11 @@ pub struct Perception {
     /// With `sonar.marks = "beam"`: the unsearched points in the beams, in
     /// range and in sight (empty, and unallocated, otherwise).
     pub sighted: Vec<u32>,
+    /// The other agents whose centres lay within
+    /// [`crate::move_groups::reach`] (those this agent's move may meet), in
+    /// a fixed order, when sensing reaches that far (see
+    /// [`Snapshot::close_reach`]); empty otherwise.
+    pub close: Vec<u32>,
 }
 
 impl Perception {
@@ -99,6 +104,9 @@ pub struct Snapshot<'a> {
     pub best_areas: &'a BestAreas,
     /// Sonar angles from the heading.
     pub sonars: &'a Sonars,
+    /// The radius of [`Perception::close`], if sensing's neighbourhood
+    /// covers it (`None`: the lists stay empty).
+    pub close_reach: Option<f64>,
 }
 
 /// Reusable buffers for one worker.
@@ -121,14 +129,21 @@ pub fn perceive(
     kept: &mut Kept,
     out: &mut Perception,
 ) {
-    let (scan, nearest) = sense(s, i, scratch);
+    out.close.clear();
+    let (scan, nearest) = sense(s, i, scratch, &mut out.close);
     decide(s, i, scan, nearest, kept, out);
     out.sighted.clear();
     out.sighted.extend_from_slice(&scratch.sighted);
 }
 
-/// Sense: the eight sonars and the nearest other agent, from the snapshot.
-fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbour>) {
+/// Sense: the eight sonars, the nearest other agent and the close ones,
+/// from the snapshot.
+fn sense(
+    s: &Snapshot,
+    i: usize,
+    scratch: &mut Scratch,
+    close: &mut Vec<u32>,
+) -> (Scan, Option<Neighbour>) {
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let r = cfg.agents.radius;
@@ -150,12 +165,17 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch) -> (Scan, Option<Neighbo
     // A ray meets no body whose centre lies beyond range + 2r (a hair of
     // slack for rounding): only nearer agents are sonar candidates.
     let seen2 = ((range + 2.0 * r) * (1.0 + 1e-9)).powi(2);
+    // The move phase's predicate for a pair within reach, exactly.
+    let close2 = s.close_reach.map_or(f64::NEG_INFINITY, |c| c * c);
     let mut closest: Option<(u32, Vec2, f64)> = None;
     s.agent_grid.for_each_point_near(p, reach, |j, q| {
         let d2 = (q - p).length_squared();
         if j as usize != i && d2 <= reach * reach {
             if d2 <= seen2 {
                 scratch.agents.push((j, q));
+            }
+            if d2 < close2 {
+                close.push(j);
             }
             if d2 <= range2 && closest.is_none_or(|(bj, _, bd)| d2 < bd || (d2 == bd && j < bj)) {
                 closest = Some((j, q, d2));

@@ -18,6 +18,7 @@ use crate::food::Food;
 use crate::kept::Kept;
 use crate::map::SearchMap;
 use crate::motion::{Blocked, MoveScratch, Stride, apply_moves};
+use crate::move_groups::Near;
 use crate::outcome::Outcome;
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
 use crate::record::{StateHasher, StepStats};
@@ -219,6 +220,7 @@ impl World {
             agent_grid: &self.agent_grid,
             best_areas: &best_areas,
             sonars: &self.sonars,
+            close_reach: self.close_reach(),
         };
         let n = self.agents.len();
         self.perceptions.resize_with(n, Perception::default);
@@ -240,22 +242,32 @@ impl World {
         (self.step % self.agents.len() as u64) as usize
     }
 
-    fn move_agents(&mut self) -> Blocked {
+    fn stride(&self) -> Stride {
         let ag = &self.cfg.agents;
-        let stride = Stride {
+        Stride {
             speed: ag.speed,
             radius: ag.radius,
             on_block: ag.on_block,
-        };
-        let first = self.first_mover();
-        // Sensing found each agent's nearest other within the perception
-        // range: one farther than the groups' reach has none within it.
-        let reach = crate::move_groups::reach(stride) * (1.0 + 1e-9);
-        if self.cfg.collision.perception_range >= reach {
-            let near = self.perceptions.iter();
-            self.moves
-                .hint(near.map(|p| p.nearest.is_some_and(|nb| nb.distance < reach)));
         }
+    }
+
+    /// The move phase's reach, if sensing's neighbourhood covers it: then
+    /// sensing lists each agent's close ones for the move.
+    fn close_reach(&self) -> Option<f64> {
+        let cfg = &self.cfg;
+        let sensed =
+            (cfg.sonar.range + 2.0 * cfg.agents.radius).max(cfg.collision.perception_range);
+        Some(crate::move_groups::reach(self.stride())).filter(|&r| r <= sensed)
+    }
+
+    fn move_agents(&mut self) -> Blocked {
+        let stride = self.stride();
+        let first = self.first_mover();
+        // Sensing lists the close agents whenever it looks far enough.
+        let near = match self.close_reach() {
+            Some(_) => Near::Sensed(&self.perceptions),
+            None => Near::Grid(&self.agent_grid),
+        };
         let a = &mut self.agents;
         apply_moves(
             first,
@@ -264,7 +276,7 @@ impl World {
             &mut a.facing,
             &self.theta,
             &self.arena,
-            &self.agent_grid,
+            near,
             stride,
             &mut self.moves,
         )
