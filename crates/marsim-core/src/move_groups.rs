@@ -86,8 +86,9 @@ impl MoveGroups {
         self.parent.clear();
         self.parent.extend(0..n as u32);
         let r = reach(stride);
-        // The pairs within reach, found in parallel (the grid queries are
-        // the work), then joined; the groups do not depend on the order.
+        // The pairs within reach, found in parallel from the grid (its
+        // queries are the work), then joined; the groups do not depend on
+        // the order.
         let pairs_of = |c: usize, chunk: &[Vec2]| {
             let mut out = Vec::new();
             for (k, &p) in chunk.iter().enumerate() {
@@ -100,11 +101,16 @@ impl MoveGroups {
             }
             out
         };
-        let pairs: Vec<Vec<(u32, u32)>> = pos
-            .par_chunks(PAIR_CHUNK)
-            .enumerate()
-            .map(|(c, chunk)| pairs_of(c, chunk))
-            .collect();
+        let pairs: Vec<Vec<(u32, u32)>> = match near {
+            // Sensing's lists are the work already done: reading them on
+            // one thread is cheaper than waking another.
+            Near::Sensed(_) => vec![pairs_of(0, pos)],
+            Near::Grid(_) => pos
+                .par_chunks(PAIR_CHUNK)
+                .enumerate()
+                .map(|(c, chunk)| pairs_of(c, chunk))
+                .collect(),
+        };
         self.paired.clear();
         self.paired.resize(n, false);
         for &(i, j) in pairs.iter().flatten() {
