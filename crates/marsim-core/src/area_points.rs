@@ -5,7 +5,7 @@
 //! this machine), a long one searched in the tree, in O(log n).
 //!
 //! Area `a`'s unsearched points are `ids[start[a] .. start[a] + left[a]]`,
-//! with their positions beside them in `pos`; marking a point swaps it past
+//! with their positions beside them in `xs`, `ys`; marking a point swaps it past
 //! the end of its area's list. The order inside a list is therefore not the
 //! points' order, and [`AreaPoints::nearest`] breaks ties by point id, so
 //! its answer depends on the set alone.
@@ -24,7 +24,10 @@ pub struct AreaPoints {
     start: Vec<u32>,
     left: Vec<u32>,
     ids: Vec<u32>,
-    pos: Vec<Vec2>,
+    /// The positions beside `ids`, x and y apart so that a scan runs in
+    /// vector lanes.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
     /// Where each point sits in `ids`.
     slot: Vec<u32>,
     /// Each area's points, unsearched ones live; tree ids are places in
@@ -70,7 +73,8 @@ impl AreaPoints {
             start,
             left,
             ids,
-            pos,
+            xs: pos.iter().map(|q| q.x).collect(),
+            ys: pos.iter().map(|q| q.y).collect(),
             slot,
             trees,
             tree_ids,
@@ -88,7 +92,8 @@ impl AreaPoints {
         let s = self.slot[k as usize] as usize;
         let last = (self.start[a] + self.left[a] - 1) as usize;
         self.ids.swap(s, last);
-        self.pos.swap(s, last);
+        self.xs.swap(s, last);
+        self.ys.swap(s, last);
         self.slot[self.ids[s] as usize] = s as u32;
         self.slot[k as usize] = last as u32;
         self.left[a] -= 1;
@@ -104,51 +109,97 @@ impl AreaPoints {
     /// compares them.
     pub fn nearest(&self, p: Vec2, a: usize) -> Option<(u32, Vec2)> {
         let s = self.start[a] as usize;
+        let at = |slot: usize| Vec2::new(self.xs[slot], self.ys[slot]);
         if self.left[a] as usize > SCAN {
             let (l, _) = self.trees[a].nearest(p, |_| true)?;
             let k = self.tree_ids[s + l as usize];
-            return Some((k, self.pos[self.slot[k as usize] as usize]));
+            return Some((k, at(self.slot[k as usize] as usize)));
         }
         let range = s..s + self.left[a] as usize;
-        let (ids, pos) = (&self.ids[range.clone()], &self.pos[range]);
-        let least = min_distance_squared(pos, p)?;
+        let (xs, ys) = (&self.xs[range.clone()], &self.ys[range.clone()]);
+        let (least, first) = least_distance_squared(xs, ys, p)?;
         // sqrt is monotonic: a point whose length() equals the least one's
         // has a squared distance within a few ulps of `least`.
         let near = least * (1.0 + 1e-12);
-        let mut best: Option<(u32, f64, Vec2)> = None;
-        for (&k, &q) in ids.iter().zip(pos) {
-            if (q - p).length_squared() > near {
+        let within = xs
+            .iter()
+            .zip(ys)
+            .map(|(&x, &y)| u32::from(distance_squared(x, y, p) <= near))
+            .sum::<u32>();
+        if within == 1 {
+            return Some((self.ids[s + first], at(s + first)));
+        }
+        // Points within rounding of a tie: the lengths decide, then the ids.
+        let mut best: Option<(u32, f64, usize)> = None;
+        for (((slot, &k), &x), &y) in range.zip(&self.ids[s..]).zip(xs).zip(ys) {
+            let d2 = distance_squared(x, y, p);
+            if d2 > near {
                 continue;
             }
-            let d = (q - p).length();
+            let d = d2.sqrt();
             if best.is_none_or(|(bk, bd, _)| d < bd || (d == bd && k < bk)) {
-                best = Some((k, d, q));
+                best = Some((k, d, slot));
             }
         }
-        best.map(|(k, _, q)| (k, q))
+        best.map(|(k, _, slot)| (k, at(slot)))
     }
 }
 
-/// The least `|q − p|²` over `pos`, four lanes at a time (`None` if empty).
-fn min_distance_squared(pos: &[Vec2], p: Vec2) -> Option<f64> {
-    let d2 = |q: &Vec2| (*q - p).length_squared();
-    let mut lanes = [f64::INFINITY; 4];
-    let mut chunks = pos.chunks_exact(4);
-    for c in &mut chunks {
-        for (l, q) in lanes.iter_mut().zip(c) {
-            let d = d2(q);
-            *l = if d < *l { d } else { *l };
+/// `(q − p).length_squared()` for q = (x, y), as glam computes it.
+#[inline]
+fn distance_squared(x: f64, y: f64, p: Vec2) -> f64 {
+    let (dx, dy) = (x - p.x, y - p.y);
+    dx * dx + dy * dy
+}
+
+/// The least `|q − p|²` over the points `(xs[k], ys[k])` and a `k` that
+/// has it, four lanes at a time (`None` if there are no points).
+fn least_distance_squared(xs: &[f64], ys: &[f64], p: Vec2) -> Option<(f64, usize)> {
+    let mut lanes = [(f64::INFINITY, 0usize); 4];
+    let (cx, cy) = (xs.chunks_exact(4), ys.chunks_exact(4));
+    let done = xs.len() - cx.remainder().len();
+    let rest = cx.remainder().iter().zip(cy.remainder());
+    for (c, (x4, y4)) in cx.zip(cy).enumerate() {
+        for (lane, ((l, &x), &y)) in lanes.iter_mut().zip(x4).zip(y4).enumerate() {
+            let d = distance_squared(x, y, p);
+            *l = if d < l.0 { (d, 4 * c + lane) } else { *l };
         }
     }
-    let rest = chunks.remainder().iter().map(d2);
-    let least = lanes.into_iter().chain(rest).fold(f64::INFINITY, f64::min);
-    (!pos.is_empty()).then_some(least)
+    let rest = rest
+        .enumerate()
+        .map(|(k, (&x, &y))| (distance_squared(x, y, p), done + k));
+    let least = lanes
+        .into_iter()
+        .chain(rest)
+        .reduce(|a, b| if b.0 < a.0 { b } else { a });
+    least.filter(|_| !xs.is_empty())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn a_tie_goes_to_the_lower_point() {
+        // Points 1 and 3 are both 1 from the origin, 0 and 2 farther; the
+        // list's order after removing point 0 is 3, 1, 2.
+        let points =
+            [(0.0, 2.0), (0.0, -1.0), (5.0, 5.0), (1.0, 0.0)].map(|(x, y)| Vec2::new(x, y));
+        let mut lists = AreaPoints::new(&points, &[0; 4], 1);
+        assert_eq!(lists.nearest(Vec2::ZERO, 0), Some((1, points[1])));
+        lists.remove(0, 0);
+        assert_eq!(lists.nearest(Vec2::ZERO, 0), Some((1, points[1])));
+        lists.remove(1, 0);
+        assert_eq!(lists.nearest(Vec2::ZERO, 0), Some((3, points[3])));
+        // A tie in length only: point 0's squared distance is 1 + 2⁻⁵², one
+        // ulp above point 1's, but both lengths round to 1: the lower id.
+        let close = [Vec2::new(1.5e-8, -1.0), Vec2::new(1.0, 0.0)];
+        assert!(close[0].length_squared() > close[1].length_squared());
+        assert_eq!(close[0].length(), close[1].length());
+        let lists = AreaPoints::new(&close, &[0, 0], 1);
+        assert_eq!(lists.nearest(Vec2::ZERO, 0).map(|t| t.0), Some(0));
+    }
 
     proptest! {
         /// After any marks, the lists hold exactly the unsearched points of
