@@ -130,20 +130,16 @@ pub fn perceive(
     out: &mut Perception,
 ) {
     out.close.clear();
-    let (scan, nearest) = sense(s, i, scratch, &mut out.close);
-    decide(s, i, scan, nearest, kept, out);
+    let nearest = sense(s, i, scratch, out);
+    decide(s, i, nearest, kept, out);
     out.sighted.clear();
     out.sighted.extend_from_slice(&scratch.sighted);
 }
 
-/// Sense: the eight sonars, the nearest other agent and the close ones,
-/// from the snapshot.
-fn sense(
-    s: &Snapshot,
-    i: usize,
-    scratch: &mut Scratch,
-    close: &mut Vec<u32>,
-) -> (Scan, Option<Neighbour>) {
+/// Sense, from the snapshot: the eight sonars and the close agents, into
+/// `out`; the nearest other agent, returned.
+fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) -> Option<Neighbour> {
+    let close = &mut out.close;
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let r = cfg.agents.radius;
@@ -191,7 +187,7 @@ fn sense(
     let targets = &mut scratch.targets;
     let segments = s.arena.segments();
     prepare(body, s.sonars, segments, walls, &scratch.agents, r, targets);
-    let sc = scan_prepared(body, s.sonars, targets);
+    out.scan = scan_prepared(body, s.sonars, targets);
     scratch.sighted.clear();
     if cfg.sonar.marks == SonarMarks::Beam {
         let beams = Beams {
@@ -223,20 +219,18 @@ fn sense(
                 (j, q, (q - p).length_squared())
             });
     }
-    let nearest = closest.map(|(id, q, d2)| Neighbour {
+    closest.map(|(id, q, d2)| Neighbour {
         id,
         distance: d2.sqrt(),
         bearing: relative_angle(heading, q - p),
-    });
-    (sc, nearest)
+    })
 }
 
-/// Decide: the four steering angles, then θ by eq (2), into `out` (all but
-/// `sighted`).
+/// Decide, from what `out` sensed: the four steering angles, then θ by
+/// eq (2), into `out` (all but `sighted`).
 fn decide(
     s: &Snapshot,
     i: usize,
-    sc: Scan,
     nearest: Option<Neighbour>,
     kept: &mut Kept,
     out: &mut Perception,
@@ -244,6 +238,7 @@ fn decide(
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let range = cfg.sonar.range;
+    let sc = &out.scan;
     let food_target = s.food.nearest_kept(p, s.last_food[i], &mut kept.food);
     let fp = food_target.map_or(0.0, |k| {
         food_point_angle(p, heading, s.food.points()[k].pos)
@@ -279,7 +274,6 @@ fn decide(
     };
     let theta = steering_angle(heading, cfg.steering.g_s, angles, gains);
 
-    out.scan = sc;
     out.nearest = nearest;
     out.food_target = food_target;
     out.food_distance =
@@ -289,7 +283,7 @@ fn decide(
     out.fuzzy = fuzzy;
     out.theta = theta;
     out.new_points = match cfg.sonar.marks {
-        SonarMarks::Echo => new_points(&sc, s.map, cfg.sonar.mark_fraction * range),
+        SonarMarks::Echo => new_points(&out.scan, s.map, cfg.sonar.mark_fraction * range),
         SonarMarks::Beam => [u32::MAX; SONARS],
     };
 }
