@@ -129,11 +129,13 @@ impl Food {
     /// excluded, the agent within the lease, the point still there with
     /// energy, and no point placed since within the lease's guard.
     fn still_holds(&self, k: &KeptFood, p: Vec2, except: Option<FoodId>) -> bool {
-        let f = &self.points[k.index];
-        let placed_since = match self.generation - k.generation {
+        let placed_since = match self.generation.wrapping_sub(k.generation) {
             0 => &[][..],
             1 => &self.appeared[..],
             _ => return false,
+        };
+        let Some(f) = self.points.get(k.index) else {
+            return false;
         };
         k.except == except
             && f.id == k.id
