@@ -194,8 +194,8 @@ impl World {
     pub fn step(&mut self) -> StepStats {
         self.agent_grid.rebuild_points(&self.agents.pos); // index the snapshot
         self.sense_and_decide(); // sense → decide, all from the snapshot
-        let blocked = self.move_agents(); // move
-        self.create_map(); // map: mark what the sonars sensed
+        // move, and map (mark what the sonars sensed) beside it
+        let blocked = self.move_and_map();
         let visits = self.update_energy(); // energy: eqs (3)–(7)
         self.learn(); // learn: eqs (8), (9)
         self.evolve(); // evolve: eq (10), the fittest's gains to the dead
@@ -260,7 +260,10 @@ impl World {
         Some(crate::move_groups::reach(self.stride())).filter(|&r| r <= sensed)
     }
 
-    fn move_agents(&mut self) -> Blocked {
+    /// The move phase and the map phase side by side: the moves read and
+    /// write the agents, the marks the map, and both read only what was
+    /// sensed, so either order gives the same bits.
+    fn move_and_map(&mut self) -> Blocked {
         let stride = self.stride();
         let first = self.first_mover();
         // Sensing lists the close agents whenever it looks far enough.
@@ -268,31 +271,19 @@ impl World {
             Some(_) => Near::Sensed(&self.perceptions),
             None => Near::Grid(&self.agent_grid),
         };
-        let a = &mut self.agents;
-        apply_moves(
-            first,
-            &mut a.pos,
-            &mut a.heading,
-            &mut a.facing,
-            &self.theta,
-            &self.arena,
-            near,
-            stride,
-            &mut self.moves,
-        )
-    }
-
-    /// Marks every point sensed this step. Each agent is credited with the
-    /// points that were unsearched at the snapshot, even if another agent
-    /// sensed the same point in the same step.
-    fn create_map(&mut self) {
-        for (count, p) in self.new_points.iter_mut().zip(&self.perceptions) {
-            *count = 0;
-            for k in p.new_points() {
-                self.map.mark(k);
-                *count += 1;
-            }
-        }
+        let (a, moves) = (&mut self.agents, &mut self.moves);
+        let (map, new_points, sensed) = (&mut self.map, &mut self.new_points, &self.perceptions);
+        let (turn, arena) = (&self.theta, &self.arena);
+        let (blocked, ()) = rayon::join(
+            || {
+                let (pos, heading, facing) = (&mut a.pos, &mut a.heading, &mut a.facing);
+                apply_moves(
+                    first, pos, heading, facing, turn, arena, near, stride, moves,
+                )
+            },
+            || create_map(map, new_points, sensed),
+        );
+        blocked
     }
 
     fn record(&self, blocked: Blocked, food_visits: u32) -> StepStats {
@@ -399,5 +390,18 @@ impl World {
         let word = self.rng.get_word_pos();
         h.ints([word as u64, (word >> 64) as u64]);
         h.hex()
+    }
+}
+
+/// Marks every point sensed this step. Each agent is credited with the
+/// points that were unsearched at the snapshot, even if another agent
+/// sensed the same point in the same step.
+fn create_map(map: &mut SearchMap, new_points: &mut [u32], sensed: &[Perception]) {
+    for (count, p) in new_points.iter_mut().zip(sensed) {
+        *count = 0;
+        for k in p.new_points() {
+            map.mark(k);
+            *count += 1;
+        }
     }
 }
