@@ -281,7 +281,7 @@ impl World {
                     first, pos, heading, facing, turn, arena, near, stride, moves,
                 )
             },
-            || create_map(map, new_points, sensed),
+            || life::create_map(map, new_points, sensed),
         );
         blocked
     }
@@ -390,18 +390,5 @@ impl World {
         let word = self.rng.get_word_pos();
         h.ints([word as u64, (word >> 64) as u64]);
         h.hex()
-    }
-}
-
-/// Marks every point sensed this step. Each agent is credited with the
-/// points that were unsearched at the snapshot, even if another agent
-/// sensed the same point in the same step.
-fn create_map(map: &mut SearchMap, new_points: &mut [u32], sensed: &[Perception]) {
-    for (count, p) in new_points.iter_mut().zip(sensed) {
-        *count = 0;
-        for k in p.new_points() {
-            map.mark(k);
-            *count += 1;
-        }
     }
 }

@@ -1,5 +1,6 @@
 //! The phases after the move (Figure 4): self-energy by eqs (3)–(7),
-//! learning by eqs (8) and (9), and evolution by eq (10).
+//! learning by eqs (8) and (9), and evolution by eq (10); and the map's
+//! marks, which run beside the move.
 //!
 //! What one agent gains, learns and remembers depends on its own state
 //! alone, except for food: a visit drains the point for whoever comes next,
@@ -19,7 +20,9 @@ use crate::evolution::{Death, select_parent};
 use crate::food::random_free_place;
 use crate::geometry::Vec2;
 use crate::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
+use crate::map::SearchMap;
 use crate::motion::move_order;
+use crate::perception::Perception;
 use crate::rng::ModelRng;
 use crate::spatial::Grid;
 use crate::tiling::Tiling;
@@ -234,4 +237,17 @@ fn restart_place(
         clear
     };
     random_free_place(arena, region, r, rng, &mut Vec::new(), apart)
+}
+
+/// Marks every point sensed this step. Each agent is credited with the
+/// points that were unsearched at the snapshot, even if another agent
+/// sensed the same point in the same step.
+pub(super) fn create_map(map: &mut SearchMap, new_points: &mut [u32], sensed: &[Perception]) {
+    for (count, p) in new_points.iter_mut().zip(sensed) {
+        *count = 0;
+        for k in p.new_points() {
+            map.mark(k);
+            *count += 1;
+        }
+    }
 }
