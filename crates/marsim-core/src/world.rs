@@ -51,6 +51,9 @@ fn layout(cfg: &Config) -> (Tiling, Arena) {
 /// Agents per parallel work item: below this, sensing stays on one thread.
 const PAR_CHUNK: usize = 256;
 
+/// From this many agents the move and the map phase run side by side.
+const SIDE_BY_SIDE: usize = 1024;
+
 /// A running simulation.
 pub struct World {
     cfg: Config,
@@ -274,16 +277,21 @@ impl World {
         let (a, moves) = (&mut self.agents, &mut self.moves);
         let (map, new_points, sensed) = (&mut self.map, &mut self.new_points, &self.perceptions);
         let (turn, arena) = (&self.theta, &self.arena);
-        let (blocked, ()) = rayon::join(
-            || {
-                let (pos, heading, facing) = (&mut a.pos, &mut a.heading, &mut a.facing);
-                apply_moves(
-                    first, pos, heading, facing, turn, arena, near, stride, moves,
-                )
-            },
-            || life::create_map(map, new_points, sensed),
-        );
-        blocked
+        let mut do_move = || {
+            let (pos, heading, facing) = (&mut a.pos, &mut a.heading, &mut a.facing);
+            apply_moves(
+                first, pos, heading, facing, turn, arena, near, stride, moves,
+            )
+        };
+        let mut do_map = || life::create_map(map, new_points, sensed);
+        // Waking a second thread costs more than a small swarm's marks.
+        if sensed.len() < SIDE_BY_SIDE {
+            let blocked = do_move();
+            do_map();
+            blocked
+        } else {
+            rayon::join(do_move, do_map).0
+        }
     }
 
     fn record(&self, blocked: Blocked, food_visits: u32) -> StepStats {
