@@ -86,7 +86,7 @@ impl Lease {
 pub struct KeptFood {
     /// The food point excluded (the last visited) when it was found.
     pub except: Option<FoodId>,
-    /// Its index and identity.
+    /// Its index in the food points.
     pub index: usize,
     /// Its identity: a respawned point at the same index is another one.
     pub id: FoodId,
