@@ -7,6 +7,8 @@
 
 use crate::geometry::{Segment, Vec2};
 
+mod bands;
+
 /// Most cells a grid may have; larger fields get coarser cells.
 pub const MAX_CELLS: usize = 4_000_000;
 

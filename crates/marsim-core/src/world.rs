@@ -195,7 +195,7 @@ impl World {
 
     /// One step of Figure 4's flowchart for every agent.
     pub fn step(&mut self) -> StepStats {
-        self.agent_grid.rebuild_points(&self.agents.pos); // index the snapshot
+        self.agent_grid.rebuild_points_par(&self.agents.pos); // index the snapshot
         self.sense_and_decide(); // sense → decide, all from the snapshot
         // move, and map (mark what the sonars sensed) beside it
         let blocked = self.move_and_map();

@@ -108,6 +108,16 @@ fn thread_count_does_not_change_a_tiled_swarm() {
     thread_count_does_not_change(cfg);
 }
 
+/// Ten thousand agents (issue 10's size): the agents' grid is filed in
+/// bands of rows on each worker, and the map's marks run beside the move.
+#[test]
+fn thread_count_does_not_change_ten_thousand_agents() {
+    let mut cfg = preset_run("2", 5, 3);
+    cfg.set("field.tiles", "[20, 25]").unwrap();
+    cfg.agents.count = 10_000;
+    thread_count_does_not_change_in(cfg, 3);
+}
+
 /// The readings of issue 9 that take other paths through sense and decide
 /// (beams, per-agent targets, the nearest agent anywhere) stay identical
 /// across thread counts too.
@@ -129,7 +139,10 @@ fn thread_count_does_not_change_the_readings() {
 }
 
 fn thread_count_does_not_change(cfg: Config) {
-    let steps = 30;
+    thread_count_does_not_change_in(cfg, 30);
+}
+
+fn thread_count_does_not_change_in(cfg: Config, steps: u64) {
     let runs: Vec<(usize, String, Vec<[u64; 16]>)> = [1, 2, 4]
         .into_iter()
         .map(|k| {
