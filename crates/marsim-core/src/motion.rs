@@ -250,6 +250,7 @@ fn check(
 mod tests {
     use super::*;
     use crate::config::Config;
+    use crate::move_groups::{Sensed, lower_pairs};
     use crate::perception::Perception;
     use crate::spatial::Grid;
     use std::f64::consts::{FRAC_PI_2, PI};
@@ -408,10 +409,15 @@ mod tests {
                     ..Perception::default()
                 })
                 .collect();
+            let pairs: Vec<(u32, u32)> = sensed
+                .iter()
+                .enumerate()
+                .flat_map(|(i, p)| lower_pairs(i, &p.close))
+                .collect();
             let mut listed = start.clone();
             let b = apply_moves(
                 first, &mut listed, &mut heading, &mut facing, &theta, &arena,
-                Near::Sensed(&sensed), s,
+                Near::Sensed(Sensed { lists: &sensed, pairs: &[pairs] }), s,
                 &mut MoveScratch { always_group: true, ..MoveScratch::default() },
             );
             proptest::prop_assert_eq!(b, want);

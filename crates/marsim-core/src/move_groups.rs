@@ -33,9 +33,28 @@ pub enum Near<'a> {
     /// The step-start positions, indexed in cells of at least
     /// `2·radius + speed`.
     Grid(&'a Grid),
-    /// What sensing found: each agent's others within [`reach`] at the
-    /// step's start ([`Perception::close`]).
-    Sensed(&'a [Perception]),
+    /// What sensing found.
+    Sensed(Sensed<'a>),
+}
+
+/// What sensing found of the agents within [`reach`] of each other at the
+/// step's start.
+#[derive(Clone, Copy, Debug)]
+pub struct Sensed<'a> {
+    /// Each agent's others ([`Perception::close`]).
+    pub lists: &'a [Perception],
+    /// The pairs of those lists, each once as [`lower_pairs`] gives them, in
+    /// runs of any order.
+    pub pairs: &'a [Vec<(u32, u32)>],
+}
+
+/// The pairs `(i, j)` of agent `i`'s list `close` with `j < i`: every pair
+/// within reach once, when each agent's list is given.
+pub fn lower_pairs(i: usize, close: &[u32]) -> impl Iterator<Item = (u32, u32)> + '_ {
+    close
+        .iter()
+        .filter(move |&&j| (j as usize) < i)
+        .map(move |&j| (i as u32, j))
 }
 
 impl Near<'_> {
@@ -54,7 +73,10 @@ impl Near<'_> {
     ) {
         match self {
             Near::Grid(g) => g.for_each_point_near(around, r, f),
-            Near::Sensed(p) => p[i].close.iter().for_each(|&j| f(j, start[j as usize])),
+            Near::Sensed(s) => s.lists[i]
+                .close
+                .iter()
+                .for_each(|&j| f(j, start[j as usize])),
         }
     }
 }
@@ -86,30 +108,32 @@ impl MoveGroups {
         self.parent.clear();
         self.parent.extend(0..n as u32);
         let r = reach(stride);
-        // The pairs within reach, found in parallel from the grid (its
-        // queries are the work), then joined; the groups do not depend on
-        // the order.
-        let pairs_of = |c: usize, chunk: &[Vec2]| {
-            let mut out = Vec::new();
-            for (k, &p) in chunk.iter().enumerate() {
-                let i = c * PAIR_CHUNK + k;
-                near.for_each(i, p, r, pos, |j, q| {
-                    if (j as usize) < i && (q - p).length_squared() < r * r {
-                        out.push((i as u32, j));
+        // The pairs within reach: gathered by sensing, or found in parallel
+        // from the grid (its queries are the work); the groups do not
+        // depend on their order.
+        let found: Vec<Vec<(u32, u32)>>;
+        let pairs = match near {
+            Near::Sensed(s) => s.pairs,
+            Near::Grid(g) => {
+                let pairs_of = |c: usize, chunk: &[Vec2]| {
+                    let mut out = Vec::new();
+                    for (k, &p) in chunk.iter().enumerate() {
+                        let i = c * PAIR_CHUNK + k;
+                        g.for_each_point_near(p, r, |j, q| {
+                            if (j as usize) < i && (q - p).length_squared() < r * r {
+                                out.push((i as u32, j));
+                            }
+                        });
                     }
-                });
+                    out
+                };
+                found = pos
+                    .par_chunks(PAIR_CHUNK)
+                    .enumerate()
+                    .map(|(c, chunk)| pairs_of(c, chunk))
+                    .collect();
+                &found
             }
-            out
-        };
-        let pairs: Vec<Vec<(u32, u32)>> = match near {
-            // Sensing's lists are the work already done: reading them on
-            // one thread is cheaper than waking another.
-            Near::Sensed(_) => vec![pairs_of(0, pos)],
-            Near::Grid(_) => pos
-                .par_chunks(PAIR_CHUNK)
-                .enumerate()
-                .map(|(c, chunk)| pairs_of(c, chunk))
-                .collect(),
         };
         self.paired.clear();
         self.paired.resize(n, false);
@@ -267,8 +291,18 @@ mod tests {
             ..Perception::default()
         };
         let lists = [vec![1], vec![0, 2], vec![1], vec![]].map(sensed);
+        let pairs = [lists
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| lower_pairs(i, &p.close))
+            .collect()];
+        assert_eq!(pairs[0], vec![(1, 0), (2, 1)]);
         let mut listed = MoveGroups::default();
-        listed.build(2, &pos, Near::Sensed(&lists), stride);
+        let near = Near::Sensed(Sensed {
+            lists: &lists,
+            pairs: &pairs,
+        });
+        listed.build(2, &pos, near, stride);
         assert_eq!((&listed.starts, &listed.members), (&g.starts, &g.members));
         assert_eq!(g.len(), 2);
         assert_eq!(g.starts, vec![0, 3, 4]);

@@ -18,16 +18,17 @@ use crate::food::Food;
 use crate::kept::Kept;
 use crate::map::SearchMap;
 use crate::motion::{Blocked, MoveScratch, Stride, apply_moves};
-use crate::move_groups::Near;
+use crate::move_groups::{Near, Sensed, lower_pairs};
 use crate::outcome::Outcome;
 use crate::perception::{Perception, Scratch, Snapshot, perceive};
-use crate::record::{StateHasher, StepStats};
+use crate::record::StepStats;
 use crate::rng::{ModelRng, run_rng};
 use crate::sonar::Sonars;
 use crate::spatial::Grid;
 use crate::tiling::Tiling;
 
 mod life;
+mod report;
 
 /// The agents' grid: cells wide enough for every neighbourhood query.
 fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
@@ -71,6 +72,8 @@ pub struct World {
     /// Each agent's nearest answers, kept while they hold (not state: a
     /// resumed run finds them again).
     kept: Vec<Kept>,
+    /// The pairs of agents within the move's reach, as sensing listed them.
+    close_pairs: Vec<Vec<(u32, u32)>>,
     theta: Vec<f64>,
     payoff: Vec<f64>,
     new_points: Vec<u32>,
@@ -160,6 +163,7 @@ impl World {
             step: 0,
             perceptions: Vec::with_capacity(n),
             kept: Vec::with_capacity(n),
+            close_pairs: Vec::new(),
             theta: vec![0.0; n],
             payoff: vec![0.0; n],
             new_points: vec![0; n],
@@ -228,14 +232,25 @@ impl World {
         let n = self.agents.len();
         self.perceptions.resize_with(n, Perception::default);
         self.kept.resize(n, Kept::default());
-        self.perceptions
+        // The pairs within the move's reach are gathered here, where the
+        // lists are fresh in cache and the work runs in parallel.
+        self.close_pairs = self
+            .perceptions
             .par_iter_mut()
             .zip(&mut self.kept)
             .enumerate()
             .with_min_len(PAR_CHUNK)
-            .for_each_init(Scratch::default, |s, (i, (out, kept))| {
-                perceive(&snap, i, s, kept, out)
-            });
+            .fold(
+                // Boxed: the fold moves its state each agent.
+                || (Box::<Scratch>::default(), Vec::new()),
+                |(mut s, mut pairs), (i, (out, kept))| {
+                    perceive(&snap, i, &mut s, kept, out);
+                    pairs.extend(lower_pairs(i, &out.close));
+                    (s, pairs)
+                },
+            )
+            .map(|(_, pairs)| pairs)
+            .collect();
         for (t, p) in self.theta.iter_mut().zip(&self.perceptions) {
             *t = p.theta;
         }
@@ -271,7 +286,10 @@ impl World {
         let first = self.first_mover();
         // Sensing lists the close agents whenever it looks far enough.
         let near = match self.close_reach() {
-            Some(_) => Near::Sensed(&self.perceptions),
+            Some(_) => Near::Sensed(Sensed {
+                lists: &self.perceptions,
+                pairs: &self.close_pairs,
+            }),
             None => Near::Grid(&self.agent_grid),
         };
         let (a, moves) = (&mut self.agents, &mut self.moves);
@@ -291,30 +309,6 @@ impl World {
             blocked
         } else {
             rayon::join(do_move, do_map).0
-        }
-    }
-
-    fn record(&self, blocked: Blocked, food_visits: u32) -> StepStats {
-        let a = &self.agents;
-        let n = a.len() as f64;
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / n;
-        StepStats {
-            step: self.step,
-            map_rate: self.map.rate(),
-            mean_energy: mean(&a.energy),
-            mean_fitness: mean(&a.fitness),
-            min_fitness: a.fitness.iter().copied().fold(f64::INFINITY, f64::min),
-            max_fitness: a.fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            mean_g_fp: mean(&a.g_fp),
-            mean_g_col: mean(&a.g_col),
-            deaths: self.deaths.len() as u32,
-            collisions: blocked.wall + blocked.agent,
-            blocked_wall: blocked.wall,
-            blocked_agent: blocked.agent,
-            in_danger: a.in_danger.iter().filter(|&&d| d).count() as u32,
-            food_visits,
-            new_points: self.new_points.iter().sum(),
-            unsearched_points: (self.map.len() - self.map.searched_count()) as u32,
         }
     }
 
@@ -362,41 +356,5 @@ impl World {
     /// Deaths of the last step.
     pub fn deaths(&self) -> &[Death] {
         &self.deaths
-    }
-
-    /// SHA-256 of the whole state: step, agents (fitness histories
-    /// included), map, food and the RNG's position. Equal digests mean equal trajectories so far.
-    pub fn digest(&self) -> String {
-        let a = &self.agents;
-        let mut h = StateHasher::default();
-        h.ints([self.step, a.len() as u64]);
-        h.floats(a.pos.iter().flat_map(|p| [p.x, p.y]));
-        h.floats(
-            a.heading
-                .iter()
-                .chain(&a.energy)
-                .chain(&a.g_fp)
-                .chain(&a.g_col)
-                .chain(&a.fitness)
-                .copied(),
-        );
-        h.ints(a.last_food.iter().map(|f| f.map_or(u64::MAX, u64::from)));
-        h.ints(a.parent.iter().map(|p| p.map_or(u64::MAX, u64::from)));
-        h.ints(a.in_danger.iter().map(|&d| d as u64));
-        h.ints(a.deaths.iter().map(|&d| d as u64));
-        for i in 0..a.len() {
-            let records: Vec<(f64, f64)> = a.history.records(i).collect();
-            h.ints([records.len() as u64]);
-            h.floats(records.into_iter().flat_map(|(e, p)| [e, p]));
-        }
-        h.ints(self.map.searched().iter().map(|&s| s as u64));
-        h.ints([self.food.next_id()]);
-        for f in self.food.points() {
-            h.ints([f.id]);
-            h.floats([f.pos.x, f.pos.y, f.energy]);
-        }
-        let word = self.rng.get_word_pos();
-        h.ints([word as u64, (word >> 64) as u64]);
-        h.hex()
     }
 }
