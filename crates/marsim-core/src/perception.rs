@@ -63,6 +63,27 @@ pub struct Perception {
     pub close: Vec<u32>,
 }
 
+/// The little of a [`Perception`] that the phases after the move read,
+/// kept apart in a short record so that those passes over all the agents
+/// read memory in sequence (a perception is nearly half a kilobyte).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Brief {
+    /// [`Perception::food_distance`].
+    pub food_distance: f64,
+    /// The distance D_r of [`Perception::nearest`], if any.
+    pub nearest: Option<f64>,
+}
+
+impl Brief {
+    /// The brief of `p`.
+    pub fn of(p: &Perception) -> Self {
+        Self {
+            food_distance: p.food_distance,
+            nearest: p.nearest.map(|n| n.distance),
+        }
+    }
+}
+
 impl Perception {
     /// The newly sensed points.
     pub fn new_points(&self) -> impl Iterator<Item = u32> + '_ {

@@ -20,7 +20,7 @@ use crate::map::SearchMap;
 use crate::motion::{Blocked, MoveScratch, Stride, apply_moves};
 use crate::move_groups::{Near, Sensed, lower_pairs};
 use crate::outcome::Outcome;
-use crate::perception::{Perception, Scratch, Snapshot, perceive};
+use crate::perception::{Brief, Perception, Scratch, Snapshot, perceive};
 use crate::record::StepStats;
 use crate::rng::{ModelRng, run_rng};
 use crate::sonar::Sonars;
@@ -69,6 +69,8 @@ pub struct World {
     agent_grid: Grid,
     sonars: Sonars,
     perceptions: Vec<Perception>,
+    /// What the phases after the move read of each perception, in sequence.
+    briefs: Vec<Brief>,
     /// Each agent's nearest answers, kept while they hold (not state: a
     /// resumed run finds them again).
     kept: Vec<Kept>,
@@ -162,6 +164,7 @@ impl World {
             rng,
             step: 0,
             perceptions: Vec::with_capacity(n),
+            briefs: Vec::with_capacity(n),
             kept: Vec::with_capacity(n),
             close_pairs: Vec::new(),
             theta: vec![0.0; n],
@@ -234,26 +237,29 @@ impl World {
         self.kept.resize(n, Kept::default());
         // The pairs within the move's reach are gathered here, where the
         // lists are fresh in cache and the work runs in parallel.
+        // So are θ and the brief the later phases read.
+        self.theta.resize(n, 0.0);
+        self.briefs.resize(n, Brief::default());
+        let briefs = self.theta.par_iter_mut().zip(&mut self.briefs);
         self.close_pairs = self
             .perceptions
             .par_iter_mut()
             .zip(&mut self.kept)
+            .zip(briefs)
             .enumerate()
             .with_min_len(PAR_CHUNK)
             .fold(
                 // Boxed: the fold moves its state each agent.
                 || (Box::<Scratch>::default(), Vec::new()),
-                |(mut s, mut pairs), (i, (out, kept))| {
+                |(mut s, mut pairs), (i, ((out, kept), (theta, brief)))| {
                     perceive(&snap, i, &mut s, kept, out);
                     pairs.extend(lower_pairs(i, &out.close));
+                    (*theta, *brief) = (out.theta, Brief::of(out));
                     (s, pairs)
                 },
             )
             .map(|(_, pairs)| pairs)
             .collect();
-        for (t, p) in self.theta.iter_mut().zip(&self.perceptions) {
-            *t = p.theta;
-        }
     }
 
     fn first_mover(&self) -> usize {

@@ -48,7 +48,7 @@ impl World {
             // most `speed` since: nothing nearer than that can be reached
             // (with a hair of slack for rounding).
             let may_reach =
-                self.perceptions[i].food_distance <= (reach + cfg.agents.speed) * (1.0 + 1e-9);
+                self.briefs[i].food_distance <= (reach + cfg.agents.speed) * (1.0 + 1e-9);
             if let Some(f) = may_reach
                 .then(|| self.food.reached(a.pos[i], reach, a.last_food[i]))
                 .flatten()
@@ -64,22 +64,22 @@ impl World {
             .par_iter_mut()
             .zip(&mut a.in_danger)
             .zip(&mut self.payoff)
-            .zip(&self.perceptions)
+            .zip(&self.briefs)
             .zip(&self.new_points)
             .with_min_len(CHUNK)
             .for_each(|((((energy, in_danger), payoff), p), &new)| {
                 let (e_o, tr) = (*energy, *payoff);
                 let (ca, danger) = match p.nearest {
-                    Some(nb) => {
+                    Some(d_r) => {
                         let ca = collision_avoidance_energy(
                             e.g_p,
                             e.e_max,
                             cfg.collision.danger_radius,
-                            nb.distance,
+                            d_r,
                             e.ca_reward,
                             *in_danger,
                         );
-                        (ca, nb.distance < cfg.collision.danger_radius)
+                        (ca, d_r < cfg.collision.danger_radius)
                     }
                     None => (0.0, false),
                 };
@@ -139,13 +139,13 @@ impl World {
             .par_iter_mut()
             .zip(&mut a.g_col)
             .zip(&a.energy)
-            .zip(&self.perceptions)
+            .zip(&self.briefs)
             .with_min_len(CHUNK)
             .filter(|((_, energy), _)| **energy >= 0.0)
             .for_each(|(((g_fp, g_col), &energy), p)| {
                 *g_fp = food_point_gain(*g_fp, energy, &fp);
-                if let Some(nb) = p.nearest {
-                    *g_col = collision_gain(*g_col, d_c, nb.distance, &col);
+                if let Some(d_r) = p.nearest {
+                    *g_col = collision_gain(*g_col, d_c, d_r, &col);
                 }
             });
     }
