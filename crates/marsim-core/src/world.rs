@@ -74,8 +74,10 @@ pub struct World {
     /// Each agent's nearest answers, kept while they hold (not state: a
     /// resumed run finds them again).
     kept: Vec<Kept>,
-    /// The pairs of agents within the move's reach, as sensing listed them.
+    /// The pairs of agents within the move's reach, as sensing listed them,
+    /// and sensing's buffers: one of each per work item.
     close_pairs: Vec<Vec<(u32, u32)>>,
+    scratch: Vec<Scratch>,
     theta: Vec<f64>,
     payoff: Vec<f64>,
     new_points: Vec<u32>,
@@ -167,6 +169,7 @@ impl World {
             briefs: Vec::with_capacity(n),
             kept: Vec::with_capacity(n),
             close_pairs: Vec::new(),
+            scratch: Vec::new(),
             theta: vec![0.0; n],
             payoff: vec![0.0; n],
             new_points: vec![0; n],
@@ -236,30 +239,31 @@ impl World {
         self.perceptions.resize_with(n, Perception::default);
         self.kept.resize(n, Kept::default());
         // The pairs within the move's reach are gathered here, where the
-        // lists are fresh in cache and the work runs in parallel.
-        // So are θ and the brief the later phases read.
+        // lists are fresh in cache and the work runs in parallel; so are θ
+        // and the brief the later phases read. Each work item keeps its
+        // buffers from step to step.
+        let items = n.div_ceil(PAR_CHUNK);
+        self.scratch.resize_with(items, Scratch::default);
+        self.close_pairs.resize_with(items, Vec::new);
         self.theta.resize(n, 0.0);
         self.briefs.resize(n, Brief::default());
-        let briefs = self.theta.par_iter_mut().zip(&mut self.briefs);
-        self.close_pairs = self
-            .perceptions
-            .par_iter_mut()
-            .zip(&mut self.kept)
-            .zip(briefs)
-            .enumerate()
-            .with_min_len(PAR_CHUNK)
-            .fold(
-                // Boxed: the fold moves its state each agent.
-                || (Box::<Scratch>::default(), Vec::new()),
-                |(mut s, mut pairs), (i, ((out, kept), (theta, brief)))| {
-                    perceive(&snap, i, &mut s, kept, out);
+        let chunks = (self.perceptions.par_chunks_mut(PAR_CHUNK))
+            .zip(self.kept.par_chunks_mut(PAR_CHUNK))
+            .zip(self.theta.par_chunks_mut(PAR_CHUNK))
+            .zip(self.briefs.par_chunks_mut(PAR_CHUNK));
+        let buffers = self.scratch.par_iter_mut().zip(&mut self.close_pairs);
+        chunks.zip(buffers).enumerate().for_each(
+            |(c, ((((outs, kept), theta), briefs), (scratch, pairs)))| {
+                pairs.clear();
+                let agents = outs.iter_mut().zip(kept).zip(theta).zip(briefs);
+                for (k, (((out, kept), theta), brief)) in agents.enumerate() {
+                    let i = c * PAR_CHUNK + k;
+                    perceive(&snap, i, scratch, kept, out);
                     pairs.extend(lower_pairs(i, &out.close));
                     (*theta, *brief) = (out.theta, Brief::of(out));
-                    (s, pairs)
-                },
-            )
-            .map(|(_, pairs)| pairs)
-            .collect();
+                }
+            },
+        );
     }
 
     fn first_mover(&self) -> usize {
