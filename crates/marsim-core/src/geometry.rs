@@ -10,10 +10,24 @@ use glam::DVec2;
 /// A point or vector in field units.
 pub type Vec2 = DVec2;
 
-/// `atan2(y, x)` in radians, portable.
+/// `atan2(y, x)` in radians, portable: [`libm::atan2`]'s bits, by
+/// [`crate::atan::atan2`].
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
+    crate::atan::atan2(y, x)
+}
+
+/// [`angle_of`] of each vector given, their operations side by side;
+/// `None` for none.
+#[inline]
+pub fn angles_of<const N: usize>(v: [Option<Vec2>; N]) -> [Option<f64>; N] {
+    // Absent vectors take an ordinary stand-in, so that no lane branches.
+    let v = v.map(|v| v.ok_or(Vec2::new(2.0, 1.0)));
+    let a = crate::atan::atan2_lanes(
+        v.map(|v| v.unwrap_or_else(|d| d).y),
+        v.map(|v| v.unwrap_or_else(|d| d).x),
+    );
+    std::array::from_fn(|k| v[k].is_ok().then_some(a[k]))
 }
 
 /// The unit vector `(cos θ, sin θ)` of a heading θ in radians, portable.
@@ -45,7 +59,14 @@ pub fn wrap_angle(a: f64) -> f64 {
 /// (positive = counter-clockwise = to the agent's left).
 #[inline]
 pub fn relative_angle(theta: f64, v: Vec2) -> f64 {
-    wrap_angle(angle_of(v) - theta)
+    turn_from(theta, angle_of(v))
+}
+
+/// The signed angle in (−π, π] that turns heading θ to the absolute
+/// direction `angle` (radians).
+#[inline]
+pub fn turn_from(theta: f64, angle: f64) -> f64 {
+    wrap_angle(angle - theta)
 }
 
 /// A straight wall piece from `a` to `b`.

@@ -24,6 +24,7 @@
 pub mod agents;
 pub mod area_points;
 pub mod arena;
+pub mod atan;
 pub mod best_areas;
 pub mod checkpoint;
 pub mod collision;

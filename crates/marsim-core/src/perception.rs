@@ -10,14 +10,14 @@ use crate::best_areas::BestAreas;
 use crate::collision::{Inference, RuleBase};
 use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
 use crate::food::{Food, FoodId};
-use crate::geometry::{Vec2, relative_angle};
+use crate::geometry::{Vec2, angles_of, turn_from};
 use crate::kept::Kept;
 use crate::map::SearchMap;
 use crate::sighting::{Beams, sighted_points};
 use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
 use crate::spatial::Grid;
 use crate::steering::{
-    Angles, Gains, food_point_angle, map_search_angle, steering_angle, wall_avoidance_angle,
+    Angles, Gains, map_search_sum, map_search_turn, steering_angle, wall_avoidance_angle,
 };
 
 /// The nearest other agent, as perceived.
@@ -151,15 +151,18 @@ pub fn perceive(
     out: &mut Perception,
 ) {
     out.close.clear();
-    let nearest = sense(s, i, scratch, out);
-    decide(s, i, nearest, kept, out);
+    let closest = sense(s, i, scratch, out);
+    decide(s, i, closest, kept, out);
     out.sighted.clear();
     out.sighted.extend_from_slice(&scratch.sighted);
 }
 
+/// The nearest other agent as sensed: its id, centre and squared distance.
+type Closest = Option<(u32, Vec2, f64)>;
+
 /// Sense, from the snapshot: the eight sonars and the close agents, into
 /// `out`; the nearest other agent, returned.
-fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) -> Option<Neighbour> {
+fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) -> Closest {
     let close = &mut out.close;
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
@@ -184,7 +187,7 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
     let seen2 = ((range + 2.0 * r) * (1.0 + 1e-9)).powi(2);
     // The move phase's predicate for a pair within reach, exactly.
     let close2 = s.close_reach.map_or(f64::NEG_INFINITY, |c| c * c);
-    let mut closest: Option<(u32, Vec2, f64)> = None;
+    let mut closest: Closest = None;
     s.agent_grid.for_each_point_near(p, reach, |j, q| {
         let d2 = (q - p).length_squared();
         if j as usize != i && d2 <= reach * reach {
@@ -240,29 +243,34 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
                 (j, q, (q - p).length_squared())
             });
     }
-    closest.map(|(id, q, d2)| Neighbour {
-        id,
-        distance: d2.sqrt(),
-        bearing: relative_angle(heading, q - p),
-    })
+    closest
 }
 
 /// Decide, from what `out` sensed: the four steering angles, then θ by
 /// eq (2), into `out` (all but `sighted`).
-fn decide(
-    s: &Snapshot,
-    i: usize,
-    nearest: Option<Neighbour>,
-    kept: &mut Kept,
-    out: &mut Perception,
-) {
+fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut Perception) {
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let range = cfg.sonar.range;
     let sc = &out.scan;
     let food_target = s.food.nearest_kept(p, s.last_food[i], &mut kept.food);
-    let fp = food_target.map_or(0.0, |k| {
-        food_point_angle(p, heading, s.food.points()[k].pos)
+    let sp_target = s.map.search_target_kept(p, s.best_areas, &cfg.map, kept);
+    // The three directions, as `food_point_angle`, `map_search_angle` and
+    // the bearing take them, at once.
+    let to_food = food_target.map(|k| s.food.points()[k].pos - p);
+    let speed = cfg.agents.speed;
+    let sp_sum =
+        sp_target.and_then(|t| map_search_sum(p, heading, speed, t, cfg.steering.sp_angle));
+    let to_nearest = closest.map(|(_, q, _)| q - p);
+    let [to_food, sp_sum, to_nearest] = angles_of([to_food, sp_sum, to_nearest]);
+    let fp = to_food.map_or(0.0, |a| turn_from(heading, a));
+    let sp = sp_sum.map_or(0.0, |a| {
+        map_search_turn(turn_from(heading, a), cfg.steering.sp_angle)
+    });
+    let nearest = closest.zip(to_nearest).map(|((id, _, d2), a)| Neighbour {
+        id,
+        distance: d2.sqrt(),
+        bearing: turn_from(heading, a),
     });
     let fuzzy = nearest
         .map(|n| {
@@ -276,10 +284,6 @@ fn decide(
     }
     .map_or(0.0, |(el, d)| {
         wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
-    });
-    let sp_target = s.map.search_target_kept(p, s.best_areas, &cfg.map, kept);
-    let sp = sp_target.map_or(0.0, |t| {
-        map_search_angle(p, heading, cfg.agents.speed, t, cfg.steering.sp_angle)
     });
     let angles = Angles {
         fp,

@@ -26,7 +26,8 @@ pub fn wall_avoidance_angle(el_min: usize, dist: f64, s_lim: f64, r: f64) -> f64
 
 /// ΔS_fp, the steering angle toward the food point at `target`: "easily
 /// obtained by the vector for facing to the absolute position of the nearest
-/// food point". Radians in (−π, π].
+/// food point". Radians in (−π, π]. (Deciding takes it with the other
+/// angles at once, [`crate::geometry::angles_of`], to the same bits.)
 pub fn food_point_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
     relative_angle(heading, target - pos)
 }
@@ -47,21 +48,40 @@ pub fn food_point_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
 /// one step away. Zero at the target itself, and for a vector sum of zero
 /// (the target exactly one step behind).
 pub fn map_search_angle(pos: Vec2, heading: f64, speed: f64, target: Vec2, mode: SpAngle) -> f64 {
+    map_search_sum(pos, heading, speed, target, mode)
+        .map_or(0.0, |v| map_search_turn(relative_angle(heading, v), mode))
+}
+
+/// The vector of [`map_search_angle`]'s sum, read as `mode` says (`None`
+/// for no turn): the displacement to the target, or for `vector_sum` the
+/// displacement plus the step.
+pub fn map_search_sum(
+    pos: Vec2,
+    heading: f64,
+    speed: f64,
+    target: Vec2,
+    mode: SpAngle,
+) -> Option<Vec2> {
     let to = target - pos;
     if to == Vec2::ZERO {
-        return 0.0;
+        return None;
     }
     match mode {
-        SpAngle::UnitSum => relative_angle(heading, to) / 2.0,
-        SpAngle::Full => relative_angle(heading, to),
+        SpAngle::UnitSum | SpAngle::Full => Some(to),
         SpAngle::VectorSum => {
             let sum = to + Vec2::new(libm::cos(heading), libm::sin(heading)) * speed;
-            if sum == Vec2::ZERO {
-                0.0
-            } else {
-                relative_angle(heading, sum)
-            }
+            (sum != Vec2::ZERO).then_some(sum)
         }
+    }
+}
+
+/// ΔS_sp from `alpha`, the angle from the heading to [`map_search_sum`]'s
+/// vector: the bisector of two unit vectors for `unit_sum`, `alpha` itself
+/// otherwise.
+pub fn map_search_turn(alpha: f64, mode: SpAngle) -> f64 {
+    match mode {
+        SpAngle::UnitSum => alpha / 2.0,
+        SpAngle::Full | SpAngle::VectorSum => alpha,
     }
 }
 

@@ -1,0 +1,258 @@
+//! `atan2`, bit for bit the `libm` crate's (musl's, after FreeBSD), without
+//! its data-dependent branches, and several at once. Not a mechanism of the
+//! paper: the steering angles of section 3.2 (food point, map search, the
+//! nearest agent's bearing) are each an `atan2`, and there musl's branches
+//! and its one long chain of dependent operations were a tenth of the step.
+//!
+//! musl's `atan` reduces |x| to one of five intervals, then runs one
+//! polynomial. The interval changes from call to call, so its branches are
+//! mispredicted. Here the interval's index selects the coefficients of the
+//! reduction `(a·x − b)/(c + d·x)`, and each formula is musl's one, operation
+//! for operation:
+//!
+//! | interval of \|x\| | musl | a, b, c, d |
+//! |---|---|---|
+//! | below 0.4375 | x | 1, 0, 1, 0 |
+//! | below 0.6875 | (2x − 1)/(2 + x) | 2, 1, 2, 1 |
+//! | below 1.1875 | (x − 1)/(x + 1) | 1, 1, 1, 1 |
+//! | below 2.4375 | (x − 1.5)/(1 + 1.5x) | 1, 1.5, 1, 1.5 |
+//! | beyond | −1/x | 0, 1, 0, 1 |
+//!
+//! Each product by 1 or 0, each sum with 0, and the division by 1 is exact,
+//! so the reduced argument has musl's bits, and the rest follows. Rare
+//! arguments (zeros, infinities, NaN, extreme ratios, and |x| below 2⁻²⁷ or
+//! from 2⁶⁶) take musl's own code. [`atan2_lanes`] runs several with no
+//! branch between them, so that their chains overlap. A test compares them
+//! with musl's on millions of arguments.
+
+// The constants are musl's, digit for digit, so that they can be checked
+// against its source.
+#![allow(clippy::excessive_precision, clippy::approx_constant)]
+
+/// atan(0.5), atan(1), atan(1.5), atan(∞), high parts, after a 0 for the
+/// first interval (musl's constants).
+const ATANHI: [f64; 5] = [
+    0.0,
+    4.63647609000806093515e-01,
+    7.85398163397448278999e-01,
+    9.82793723247329054082e-01,
+    1.57079632679489655800e+00,
+];
+
+/// The low parts.
+const ATANLO: [f64; 5] = [
+    0.0,
+    2.26987774529616870924e-17,
+    3.06161699786838301793e-17,
+    1.39033110312309984516e-17,
+    6.12323399573676603587e-17,
+];
+
+/// The reductions' coefficients `[a, b, c, d]`, interval by interval.
+const REDUCE: [[f64; 4]; 5] = [
+    [1.0, 0.0, 1.0, 0.0],
+    [2.0, 1.0, 2.0, 1.0],
+    [1.0, 1.0, 1.0, 1.0],
+    [1.0, 1.5, 1.0, 1.5],
+    [0.0, 1.0, 0.0, 1.0],
+];
+
+/// The polynomial's coefficients (musl's `aT`).
+const AT: [f64; 11] = [
+    3.33333333333329318027e-01,
+    -1.99999999998764832476e-01,
+    1.42857142725034663711e-01,
+    -1.11111104054623557880e-01,
+    9.09088713343650656196e-02,
+    -7.69187620504482999495e-02,
+    6.66107313738753120669e-02,
+    -5.83357013379057348645e-02,
+    4.97687799461593236017e-02,
+    -3.65315727442169155270e-02,
+    1.62858201153657823623e-02,
+];
+
+const PI: f64 = 3.1415926535897931160E+00;
+const PI_LO: f64 = 1.2246467991473531772E-16;
+
+/// The high 32 bits of |x|.
+#[inline]
+fn high(x: f64) -> u32 {
+    (x.to_bits() >> 32) as u32 & 0x7fff_ffff
+}
+
+/// `libm::atan(t)` for `t ≥ 0` with 2⁻²⁷ ≤ t < 2⁶⁶, without branches.
+#[inline]
+fn atan_core(t: f64) -> f64 {
+    let ix = high(t);
+    // The interval: musl's thresholds, on the same high word.
+    let id = usize::from(ix >= 0x3fdc_0000)
+        + usize::from(ix >= 0x3fe6_0000)
+        + usize::from(ix >= 0x3ff3_0000)
+        + usize::from(ix >= 0x4003_8000);
+    let [a, b, c, d] = REDUCE[id];
+    let x = (a * t - b) / (c + d * t);
+    let z = x * x;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    // musl: x − x·(s1 + s2) in the first interval, which is this with
+    // zeros for the constants (−(p − x) is x − p, to the bit).
+    ATANHI[id] - (x * (s1 + s2) - ATANLO[id] - x)
+}
+
+/// Whether `atan2(y, x)` is an ordinary case for [`atan_core`]: finite,
+/// non-zero, x ≠ 1, |y/x| below about 2⁶⁴ and, for x < 0, above about 2⁻⁶⁴,
+/// and |y/x| within [2⁻²⁷, 2⁶⁶).
+#[inline]
+fn ordinary(y: f64, x: f64, t: f64) -> bool {
+    let (ix, iy, it) = (high(x), high(y), high(t));
+    x != 0.0
+        && y != 0.0
+        && ix < 0x7ff0_0000
+        && iy < 0x7ff0_0000
+        && x != 1.0
+        && iy <= ix + (64 << 20)
+        && (x > 0.0 || ix <= iy + (64 << 20))
+        && (0x3e40_0000..0x4410_0000).contains(&it)
+}
+
+/// The quadrant's turn of [`atan2`]: `z = atan(|y/x|)` moved to y's sign
+/// and, for x < 0, to the far side.
+#[inline]
+fn place(z: f64, y: f64, x: f64) -> f64 {
+    // musl's (z − π_lo) − π for y < 0 is −(π − (z − π_lo)), to the bit.
+    let r = if x < 0.0 { PI - (z - PI_LO) } else { z };
+    r.copysign(y)
+}
+
+/// `libm::atan2(y, x)`, to the bit.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    atan2_lanes([y], [x])[0]
+}
+
+/// `libm::atan2(y[k], x[k])` for every lane `k`, to the bit, the lanes'
+/// operations side by side.
+#[inline]
+pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
+    let t: [f64; N] = std::array::from_fn(|k| (y[k] / x[k]).abs());
+    let z: [f64; N] = std::array::from_fn(|k| atan_core(t[k]));
+    std::array::from_fn(|k| {
+        if ordinary(y[k], x[k], t[k]) {
+            place(z[k], y[k], x[k])
+        } else {
+            libm::atan2(y[k], x[k])
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// A float of random sign and bits over a range of binary exponents.
+    fn any(rng: &mut impl Rng, exp: std::ops::Range<i32>) -> f64 {
+        let m: f64 = rng.random_range(1.0..2.0);
+        let e = rng.random_range(exp);
+        let s = if rng.random_bool(0.5) { -1.0 } else { 1.0 };
+        s * m * 2f64.powi(e)
+    }
+
+    #[test]
+    fn equals_libm_to_the_bit() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let same = |y: f64, x: f64| {
+            let (a, b) = (atan2(y, x), libm::atan2(y, x));
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "atan2({y:e}, {x:e}) = {a:e}, libm {b:e}"
+            );
+        };
+        // Ordinary steering vectors: coordinates of a field.
+        for _ in 0..1_000_000 {
+            let (y, x) = (
+                rng.random_range(-300.0..300.0),
+                rng.random_range(-300.0..300.0),
+            );
+            same(y, x);
+        }
+        // Every interval's edges, and ratios near them.
+        for t in [
+            0.4375,
+            0.6875,
+            1.1875,
+            2.4375,
+            2f64.powi(-27),
+            2f64.powi(66),
+        ] {
+            for k in -3i64..=3 {
+                let t = f64::from_bits((t.to_bits() as i64 + k) as u64);
+                for (y, x) in [(t, 1.0), (-t, 1.0), (t, -1.0), (-t, -1.0), (1.0, 1.0 / t)] {
+                    same(y, x);
+                    same(y * 3.0, x * 3.0);
+                }
+            }
+        }
+        // Any magnitudes, extreme ratios included.
+        for _ in 0..1_000_000 {
+            same(any(&mut rng, -80..80), any(&mut rng, -80..80));
+        }
+        for _ in 0..100_000 {
+            same(any(&mut rng, -1074..1024), any(&mut rng, -1074..1024));
+        }
+        // Zeros, ones, infinities, NaN, subnormals.
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            f64::MAX,
+            f64::MIN,
+        ];
+        for &y in &special {
+            for &x in &special {
+                same(y, x);
+            }
+            same(y, 2.5);
+            same(2.5, y);
+        }
+    }
+
+    #[test]
+    fn lanes_equal_libm_to_the_bit_whatever_their_neighbours() {
+        // Ordinary and rare arguments mixed across the lanes: each lane
+        // must give musl's bits, whichever path its neighbours take.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let rare = [0.0, -0.0, 1.0, f64::INFINITY, f64::NAN, 1e-300, 1e300];
+        for _ in 0..200_000 {
+            let mut arg = || {
+                if rng.random_bool(0.25) {
+                    (rare[rng.random_range(0..rare.len())], any(&mut rng, -3..9))
+                } else {
+                    (
+                        rng.random_range(-300.0..300.0),
+                        rng.random_range(-300.0..300.0),
+                    )
+                }
+            };
+            let args: [(f64, f64); 4] = std::array::from_fn(|_| arg());
+            let got = atan2_lanes(args.map(|a| a.0), args.map(|a| a.1));
+            for (k, &(y, x)) in args.iter().enumerate() {
+                let want = libm::atan2(y, x);
+                assert!(
+                    got[k].to_bits() == want.to_bits() || (got[k].is_nan() && want.is_nan()),
+                    "lane {k}: atan2({y:e}, {x:e}) = {:e}, libm {want:e}",
+                    got[k]
+                );
+            }
+        }
+    }
+}
