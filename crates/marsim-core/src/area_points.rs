@@ -10,8 +10,9 @@
 //! points' order, and [`AreaPoints::nearest`] breaks ties by point id, so
 //! its answer depends on the set alone.
 
-use crate::geometry::Vec2;
+use crate::geometry::{Segment, Vec2};
 use crate::tree::PointTree;
+use crate::wall_runs::WallRuns;
 
 /// Up to this many unsearched points, an area's list is scanned; beyond,
 /// its tree is searched (measured on preset 2 tiled 20 × 20: a scan of 60 to
@@ -31,11 +32,14 @@ pub struct AreaPoints {
     /// Where each point sits in `ids`.
     slot: Vec<u32>,
     /// Each area's points, unsearched ones live; tree ids are places in
-    /// the area's first `ids` order, `tree_ids[start[a]..]`.
+    /// the area's first `ids` order, `tree_ids[start[a]..]`. None with
+    /// [`AreaPoints::runs`], which answer for every agent in the field.
     trees: Vec<PointTree>,
     tree_ids: Vec<u32>,
     /// Each point's id in its area's tree.
     local: Vec<u32>,
+    /// The points as runs along walls, when they were given as such.
+    runs: Option<WallRuns>,
 }
 
 impl AreaPoints {
@@ -79,7 +83,26 @@ impl AreaPoints {
             trees,
             tree_ids,
             local,
+            runs: None,
         }
+    }
+
+    /// [`AreaPoints::new`] for points cut from walls, `segments[s]`'s being
+    /// `points[offsets[s]..offsets[s + 1]]` at the middles of equal pieces:
+    /// [`AreaPoints::nearest`] then looks along the walls ([`WallRuns`]).
+    pub fn on_walls(
+        points: &[Vec2],
+        area_of: &[u32],
+        areas: usize,
+        segments: &[Segment],
+        offsets: &[u32],
+    ) -> Self {
+        let runs = WallRuns::new(points, area_of, areas, segments, offsets);
+        let mut lists = Self::new(points, area_of, areas);
+        if runs.is_some() {
+            lists.trees.clear();
+        }
+        Self { runs, ..lists }
     }
 
     /// Unsearched points left in area `a`.
@@ -97,7 +120,12 @@ impl AreaPoints {
         self.slot[self.ids[s] as usize] = s as u32;
         self.slot[k as usize] = last as u32;
         self.left[a] -= 1;
-        self.trees[a].kill(self.local[k as usize]);
+        if let Some(tree) = self.trees.get_mut(a) {
+            tree.kill(self.local[k as usize]);
+        }
+        if let Some(r) = &mut self.runs {
+            r.remove(k);
+        }
     }
 
     /// The unsearched point of area `a` nearest to `p` (by the same
@@ -108,9 +136,12 @@ impl AreaPoints {
     /// tie with it in `length()`, and those are compared as the grid search
     /// compares them.
     pub fn nearest(&self, p: Vec2, a: usize) -> Option<(u32, Vec2)> {
+        if let Some(found) = self.runs.as_ref().and_then(|r| r.nearest(p, a)) {
+            return found;
+        }
         let s = self.start[a] as usize;
         let at = |slot: usize| Vec2::new(self.xs[slot], self.ys[slot]);
-        if self.left[a] as usize > SCAN {
+        if self.left[a] as usize > SCAN && !self.trees.is_empty() {
             let (l, _) = self.trees[a].nearest(p, |_| true)?;
             let k = self.tree_ids[s + l as usize];
             return Some((k, at(self.slot[k as usize] as usize)));

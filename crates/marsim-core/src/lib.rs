@@ -52,6 +52,7 @@ pub mod steering;
 pub mod tiling;
 pub mod timeline;
 pub mod tree;
+pub mod wall_runs;
 pub mod world;
 
 pub use config::{Config, ConfigError};

@@ -75,7 +75,13 @@ impl SearchMap {
             cell_unsearched[cy * grid.columns() + cx] += 1;
         }
         Self {
-            area_points: AreaPoints::new(&points, &area_of, n_areas),
+            area_points: AreaPoints::on_walls(
+                &points,
+                &area_of,
+                n_areas,
+                arena.segments(),
+                &offsets,
+            ),
             searched: vec![false; points.len()],
             points,
             offsets,
