@@ -242,8 +242,9 @@ mod tests {
         /// the least `(q − p).length()`, then the lower id.
         #[test]
         fn nearest_equals_a_scan(
-            walls in prop::collection::vec(((0.0f64..30.0, 0.0f64..30.0), (0.0f64..30.0, 0.0f64..30.0)), 1..12),
-            axis in prop::collection::vec(any::<bool>(), 12),
+            walls in prop::collection::vec(((0.0f64..30.0, 0.0f64..30.0), (0.0f64..30.0, 0.0f64..30.0)), 1..40),
+            axis in prop::collection::vec(any::<bool>(), 40),
+            one_area in any::<bool>(),
             spacing in 0.3f64..4.0,
             marks in prop::collection::vec(0usize..2000, 0..300),
             queries in prop::collection::vec((0.0f64..30.0, 0.0f64..30.0), 1..8),
@@ -256,7 +257,11 @@ mod tests {
                 .filter(|(a, b)| a != b)
                 .collect();
             prop_assume!(!walls.is_empty());
-            let (segments, offsets, points, area_of) = cut(&walls, spacing);
+            let (segments, offsets, points, mut area_of) = cut(&walls, spacing);
+            if one_area {
+                // Many runs in one area.
+                area_of.iter_mut().for_each(|a| *a = 0);
+            }
             let mut runs = WallRuns::new(&points, &area_of, 9, &segments, &offsets).unwrap();
             let mut searched = vec![false; points.len()];
             for m in marks {
