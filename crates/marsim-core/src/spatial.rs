@@ -71,10 +71,11 @@ impl Grid {
     /// The cell holding `p`, clamped to the grid.
     #[inline]
     pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
-        // `as usize` truncates toward zero (floor for x ≥ 0) and saturates,
-        // so negatives and NaN land in cell 0.
-        let cx = (p.x * self.inv_cell).min(self.max_x) as usize;
-        let cy = (p.y * self.inv_cell).min(self.max_y) as usize;
+        // Clamped to 0..=max first (a NaN to 0), then truncated toward
+        // zero (floor for x ≥ 0). A grid has fewer than 2³¹ cells a side, and
+        // the cast to i32 is the cheaper one.
+        let cx = (p.x * self.inv_cell).max(0.0).min(self.max_x) as i32 as usize;
+        let cy = (p.y * self.inv_cell).max(0.0).min(self.max_y) as i32 as usize;
         (cx, cy)
     }
 
