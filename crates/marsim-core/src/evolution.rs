@@ -125,12 +125,22 @@ fn push_block(energy: &mut [f64], payoff: &mut [f64], len: &mut u32, e: f64, p: 
         *len += 1;
         *len as usize - 1
     } else {
-        energy.copy_within(1.., 0);
-        payoff.copy_within(1.., 0);
+        shift_left(energy);
+        shift_left(payoff);
         w - 1
     };
     energy[at] = e;
     payoff[at] = p;
+}
+
+/// Moves every element of `v` one place to the front (the first is lost).
+/// The paper's window of 10 is shifted in registers; another, by `memmove`.
+#[inline]
+fn shift_left(v: &mut [f64]) {
+    match <&mut [f64; 10]>::try_from(&mut *v) {
+        Ok(ten) => ten.copy_within(1.., 0),
+        Err(_) => v.copy_within(1.., 0),
+    }
 }
 
 /// Eq (10) over one agent's records `e`, `p`, oldest first (0 with none).
@@ -229,6 +239,19 @@ mod tests {
         h.clear(1);
         h.push(1, 100.0, 0.0);
         assert_eq!(h.fitness(1, FitnessWeights::Linear), 100.0);
+    }
+
+    #[test]
+    fn the_paper_window_of_ten_drops_the_oldest() {
+        // Window 10 (shifted in registers): after 1…12, 3…12 are kept, weights
+        // 1…10: E_ave = Σ k·(k + 2) / 55 = (385 + 110)/55 = 9.
+        let mut h = History::new(1, 10);
+        for e in 1..=12 {
+            h.push(0, f64::from(e), 0.0);
+        }
+        let kept: Vec<f64> = h.records(0).map(|r| r.0).collect();
+        assert_eq!(kept, (3..=12).map(f64::from).collect::<Vec<_>>());
+        assert_eq!(h.fitness(0, FitnessWeights::Linear), 9.0);
     }
 
     #[test]
