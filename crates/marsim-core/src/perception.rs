@@ -211,7 +211,7 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
     let targets = &mut scratch.targets;
     let segments = s.arena.segments();
     prepare(body, s.sonars, segments, walls, &scratch.agents, r, targets);
-    out.scan = scan_prepared(body, s.sonars, targets);
+    scan_prepared(body, s.sonars, targets, &mut out.scan);
     scratch.sighted.clear();
     if cfg.sonar.marks == SonarMarks::Beam {
         let beams = Beams {

@@ -237,22 +237,22 @@ pub fn scan(
         agent_radius,
         &mut targets,
     );
-    scan_prepared(body, sonars, &targets)
+    let mut out = Scan::default();
+    scan_prepared(body, sonars, &targets, &mut out);
+    out
 }
 
-/// [`scan`] over prepared candidates: the same ray–segment and ray–circle
+/// [`scan`] over prepared candidates, into `out`: the same ray–segment and ray–circle
 /// tests as [`Segment::ray_hit`] and [`crate::geometry::ray_circle`], laid
 /// out candidate by candidate over the eight rays, without branches, so that
 /// the compiler can keep the rays in vector registers.
-pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets) -> Scan {
+pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out: &mut Scan) {
     let range = sonars.range;
-    let nothing = Scan {
-        dist: [range; SONARS],
-        echo: [Echo::Nothing; SONARS],
-    };
+    out.dist = [range; SONARS];
+    out.echo = [Echo::Nothing; SONARS];
     // Most agents of a sparse swarm have nothing in range.
     if targets.walls.is_empty() && targets.agents.is_empty() {
-        return nothing;
+        return;
     }
     let forward = targets.forward;
     let mut dx = [0.0; SONARS];
@@ -298,7 +298,6 @@ pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets) -> Scan {
             id[k] = if hit { a.id } else { id[k] };
         }
     }
-    let mut out = nothing;
     for k in 0..SONARS {
         out.echo[k] = match kind[k] {
             1 => Echo::Wall {
@@ -310,7 +309,6 @@ pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets) -> Scan {
         };
         out.dist[k] = (best[k] - body.radius).max(0.0);
     }
-    out
 }
 
 #[cfg(test)]
