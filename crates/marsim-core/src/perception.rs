@@ -261,8 +261,14 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
     let speed = cfg.agents.speed;
     let sp_sum =
         sp_target.and_then(|t| map_search_sum(p, heading, speed, t, cfg.steering.sp_angle));
-    let to_nearest = closest.map(|(_, q, _)| q - p);
-    let [to_food, sp_sum, to_nearest] = angles_of([to_food, sp_sum, to_nearest]);
+    // Two lanes when no agent is near (about half the time).
+    let [to_food, sp_sum, to_nearest] = match closest {
+        Some((_, q, _)) => angles_of([to_food, sp_sum, Some(q - p)]),
+        None => {
+            let [f, s] = angles_of([to_food, sp_sum]);
+            [f, s, None]
+        }
+    };
     let fp = to_food.map_or(0.0, |a| turn_from(heading, a));
     let sp = sp_sum.map_or(0.0, |a| {
         map_search_turn(turn_from(heading, a), cfg.steering.sp_angle)
