@@ -73,10 +73,15 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         model_md,
         calibration,
     };
-    write_plots(staging.path(), &conds)?;
+    // The figures and the tables, side by side.
+    let (plots, (summary, bands)) = rayon::join(
+        || write_plots(staging.path(), &conds),
+        || rayon::join(|| summary_csv(&conds), || bands_csv(&conds)),
+    );
+    plots?;
     staging.write("report.md", report(&info, &m, &claims).as_bytes())?;
-    staging.write("summary.csv", summary_csv(&conds).as_bytes())?;
-    staging.write("bands.csv", bands_csv(&conds).as_bytes())?;
+    staging.write("summary.csv", summary.as_bytes())?;
+    staging.write("bands.csv", bands.as_bytes())?;
     let verdicts: Vec<serde_json::Value> = claims
         .iter()
         .map(|c| {

@@ -10,6 +10,7 @@ use marsim_core::World;
 use marsim_core::geometry::Vec2;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use rayon::prelude::*;
 
 use super::Condition;
 use super::stats::band;
@@ -68,12 +69,12 @@ pub(crate) fn font() -> Result<()> {
 /// Writes `map_rate`, `fitness` and `field` figures, each as PNG and SVG.
 pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
     font()?;
-    for (name, title, ylabel, get) in [
+    let series: [(&str, &str, &str, Getter); 3] = [
         (
             "map_rate",
             "Map creation rate (median, interquartile band)",
             "map creation rate",
-            (|r: &super::RunData| &r.trace.map_rate) as fn(&super::RunData) -> &Vec<f64>,
+            |r: &super::RunData| &r.trace.map_rate,
         ),
         (
             "fitness",
@@ -87,35 +88,43 @@ pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
             "mean G_fp",
             |r: &super::RunData| &r.trace.mean_g_fp,
         ),
-    ] {
-        let png = dir.join(format!("{name}.png"));
-        let svg = dir.join(format!("{name}.svg"));
-        series_plot(
-            &BitMapBackend::new(&png, (960, 540)).into_drawing_area(),
-            conds,
-            title,
-            ylabel,
-            get,
-        )?;
-        series_plot(
-            &SVGBackend::new(&svg, (960, 540)).into_drawing_area(),
-            conds,
-            title,
-            ylabel,
-            get,
-        )?;
-    }
-    let png = dir.join("field.png");
-    let svg = dir.join("field.svg");
-    fields_plot(
-        &BitMapBackend::new(&png, (1500, 540)).into_drawing_area(),
-        conds,
-    )?;
-    fields_plot(
-        &SVGBackend::new(&svg, (1500, 540)).into_drawing_area(),
-        conds,
-    )?;
-    Ok(())
+    ];
+    // The eight files (a PNG and an SVG of each figure), drawn in parallel;
+    // the first error in this order is reported.
+    (0..8usize)
+        .into_par_iter()
+        .map(|job| {
+            let (figure, svg) = (job / 2, job % 2 == 1);
+            let name = series.get(figure).map_or("field", |f| f.0);
+            let path = dir.join(format!("{name}.{}", if svg { "svg" } else { "png" }));
+            match (series.get(figure), svg) {
+                (Some(&(_, title, ylabel, get)), false) => series_plot(
+                    &BitMapBackend::new(&path, (960, 540)).into_drawing_area(),
+                    conds,
+                    title,
+                    ylabel,
+                    get,
+                ),
+                (Some(&(_, title, ylabel, get)), true) => series_plot(
+                    &SVGBackend::new(&path, (960, 540)).into_drawing_area(),
+                    conds,
+                    title,
+                    ylabel,
+                    get,
+                ),
+                (None, false) => fields_plot(
+                    &BitMapBackend::new(&path, (1500, 540)).into_drawing_area(),
+                    conds,
+                ),
+                (None, true) => fields_plot(
+                    &SVGBackend::new(&path, (1500, 540)).into_drawing_area(),
+                    conds,
+                ),
+            }
+        })
+        .collect::<Vec<Result<()>>>()
+        .into_iter()
+        .collect()
 }
 
 pub(crate) fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
