@@ -9,6 +9,7 @@ use indicatif::ProgressBar;
 use marsim_core::Config;
 use marsim_core::config::preset;
 use marsim_core::rng::derive_seed;
+use rayon::prelude::*;
 
 use crate::args::ReproduceArgs;
 use crate::batch::{run_all, run_bar, run_one, threads};
@@ -50,11 +51,11 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     let bar = run_bar(jobs.len(), 0);
     let conds = simulate(&jobs, a.master_seed, &bar)?;
     let wall = start.elapsed().as_secs_f64();
-    let m: [Measures; 3] = [
-        measures(&conds[0]),
-        measures(&conds[1]),
-        measures(&conds[2]),
-    ];
+    let (m0, (m1, m2)) = rayon::join(
+        || measures(&conds[0]),
+        || rayon::join(|| measures(&conds[1]), || measures(&conds[2])),
+    );
+    let m: [Measures; 3] = [m0, m1, m2];
     let claims = claims(&m);
     let Some(staging) = staging else {
         // --score: the verdicts alone.
@@ -256,28 +257,32 @@ fn summary_csv(conds: &[Condition]) -> String {
 }
 
 fn bands_csv(conds: &[Condition]) -> String {
-    let mut s = String::from(
-        "condition,step,map_rate_q25,map_rate_median,map_rate_q75,fitness_q25,fitness_median,fitness_q75\n",
-    );
-    for c in conds {
-        let steps = c.runs.first().map_or(0, |r| r.trace.map_rate.len());
-        for t in 0..steps {
-            let m: Vec<f64> = c.runs.iter().map(|r| r.trace.map_rate[t]).collect();
-            let f: Vec<f64> = c.runs.iter().map(|r| r.trace.mean_fitness[t]).collect();
-            let (m, f) = (band(&m), band(&f));
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{}",
-                c.name,
-                t + 1,
-                m.q25,
-                m.median,
-                m.q75,
-                f.q25,
-                f.median,
-                f.q75
-            );
-        }
+    let header = "condition,step,map_rate_q25,map_rate_median,map_rate_q75,fitness_q25,fitness_median,fitness_q75\n";
+    // A condition's rows each, in parallel, then in order.
+    let rows: Vec<String> = conds.par_iter().map(condition_bands).collect();
+    std::iter::once(header.to_string()).chain(rows).collect()
+}
+
+/// One condition's rows of `bands.csv`.
+fn condition_bands(c: &Condition) -> String {
+    let mut s = String::new();
+    let steps = c.runs.first().map_or(0, |r| r.trace.map_rate.len());
+    for t in 0..steps {
+        let m: Vec<f64> = c.runs.iter().map(|r| r.trace.map_rate[t]).collect();
+        let f: Vec<f64> = c.runs.iter().map(|r| r.trace.mean_fitness[t]).collect();
+        let (m, f) = (band(&m), band(&f));
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{}",
+            c.name,
+            t + 1,
+            m.q25,
+            m.median,
+            m.q75,
+            f.q25,
+            f.median,
+            f.q75
+        );
     }
     s
 }

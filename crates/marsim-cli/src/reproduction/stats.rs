@@ -1,13 +1,11 @@
 //! Order statistics over seeds: medians and interquartile bands.
 
-/// The `q`-quantile of `xs` (linear interpolation between order
-/// statistics, R's type 7); NaN for no data.
-pub fn quantile(xs: &[f64], q: f64) -> f64 {
-    if xs.is_empty() {
+/// The `q`-quantile of values `v` sorted by `f64::total_cmp` (linear
+/// interpolation between order statistics, R's type 7); NaN for no data.
+fn quantile_of_sorted(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
         return f64::NAN;
     }
-    let mut v = xs.to_vec();
-    v.sort_by(f64::total_cmp);
     let h = (v.len() - 1) as f64 * q.clamp(0.0, 1.0);
     let lo = h.floor() as usize;
     let hi = (lo + 1).min(v.len() - 1);
@@ -31,10 +29,13 @@ pub struct Band {
 
 /// The band of `xs`.
 pub fn band(xs: &[f64]) -> Band {
+    // One sort for the three.
+    let mut v = xs.to_vec();
+    v.sort_by(f64::total_cmp);
     Band {
-        q25: quantile(xs, 0.25),
-        median: quantile(xs, 0.5),
-        q75: quantile(xs, 0.75),
+        q25: quantile_of_sorted(&v, 0.25),
+        median: quantile_of_sorted(&v, 0.5),
+        q75: quantile_of_sorted(&v, 0.75),
     }
 }
 
@@ -69,6 +70,13 @@ impl std::fmt::Display for Band {
 mod tests {
     use super::*;
 
+    /// The `q`-quantile of `xs`, in any order.
+    fn quantile(xs: &[f64], q: f64) -> f64 {
+        let mut v = xs.to_vec();
+        v.sort_by(f64::total_cmp);
+        quantile_of_sorted(&v, q)
+    }
+
     #[test]
     fn quantiles_by_hand() {
         let xs = [4.0, 1.0, 3.0, 2.0];
@@ -89,5 +97,8 @@ mod tests {
         let b = band(&[1.0, 2.0, 3.0, 4.0, 5.0]);
         assert_eq!((b.q25, b.median, b.q75), (2.0, 3.0, 4.0));
         assert_eq!(b.to_string(), "3.000 [2.000–4.000]");
+        // One sort serves the three quantiles, whatever the order given.
+        let b = band(&xs);
+        assert_eq!((b.q25, b.median, b.q75), (1.75, 2.5, 3.25));
     }
 }
