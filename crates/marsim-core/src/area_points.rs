@@ -32,8 +32,8 @@ pub struct AreaPoints {
     /// Where each point sits in `ids`.
     slot: Vec<u32>,
     /// Each area's points, unsearched ones live; tree ids are places in
-    /// the area's first `ids` order, `tree_ids[start[a]..]`. None with
-    /// [`AreaPoints::runs`], which answer for every agent in the field.
+    /// the area's first `ids` order, `tree_ids[start[a]..]`. Empty when
+    /// `runs` answers instead (for every agent within the field).
     trees: Vec<PointTree>,
     tree_ids: Vec<u32>,
     /// Each point's id in its area's tree.

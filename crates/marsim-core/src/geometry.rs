@@ -22,12 +22,9 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 #[inline]
 pub fn angles_of<const N: usize>(v: [Option<Vec2>; N]) -> [Option<f64>; N] {
     // Absent vectors take an ordinary stand-in, so that no lane branches.
-    let v = v.map(|v| v.ok_or(Vec2::new(2.0, 1.0)));
-    let a = crate::atan::atan2_lanes(
-        v.map(|v| v.unwrap_or_else(|d| d).y),
-        v.map(|v| v.unwrap_or_else(|d| d).x),
-    );
-    std::array::from_fn(|k| v[k].is_ok().then_some(a[k]))
+    let u = v.map(|v| v.unwrap_or(Vec2::new(2.0, 1.0)));
+    let a = crate::atan::atan2_lanes(u.map(|u| u.y), u.map(|u| u.x));
+    std::array::from_fn(|k| v[k].map(|_| a[k]))
 }
 
 /// The unit vector `(cos θ, sin θ)` of a heading θ in radians, portable.
