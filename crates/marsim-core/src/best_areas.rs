@@ -17,9 +17,6 @@ use crate::spatial::Grid;
 /// The lattice's mark for an area that is not among the best.
 const NOT_BEST: u32 = u32::MAX;
 
-/// No place of the list: nothing skipped.
-const NONE: usize = usize::MAX;
-
 /// Below this many best areas, a query scans the list.
 const SCAN: usize = 16;
 
@@ -99,14 +96,16 @@ impl BestAreas {
     /// The best area whose centre is nearest to `p` (least squared
     /// distance), the lower index on a tie.
     pub fn nearest(&self, p: Vec2) -> Option<usize> {
-        self.nearest_other(p, NONE).map(|(_, k)| self.list[k])
+        self.search(p, Top::new(1)).first.map(|(_, k)| self.list[k])
     }
 
     /// The nearest best area as [`BestAreas::nearest`] finds it, its
-    /// distance, and the distance of the next nearest (infinite if none).
+    /// distance, and the distance of the next nearest (infinite if none),
+    /// found in one search.
     pub fn nearest_two(&self, p: Vec2) -> Option<(usize, f64, f64)> {
-        let (d2, k) = self.nearest_other(p, NONE)?;
-        let next = self.nearest_other(p, k).map_or(f64::INFINITY, |(d2, _)| d2);
+        let top = self.search(p, Top::new(2));
+        let (d2, k) = top.first?;
+        let next = top.second.map_or(f64::INFINITY, |(d2, _)| d2);
         Some((self.list[k], d2.sqrt(), next.sqrt()))
     }
 
@@ -115,54 +114,48 @@ impl BestAreas {
         self.level
     }
 
-    /// The nearest best area other than the one at place `skip` of the
-    /// list: its squared distance and place.
-    fn nearest_other(&self, p: Vec2, skip: usize) -> Option<(f64, usize)> {
+    /// `top` offered the best areas near `p`, until no other can enter it.
+    fn search(&self, p: Vec2, top: Top) -> Top {
         match &self.index {
-            Index::Scan => self.scan(p, skip),
-            Index::Lattice(places) => self.nearest_on_lattice(p, places, skip),
-            Index::Buckets(g) => self.nearest_in_buckets(p, g, skip),
+            Index::Scan => self.scan(p, top),
+            Index::Lattice(places) => self.nearest_on_lattice(p, places, top),
+            Index::Buckets(g) => self.nearest_in_buckets(p, g, top),
         }
     }
 
     /// Every best area in turn.
-    fn scan(&self, p: Vec2, skip: usize) -> Option<(f64, usize)> {
-        self.centres
-            .iter()
-            .enumerate()
-            .filter(|&(k, _)| k != skip)
-            .map(|(k, &c)| ((c - p).length_squared(), k))
-            .min_by(closer)
+    fn scan(&self, p: Vec2, mut top: Top) -> Top {
+        for (k, &c) in self.centres.iter().enumerate() {
+            top.offer(((c - p).length_squared(), k));
+        }
+        top
     }
 
-    /// Ring by ring over the area lattice from `p`'s own area.
-    fn nearest_on_lattice(&self, p: Vec2, places: &[u32], skip: usize) -> Option<(f64, usize)> {
+    /// Ring by ring over the area lattice from `p`'s area, until the ring's
+    /// lower bound passes what `top` holds.
+    fn nearest_on_lattice(&self, p: Vec2, places: &[u32], mut top: Top) -> Top {
         let (nx, ny) = (self.lattice.0 as isize, self.lattice.1 as isize);
         let (sx, sy) = (self.area_size.x, self.area_size.y);
         let ax = ((p.x / sx) as isize).clamp(0, nx - 1);
         let ay = ((p.y / sy) as isize).clamp(0, ny - 1);
         let step = sx.min(sy);
-        let mut found: Option<(f64, usize)> = None;
         for k in 0..nx.max(ny) {
             // Every centre on ring k lies at least (k − ½)·step from `p`,
             // which is in area (ax, ay); (k − 1)·step leaves slack for rounding.
             let bound = (k - 1).max(0) as f64 * step;
-            if found.is_some_and(|(d2, _)| d2 < bound * bound) {
+            if top.full_within(bound * bound) {
                 break;
             }
             // Rings 0..=k hold (2k + 1)² areas: past the list's length,
             // scanning the list is cheaper.
             if ((2 * k + 1) * (2 * k + 1)) as usize > self.list.len() {
-                return self.scan(p, skip);
+                return self.scan(p, Top::new(top.want));
             }
             let mut visit = |x: isize, y: isize| {
                 let a = (y * nx + x) as usize;
-                if (0..nx).contains(&x) && places[a] != NOT_BEST && places[a] as usize != skip {
+                if (0..nx).contains(&x) && places[a] != NOT_BEST {
                     let k = places[a] as usize;
-                    let c = ((self.centres[k] - p).length_squared(), k);
-                    if found.is_none_or(|f| closer(&c, &f).is_lt()) {
-                        found = Some(c);
-                    }
+                    top.offer(((self.centres[k] - p).length_squared(), k));
                 }
             };
             for y in (ay - k).max(0)..=(ay + k).min(ny - 1) {
@@ -174,34 +167,73 @@ impl BestAreas {
                 }
             }
         }
-        found
+        top
     }
 
-    /// Ring by ring over the buckets from `p`'s own.
-    fn nearest_in_buckets(&self, p: Vec2, g: &Grid, skip: usize) -> Option<(f64, usize)> {
+    /// Ring by ring over the buckets from `p`'s, until the ring's lower
+    /// bound passes what `top` holds.
+    fn nearest_in_buckets(&self, p: Vec2, g: &Grid, mut top: Top) -> Top {
         let (cx, cy) = g.cell_of(p);
         let all = g.all_cells();
         let (_, _, x1, y1) = all;
         let max_ring = cx.max(x1 - cx).max(cy).max(y1 - cy);
-        let mut found: Option<(f64, usize)> = None;
         for ring in 0..=max_ring {
             // `p` lies in cell (cx, cy): every centre filed in ring k is at
             // least (k − 1) cells away, less a hair for rounding.
             let bound = ring.saturating_sub(1) as f64 * g.cell_size() * (1.0 - 1e-9);
-            if found.is_some_and(|(d2, _)| d2 < bound * bound) {
+            if top.full_within(bound * bound) {
                 break;
             }
             g.ring_cells((cx, cy), ring, all, |x, y| {
                 let (ids, pos) = g.cell_points(x, y);
                 for (&k, &c) in ids.iter().zip(pos) {
-                    let c = ((c - p).length_squared(), k as usize);
-                    if c.1 != skip && found.is_none_or(|f| closer(&c, &f).is_lt()) {
-                        found = Some(c);
-                    }
+                    top.offer(((c - p).length_squared(), k as usize));
                 }
             });
         }
-        found
+        top
+    }
+}
+
+/// The nearest one or two candidates offered, by [`closer`].
+#[derive(Clone, Copy, Debug)]
+struct Top {
+    /// How many are wanted: 1 or 2.
+    want: usize,
+    first: Option<(f64, usize)>,
+    second: Option<(f64, usize)>,
+}
+
+impl Top {
+    fn new(want: usize) -> Self {
+        Self {
+            want,
+            first: None,
+            second: None,
+        }
+    }
+
+    /// Takes candidate `c` (squared distance, place) if it is among the
+    /// nearest.
+    #[inline]
+    fn offer(&mut self, c: (f64, usize)) {
+        if self.first.is_none_or(|f| closer(&c, &f).is_lt()) {
+            self.second = self.first;
+            self.first = Some(c);
+        } else if self.second.is_none_or(|s| closer(&c, &s).is_lt()) {
+            self.second = Some(c);
+        }
+    }
+
+    /// Whether all that are wanted are held, nearer than `bound2` (no
+    /// candidate from that far can enter).
+    fn full_within(&self, bound2: f64) -> bool {
+        let last = if self.want == 1 {
+            self.first
+        } else {
+            self.second
+        };
+        last.is_some_and(|(d2, _)| d2 < bound2)
     }
 }
 
@@ -247,6 +279,7 @@ mod tests {
             let two = b.nearest_two(p);
             prop_assert_eq!(two.map(|t| t.0), scan);
             prop_assert_eq!(two.map(|t| t.2), scan.map(|_| next));
+            prop_assert_eq!(two.map(|t| t.1), scan.map(|a| (centre(a) - p).length()));
         }
     }
 
