@@ -46,6 +46,11 @@ impl AreaPoints {
     /// Every point (positions `points`, areas `area_of`) unsearched, in
     /// `areas` areas.
     pub fn new(points: &[Vec2], area_of: &[u32], areas: usize) -> Self {
+        Self::lists(points, area_of, areas, true)
+    }
+
+    /// The lists, with a tree per area if `trees`.
+    fn lists(points: &[Vec2], area_of: &[u32], areas: usize, trees: bool) -> Self {
         let mut start = vec![0u32; areas + 1];
         for &a in area_of {
             start[a as usize + 1] += 1;
@@ -66,6 +71,7 @@ impl AreaPoints {
             slot[k] = s as u32;
         }
         let trees = (0..areas)
+            .filter(|_| trees)
             .map(|a| PointTree::new(&pos[start[a] as usize..start[a + 1] as usize]))
             .collect();
         let local = (0..points.len())
@@ -98,10 +104,8 @@ impl AreaPoints {
         offsets: &[u32],
     ) -> Self {
         let runs = WallRuns::new(points, area_of, areas, segments, offsets);
-        let mut lists = Self::new(points, area_of, areas);
-        if runs.is_some() {
-            lists.trees.clear();
-        }
+        // With runs, the trees would never be searched.
+        let lists = Self::lists(points, area_of, areas, runs.is_none());
         Self { runs, ..lists }
     }
 

@@ -69,7 +69,7 @@ pub(crate) fn font() -> Result<()> {
 /// Writes `map_rate`, `fitness` and `field` figures, each as PNG and SVG.
 pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
     font()?;
-    let series: [(&str, &str, &str, Getter); 3] = [
+    let series: [Series; 3] = [
         (
             "map_rate",
             "Map creation rate (median, interquartile band)",
@@ -97,29 +97,24 @@ pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
             let (figure, svg) = (job / 2, job % 2 == 1);
             let name = series.get(figure).map_or("field", |f| f.0);
             let path = dir.join(format!("{name}.{}", if svg { "svg" } else { "png" }));
-            match (series.get(figure), svg) {
-                (Some(&(_, title, ylabel, get)), false) => series_plot(
-                    &BitMapBackend::new(&path, (960, 540)).into_drawing_area(),
+            let one = series.get(figure);
+            let size = if one.is_some() {
+                (960, 540)
+            } else {
+                (1500, 540)
+            };
+            if svg {
+                draw(
+                    &SVGBackend::new(&path, size).into_drawing_area(),
                     conds,
-                    title,
-                    ylabel,
-                    get,
-                ),
-                (Some(&(_, title, ylabel, get)), true) => series_plot(
-                    &SVGBackend::new(&path, (960, 540)).into_drawing_area(),
+                    one,
+                )
+            } else {
+                draw(
+                    &BitMapBackend::new(&path, size).into_drawing_area(),
                     conds,
-                    title,
-                    ylabel,
-                    get,
-                ),
-                (None, false) => fields_plot(
-                    &BitMapBackend::new(&path, (1500, 540)).into_drawing_area(),
-                    conds,
-                ),
-                (None, true) => fields_plot(
-                    &SVGBackend::new(&path, (1500, 540)).into_drawing_area(),
-                    conds,
-                ),
+                    one,
+                )
             }
         })
         .collect::<Vec<Result<()>>>()
@@ -127,11 +122,30 @@ pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
         .collect()
 }
 
+/// One of the series figures (name, title, y label, the quantity), or
+/// with `None` the field snapshots, on `root`.
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    conds: &[Condition],
+    series: Option<&Series>,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    match series {
+        Some(&(_, title, ylabel, get)) => series_plot(root, conds, title, ylabel, get),
+        None => fields_plot(root, conds),
+    }
+}
+
 pub(crate) fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing a plot: {e:?}")
 }
 
 type Getter = fn(&super::RunData) -> &Vec<f64>;
+
+/// A series figure: file name, title, y label and the quantity plotted.
+type Series = (&'static str, &'static str, &'static str, Getter);
 
 fn series_plot<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
