@@ -250,7 +250,7 @@ fn check(
 mod tests {
     use super::*;
     use crate::config::Config;
-    use crate::move_groups::{Sensed, lower_pairs};
+    use crate::move_groups::{Listed, Sensed, lower_pairs};
     use crate::perception::Perception;
     use crate::spatial::Grid;
     use std::f64::consts::{FRAC_PI_2, PI};
@@ -414,10 +414,11 @@ mod tests {
                 .enumerate()
                 .flat_map(|(i, p)| lower_pairs(i, &p.close))
                 .collect();
+            let chunks = Listed::chunks_of(&sensed.iter().map(|p| p.close.clone()).collect::<Vec<_>>());
             let mut listed = start.clone();
             let b = apply_moves(
                 first, &mut listed, &mut heading, &mut facing, &theta, &arena,
-                Near::Sensed(Sensed { lists: &sensed, pairs: &[pairs] }), s,
+                Near::Sensed(Sensed { lists: &chunks, pairs: &[pairs] }), s,
                 &mut MoveScratch { always_group: true, ..MoveScratch::default() },
             );
             proptest::prop_assert_eq!(b, want);

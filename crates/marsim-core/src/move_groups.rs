@@ -17,7 +17,6 @@ use rayon::prelude::*;
 
 use crate::geometry::Vec2;
 use crate::motion::Stride;
-use crate::perception::Perception;
 use crate::spatial::Grid;
 
 /// How far apart (step-start positions) two agents' moves may touch: the
@@ -37,12 +36,61 @@ pub enum Near<'a> {
     Sensed(Sensed<'a>),
 }
 
+/// Agents per [`Listed`] chunk: sensing's work item.
+pub const LIST_CHUNK: usize = 256;
+
+/// The [`crate::perception::Perception::close`] lists of a chunk of [`LIST_CHUNK`] agents (the
+/// last chunk may be shorter), one after another: sensing copies them here,
+/// where the move reads them in sequence (a perception is nearly half a
+/// kilobyte, and a big swarm's do not stay in cache).
+#[derive(Clone, Debug, Default)]
+pub struct Listed {
+    /// Where each agent's list ends in `items`.
+    ends: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Listed {
+    /// Empties it, keeping its allocations.
+    pub fn clear(&mut self) {
+        self.ends.clear();
+        self.items.clear();
+    }
+
+    /// Appends the next agent's list.
+    pub fn push(&mut self, close: &[u32]) {
+        self.items.extend_from_slice(close);
+        self.ends.push(self.items.len() as u32);
+    }
+
+    /// The chunks of `lists` (agent 0 first), for the tests.
+    #[cfg(test)]
+    pub fn chunks_of(lists: &[Vec<u32>]) -> Vec<Self> {
+        lists
+            .chunks(LIST_CHUNK)
+            .map(|chunk| {
+                let mut l = Self::default();
+                chunk.iter().for_each(|c| l.push(c));
+                l
+            })
+            .collect()
+    }
+
+    /// The `k`-th agent's list.
+    #[inline]
+    fn list(&self, k: usize) -> &[u32] {
+        let lo = k.checked_sub(1).map_or(0, |b| self.ends[b]);
+        &self.items[lo as usize..self.ends[k] as usize]
+    }
+}
+
 /// What sensing found of the agents within [`reach`] of each other at the
 /// step's start.
 #[derive(Clone, Copy, Debug)]
 pub struct Sensed<'a> {
-    /// Each agent's others ([`Perception::close`]).
-    pub lists: &'a [Perception],
+    /// Each agent's others ([`crate::perception::Perception::close`]), in chunks of
+    /// [`LIST_CHUNK`] agents.
+    pub lists: &'a [Listed],
     /// The pairs of those lists, each once as [`lower_pairs`] gives them, in
     /// runs of any order.
     pub pairs: &'a [Vec<(u32, u32)>],
@@ -73,8 +121,8 @@ impl Near<'_> {
     ) {
         match self {
             Near::Grid(g) => g.for_each_point_near(around, r, f),
-            Near::Sensed(s) => s.lists[i]
-                .close
+            Near::Sensed(s) => s.lists[i / LIST_CHUNK]
+                .list(i % LIST_CHUNK)
                 .iter()
                 .for_each(|&j| f(j, start[j as usize])),
         }
@@ -264,6 +312,29 @@ const HIGH: u32 = 1 << 31;
 mod tests {
     use super::*;
     use crate::config::OnBlock;
+    use crate::perception::Perception;
+
+    #[test]
+    fn listed_chunks_give_every_agent_its_own_list() {
+        // Three chunks and a part, lists of 0 to 4 others, some empty.
+        let n = 3 * LIST_CHUNK + 7;
+        let lists: Vec<Vec<u32>> = (0..n)
+            .map(|i| (0..i % 5).map(|k| ((i * 31 + k * 7) % n) as u32).collect())
+            .collect();
+        let chunks = Listed::chunks_of(&lists);
+        assert_eq!(chunks.len(), 4);
+        let start: Vec<Vec2> = (0..n).map(|i| Vec2::splat(i as f64)).collect();
+        let near = Near::Sensed(Sensed {
+            lists: &chunks,
+            pairs: &[],
+        });
+        for (i, want) in lists.iter().enumerate() {
+            let mut got = Vec::new();
+            near.for_each(i, start[i], 1.0, &start, |j, q| got.push((j, q)));
+            let want: Vec<_> = want.iter().map(|&j| (j, start[j as usize])).collect();
+            assert_eq!(got, want, "agent {i}");
+        }
+    }
 
     #[test]
     fn near_agents_share_a_group_in_move_order() {
@@ -298,8 +369,9 @@ mod tests {
             .collect()];
         assert_eq!(pairs[0], vec![(1, 0), (2, 1)]);
         let mut listed = MoveGroups::default();
+        let chunks = Listed::chunks_of(&lists.map(|p| p.close));
         let near = Near::Sensed(Sensed {
-            lists: &lists,
+            lists: &chunks,
             pairs: &pairs,
         });
         listed.build(2, &pos, near, stride);

@@ -18,7 +18,7 @@ use crate::food::Food;
 use crate::kept::Kept;
 use crate::map::SearchMap;
 use crate::motion::{Blocked, MoveScratch, Stride, apply_moves};
-use crate::move_groups::{Near, Sensed, lower_pairs};
+use crate::move_groups::{Listed, Near, Sensed, lower_pairs};
 use crate::outcome::Outcome;
 use crate::perception::{Brief, Perception, Scratch, Snapshot, perceive};
 use crate::record::StepStats;
@@ -50,7 +50,8 @@ fn layout(cfg: &Config) -> (Tiling, Arena) {
 }
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
-const PAR_CHUNK: usize = 256;
+/// Each item also lists its agents' close ones for the move.
+const PAR_CHUNK: usize = crate::move_groups::LIST_CHUNK;
 
 /// From this many agents the move and the map phase run side by side.
 const SIDE_BY_SIDE: usize = 1024;
@@ -74,9 +75,13 @@ pub struct World {
     /// Each agent's nearest answers, kept while they hold (not state: a
     /// resumed run finds them again).
     kept: Vec<Kept>,
-    /// The pairs of agents within the move's reach, as sensing listed them,
-    /// and sensing's buffers: one of each per work item.
+    /// What sensing gathers for the phases after it, and its buffers, one
+    /// of each per work item: the pairs of agents within the move's reach,
+    /// each agent's close ones, and the points the agents' echoes mark (in
+    /// agent order), so that those phases read them in sequence.
     close_pairs: Vec<Vec<(u32, u32)>>,
+    close_lists: Vec<Listed>,
+    marks: Vec<Vec<u32>>,
     scratch: Vec<Scratch>,
     theta: Vec<f64>,
     payoff: Vec<f64>,
@@ -169,6 +174,8 @@ impl World {
             briefs: Vec::with_capacity(n),
             kept: Vec::with_capacity(n),
             close_pairs: Vec::new(),
+            close_lists: Vec::new(),
+            marks: Vec::new(),
             scratch: Vec::new(),
             theta: vec![0.0; n],
             payoff: vec![0.0; n],
@@ -238,28 +245,45 @@ impl World {
         let n = self.agents.len();
         self.perceptions.resize_with(n, Perception::default);
         self.kept.resize(n, Kept::default());
-        // The pairs within the move's reach are gathered here, where the
-        // lists are fresh in cache and the work runs in parallel; so are θ
-        // and the brief the later phases read. Each work item keeps its
+        // The pairs within the move's reach, the close lists and the marks
+        // are gathered here, where the perceptions are fresh in cache and
+        // the work runs in parallel; so are θ, the brief the later phases
+        // read, and the count of new points. Each work item keeps its
         // buffers from step to step.
         let items = n.div_ceil(PAR_CHUNK);
         self.scratch.resize_with(items, Scratch::default);
         self.close_pairs.resize_with(items, Vec::new);
+        self.close_lists.resize_with(items, Listed::default);
+        self.marks.resize_with(items, Vec::new);
         self.theta.resize(n, 0.0);
         self.briefs.resize(n, Brief::default());
+        self.new_points.resize(n, 0);
         let chunks = (self.perceptions.par_chunks_mut(PAR_CHUNK))
             .zip(self.kept.par_chunks_mut(PAR_CHUNK))
             .zip(self.theta.par_chunks_mut(PAR_CHUNK))
-            .zip(self.briefs.par_chunks_mut(PAR_CHUNK));
-        let buffers = self.scratch.par_iter_mut().zip(&mut self.close_pairs);
+            .zip(self.briefs.par_chunks_mut(PAR_CHUNK))
+            .zip(self.new_points.par_chunks_mut(PAR_CHUNK));
+        let buffers = (self.scratch.par_iter_mut())
+            .zip(&mut self.close_pairs)
+            .zip(&mut self.close_lists)
+            .zip(&mut self.marks);
         chunks.zip(buffers).enumerate().for_each(
-            |(c, ((((outs, kept), theta), briefs), (scratch, pairs)))| {
+            |(
+                c,
+                (((((outs, kept), theta), briefs), counts), (((scratch, pairs), lists), marks)),
+            )| {
                 pairs.clear();
-                let agents = outs.iter_mut().zip(kept).zip(theta).zip(briefs);
-                for (k, (((out, kept), theta), brief)) in agents.enumerate() {
+                lists.clear();
+                marks.clear();
+                let agents = outs.iter_mut().zip(kept).zip(theta).zip(briefs).zip(counts);
+                for (k, ((((out, kept), theta), brief), count)) in agents.enumerate() {
                     let i = c * PAR_CHUNK + k;
                     perceive(&snap, i, scratch, kept, out);
                     pairs.extend(lower_pairs(i, &out.close));
+                    lists.push(&out.close);
+                    let before = marks.len();
+                    marks.extend(out.new_points());
+                    *count = (marks.len() - before) as u32;
                     (*theta, *brief) = (out.theta, Brief::of(out));
                 }
             },
@@ -297,13 +321,13 @@ impl World {
         // Sensing lists the close agents whenever it looks far enough.
         let near = match self.close_reach() {
             Some(_) => Near::Sensed(Sensed {
-                lists: &self.perceptions,
+                lists: &self.close_lists,
                 pairs: &self.close_pairs,
             }),
             None => Near::Grid(&self.agent_grid),
         };
         let (a, moves) = (&mut self.agents, &mut self.moves);
-        let (map, new_points, sensed) = (&mut self.map, &mut self.new_points, &self.perceptions);
+        let (map, marks, sensed) = (&mut self.map, &self.marks, &self.perceptions);
         let (turn, arena) = (&self.theta, &self.arena);
         let mut do_move = || {
             let (pos, heading, facing) = (&mut a.pos, &mut a.heading, &mut a.facing);
@@ -311,7 +335,7 @@ impl World {
                 first, pos, heading, facing, turn, arena, near, stride, moves,
             )
         };
-        let mut do_map = || life::create_map(map, new_points, sensed);
+        let mut do_map = || life::create_map(map, marks);
         // Waking a second thread costs more than a small swarm's marks.
         if sensed.len() < SIDE_BY_SIDE {
             let blocked = do_move();

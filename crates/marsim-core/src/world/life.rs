@@ -22,7 +22,6 @@ use crate::geometry::Vec2;
 use crate::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
 use crate::map::SearchMap;
 use crate::motion::move_order;
-use crate::perception::Perception;
 use crate::rng::ModelRng;
 use crate::spatial::Grid;
 use crate::tiling::Tiling;
@@ -239,15 +238,12 @@ fn restart_place(
     random_free_place(arena, region, r, rng, &mut Vec::new(), apart)
 }
 
-/// Marks every point sensed this step. Each agent is credited with the
-/// points that were unsearched at the snapshot, even if another agent
-/// sensed the same point in the same step.
-pub(super) fn create_map(map: &mut SearchMap, new_points: &mut [u32], sensed: &[Perception]) {
-    for (count, p) in new_points.iter_mut().zip(sensed) {
-        *count = 0;
-        for k in p.new_points() {
-            map.mark(k);
-            *count += 1;
-        }
+/// Marks every point sensed this step, `marks` as sensing gathered them
+/// (each agent's new points, agent after agent). Each agent is credited
+/// with the points that were unsearched at the snapshot, even if another
+/// agent sensed the same point in the same step (sensing counted them).
+pub(super) fn create_map(map: &mut SearchMap, marks: &[Vec<u32>]) {
+    for &k in marks.iter().flatten() {
+        map.mark(k);
     }
 }
