@@ -89,15 +89,6 @@ pub fn apply_moves(
     stride: Stride,
     scratch: &mut MoveScratch,
 ) -> Blocked {
-    heading
-        .par_iter_mut()
-        .zip(facing.par_iter_mut())
-        .zip(theta)
-        .with_min_len(TURN_CHUNK)
-        .for_each(|((h, f), &t)| {
-            *h = t;
-            *f = unit(t);
-        });
     let MoveScratch {
         groups,
         cur,
@@ -106,9 +97,14 @@ pub fn apply_moves(
     // One worker gains nothing from groups (the result is the same).
     let one_worker = rayon::current_num_threads() == 1;
     if (pos.len() < SMALL_SWARM || one_worker) && !*always_group {
+        turn(heading, facing, theta);
         groups.one(first, pos.len());
     } else {
-        groups.build(first, pos, near, stride);
+        // The grouping reads only the positions: the turns go beside it.
+        rayon::join(
+            || groups.build(first, pos, near, stride),
+            || turn(heading, facing, theta),
+        );
     }
     cur.clear();
     cur.extend(groups.members.iter().map(|&i| pos[i as usize]));
@@ -137,6 +133,19 @@ pub fn apply_moves(
         pos[i as usize] = p;
     }
     blocked
+}
+
+/// Turns every agent to `theta[i]` and `facing[i]` to its unit vector.
+fn turn(heading: &mut [f64], facing: &mut [Vec2], theta: &[f64]) {
+    heading
+        .par_iter_mut()
+        .zip(facing.par_iter_mut())
+        .zip(theta)
+        .with_min_len(TURN_CHUNK)
+        .for_each(|((h, f), &t)| {
+            *h = t;
+            *f = unit(t);
+        });
 }
 
 /// Moves one group's `members` (in move order, from `base` in the group
