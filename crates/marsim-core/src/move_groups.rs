@@ -39,10 +39,9 @@ pub enum Near<'a> {
 /// Agents per [`Listed`] chunk: sensing's work item.
 pub const LIST_CHUNK: usize = 256;
 
-/// The [`crate::perception::Perception::close`] lists of a chunk of [`LIST_CHUNK`] agents (the
-/// last chunk may be shorter), one after another: sensing copies them here,
-/// where the move reads them in sequence (a perception is nearly half a
-/// kilobyte, and a big swarm's do not stay in cache).
+/// The close lists ([`crate::perception::Perception::close`]) of a chunk of
+/// [`LIST_CHUNK`] agents, one after another, as sensing copies them for the
+/// move to read in sequence (a big swarm's perceptions do not stay in cache).
 #[derive(Clone, Debug, Default)]
 pub struct Listed {
     /// Where each agent's list ends in `items`.
@@ -146,6 +145,9 @@ pub struct MoveGroups {
     count: Vec<u32>,
     /// Whether each agent has another within reach.
     paired: Vec<bool>,
+    /// The agents with another within reach, and those without, ascending.
+    with_others: Vec<u32>,
+    alone: Vec<u32>,
 }
 
 impl MoveGroups {
@@ -190,13 +192,24 @@ impl MoveGroups {
             self.paired[i as usize] = true;
             self.paired[j as usize] = true;
         }
+        // The agents with others and those without, each ascending,
+        // written without a branch (which of the two is as good as random).
+        self.with_others.resize(n, 0);
+        self.alone.resize(n, 0);
+        let (mut w, mut a) = (0, 0);
+        for (i, &p) in self.paired.iter().enumerate() {
+            self.with_others[w] = i as u32;
+            self.alone[a] = i as u32;
+            w += usize::from(p);
+            a += usize::from(!p);
+        }
+        self.with_others.truncate(w);
+        self.alone.truncate(a);
         // Each group's size, then its members in move order.
         self.count.clear();
         self.count.resize(n + 1, 0);
-        for i in 0..n {
-            if !self.paired[i] {
-                continue;
-            }
+        for k in 0..self.with_others.len() {
+            let i = self.with_others[k] as usize;
             let root = self.find(i as u32);
             self.parent[i] = root;
             self.count[root as usize] += 1;
@@ -208,12 +221,13 @@ impl MoveGroups {
         self.slot.clear();
         self.slot.resize(n, 0);
         // A group's place is that of its first member in move order; the
-        // roots' counts become their groups' next free slots.
+        // roots' counts become their groups' next free slots. Move order
+        // runs from `first` to the end, then from 0.
         let mut next = 0u32;
-        for i in crate::motion::move_order(first, n) {
-            if !self.paired[i] {
-                continue;
-            }
+        let (before, after) = (self.with_others)
+            .split_at(self.with_others.partition_point(|&i| (i as usize) < first));
+        for &i in after.iter().chain(before) {
+            let i = i as usize;
             let root = self.parent[i] as usize;
             if self.slot_is_unset(root) {
                 let size = self.count[root];
@@ -228,12 +242,12 @@ impl MoveGroups {
         }
         // Agents with no other within reach touch nobody: in any order, a
         // run of them moves as one group would, so they go in runs.
-        for (k, i) in (0..n).filter(|&i| !self.paired[i]).enumerate() {
+        for (k, &i) in self.alone.iter().enumerate() {
             if k % LONE_RUN == 0 && next > *self.starts.last().unwrap_or(&0) {
                 self.starts.push(next);
             }
-            self.members[next as usize] = i as u32;
-            self.slot[i] = next;
+            self.members[next as usize] = i;
+            self.slot[i as usize] = next;
             next += 1;
         }
         if next > *self.starts.last().unwrap_or(&0) {
