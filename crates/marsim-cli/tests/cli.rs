@@ -121,8 +121,6 @@ fn run_writes_all_outputs_with_the_documented_columns() {
 #[test]
 fn same_seed_same_bytes_at_any_thread_count() {
     let tmp = tempfile::tempdir().unwrap();
-    let a = tmp.path().join("a");
-    let b = tmp.path().join("b");
     let wide = [
         "--set",
         "field.width=300",
@@ -131,42 +129,46 @@ fn same_seed_same_bytes_at_any_thread_count() {
         "--set",
         "field.start_region.max=[290.0, 30.0]",
     ];
+    // 600 agents: enough for `marsim run` to keep the pool's workers awake
+    // (`awake::AGENTS_TO_SHARE`) on 2 threads; on 3 it does so only where
+    // the machine has 3 cores.
     let common = [
         &[
-            "run", "--preset", "3", "--steps", "150", "--seed", "9", "--agents", "300",
+            "run", "--preset", "3", "--steps", "150", "--seed", "9", "--agents", "600",
         ][..],
         &wide,
     ]
     .concat();
-    let oa = marsim(
-        &[
-            &common[..],
-            &["--threads", "1", "--out", a.to_str().unwrap()],
-        ]
-        .concat(),
-    );
-    let ob = marsim(
-        &[
-            &common[..],
-            &["--threads", "3", "--out", b.to_str().unwrap()],
-        ]
-        .concat(),
-    );
-    assert!(
-        oa.status.success() && ob.status.success(),
-        "{} {}",
-        stderr(&oa),
-        stderr(&ob)
-    );
-    for f in ["timeseries.csv", "agents.csv", "events.csv"] {
-        assert!(
-            read(&a, f) == read(&b, f),
-            "{f} differs between thread counts"
-        );
+    let runs: Vec<_> = ["1", "2", "3"]
+        .iter()
+        .map(|t| {
+            let dir = tmp.path().join(format!("threads{t}"));
+            let o = marsim(
+                &[
+                    &common[..],
+                    &["--threads", t, "--out", dir.to_str().unwrap()],
+                ]
+                .concat(),
+            );
+            assert!(o.status.success(), "{}", stderr(&o));
+            dir
+        })
+        .collect();
+    let digest = |d: &std::path::Path| {
+        let s: serde_json::Value = serde_json::from_slice(&read(d, "summary.json")).unwrap();
+        s["digest"].clone()
+    };
+    let a = &runs[0];
+    for other in &runs[1..] {
+        for f in ["timeseries.csv", "agents.csv", "events.csv"] {
+            assert!(
+                read(a, f) == read(other, f),
+                "{f} differs between thread counts"
+            );
+        }
+        assert_eq!(digest(a), digest(other));
     }
-    let sa: serde_json::Value = serde_json::from_slice(&read(&a, "summary.json")).unwrap();
-    let sb: serde_json::Value = serde_json::from_slice(&read(&b, "summary.json")).unwrap();
-    assert_eq!(sa["digest"], sb["digest"]);
+    let sa = digest(a);
     // Another seed gives another run.
     let oc = marsim(
         &[
@@ -178,7 +180,7 @@ fn same_seed_same_bytes_at_any_thread_count() {
         .concat(),
     );
     let sc: serde_json::Value = serde_json::from_slice(&oc.stdout).unwrap();
-    assert_ne!(sa["digest"], sc["digest"]);
+    assert_ne!(sa, sc["digest"]);
 }
 
 #[test]

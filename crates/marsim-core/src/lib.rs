@@ -25,6 +25,7 @@ pub mod agents;
 pub mod area_points;
 pub mod arena;
 pub mod atan;
+pub mod awake;
 pub mod best_areas;
 pub mod checkpoint;
 pub mod collision;

@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
+use marsim_core::awake;
 use marsim_core::live::Changes;
 use marsim_core::{Config, STEP_COLUMNS, World};
 use serde::Serialize;
@@ -93,7 +94,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
                 step: from,
             }),
         };
-        simulate(&mut world, &cfg, outcome, run)
+        // For a swarm with phases to share, the other workers spin between
+        // the phases rather than sleep (waking one costs about a phase).
+        if world.agents().len() >= awake::AGENTS_TO_SHARE {
+            awake::with_workers_awake(|| simulate(&mut world, &cfg, outcome, run))
+        } else {
+            simulate(&mut world, &cfg, outcome, run)
+        }
     })?;
     let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
     match staging {

@@ -1,0 +1,79 @@
+//! Keeping rayon's workers awake through a run of steps. Not a mechanism of
+//! the paper: it changes when work runs, never what it computes (every
+//! parallel phase gives the same bits on any number of threads, scheduled
+//! any way).
+//!
+//! A step alternates short parallel phases with short sequential ones. An
+//! idle rayon worker soon goes to sleep, and on a virtual machine waking it
+//! can take longer than a phase: measured on this project's 2-core
+//! machines, a parallel loop of 170 µs gained 1.24× on 2 threads right after
+//! another, and nothing at all after 200 µs of sequential work, the second
+//! worker never joining in time. [`with_workers_awake`] runs the steps while
+//! the other workers spin, running any job they can steal.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// Agents from which a swarm's steps have phases to share (sensing's work
+/// items hold 256 agents), so that keeping the workers awake pays; below,
+/// they would only spin.
+pub const AGENTS_TO_SHARE: usize = 512;
+
+/// Runs `f` on the calling worker of rayon's pool while every other worker
+/// of the pool spins, stealing and running jobs (`rayon::yield_now`), until
+/// `f` returns: for a batch of steps, where a sleeping worker would miss
+/// most of each short phase. It costs the other cores' time while it lasts,
+/// so it is meant for runs, not for a window between frames. Outside a
+/// pool, with one worker, or with more workers than cores, it just runs `f`.
+pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    let others = rayon::current_num_threads().saturating_sub(1);
+    // A spinner on a core of its own only: more workers than cores would
+    // take turns with the one running `f`.
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if others == 0 || others >= cores || rayon::current_thread_index().is_none() {
+        return f();
+    }
+    let (done, started) = (AtomicBool::new(false), AtomicUsize::new(0));
+    rayon::scope(|s| {
+        for _ in 0..others {
+            s.spawn(|_| {
+                started.fetch_add(1, Ordering::AcqRel);
+                while !done.load(Ordering::Acquire) {
+                    if rayon::yield_now() != Some(rayon::Yield::Executed) {
+                        std::hint::spin_loop();
+                    }
+                }
+            });
+        }
+        // Every spinner must have left this worker's queue before `f` runs:
+        // this worker, waiting inside `f` for a stolen job, could otherwise
+        // pick a spinner up and spin until `f` returns, which it never would.
+        while started.load(Ordering::Acquire) < others {
+            std::hint::spin_loop();
+        }
+        let out = f();
+        done.store(true, Ordering::Release);
+        out
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rayon::prelude::*;
+
+    #[test]
+    fn parallel_work_inside_gives_the_same_result_and_returns() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let sum = |v: &[u64]| v.par_iter().map(|x| x * x).sum::<u64>();
+        let v: Vec<u64> = (0..100_000).collect();
+        let want = sum(&v);
+        let got =
+            pool.install(|| with_workers_awake(|| (0..50).map(|_| sum(&v)).collect::<Vec<_>>()));
+        assert!(got.iter().all(|&s| s == want));
+        // Outside any pool it just runs.
+        assert_eq!(with_workers_awake(|| sum(&v)), want);
+    }
+}
