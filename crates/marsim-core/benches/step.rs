@@ -18,8 +18,8 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use marsim_core::World;
 use marsim_core::config::{Config, find_preset};
+use marsim_core::{World, awake};
 
 /// Steps run before measuring, so that the map, gains and deaths are under way.
 const WARM_UP_STEPS: usize = 50;
@@ -95,7 +95,11 @@ fn bench_sizes(c: &mut Criterion) {
             let mut world = pool.install(|| warm_world(n, tiles));
             group.throughput(Throughput::Elements(n as u64));
             group.bench_function(format!("{n}_agents_{threads}_threads"), |b| {
-                b.iter_custom(|iters| pool.install(|| timed_steps(&mut world, n, tiles, iters)))
+                // As `marsim run` steps: big swarms with the workers awake.
+                b.iter_custom(|iters| {
+                    let steps = || timed_steps(&mut world, n, tiles, iters);
+                    pool.install(|| awake::for_swarm_of(n, steps))
+                })
             });
         }
     }

@@ -18,6 +18,20 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 /// they would only spin.
 pub const AGENTS_TO_SHARE: usize = 512;
 
+/// Runs `f`, the steps of a swarm of `agents`, with the workers kept awake
+/// ([`with_workers_awake`]) if the swarm has phases to share
+/// ([`AGENTS_TO_SHARE`]), on a worker of rayon's global pool if called from
+/// outside any pool; otherwise just runs it.
+pub fn for_swarm_of<R: Send>(agents: usize, f: impl FnOnce() -> R + Send) -> R {
+    if agents < AGENTS_TO_SHARE {
+        f()
+    } else if rayon::current_thread_index().is_none() {
+        rayon::scope(|_| with_workers_awake(f))
+    } else {
+        with_workers_awake(f)
+    }
+}
+
 /// Runs `f` on the calling worker of rayon's pool while every other worker
 /// of the pool spins, stealing and running jobs (`rayon::yield_now`), until
 /// `f` returns: for a batch of steps, where a sleeping worker would miss

@@ -13,6 +13,7 @@ use std::path::PathBuf;
 
 use marsim_cli::commands::sweep::Sweep;
 use marsim_cli::load::apply_sets;
+use marsim_core::awake;
 use marsim_core::checkpoint::{CheckpointError, decode};
 use marsim_core::config::{PRESETS, preset};
 use marsim_core::outcome::Outcome;
@@ -185,11 +186,13 @@ impl World {
     }
 
     /// Runs `n` steps without the GIL; the last step's statistics, or
-    /// `None` when `n` is 0 and no step ran yet. (Not inside a
-    /// `rayon::scope` as `marsim run` is: entering the pool cost more per
-    /// call than it saved per step here.)
+    /// `None` when `n` is 0 and no step ran yet. A big swarm's steps run as
+    /// `marsim run` runs them, on a worker of the pool with the others kept
+    /// awake (`awake::for_swarm_of`); a small one's where they are called
+    /// (entering the pool would cost more than it saved).
     #[pyo3(signature = (n=1))]
     fn step<'py>(&mut self, py: Python<'py>, n: u64) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let agents = self.world.agents().len();
         let (w, o) = (&mut self.world, &mut self.outcome);
         let run = || {
             (0..n)
@@ -200,7 +203,7 @@ impl World {
                 })
                 .last()
         };
-        if let Some(s) = py.allow_threads(run) {
+        if let Some(s) = py.allow_threads(|| awake::for_swarm_of(agents, run)) {
             self.last = Some(s);
         }
         self.last.as_ref().map(|s| stats_dict(py, s)).transpose()

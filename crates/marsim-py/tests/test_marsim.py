@@ -43,6 +43,20 @@ def test_digest_after_500_steps_equals_marsim_run():
         assert marsim.run(preset=preset, seed=seed, steps=500).digest == want
 
 
+def test_a_big_swarm_steps_as_marsim_run_does():
+    # 600 agents: both step the swarm on the pool with its workers kept
+    # awake (from 512 agents), in batches of steps or one at a time.
+    tiles = {"field.tiles": [2, 2], "agents.count": 600}
+    want = cli_digest("--preset", "2", "--seed", "5", "--steps", "30",
+                      "--set", "field.tiles=[2, 2]", "--set", "agents.count=600")
+    batch = marsim.World(preset="2", seed=5, set=tiles)
+    batch.step(20)
+    batch.step(10)
+    single = marsim.World(preset="2", seed=5, set=tiles)
+    for _ in range(30):
+        single.step()
+    assert batch.digest() == single.digest() == want
+
 def test_world_of_a_dict_or_a_file_is_the_same_world(tmp_path):
     cfg = marsim.config(preset="1", set={"agents.count": 12})
     assert cfg["agents"]["count"] == 12

@@ -96,11 +96,8 @@ pub fn run(a: &RunArgs) -> Result<()> {
         };
         // For a swarm with phases to share, the other workers spin between
         // the phases rather than sleep (waking one costs about a phase).
-        if world.agents().len() >= awake::AGENTS_TO_SHARE {
-            awake::with_workers_awake(|| simulate(&mut world, &cfg, outcome, run))
-        } else {
-            simulate(&mut world, &cfg, outcome, run)
-        }
+        let agents = world.agents().len();
+        awake::for_swarm_of(agents, || simulate(&mut world, &cfg, outcome, run))
     })?;
     let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
     match staging {
