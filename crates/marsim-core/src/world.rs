@@ -53,8 +53,9 @@ fn layout(cfg: &Config) -> (Tiling, Arena) {
 /// Each item also lists its agents' close ones for the move.
 const PAR_CHUNK: usize = crate::move_groups::LIST_CHUNK;
 
-/// From this many agents the move and the map phase run side by side.
-const SIDE_BY_SIDE: usize = 1024;
+/// From this many agents the move and the map phase run side by side
+/// (from the size at which `marsim run` keeps the other workers awake).
+const SIDE_BY_SIDE: usize = crate::awake::AGENTS_TO_SHARE;
 
 /// A running simulation.
 pub struct World {
@@ -336,7 +337,8 @@ impl World {
             )
         };
         let mut do_map = || life::create_map(map, marks);
-        // Waking a second thread costs more than a small swarm's marks.
+        // Below, a second thread would likely be asleep, and waking it
+        // costs more than a small swarm's marks.
         if sensed.len() < SIDE_BY_SIDE {
             let blocked = do_move();
             do_map();

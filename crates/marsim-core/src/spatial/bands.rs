@@ -17,10 +17,12 @@ use crate::geometry::Vec2;
 /// Points whose cells one task works out.
 const CHUNK: usize = 4096;
 
-/// From this many points, filing in bands pays for waking the other
-/// workers (measured on preset 2 tiled: 10 000 agents on 2 threads, 18 → 15
-/// ns per agent; 100 000, 36 → 22).
-const BANDED: usize = 4096;
+/// From this many points, filing in bands pays: from the swarm size at
+/// which `marsim run` keeps the other workers awake (measured on preset 2
+/// tiled, 2 threads: 10 000 agents, 18 → 15 ns per agent; 100 000, 36 →
+/// 22; and with the workers awake, 1000 agents 2–6 % faster steps, with the
+/// map's marks beside the move from the same size).
+const BANDED: usize = crate::awake::AGENTS_TO_SHARE;
 
 impl Grid {
     /// [`Grid::rebuild_points`], on every worker of rayon's pool when there
