@@ -37,7 +37,9 @@ pub fn for_swarm_of<R: Send>(agents: usize, f: impl FnOnce() -> R + Send) -> R {
 /// `f` returns: for a batch of steps, where a sleeping worker would miss
 /// most of each short phase. It costs the other cores' time while it lasts,
 /// so it is meant for runs, not for a window between frames. Outside a
-/// pool, with one worker, or with more workers than cores, it just runs `f`.
+/// pool, with one worker, with more workers than cores, or while another
+/// call keeps the workers awake (say, from a second Python thread), it just
+/// runs `f`.
 pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     let others = rayon::current_num_threads().saturating_sub(1);
     // A spinner on a core of its own only: more workers than cores would
@@ -46,6 +48,11 @@ pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     if others == 0 || others >= cores || rayon::current_thread_index().is_none() {
         return f();
     }
+    // One caller at a time: two callers' spinners, each waiting for its
+    // own caller, could take each other's workers for good.
+    let Some(_region) = Flag::raise(&AWAKE) else {
+        return f();
+    };
     let (done, started) = (AtomicBool::new(false), AtomicUsize::new(0));
     rayon::scope(|s| {
         for _ in 0..others {
@@ -58,16 +65,48 @@ pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
                 }
             });
         }
-        // Every spinner must have left this worker's queue before `f` runs:
-        // this worker, waiting inside `f` for a stolen job, could otherwise
-        // pick a spinner up and spin until `f` returns, which it never would.
+        // The spinners stop when `f` returns or panics (the scope then
+        // waits for them, and passes the panic on).
+        let _stop = Stop(&done);
+        // Every spinner must have left this worker's queue before `f` runs
+        // (so this waits without looking for work): this worker, waiting
+        // inside `f` for a stolen job, could otherwise pick a spinner up and
+        // spin until `f` returns, which it never would.
         while started.load(Ordering::Acquire) < others {
             std::hint::spin_loop();
         }
-        let out = f();
-        done.store(true, Ordering::Release);
-        out
+        f()
     })
+}
+
+/// Whether some call keeps the workers awake.
+static AWAKE: AtomicBool = AtomicBool::new(false);
+
+/// A flag held raised, lowered when dropped.
+struct Flag(&'static AtomicBool);
+
+impl Flag {
+    /// Raises `flag` if it is down.
+    fn raise(flag: &'static AtomicBool) -> Option<Self> {
+        flag.compare_exchange(false, true, Ordering::AcqRel, Ordering::Acquire)
+            .ok()
+            .map(|_| Self(flag))
+    }
+}
+
+impl Drop for Flag {
+    fn drop(&mut self) {
+        self.0.store(false, Ordering::Release);
+    }
+}
+
+/// Tells the spinners to stop when dropped.
+struct Stop<'a>(&'a AtomicBool);
+
+impl Drop for Stop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Release);
+    }
 }
 
 #[cfg(test)]
@@ -89,5 +128,59 @@ mod tests {
         assert!(got.iter().all(|&s| s == want));
         // Outside any pool it just runs.
         assert_eq!(with_workers_awake(|| sum(&v)), want);
+    }
+
+    /// `f`'s result, or a failure if it takes over a minute (a hang).
+    fn within_a_minute<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || tx.send(f()));
+        rx.recv_timeout(std::time::Duration::from_secs(60))
+            .expect("hung: no result within a minute")
+    }
+
+    fn squares() -> u64 {
+        (0..100_000u64).into_par_iter().map(|x| x * x).sum()
+    }
+
+    #[test]
+    fn callers_side_by_side_and_a_panic_do_not_hang() {
+        let want = squares();
+        // Two threads stepping at once on the global pool: one keeps the
+        // workers awake, the other runs plainly; both finish.
+        let both = within_a_minute(|| {
+            std::thread::scope(|t| {
+                [(); 2]
+                    .map(|_| {
+                        t.spawn(|| {
+                            for_swarm_of(AGENTS_TO_SHARE, || (0..20).map(|_| squares()).max())
+                        })
+                    })
+                    .map(|r| r.join().unwrap())
+            })
+        });
+        assert_eq!(both, [Some(want); 2]);
+        // A panic inside stops the spinners and reaches the caller.
+        let caught = within_a_minute(|| {
+            std::panic::catch_unwind(|| for_swarm_of(AGENTS_TO_SHARE, || panic!("inside"))).is_err()
+        });
+        assert!(caught);
+        assert_eq!(
+            within_a_minute(|| for_swarm_of(AGENTS_TO_SHARE, squares)),
+            want
+        );
+    }
+
+    #[test]
+    fn the_flag_is_held_once_and_lowered_when_dropped_or_unwound() {
+        static TEST: AtomicBool = AtomicBool::new(false);
+        let held = Flag::raise(&TEST).unwrap();
+        assert!(Flag::raise(&TEST).is_none());
+        drop(held);
+        let caught = std::panic::catch_unwind(|| {
+            let _held = Flag::raise(&TEST).unwrap();
+            panic!("inside");
+        });
+        assert!(caught.is_err());
+        assert!(Flag::raise(&TEST).is_some());
     }
 }
