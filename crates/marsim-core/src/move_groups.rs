@@ -87,8 +87,8 @@ impl Listed {
 /// step's start.
 #[derive(Clone, Copy, Debug)]
 pub struct Sensed<'a> {
-    /// Each agent's others ([`crate::perception::Perception::close`]), in chunks of
-    /// [`LIST_CHUNK`] agents.
+    /// Each agent's others ([`crate::perception::Perception::close`]), in
+    /// chunks of [`LIST_CHUNK`] agents.
     pub lists: &'a [Listed],
     /// The pairs of those lists, each once as [`lower_pairs`] gives them, in
     /// runs of any order.
