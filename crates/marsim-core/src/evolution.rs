@@ -10,6 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{FitnessWeights, Selection};
 
+/// Agents per work item of [`History::record_all`].
+const RECORD_CHUNK: usize = 1024;
+
 /// Each agent's last `window` energies and payoffs, oldest first, in one
 /// contiguous block per quantity (a push shifts the window by one).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,7 +47,8 @@ impl History {
     }
 
     /// [`History::push`] of every agent's `energy` and `payoff`, then
-    /// [`History::fitness`] into `fitness`, agents in parallel.
+    /// [`History::fitness`] into `fitness`, agents in parallel: in work
+    /// items of [`RECORD_CHUNK`] agents, each a plain loop over its blocks.
     pub fn record_all(
         &mut self,
         energy: &[f64],
@@ -53,17 +57,18 @@ impl History {
         fitness: &mut [f64],
     ) {
         let w = self.window;
-        self.energy
-            .par_chunks_mut(w)
-            .zip(self.payoff.par_chunks_mut(w))
-            .zip(&mut self.len)
-            .zip(energy)
-            .zip(payoff)
-            .zip(fitness)
-            .with_min_len(1024)
-            .for_each(|(((((eb, pb), len), &e), &p), f)| {
-                push_block(eb, pb, len, e, p);
-                *f = block_fitness(&eb[..*len as usize], &pb[..*len as usize], weights);
+        (self.energy.par_chunks_mut(w * RECORD_CHUNK))
+            .zip(self.payoff.par_chunks_mut(w * RECORD_CHUNK))
+            .zip(self.len.par_chunks_mut(RECORD_CHUNK))
+            .zip(energy.par_chunks(RECORD_CHUNK))
+            .zip(payoff.par_chunks(RECORD_CHUNK))
+            .zip(fitness.par_chunks_mut(RECORD_CHUNK))
+            .for_each(|(((((eb, pb), len), e), p), f)| {
+                let blocks = eb.chunks_exact_mut(w).zip(pb.chunks_exact_mut(w));
+                for (((((eb, pb), len), &e), &p), f) in blocks.zip(len).zip(e).zip(p).zip(f) {
+                    push_block(eb, pb, len, e, p);
+                    *f = block_fitness(&eb[..*len as usize], &pb[..*len as usize], weights);
+                }
             });
     }
 
@@ -144,19 +149,36 @@ fn shift_left(v: &mut [f64]) {
 }
 
 /// Eq (10) over one agent's records `e`, `p`, oldest first (0 with none).
+/// The weights' sum is an integer below 2⁵³ (`n(n + 1)/2` or `n`), so it
+/// is exact either way: summed in the loop or in closed form.
 fn block_fitness(e: &[f64], p: &[f64], weights: FitnessWeights) -> f64 {
-    let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
+    let n = e.len().min(p.len());
+    if n == 0 {
+        return 0.0;
+    }
+    let (e, p) = (&e[..n], &p[..n]);
+    // The paper's full window of 10, unrolled.
+    let (we, wp) = match (<&[f64; 10]>::try_from(e), <&[f64; 10]>::try_from(p)) {
+        (Ok(e), Ok(p)) => weighted_sums(e, p, weights),
+        _ => weighted_sums(e, p, weights),
+    };
+    let sw = match weights {
+        FitnessWeights::Linear => (n * (n + 1) / 2) as f64,
+        FitnessWeights::Uniform => n as f64,
+    };
+    fitness(we / sw, wp / sw)
+}
+
+/// Σ w_k·e_k and Σ w_k·p_k, oldest first.
+#[inline(always)]
+fn weighted_sums(e: &[f64], p: &[f64], weights: FitnessWeights) -> (f64, f64) {
+    let (mut we, mut wp) = (0.0, 0.0);
     for (k, (e, p)) in e.iter().zip(p).enumerate() {
         let wk = weight(weights, k);
         we += wk * e;
         wp += wk * p;
-        sw += wk;
     }
-    if sw > 0.0 {
-        fitness(we / sw, wp / sw)
-    } else {
-        0.0
-    }
+    (we, wp)
 }
 
 /// The weight of the `k`-th oldest record (k = 0 is the oldest kept).
@@ -223,6 +245,29 @@ pub struct Death {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The closed-form weight sum and the unrolled window of ten give
+        /// eq (10) to the bit as the plain loop does, for any window.
+        #[test]
+        fn block_fitness_equals_the_plain_loop(
+            records in prop::collection::vec((-300.0f64..300.0, -50.0f64..50.0), 0..13),
+            uniform in any::<bool>(),
+        ) {
+            let weights = if uniform { FitnessWeights::Uniform } else { FitnessWeights::Linear };
+            let (e, p): (Vec<f64>, Vec<f64>) = records.into_iter().unzip();
+            let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
+            for (k, (e, p)) in e.iter().zip(&p).enumerate() {
+                let wk = if uniform { 1.0 } else { (k + 1) as f64 };
+                we += wk * e;
+                wp += wk * p;
+                sw += wk;
+            }
+            let plain = if sw > 0.0 { we / sw + wp / sw } else { 0.0 };
+            prop_assert_eq!(block_fitness(&e, &p, weights).to_bits(), plain.to_bits());
+        }
+    }
 
     #[test]
     fn eq10_linear_weights_hand_value() {
