@@ -53,14 +53,18 @@ impl RuleBase {
         let k = circular_memberships(&self.direction_peaks, bearing);
         let cols = self.direction_peaks.len();
         let mut out = Inference::default();
-        let (mut num, mut den, mut n) = (0.0, 0.0, 0);
-        for (di, dm) in d.iter().filter(|x| x.1 > 0.0) {
-            for (ki, km) in k.iter().filter(|x| x.1 > 0.0) {
+        let (mut num, mut den) = (0.0, 0.0);
+        // At most 2 × 2 rules fire: one slot each, in the order they fire.
+        let mut slots = out.fired.iter_mut();
+        for &(di, dm) in d.iter().filter(|x| x.1 > 0.0) {
+            let row = &self.rules[di * cols..(di + 1) * cols];
+            for &(ki, km) in k.iter().filter(|x| x.1 > 0.0) {
                 let w = dm * km;
-                num += w * self.rules[di * cols + ki];
+                num += w * row[ki];
                 den += w;
-                out.fired[n] = (*di as u8, *ki as u8, w);
-                n += 1;
+                if let Some(slot) = slots.next() {
+                    *slot = (di as u8, ki as u8, w);
+                }
             }
         }
         out.angle = if den > 0.0 { num / den } else { 0.0 };
@@ -92,7 +96,7 @@ pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
     }
     // The peak at or before `a`, going round the circle.
     let i = peaks.iter().rposition(|&p| p <= a).unwrap_or(n - 1);
-    let j = (i + 1) % n;
+    let j = if i + 1 == n { 0 } else { i + 1 };
     let lo = peaks[i];
     let mut hi = peaks[j];
     let mut x = a;
