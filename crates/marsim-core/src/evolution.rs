@@ -66,8 +66,7 @@ impl History {
             .for_each(|(((((eb, pb), len), e), p), f)| {
                 let blocks = eb.chunks_exact_mut(w).zip(pb.chunks_exact_mut(w));
                 for (((((eb, pb), len), &e), &p), f) in blocks.zip(len).zip(e).zip(p).zip(f) {
-                    push_block(eb, pb, len, e, p);
-                    *f = block_fitness(&eb[..*len as usize], &pb[..*len as usize], weights);
+                    *f = push_and_fitness(eb, pb, len, e, p, weights);
                 }
             });
     }
@@ -148,25 +147,54 @@ fn shift_left(v: &mut [f64]) {
     }
 }
 
+/// [`push_block`], then [`block_fitness`] of the window pushed, summed
+/// from the records that stay, as they were, and the new one. A sum read
+/// after the push would load what the push has just stored, and a load
+/// that spans two fresh stores waits for both (at 10 000 agents that made
+/// the phase 40 % slower).
+fn push_and_fitness(
+    energy: &mut [f64],
+    payoff: &mut [f64],
+    len: &mut u32,
+    e: f64,
+    p: f64,
+    weights: FitnessWeights,
+) -> f64 {
+    let (w, n) = (energy.len(), *len as usize);
+    let stay = if n < w { 0..n } else { 1..w };
+    let m = stay.len();
+    let (se, sp) = (&energy[stay.clone()], &payoff[stay]);
+    // The paper's window of 10, full: 9 stay, unrolled.
+    let (mut we, mut wp) = match (<&[f64; 9]>::try_from(se), <&[f64; 9]>::try_from(sp)) {
+        (Ok(se), Ok(sp)) => weighted_sums(se, sp, weights),
+        _ => weighted_sums(se, sp, weights),
+    };
+    let wk = weight(weights, m);
+    we += wk * e;
+    wp += wk * p;
+    push_block(energy, payoff, len, e, p);
+    let sw = weight_sum(weights, m + 1);
+    fitness(we / sw, wp / sw)
+}
+
 /// Eq (10) over one agent's records `e`, `p`, oldest first (0 with none).
-/// The weights' sum is an integer below 2⁵³ (`n(n + 1)/2` or `n`), so it
-/// is exact either way: summed in the loop or in closed form.
 fn block_fitness(e: &[f64], p: &[f64], weights: FitnessWeights) -> f64 {
     let n = e.len().min(p.len());
     if n == 0 {
         return 0.0;
     }
-    let (e, p) = (&e[..n], &p[..n]);
-    // The paper's full window of 10, unrolled.
-    let (we, wp) = match (<&[f64; 10]>::try_from(e), <&[f64; 10]>::try_from(p)) {
-        (Ok(e), Ok(p)) => weighted_sums(e, p, weights),
-        _ => weighted_sums(e, p, weights),
-    };
-    let sw = match weights {
+    let (we, wp) = weighted_sums(&e[..n], &p[..n], weights);
+    let sw = weight_sum(weights, n);
+    fitness(we / sw, wp / sw)
+}
+
+/// The sum of the weights of `n` records. It is an integer below 2⁵³
+/// (`n(n + 1)/2` or `n`), so the closed form is exact, as the sum is.
+fn weight_sum(weights: FitnessWeights, n: usize) -> f64 {
+    match weights {
         FitnessWeights::Linear => (n * (n + 1) / 2) as f64,
         FitnessWeights::Uniform => n as f64,
-    };
-    fitness(we / sw, wp / sw)
+    }
 }
 
 /// Σ w_k·e_k and Σ w_k·p_k, oldest first.
@@ -248,24 +276,31 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
-        /// The closed-form weight sum and the unrolled window of ten give
-        /// eq (10) to the bit as the plain loop does, for any window.
+        /// Eq (10) as `record_all` and `fitness` give it, to the bit, is
+        /// the plain loop's over the window's records (weights summed in
+        /// the loop), for any window, full or not.
         #[test]
-        fn block_fitness_equals_the_plain_loop(
-            records in prop::collection::vec((-300.0f64..300.0, -50.0f64..50.0), 0..13),
+        fn fitness_equals_the_plain_loop(
+            window in 1usize..13,
+            records in prop::collection::vec((-300.0f64..300.0, -50.0f64..50.0), 1..30),
             uniform in any::<bool>(),
         ) {
             let weights = if uniform { FitnessWeights::Uniform } else { FitnessWeights::Linear };
-            let (e, p): (Vec<f64>, Vec<f64>) = records.into_iter().unzip();
+            let mut h = History::new(2, window);
+            let (&(e, p), before) = records.split_last().unwrap();
+            before.iter().for_each(|&(e, p)| h.push(1, e, p));
+            let mut fit = [0.0; 2];
+            h.record_all(&[0.0, e], &[0.0, p], weights, &mut fit);
             let (mut we, mut wp, mut sw) = (0.0, 0.0, 0.0);
-            for (k, (e, p)) in e.iter().zip(&p).enumerate() {
+            for (k, (e, p)) in h.records(1).enumerate() {
                 let wk = if uniform { 1.0 } else { (k + 1) as f64 };
                 we += wk * e;
                 wp += wk * p;
                 sw += wk;
             }
-            let plain = if sw > 0.0 { we / sw + wp / sw } else { 0.0 };
-            prop_assert_eq!(block_fitness(&e, &p, weights).to_bits(), plain.to_bits());
+            let plain = we / sw + wp / sw;
+            prop_assert_eq!(fit[1].to_bits(), plain.to_bits());
+            prop_assert_eq!(h.fitness(1, weights).to_bits(), plain.to_bits());
         }
     }
 
