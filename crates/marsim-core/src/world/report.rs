@@ -10,21 +10,21 @@ impl World {
     pub(super) fn record(&self, blocked: Blocked, food_visits: u32) -> StepStats {
         let a = &self.agents;
         let n = a.len() as f64;
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / n;
+        let t = Totals::of(&a.energy, &a.fitness, &a.g_fp, &a.g_col, &a.in_danger);
         StepStats {
             step: self.step,
             map_rate: self.map.rate(),
-            mean_energy: mean(&a.energy),
-            mean_fitness: mean(&a.fitness),
-            min_fitness: a.fitness.iter().copied().fold(f64::INFINITY, f64::min),
-            max_fitness: a.fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            mean_g_fp: mean(&a.g_fp),
-            mean_g_col: mean(&a.g_col),
+            mean_energy: t.energy / n,
+            mean_fitness: t.fitness / n,
+            min_fitness: t.min_fitness,
+            max_fitness: t.max_fitness,
+            mean_g_fp: t.g_fp / n,
+            mean_g_col: t.g_col / n,
             deaths: self.deaths.len() as u32,
             collisions: blocked.wall + blocked.agent,
             blocked_wall: blocked.wall,
             blocked_agent: blocked.agent,
-            in_danger: a.in_danger.iter().filter(|&&d| d).count() as u32,
+            in_danger: t.in_danger,
             food_visits,
             new_points: self.new_points.iter().sum(),
             unsearched_points: (self.map.len() - self.map.searched_count()) as u32,
@@ -65,5 +65,88 @@ impl World {
         let word = self.rng.get_word_pos();
         h.ints([word as u64, (word >> 64) as u64]);
         h.hex()
+    }
+}
+
+/// The sums, least and greatest of the agents' values that a step reports,
+/// in one pass. Each runs in agent order from the value `Iterator::sum` and
+/// `fold` start from (−0 for a sum), so each is what its own pass would
+/// give, to the bit; in one pass their chains of additions and comparisons
+/// overlap instead of following each other.
+struct Totals {
+    energy: f64,
+    fitness: f64,
+    g_fp: f64,
+    g_col: f64,
+    min_fitness: f64,
+    max_fitness: f64,
+    in_danger: u32,
+}
+
+impl Totals {
+    fn of(energy: &[f64], fitness: &[f64], g_fp: &[f64], g_col: &[f64], danger: &[bool]) -> Self {
+        let mut t = Self {
+            energy: -0.0,
+            fitness: -0.0,
+            g_fp: -0.0,
+            g_col: -0.0,
+            min_fitness: f64::INFINITY,
+            max_fitness: f64::NEG_INFINITY,
+            in_danger: 0,
+        };
+        let values = (energy.iter().zip(fitness))
+            .zip(g_fp.iter().zip(g_col))
+            .zip(danger);
+        for (((&e, &f), (&g_fp, &g_col)), &danger) in values {
+            t.energy += e;
+            t.fitness += f;
+            t.g_fp += g_fp;
+            t.g_col += g_col;
+            t.min_fitness = t.min_fitness.min(f);
+            t.max_fitness = t.max_fitness.max(f);
+            t.in_danger += u32::from(danger);
+        }
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A value, now and then a signed zero or an infinity.
+    fn value() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            8 => -1e6f64..1e6,
+            1 => Just(-0.0),
+            1 => Just(0.0),
+            1 => Just(f64::NEG_INFINITY),
+        ]
+    }
+
+    proptest! {
+        /// One pass gives each total to the bit as a pass of its own does.
+        #[test]
+        fn totals_equal_separate_passes(
+            rows in prop::collection::vec((value(), value(), value(), value(), any::<bool>()), 0..40),
+        ) {
+            let col = |k: usize| -> Vec<f64> {
+                rows.iter().map(|r| [r.0, r.1, r.2, r.3][k]).collect()
+            };
+            let (e, f, gf, gc) = (col(0), col(1), col(2), col(3));
+            let danger: Vec<bool> = rows.iter().map(|r| r.4).collect();
+            let t = Totals::of(&e, &f, &gf, &gc, &danger);
+            let sum = |v: &[f64]| v.iter().sum::<f64>().to_bits();
+            prop_assert_eq!(t.energy.to_bits(), sum(&e));
+            prop_assert_eq!(t.fitness.to_bits(), sum(&f));
+            prop_assert_eq!(t.g_fp.to_bits(), sum(&gf));
+            prop_assert_eq!(t.g_col.to_bits(), sum(&gc));
+            let min = f.iter().copied().fold(f64::INFINITY, f64::min);
+            let max = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            prop_assert_eq!(t.min_fitness.to_bits(), min.to_bits());
+            prop_assert_eq!(t.max_fitness.to_bits(), max.to_bits());
+            prop_assert_eq!(t.in_danger as usize, danger.iter().filter(|&&d| d).count());
+        }
     }
 }
