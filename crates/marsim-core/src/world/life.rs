@@ -160,10 +160,11 @@ impl World {
             &mut a.fitness,
         );
         self.deaths.clear();
-        let alive: Vec<bool> = a.energy.iter().map(|&e| e >= 0.0).collect();
-        if alive.iter().all(|&x| x) {
+        // Most steps nobody dies: then nothing is listed.
+        if a.energy.iter().all(|&e| e >= 0.0) {
             return;
         }
+        let alive: Vec<bool> = a.energy.iter().map(|&e| e >= 0.0).collect();
         let parent = select_parent(cfg.evolution.select, &alive, &a.fitness, &a.energy);
         let mut moved: Vec<usize> = Vec::new();
         for i in (0..a.len()).filter(|&i| !alive[i]) {
