@@ -50,7 +50,7 @@ pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     }
     // One caller at a time: two callers' spinners, each waiting for its
     // own caller, could take each other's workers for good.
-    let Some(_region) = Flag::raise(&AWAKE) else {
+    let Some(_region) = raise(&AWAKE) else {
         return f();
     };
     let (done, started) = (AtomicBool::new(false), AtomicUsize::new(0));
@@ -67,7 +67,7 @@ pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
         }
         // The spinners stop when `f` returns or panics (the scope then
         // waits for them, and passes the panic on).
-        let _stop = Stop(&done);
+        let _stop = SetOnDrop(&done, true);
         // Every spinner must have left this worker's queue before `f` runs
         // (so this waits without looking for work): this worker, waiting
         // inside `f` for a stolen job, could otherwise pick a spinner up and
@@ -82,30 +82,20 @@ pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
 /// Whether some call keeps the workers awake.
 static AWAKE: AtomicBool = AtomicBool::new(false);
 
-/// A flag held raised, lowered when dropped.
-struct Flag(&'static AtomicBool);
-
-impl Flag {
-    /// Raises `flag` if it is down.
-    fn raise(flag: &'static AtomicBool) -> Option<Self> {
-        flag.compare_exchange(false, true, Ordering::AcqRel, Ordering::Acquire)
-            .ok()
-            .map(|_| Self(flag))
-    }
+/// Raises `flag` if it is down: a guard that lowers it when dropped.
+fn raise(flag: &AtomicBool) -> Option<SetOnDrop<'_>> {
+    flag.compare_exchange(false, true, Ordering::AcqRel, Ordering::Acquire)
+        .ok()
+        .map(|_| SetOnDrop(flag, false))
 }
 
-impl Drop for Flag {
-    fn drop(&mut self) {
-        self.0.store(false, Ordering::Release);
-    }
-}
+/// Sets the flag to the value given when dropped (returned from or
+/// unwound through alike).
+struct SetOnDrop<'a>(&'a AtomicBool, bool);
 
-/// Tells the spinners to stop when dropped.
-struct Stop<'a>(&'a AtomicBool);
-
-impl Drop for Stop<'_> {
+impl Drop for SetOnDrop<'_> {
     fn drop(&mut self) {
-        self.0.store(true, Ordering::Release);
+        self.0.store(self.1, Ordering::Release);
     }
 }
 
@@ -173,14 +163,14 @@ mod tests {
     #[test]
     fn the_flag_is_held_once_and_lowered_when_dropped_or_unwound() {
         static TEST: AtomicBool = AtomicBool::new(false);
-        let held = Flag::raise(&TEST).unwrap();
-        assert!(Flag::raise(&TEST).is_none());
+        let held = raise(&TEST).unwrap();
+        assert!(raise(&TEST).is_none());
         drop(held);
         let caught = std::panic::catch_unwind(|| {
-            let _held = Flag::raise(&TEST).unwrap();
+            let _held = raise(&TEST).unwrap();
             panic!("inside");
         });
         assert!(caught.is_err());
-        assert!(Flag::raise(&TEST).is_some());
+        assert!(raise(&TEST).is_some());
     }
 }
