@@ -88,7 +88,8 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         .map(|c| {
             serde_json::json!({"id": c.id, "about": c.about, "paper": c.paper, "test": c.test,
                                "measured": c.measured, "holds": c.holds,
-                               "margin": c.margin})
+                               "margin": c.margin, "primary": c.is_primary(),
+                               "reading_of": c.reading_of})
         })
         .collect();
     let json = serde_json::json!({
@@ -96,7 +97,8 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         "command": command,
         "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed,
         "wall_time_s": wall,
-        "claims_holding": claims.iter().filter(|c| c.holds).count(),
+        "claims_holding": holding(&claims),
+        "primary_claims": claims.iter().filter(|c| c.is_primary()).count(),
         "claims": verdicts,
     });
     staging.write(
@@ -105,23 +107,32 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     )?;
     let dir = staging.commit()?;
     crate::output::print_stdout(&format!(
-        "marsim: {} of {} claims hold; {} runs in {wall:.1} s; wrote {}\n",
-        claims.iter().filter(|c| c.holds).count(),
-        claims.len(),
+        "marsim: {} of {} claims hold (primary readings); {} runs in {wall:.1} s; wrote {}\n",
+        holding(&claims),
+        claims.iter().filter(|c| c.is_primary()).count(),
         jobs.len(),
         dir.join("report.md").display()
     ))
+}
+
+/// The primary claims that hold (the headline: second readings are shown
+/// beside their primary, not counted).
+fn holding(claims: &[Claim]) -> usize {
+    claims.iter().filter(|c| c.is_primary() && c.holds).count()
 }
 
 /// The verdicts alone, for `--score`: each claim's id, verdict and margin.
 fn score_json(a: &ReproduceArgs, claims: &[Claim], wall: f64) -> Result<String> {
     let list: Vec<serde_json::Value> = claims
         .iter()
-        .map(|c| serde_json::json!({"id": c.id, "holds": c.holds, "margin": c.margin}))
+        .map(|c| {
+            serde_json::json!({"id": c.id, "holds": c.holds, "margin": c.margin,
+                               "primary": c.is_primary(), "reading_of": c.reading_of})
+        })
         .collect();
     Ok(serde_json::to_string(&serde_json::json!({
         "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed, "set": a.set,
-        "claims_holding": claims.iter().filter(|c| c.holds).count(),
+        "claims_holding": holding(claims),
         "claims": list,
         "wall_time_s": wall,
     }))?)

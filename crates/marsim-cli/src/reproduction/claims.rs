@@ -11,7 +11,8 @@
 //! units of a typical difference, ≥ 0 where the claim holds. Optimizers
 //! climb it between whole claims; the verdict is `holds` alone.
 
-use super::measures::Measures;
+use super::margins::{all, capped, gap, highest, lowest};
+use super::measures::{Measures, STALL_BAND, STALL_WIDTH};
 use super::stats::Band;
 
 /// One claim of the paper beside what we measured.
@@ -30,47 +31,46 @@ pub struct Claim {
     pub holds: bool,
     /// Signed distance to the threshold in typical units; ≥ 0 when it holds.
     pub margin: f64,
+    /// For a second reading of the paper's words, the id of the claim read
+    /// as primary (the one the headline counts); `None` for a primary.
+    pub reading_of: Option<&'static str>,
 }
 
-/// `v[i]` below every other, and by how much (in units of `unit`).
-fn lowest(v: [f64; 3], i: usize, unit: f64) -> (bool, f64) {
-    let others = (0..3).filter(|&j| j != i).map(|j| v[j]);
-    let next = others.fold(f64::INFINITY, f64::min);
-    (v[i] < next, gap(next, v[i], unit))
-}
-
-/// `v[i]` above every other, and by how much.
-fn highest(v: [f64; 3], i: usize, unit: f64) -> (bool, f64) {
-    let next = (0..3)
-        .filter(|&j| j != i)
-        .map(|j| v[j])
-        .fold(f64::NEG_INFINITY, f64::max);
-    (v[i] > next, gap(v[i], next, unit))
-}
-
-/// (a − b) / unit, clamped to ±1000, with "never" (∞) read as twice the
-/// run's length by the caller's capping; equal infinities give 0, and a
-/// quantity that could not be measured (NaN, e.g. a run too short to have
-/// a second half) the worst margin, never a good one.
-fn gap(a: f64, b: f64, unit: f64) -> f64 {
-    if a == b {
-        return 0.0;
+impl Claim {
+    /// A primary claim: its id, whom it is about, the paper's words, the
+    /// test in words, the numbers read, and (verdict, margin).
+    pub(super) fn new(
+        id: &'static str,
+        about: &'static str,
+        paper: &'static str,
+        test: String,
+        measured: String,
+        (holds, margin): (bool, f64),
+    ) -> Self {
+        Self {
+            id,
+            about,
+            paper,
+            test,
+            measured,
+            holds,
+            margin,
+            reading_of: None,
+        }
     }
-    let g = (a - b) / unit;
-    if g.is_nan() { -1e3 } else { g.clamp(-1e3, 1e3) }
-}
 
-/// Both parts must hold: the verdict is their "and", the margin their least.
-fn all(parts: &[(bool, f64)]) -> (bool, f64) {
-    (
-        parts.iter().all(|p| p.0),
-        parts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
-    )
-}
+    /// Counted in the headline: not a second reading of another claim.
+    pub fn is_primary(&self) -> bool {
+        self.reading_of.is_none()
+    }
 
-/// A step that may be "never" (∞), capped at twice the run for margins.
-fn capped(t: f64, steps: u64) -> f64 {
-    t.min(2.0 * steps as f64)
+    /// This claim, marked as the second reading of claim `primary`.
+    fn second_reading_of(self, primary: &'static str) -> Self {
+        Self {
+            reading_of: Some(primary),
+            ..self
+        }
+    }
 }
 
 /// The claims of section 4.2 tested on the measures of conditions #1–#3.
@@ -86,18 +86,23 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
     let fit = med(|m| m.fitness_late);
     let deaths = med(|m| m.deaths_per_agent);
     let largest = med(|m| m.largest_late);
-    let claim =
-        |id, about, paper, test: String, measured: String, (holds, margin): (bool, f64)| Claim {
-            id,
-            about,
-            paper,
-            test,
-            measured,
-            holds,
-            margin,
-        };
+    let claim = Claim::new;
     let u3 = m3.unsearched_final.median;
-    vec![
+    [
+        claim(
+            "1-plateau-stall",
+            "#1",
+            "\"Map creation rate almost continued 0.5 since a certain time\", with the conclusion's \"final map creation rate is relatively high\" (a stall, not the end).",
+            format!(
+                "#1's map rate stalls: its longest stretch within {STALL_WIDTH} of itself and inside [{}, {}] lasts ≥ {} steps (median over seeds); the final rate is free",
+                STALL_BAND.0, STALL_BAND.1, steps / 10
+            ),
+            format!("longest stall, steps: {}", three(|m| m.stall)),
+            (
+                m1.stall.median >= (steps / 10) as f64,
+                gap(m1.stall.median, (steps / 10) as f64, tenth),
+            ),
+        ),
         claim(
             "1-plateau",
             "#1",
@@ -119,7 +124,8 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
                     gap(0.05, m1.late_gain.median, 0.05),
                 ),
             ]),
-        ),
+        )
+        .second_reading_of("1-plateau-stall"),
         claim(
             "1-slow",
             "#1",
@@ -295,6 +301,24 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
             },
         ),
         claim(
+            "3-left-10pct",
+            "#3",
+            "\"Non-search areas were remained about 10 after over 3000 generations\", read as about 10 % of the wall (the count depends on our map spacing; the share does not).",
+            "#3 ends with 5 % to 20 % of the search points unsearched (about 10 %, within a factor of 2) and a lower final map rate than #2".into(),
+            format!(
+                "unsearched share at the end: {}. Final map rate: {}",
+                three(|m| m.unsearched_share_final),
+                three(|m| m.map_final)
+            ),
+            {
+                let u = m3.unsearched_share_final.median;
+                all(&[
+                    ((0.05..=0.20).contains(&u), gap(u, 0.05, 0.05).min(gap(0.20, u, 0.10))),
+                    (fin[2] < fin[1], gap(fin[1], fin[2], 0.01)),
+                ])
+            },
+        ),
+        claim(
             "3-left-10",
             "#3",
             "\"Non-search areas were remained about 10 after over 3000 generations.\"",
@@ -308,7 +332,8 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
                 ((5.0..=20.0).contains(&u3), gap(u3, 5.0, 5.0).min(gap(20.0, u3, 10.0))),
                 (fin[2] < fin[1], gap(fin[1], fin[2], 0.01)),
             ]),
-        ),
+        )
+        .second_reading_of("3-left-10pct"),
         claim(
             "3-low-fitness",
             "#3",
@@ -344,22 +369,7 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
             },
         ),
     ]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn orders_and_margins_by_hand() {
-        assert_eq!(lowest([1.0, 2.0, 3.0], 0, 1.0), (true, 1.0));
-        assert_eq!(lowest([2.0, 2.0, 3.0], 0, 1.0), (false, 0.0));
-        assert_eq!(highest([1.0, 4.0, 3.0], 1, 0.5), (true, 2.0));
-        assert_eq!(all(&[(true, 2.0), (false, -1.0)]), (false, -1.0));
-        let inf = f64::INFINITY;
-        assert_eq!(gap(inf, inf, 1.0), 0.0);
-        assert_eq!(capped(inf, 3000), 6000.0);
-        assert_eq!(gap(f64::NAN, 1.0, 1.0), -1e3, "unmeasured is the worst");
-        assert_eq!(all(&[(false, gap(f64::NAN, 0.0, 1.0))]), (false, -1e3));
-    }
+    .into_iter()
+    .chain(super::mechanisms::claims(m))
+    .collect()
 }

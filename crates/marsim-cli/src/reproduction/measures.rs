@@ -55,6 +55,76 @@ pub struct Measures {
     pub wall_late: Band,
     /// Founding lineages with an agent left at the end.
     pub lineages_final: Band,
+    /// Deaths per agent in the second half (steps after `mid`).
+    pub deaths_late_per_agent: Band,
+    /// The group's mean G_fp averaged over the second half.
+    pub g_fp_late: Band,
+    /// The longest stretch of steps (section 4.2's "since a certain time")
+    /// over which the map rate stays within [`STALL_WIDTH`] of itself and
+    /// inside [`STALL_BAND`]; 0 when it never enters the band.
+    pub stall: Band,
+    /// Share of the search points still unsearched at the end (1 − the
+    /// final map rate): the count's scale-free reading.
+    pub unsearched_share_final: Band,
+    /// Copies (deaths that took a parent's gains) per founding lineage.
+    pub copies_per_lineage: Band,
+    /// The largest lineage's share of the agents at the end.
+    pub largest_lineage: Band,
+    /// Share of agent-steps with G_fp / G_col at a bound (0 or its max),
+    /// first half [0] and second half [1].
+    pub fp_bound: [Band; 2],
+    pub col_bound: [Band; 2],
+}
+
+/// The values between which a stall of `1-plateau-stall` must stay: "almost
+/// continued 0.5", read as about [0.4, 0.6].
+pub const STALL_BAND: (f64, f64) = (0.4, 0.6);
+/// How much the map rate may move during a stall (max − min).
+pub const STALL_WIDTH: f64 = 0.05;
+
+/// The longest run of consecutive steps during which `xs` stays inside
+/// [`STALL_BAND`] and moves by at most [`STALL_WIDTH`] (its maximum minus
+/// its minimum), in steps; 0 when no value lies in the band. Two monotone
+/// deques keep the window's extremes, so it is linear in the run.
+pub fn longest_stall(xs: &[f64]) -> usize {
+    use std::collections::VecDeque;
+    let (mut lo, mut hi) = (VecDeque::new(), VecDeque::new());
+    let (mut start, mut best) = (0, 0);
+    for (i, &x) in xs.iter().enumerate() {
+        if !(STALL_BAND.0..=STALL_BAND.1).contains(&x) {
+            (lo.clear(), hi.clear());
+            start = i + 1;
+            continue;
+        }
+        while lo.back().is_some_and(|&j| xs[j] >= x) {
+            lo.pop_back();
+        }
+        lo.push_back(i);
+        while hi.back().is_some_and(|&j| xs[j] <= x) {
+            hi.pop_back();
+        }
+        hi.push_back(i);
+        while xs[hi[0]] - xs[lo[0]] > STALL_WIDTH {
+            start += 1;
+            if lo[0] < start {
+                lo.pop_front();
+            }
+            if hi[0] < start {
+                hi.pop_front();
+            }
+        }
+        best = best.max(i + 1 - start);
+    }
+    best
+}
+
+/// The share `part` of `whole`, NaN for nothing counted.
+fn share(part: u64, whole: u64) -> f64 {
+    if whole == 0 {
+        f64::NAN
+    } else {
+        part as f64 / whole as f64
+    }
 }
 
 fn at(xs: &[f64], step: u64) -> f64 {
@@ -145,12 +215,54 @@ pub fn measures(c: &Condition) -> Measures {
         nearest_late: over(runs, |r| r.trace.nearest_late),
         wall_late: over(runs, |r| r.trace.wall_late),
         lineages_final: over(runs, |r| r.trace.lineages.surviving() as f64),
+        deaths_late_per_agent: over(runs, |r| {
+            r.trace.deaths_late as f64 / r.agents.max(1) as f64
+        }),
+        g_fp_late: over(runs, |r| {
+            let g = &r.trace.mean_g_fp;
+            mean(&g[(w.mid as usize).min(g.len())..])
+        }),
+        stall: over(runs, |r| longest_stall(&r.trace.map_rate) as f64),
+        unsearched_share_final: over(runs, |r| 1.0 - at(&r.trace.map_rate, steps)),
+        copies_per_lineage: over(runs, |r| {
+            let l = &r.trace.lineages;
+            let copies = l.copies().iter().filter(|c| c.parent.is_some()).count();
+            copies as f64 / l.sizes().len().max(1) as f64
+        }),
+        largest_lineage: over(runs, |r| {
+            let l = &r.trace.lineages;
+            let top = l.sizes().iter().copied().max().unwrap_or(0);
+            f64::from(top) / l.sizes().len().max(1) as f64
+        }),
+        fp_bound: [0, 1]
+            .map(|h| over(runs, |r| share(r.trace.fp_bound[h], r.trace.agent_steps[h]))),
+        col_bound: [0, 1].map(|h| {
+            over(runs, |r| {
+                share(r.trace.col_bound[h], r.trace.agent_steps[h])
+            })
+        }),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_longest_stall_by_hand() {
+        // 0.30 (out of the band), then 0.41, 0.43, 0.44, 0.47: from 0.41 to
+        // 0.44 is 0.03 (three steps), 0.43 to 0.47 0.04; 0.41 to 0.47 is too
+        // wide. Then 0.5 for five steps: the longest, with the 0.47 before.
+        let xs = [0.30, 0.41, 0.43, 0.44, 0.47, 0.5, 0.5, 0.5, 0.5, 0.5, 0.7];
+        assert_eq!(longest_stall(&xs), 6, "0.47 and five steps at 0.5");
+        assert_eq!(longest_stall(&[0.30, 0.41, 0.43, 0.44, 0.47]), 3);
+        assert_eq!(longest_stall(&[0.1, 0.9]), 0, "never in the band");
+        assert_eq!(longest_stall(&[]), 0);
+        // A dip out of the band breaks a stall; a rise inside it does not
+        // until the window is wider than 0.05.
+        assert_eq!(longest_stall(&[0.5, 0.5, 0.7, 0.5, 0.5, 0.5]), 3);
+        assert_eq!(longest_stall(&[0.45, 0.5, 0.54, 0.52, 0.5]), 4);
+    }
 
     #[test]
     fn the_smoothed_minimum_by_hand() {

@@ -3,7 +3,10 @@
 //! checked against them, and the plots and report that show it.
 
 mod claims;
+mod gain_bands;
+mod margins;
 mod measures;
+mod mechanisms;
 mod plots;
 mod report;
 mod stats;

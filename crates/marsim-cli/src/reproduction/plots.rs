@@ -51,7 +51,7 @@ impl FieldSnapshot {
 }
 
 /// The condition colours: #1 blue, #2 green, #3 red.
-const COLOURS: [RGBColor; 3] = [
+pub(crate) const COLOURS: [RGBColor; 3] = [
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
     RGBColor(214, 39, 40),
@@ -66,7 +66,8 @@ pub(crate) fn font() -> Result<()> {
         .map_err(|_| anyhow!("the built-in plot font did not load"))
 }
 
-/// Writes `map_rate`, `fitness` and `field` figures, each as PNG and SVG.
+/// Writes the `map_rate`, `fitness`, `g_fp`, `field` and `gains` figures,
+/// each as PNG and SVG.
 pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
     font()?;
     let series: [Series; 3] = [
@@ -89,31 +90,32 @@ pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
             |r: &super::RunData| &r.trace.mean_g_fp,
         ),
     ];
-    // The eight files (a PNG and an SVG of each figure), drawn in parallel;
+    // The ten files (a PNG and an SVG of each figure), drawn in parallel;
     // the first error in this order is reported.
-    (0..8usize)
+    (0..10usize)
         .into_par_iter()
         .map(|job| {
             let (figure, svg) = (job / 2, job % 2 == 1);
-            let name = series.get(figure).map_or("field", |f| f.0);
-            let path = dir.join(format!("{name}.{}", if svg { "svg" } else { "png" }));
             let one = series.get(figure);
-            let size = if one.is_some() {
-                (960, 540)
-            } else {
-                (1500, 540)
+            let (name, size) = match (one, figure) {
+                (Some(f), _) => (f.0, (960, 540)),
+                (None, 3) => ("field", (1500, 540)),
+                (None, _) => ("gains", (1500, 480)),
             };
+            let path = dir.join(format!("{name}.{}", if svg { "svg" } else { "png" }));
             if svg {
                 draw(
                     &SVGBackend::new(&path, size).into_drawing_area(),
                     conds,
                     one,
+                    figure,
                 )
             } else {
                 draw(
                     &BitMapBackend::new(&path, size).into_drawing_area(),
                     conds,
                     one,
+                    figure,
                 )
             }
         })
@@ -123,18 +125,21 @@ pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
 }
 
 /// One of the series figures (name, title, y label, the quantity), or
-/// with `None` the field snapshots, on `root`.
+/// with `None` the field snapshots (figure 3) or the gains' bands (4), on
+/// `root`.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     conds: &[Condition],
     series: Option<&Series>,
+    figure: usize,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     match series {
         Some(&(_, title, ylabel, get)) => series_plot(root, conds, title, ylabel, get),
-        None => fields_plot(root, conds),
+        None if figure == 3 => fields_plot(root, conds),
+        None => super::gain_bands::gains_plot(root, conds),
     }
 }
 

@@ -36,7 +36,6 @@ fn short_commit(commit: &str) -> String {
 /// The report as Markdown.
 pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
     let mut s = String::new();
-    let held = claims.iter().filter(|c| c.holds).count();
     let commit = option_env!("MARSIM_GIT_COMMIT").unwrap_or("unknown");
     let _ = writeln!(
         s,
@@ -68,25 +67,56 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
             info.sets.join("`, `")
         );
     }
+    let primaries = claims.iter().filter(|c| c.is_primary());
+    let held = primaries.clone().filter(|c| c.holds).count();
     let _ = writeln!(
         s,
-        "## The paper's claims beside our measurements\n\n**{held} of {} claims hold.**\n",
-        claims.len()
+        "## The paper's claims beside our measurements\n\n**{held} of {} claims hold.** Two \
+         sentences have a second reading in the text; the headline counts the reading argued \
+         primary (MODEL.md, \"Reproduction claims\"), and its row shows the other's verdict, \
+         whose full row follows the table.\n",
+        primaries.clone().count()
     );
-    let _ = writeln!(s, "| | The paper says | Our test | Measured | Holds |");
-    let _ = writeln!(s, "|---|---|---|---|---|");
-    for c in claims {
+    let _ = writeln!(
+        s,
+        "| | The paper says | Our test | Measured | Holds | Other reading |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let verdict = |c: &Claim| if c.holds { "yes" } else { "**no**" };
+    for c in primaries {
+        let other = claims
+            .iter()
+            .find(|o| o.reading_of == Some(c.id))
+            .map_or(String::new(), |o| format!("`{}`: {}", o.id, verdict(o)));
         let _ = writeln!(
             s,
-            "| {} `{}` | {} | {} | {} | {} |",
+            "| {} `{}` | {} | {} | {} | {} | {other} |",
             c.about,
             c.id,
             c.paper,
             c.test,
             c.measured,
-            if c.holds { "yes" } else { "**no**" }
+            verdict(c)
         );
     }
+    let _ = writeln!(
+        s,
+        "\n### Second readings (not counted)\n\n| | Reading of | The paper says | Our test | Measured | Holds |\n|---|---|---|---|---|---|"
+    );
+    for c in claims.iter().filter(|c| !c.is_primary()) {
+        let _ = writeln!(
+            s,
+            "| {} `{}` | `{}` | {} | {} | {} | {} |",
+            c.about,
+            c.id,
+            c.reading_of.unwrap_or_default(),
+            c.paper,
+            c.test,
+            c.measured,
+            verdict(c)
+        );
+    }
+    health(&mut s, m);
     let [m1, m2, m3] = m;
     let _ = writeln!(s, "\n## Measures\n");
     let _ = writeln!(s, "| measure | #1 | #2 | #3 |\n|---|---|---|---|");
@@ -184,6 +214,9 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
          ![mean fitness](fitness.png)\n\n\
          The group's mean food point gain G_fp against the step:\n\n\
          ![mean G_fp](g_fp.png)\n\n\
+         Every agent's G_fp and G_col, median and quartiles across agents and seeds (the \
+         model-health section's figure):\n\n\
+         ![G_fp and G_col across agents and seeds](gains.png)\n\n\
          The field at the end of the first seed of each condition: searched wall points black, \
          unsearched pink (as in the paper), agents as dots, food points orange:\n\n\
          ![field snapshots](field.png)\n\n\
@@ -191,4 +224,55 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
          the plotted medians and quartiles per step."
     );
     s
+}
+
+/// The model-health section: whether learning and group evolution act.
+/// Measures, not claims.
+fn health(s: &mut String, m: &[Measures; 3]) {
+    let mid = m[0].windows.mid;
+    let _ = writeln!(
+        s,
+        "\n## Model health\n\n\
+         Whether the paper's mechanisms act: group evolution (deaths, and the copies of the \
+         fittest they make) and online learning (gains away from their bounds). These are \
+         measures, not claims. A gain at a bound is G_fp or G_col at 0 or at its maximum \
+         (G_fpmax, G_colmax), counted over agent-steps. The figure `gains.png` shows both \
+         gains over time.\n\n| measure | #1 | #2 | #3 |\n|---|---|---|---|"
+    );
+    let rows: Vec<(String, Cell)> = vec![
+        ("deaths per agent".into(), |m| {
+            m.deaths_per_agent.to_string()
+        }),
+        (format!("deaths per agent, steps {}–", mid + 1), |m| {
+            m.deaths_late_per_agent.to_string()
+        }),
+        ("copies per founding lineage".into(), |m| {
+            m.copies_per_lineage.to_string()
+        }),
+        ("founding lineages surviving at the end".into(), |m| {
+            m.lineages_final.to_string()
+        }),
+        (
+            "largest lineage's share of the agents at the end".into(),
+            |m| m.largest_lineage.to_string(),
+        ),
+        (format!("G_fp at a bound, steps 1–{mid}"), |m| {
+            m.fp_bound[0].to_string()
+        }),
+        (format!("G_fp at a bound, steps {}–", mid + 1), |m| {
+            m.fp_bound[1].to_string()
+        }),
+        (format!("G_col at a bound, steps 1–{mid}"), |m| {
+            m.col_bound[0].to_string()
+        }),
+        (format!("G_col at a bound, steps {}–", mid + 1), |m| {
+            m.col_bound[1].to_string()
+        }),
+        (format!("mean G_fp, steps {}–", mid + 1), |m| {
+            m.g_fp_late.to_string()
+        }),
+    ];
+    for (name, f) in &rows {
+        let _ = writeln!(s, "| {name} | {} | {} | {} |", f(&m[0]), f(&m[1]), f(&m[2]));
+    }
 }

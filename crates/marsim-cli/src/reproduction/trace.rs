@@ -10,6 +10,10 @@ use marsim_core::{StepStats, World};
 /// Late in the run, the grouping is sampled every this many steps.
 pub const GROUP_EVERY: u64 = 10;
 
+/// Every agent's G_fp and G_col are kept every this many steps, for the
+/// model-health band plot (median and quartiles across agents and seeds).
+pub const GAINS_EVERY: u64 = 10;
+
 /// Two agents belong to one group when their centres are within this many
 /// body radii (three body diameters), whatever the reading or D_c.
 pub const GROUP_LINK_RADII: f64 = 6.0;
@@ -70,6 +74,17 @@ pub struct Trace {
     pub unsearched_final: u32,
     /// The founding lineages (section 3.3's copies), as of the last step.
     pub lineages: Lineages,
+    /// Deaths in the second half of the run (steps after `mid`).
+    pub deaths_late: u64,
+    /// Agent-steps with G_fp at a bound (0 or G_fpmax), with G_col at one
+    /// (0 or G_colmax), and in all, in the first half [0] and second [1].
+    pub fp_bound: [u64; 2],
+    pub col_bound: [u64; 2],
+    pub agent_steps: [u64; 2],
+    /// Every agent's G_fp and G_col at steps GAINS_EVERY, 2·GAINS_EVERY, …
+    /// (one run of `agents` values a sample).
+    pub g_fp_samples: Vec<f32>,
+    pub g_col_samples: Vec<f32>,
     windows: Option<Windows>,
     near_start: Vec<u32>,
     samples: u64,
@@ -123,6 +138,10 @@ impl Trace {
         self.lineages.record(world.deaths());
         let n = world.agents().len().max(1) as f64;
         self.map_rate.push(s.map_rate);
+        self.gains(s.step, w, world);
+        if s.step > w.mid {
+            self.deaths_late += u64::from(s.deaths);
+        }
         self.mean_fitness.push(s.mean_fitness);
         self.mean_g_fp.push(s.mean_g_fp);
         self.unsearched_final = s.unsearched_points;
@@ -155,6 +174,21 @@ impl Trace {
         }
         if s.step == w.steps {
             self.finish();
+        }
+    }
+
+    /// Counts the agents whose gains sit at a bound this step, and keeps
+    /// every agent's gains at the sampled steps.
+    fn gains(&mut self, step: u64, w: Windows, world: &World) {
+        let (a, l) = (world.agents(), &world.config().learning);
+        let half = usize::from(step > w.mid);
+        let at_bound = |g: &[f64], max: f64| g.iter().filter(|&&x| x <= 0.0 || x >= max).count();
+        self.fp_bound[half] += at_bound(&a.g_fp, l.g_fpmax) as u64;
+        self.col_bound[half] += at_bound(&a.g_col, l.g_colmax) as u64;
+        self.agent_steps[half] += a.g_fp.len() as u64;
+        if step % GAINS_EVERY == 0 {
+            self.g_fp_samples.extend(a.g_fp.iter().map(|&g| g as f32));
+            self.g_col_samples.extend(a.g_col.iter().map(|&g| g as f32));
         }
     }
 

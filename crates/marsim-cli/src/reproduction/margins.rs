@@ -1,0 +1,63 @@
+//! The verdicts' arithmetic: orders between the three conditions, and each
+//! claim's margin, its signed distance to the threshold in units of a
+//! typical difference (≥ 0 where the claim holds), which optimizers climb
+//! between whole claims.
+
+/// `v[i]` below every other, and by how much (in units of `unit`).
+pub fn lowest(v: [f64; 3], i: usize, unit: f64) -> (bool, f64) {
+    let others = (0..3).filter(|&j| j != i).map(|j| v[j]);
+    let next = others.fold(f64::INFINITY, f64::min);
+    (v[i] < next, gap(next, v[i], unit))
+}
+
+/// `v[i]` above every other, and by how much.
+pub fn highest(v: [f64; 3], i: usize, unit: f64) -> (bool, f64) {
+    let next = (0..3)
+        .filter(|&j| j != i)
+        .map(|j| v[j])
+        .fold(f64::NEG_INFINITY, f64::max);
+    (v[i] > next, gap(v[i], next, unit))
+}
+
+/// (a − b) / unit, clamped to ±1000, with "never" (∞) read as twice the
+/// run's length by the caller's capping; equal infinities give 0, and a
+/// quantity that could not be measured (NaN, e.g. a run too short to have
+/// a second half) the worst margin, never a good one.
+pub fn gap(a: f64, b: f64, unit: f64) -> f64 {
+    if a == b {
+        return 0.0;
+    }
+    let g = (a - b) / unit;
+    if g.is_nan() { -1e3 } else { g.clamp(-1e3, 1e3) }
+}
+
+/// Both parts must hold: the verdict is their "and", the margin their least.
+pub fn all(parts: &[(bool, f64)]) -> (bool, f64) {
+    (
+        parts.iter().all(|p| p.0),
+        parts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
+    )
+}
+
+/// A step that may be "never" (∞), capped at twice the run for margins.
+pub fn capped(t: f64, steps: u64) -> f64 {
+    t.min(2.0 * steps as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orders_and_margins_by_hand() {
+        assert_eq!(lowest([1.0, 2.0, 3.0], 0, 1.0), (true, 1.0));
+        assert_eq!(lowest([2.0, 2.0, 3.0], 0, 1.0), (false, 0.0));
+        assert_eq!(highest([1.0, 4.0, 3.0], 1, 0.5), (true, 2.0));
+        assert_eq!(all(&[(true, 2.0), (false, -1.0)]), (false, -1.0));
+        let inf = f64::INFINITY;
+        assert_eq!(gap(inf, inf, 1.0), 0.0);
+        assert_eq!(capped(inf, 3000), 6000.0);
+        assert_eq!(gap(f64::NAN, 1.0, 1.0), -1e3, "unmeasured is the worst");
+        assert_eq!(all(&[(false, gap(f64::NAN, 0.0, 1.0))]), (false, -1e3));
+    }
+}
