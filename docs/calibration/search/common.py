@@ -30,8 +30,10 @@ def objective_value(result, focus=None):
     """Claims met, plus a smooth term in (−0.5, 0.5): the mean of
     tanh(margin) over the claims, halved, so the search can climb between
     whole claims but never trades a claim for margins. With `focus` (a list
-    of claim ids), only those claims count."""
-    claims = [c for c in result["claims"] if focus is None or c["id"] in focus]
+    of claim ids), only those claims count; without it, the primary ones
+    (a second reading of a claim is shown beside it, not counted)."""
+    claims = [c for c in result["claims"]
+              if (c["id"] in focus if focus is not None else c.get("primary", True))]
     held = sum(c["holds"] for c in claims)
     smooth = sum(math.tanh(c["margin"]) for c in claims) / len(claims)
     return held + 0.5 * smooth

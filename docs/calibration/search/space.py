@@ -28,6 +28,26 @@ READINGS = {
     "collision.far_row": ["zero", "attract", "avoid"],
 }
 
+# Readings that the search of issue 9 did not cover, added for issue 27's
+# search (`suggest(trial, widened=True)`), each quoted from the text:
+WIDENED = {
+    # Section 3.4 names the fittest by eq (10), the rule before it "the
+    # agent with the largest self-energy".
+    "evolution.select": ["fitness", "energy"],
+    # Eq (10): "weighting calculated average ... in last 10 times": the
+    # weights are not given.
+    "evolution.fitness_weights": ["linear", "uniform"],
+    # Eq (1): "El_min: Sonar number detected the nearest object" (any
+    # object) against the name ΔS_wall (walls only).
+    "steering.wall_sense": ["walls", "objects"],
+    # Eq (4)'s legend: "E_max: Initial self-energy (Maximum energy)"; Table
+    # 1 has both "Energy" 100 and E_max 200. "table1" starts (and restarts)
+    # at 100, "e_max" at E_max = 200.
+    "agents.start_energy": ["table1", "e_max"],
+}
+
+START_ENERGY = {"table1": 100.0, "e_max": 200.0}
+
 RENAMED = {"default": "corner_food"}
 
 FAR_ROWS = {
@@ -68,6 +88,8 @@ def to_sets(params):
     for key, value in sorted(params.items()):
         if key == "field.layout":
             sets.append(f"{key}={RENAMED.get(value, value)}")
+        elif key == "agents.start_energy":
+            sets.append(f"agents.initial_energy={START_ENERGY[value]!r}")
         elif key == "collision.far_row":
             sets.append(f"collision.rules[2]={FAR_ROWS[value]}")
         elif isinstance(value, str):
@@ -81,10 +103,12 @@ def to_sets(params):
     return sets
 
 
-def suggest(trial):
-    """One candidate from `trial`, as a dict of parameter values."""
+def suggest(trial, widened=False):
+    """One candidate from `trial`, as a dict of parameter values; with
+    `widened`, the readings of WIDENED too."""
     params = {}
-    for key, choices in READINGS.items():
+    readings = {**READINGS, **WIDENED} if widened else READINGS
+    for key, choices in readings.items():
         params[key] = trial.suggest_categorical(key, choices)
     for key, (lo, hi, log) in CONSTANTS.items():
         params[key] = trial.suggest_float(key, lo, hi, log=log)
