@@ -185,6 +185,24 @@ const GOLDEN: [(&str, &str); 3] = [
     ),
 ];
 
+/// The same on the world of issue 9's calibration
+/// (`config::issue9_calibration`), the defaults before issue 27: these were
+/// `GOLDEN` until issue 27 changed the defaults, and pin that world still.
+const GOLDEN_ISSUE9: [(&str, &str); 3] = [
+    (
+        "1",
+        "42cf7ec1872184e528d50af3df390b62832b3eb2ae988d06763a8ecf6060963f",
+    ),
+    (
+        "2",
+        "2fcb4905c744c36d5fdbeadc09faae3b32d16264972fd1c57f81381706661e3c",
+    ),
+    (
+        "3",
+        "eb79b3d3a3cb115ad892789a910997b0b79211c15ed3cb99f8cc6d02986004e5",
+    ),
+];
+
 /// The same on the pre-calibration world (`config::pre_calibration`): the
 /// digests pinned before issue 9, unchanged, which shows that the readings
 /// added since leave the earlier defaults' path bit for bit as it was.
@@ -203,19 +221,26 @@ const GOLDEN_PRE_CALIBRATION: [(&str, &str); 3] = [
     ),
 ];
 
+/// Preset `name` of Table 1 on `base`, seed 1, 300 steps.
+fn preset_on(base: Config, name: &str) -> Config {
+    let p = marsim_core::config::find_preset(name).expect("presets 1, 2 and 3 exist");
+    let mut c = p.on(base);
+    (c.run.seed, c.run.steps) = (1, 300);
+    c
+}
+
 #[test]
 fn golden_digests() {
     let print = std::env::var_os("MARSIM_PRINT_DIGEST").is_some();
     let mut wrong = Vec::new();
-    let pre = |name: &str| {
-        let p = marsim_core::config::find_preset(name).expect("presets 1, 2 and 3 exist");
-        let mut c = p.on(marsim_core::config::pre_calibration());
-        (c.run.seed, c.run.steps) = (1, 300);
-        c
-    };
     for (pins, config) in [
         (GOLDEN, (|n| preset_run(n, 1, 300)) as fn(&str) -> Config),
-        (GOLDEN_PRE_CALIBRATION, pre),
+        (GOLDEN_ISSUE9, |n| {
+            preset_on(marsim_core::config::issue9_calibration(), n)
+        }),
+        (GOLDEN_PRE_CALIBRATION, |n| {
+            preset_on(marsim_core::config::pre_calibration(), n)
+        }),
     ] {
         for (name, want) in pins {
             let (got, _) = run(&config(name), 300);

@@ -110,12 +110,11 @@ mod tests {
     use crate::reproduction::{FieldSnapshot, RunData, Trace};
 
     fn run(agents: usize, g_fp: Vec<f32>) -> RunData {
+        let mut trace = Trace::default();
+        trace.g_fp_samples = g_fp;
         RunData {
             seed: 0,
-            trace: Trace {
-                g_fp_samples: g_fp,
-                ..Trace::default()
-            },
+            trace,
             outcome: Default::default(),
             agents,
             digest: String::new(),

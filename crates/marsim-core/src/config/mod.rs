@@ -14,7 +14,7 @@ mod validate;
 
 pub use error::ConfigError;
 pub use layouts::{LAYOUTS, Layout};
-pub use presets::{PRESETS, Preset, find_preset, pre_calibration, preset};
+pub use presets::{PRESETS, Preset, find_preset, issue9_calibration, pre_calibration, preset};
 pub use schema::*;
 pub use text::parse_toml;
 pub use validate::limits;

@@ -110,6 +110,53 @@ pub fn pre_calibration() -> Config {
     c
 }
 
+/// The defaults that the calibration of issue 9 adopted (its trial 46,
+/// rounded; docs/calibration/README.md), every key that search or issue
+/// 27's searched set explicitly, so this world stays reproducible whatever
+/// the defaults become. Under it the mechanisms idle: almost nobody dies
+/// (issue 27). Table 1's presets go on top with [`Preset::on`].
+pub fn issue9_calibration() -> Config {
+    use super::{
+        CaReward, ColRule, FitnessWeights, FpRule, NearestAgent, Restart, Selection, SonarMarks,
+        SpAngle, SpArea, SpReward, SpTarget, WallSense,
+    };
+    let mut c = Config::default();
+    c.field.scale = 2.2;
+    c.apply_layout("corner_food")
+        .unwrap_or_else(|_| c.field = super::FieldConfig::default());
+    c.agents.speed = 1.1;
+    c.agents.initial_energy = 100.0;
+    c.sonar.range = 5.4;
+    c.sonar.mark_fraction = 0.67;
+    c.sonar.marks = SonarMarks::Echo;
+    c.sonar.beam_deg = 7.5;
+    c.steering.g_s = 1.3;
+    c.steering.wall_r = 2.4;
+    c.steering.sp_angle = SpAngle::UnitSum;
+    c.steering.wall_sense = WallSense::Walls;
+    c.collision.danger_radius = 4.5;
+    c.collision.perception_range = 10.0;
+    c.collision.nearest = NearestAgent::InRange;
+    c.collision.rules[2] = vec![-20.0, 0.0, 20.0, 0.0];
+    c.energy.loss_per_step = 0.074;
+    c.energy.g_p = 0.0018;
+    c.energy.ca_reward = CaReward::None;
+    c.energy.e_spmax = 1.1;
+    c.energy.sp_reward = SpReward::PerStep;
+    c.food.energy = 3400.0;
+    c.food.e_reumax = 45.0;
+    c.learning.fp_rule = FpRule::TwoBand;
+    c.learning.col_rule = ColRule::Printed;
+    c.evolution.select = Selection::Fitness;
+    c.evolution.fitness_weights = FitnessWeights::Linear;
+    c.evolution.restart = Restart::StartRegion;
+    c.map.spacing = 3.0;
+    c.map.sp_target = SpTarget::Nearest;
+    c.map.sp_area = SpArea::Highest;
+    c.map.sp_distance_scale = 1.0;
+    c
+}
+
 /// The preset called `name` (its number or its alias, any case, with or
 /// without `#`), if there is one.
 pub fn find_preset(name: &str) -> Option<&'static Preset> {
