@@ -230,6 +230,8 @@ fn reproduce_writes_the_report_plots_and_tables() {
         "g_fp.svg",
         "field.png",
         "field.svg",
+        "gains.png",
+        "gains.svg",
         "summary.csv",
         "bands.csv",
         "summary.json",
@@ -239,11 +241,25 @@ fn reproduce_writes_the_report_plots_and_tables() {
     let png = fs::read(out.join("map_rate.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     let report = fs::read_to_string(out.join("report.md")).unwrap();
-    let verdicts = report
-        .lines()
-        .filter(|l| l.ends_with("| yes |") || l.ends_with("| **no** |"))
-        .count();
-    assert_eq!(verdicts, 14, "one verdict per claim of section 4.2");
+    // A verdict cell reads "yes" or "**no**"; the "Other reading" cell
+    // names the second reading before its verdict, so it is not one.
+    let verdicts = |l: &str| {
+        l.split('|')
+            .filter(|c| matches!(c.trim(), "yes" | "**no**"))
+            .count()
+    };
+    let rows: Vec<&str> = report.lines().filter(|l| verdicts(l) > 0).collect();
+    assert_eq!(
+        rows.len(),
+        18,
+        "one verdict per claim: 16 primary, 2 second readings"
+    );
+    assert!(rows.iter().all(|l| verdicts(l) == 1), "{rows:#?}");
+    assert!(report.contains("## Model health"));
+    assert!(
+        report.contains("`1-plateau`: "),
+        "the other reading beside its primary"
+    );
     // The links to MODEL.md and the calibration notes resolve from where
     // the report was written.
     for name in ["MODEL.md", "README.md"] {
@@ -271,9 +287,21 @@ fn reproduce_score_prints_every_verdict_and_writes_nothing() {
     ok(&o);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let claims = v["claims"].as_array().unwrap();
-    assert_eq!(claims.len(), 14);
-    let held = claims.iter().filter(|c| c["holds"] == true).count();
-    assert_eq!(v["claims_holding"], held);
+    assert_eq!(claims.len(), 18);
+    let primary = |c: &&serde_json::Value| c["primary"] == true;
+    assert_eq!(claims.iter().filter(primary).count(), 16);
+    let held = claims
+        .iter()
+        .filter(primary)
+        .filter(|c| c["holds"] == true)
+        .count();
+    assert_eq!(v["claims_holding"], held, "the headline counts primaries");
+    for c in claims.iter().filter(|c| !primary(c)) {
+        let of = c["reading_of"]
+            .as_str()
+            .expect("a second reading names its primary");
+        assert!(claims.iter().any(|p| p["id"] == of && primary(&p)), "{c}");
+    }
     for c in claims {
         let m = c["margin"].as_f64().expect("every margin is a number");
         // A claim that holds never has a negative margin.

@@ -67,7 +67,7 @@ def main():
         sampler=optuna.samplers.TPESampler(seed=27, multivariate=True, n_startup_trials=60),
     )
     done = len([t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE])
-    if done == 0:
+    if not study.trials:
         # Both earlier defaults first, scored under the new claims.
         study.enqueue_trial(ISSUE9_PICK)
         study.enqueue_trial(PRE_CALIBRATION)

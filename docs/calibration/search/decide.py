@@ -5,8 +5,9 @@ the front between the claims met with the mechanisms acting and without.
 - Candidates. "with": the best `--top` trials (by training score) in which
   both mechanism claims held on the training seeds; if fewer exist, those
   in which `evolution-acts` held fill the list. "without": the best `--top`
-  trials whatever the mechanisms did, and the two earlier defaults (issue
-  9's pick and the pre-calibration defaults).
+  trials in which `evolution-acts` failed (evolution idle), and the two
+  earlier defaults (issue 9's pick and the pre-calibration defaults), each
+  once.
 - Validation: every candidate on 30 seeds of master seed 2 (never used by
   the search). The pick is the "with" candidate meeting both mechanism
   claims there and the most primary claims; if none meets both, the one
@@ -14,9 +15,11 @@ the front between the claims met with the mechanisms acting and without.
   the better training rank. These rules were fixed before the study ran.
 - Test: the pick, the best "without" candidate on validation and the two
   earlier defaults, on 30 seeds each of master seeds 1 and 3.
-- The front: the most primary claims met with the mechanisms acting and
-  without, on training, validation and test seeds, and how often each
-  claim held among feasible and among infeasible trials.
+- The front: the most outcome claims (the primary claims other than the
+  two mechanism claims, so that feasibility earns nothing by itself) met
+  with the mechanisms acting, with evolution idle, and by any trial, on
+  the training seeds (all trials) and the validation seeds (the
+  candidates); and how often each claim held in each group of trials.
 
 Writes results/mechanisms.json and results/mechanisms.md.
 """
@@ -67,16 +70,25 @@ def main():
     by_value = sorted(trials, key=lambda t: (-t.value, t.number))
     both = [t for t in by_value if len(mech(t)) == len(CONSTRAINTS)]
     evo = [t for t in by_value if "evolution-acts" in mech(t) and t not in both]
-    with_ = (both + evo)[: a.top]
-    without = [t for t in by_value if t not in with_][: a.top]
+    idle = [t for t in by_value if "evolution-acts" not in mech(t)]
+    rounded = lambda p: {k: (float(f"{v:.2g}") if isinstance(v, float) else v)
+                         for k, v in p.items()}
+    earlier = [rounded(ISSUE9_PICK), rounded(PRE_CALIBRATION)]
+    fresh = lambda t: params_of(t) not in earlier
+    with_ = [t for t in both + evo if fresh(t)][: a.top]
+    without = [t for t in idle if fresh(t)][: a.top]
 
     pool = [("with", f"trial {t.number}", params_of(t), t) for t in with_]
     pool += [("without", f"trial {t.number}", params_of(t), t) for t in without]
-    pool += [("without", "issue 9's pick (the defaults before)", ISSUE9_PICK, None),
-             ("without", "pre-calibration defaults", PRE_CALIBRATION, None)]
+    pool += [("earlier", "issue 9's pick (the defaults before)", ISSUE9_PICK, None),
+             ("earlier", "pre-calibration defaults", PRE_CALIBRATION, None)]
     candidates = []
     for rank, (side, name, params, t) in enumerate(pool):
-        v = summary(score(to_sets(params), a.seeds, VALIDATION_MASTER_SEED))
+        r = score(to_sets(params), a.seeds, VALIDATION_MASTER_SEED)
+        if r is None:
+            print(f"{side} {name}: refused by marsim, skipped", flush=True)
+            continue
+        v = summary(r)
         candidates.append({
             "side": side, "name": name, "rank": rank, "params": params,
             "train_value": t.value if t else None,
@@ -94,7 +106,8 @@ def main():
     withs = lambda c: c["side"] == "with"
     pick = (best(lambda c: withs(c) and len(c["validation"]["mechanisms"]) == 2)
             or best(lambda c: withs(c) and "evolution-acts" in c["validation"]["mechanisms"]))
-    rival = best(lambda c: c["side"] == "without")
+    rival = best(lambda c: c["side"] == "without"
+                 or (c["side"] == "earlier" and "evolution-acts" not in c["validation"]["mechanisms"]))
     tested = [("pick", pick), ("best without", rival),
               ("issue 9's pick", next(c for c in candidates if c["name"].startswith("issue 9"))),
               ("pre-calibration", next(c for c in candidates if c["name"].startswith("pre-")))]
@@ -104,7 +117,8 @@ def main():
             continue
         test[label] = {"name": c["name"], "params": c["params"], "seeds": {}}
         for ms in TEST_MASTER_SEEDS:
-            test[label]["seeds"][str(ms)] = summary(score(to_sets(c["params"]), a.seeds, ms))
+            r = score(to_sets(c["params"]), a.seeds, ms)
+            test[label]["seeds"][str(ms)] = summary(r) if r else None
             print(f"test {label}, master seed {ms}: "
                   f"{len(test[label]['seeds'][str(ms)]['held'])} claims", flush=True)
 
@@ -117,14 +131,20 @@ def main():
         freq[label] = {"trials": len(group),
                        "share": {i: sum(i in t.user_attrs["holds"] for t in group) / n
                                  for i in ids}}
+    outcome = lambda held: len([k for k in held if k in primary_ids(candidates)
+                                and k not in CONSTRAINTS])
+    most = lambda group: max((outcome(t.user_attrs["holds"]) for t in group), default=None)
+    most_v = lambda pred: max((outcome(c["validation"]["held"]) for c in candidates
+                               if pred(c["validation"]["mechanisms"])), default=None)
     front = {
-        "training": {
-            "both mechanisms": max((len(primary_held(t, ids, candidates)) for t in both),
-                                   default=None),
-            "evolution-acts only": max((len(primary_held(t, ids, candidates)) for t in evo),
-                                       default=None),
-            "any": max((len(primary_held(t, ids, candidates)) for t in trials), default=None),
-        },
+        "training": {"both mechanisms acting": most(both),
+                     "evolution-acts only": most(evo),
+                     "evolution idle": most(idle),
+                     "any trial": most(trials)},
+        "validation": {"both mechanisms acting": most_v(lambda m: len(m) == 2),
+                       "evolution-acts only": most_v(lambda m: m == ["evolution-acts"]),
+                       "evolution idle": most_v(lambda m: "evolution-acts" not in m),
+                       "any candidate": most_v(lambda m: True)},
     }
     out = {"trials": len(trials), "feasible": len(both), "evolution_only": len(evo),
            "candidates": candidates, "pick": pick, "test": test, "frequency": freq,
@@ -136,19 +156,23 @@ def main():
         f.write(markdown(out, ids))
 
 
-def primary_held(t, ids, candidates):
-    """The primary claims trial `t` met on the training seeds."""
-    primary = {c["id"] for c in candidates[0]["validation"]["claims"] if c.get("primary", True)}
-    return [k for k in t.user_attrs["holds"] if k in primary]
+def primary_ids(candidates):
+    """The ids of the primary claims."""
+    return {c["id"] for c in candidates[0]["validation"]["claims"] if c.get("primary", True)}
 
 
 def markdown(out, ids):
     s = [f"# The search under the mechanisms' constraint ({out['trials']} trials)\n"]
     s.append(f"Trials meeting both mechanism claims on the training seeds: {out['feasible']}; "
              f"`evolution-acts` alone: {out['evolution_only']}.\n")
-    s.append("## Front on the training seeds (most primary claims met)\n")
-    s.append("| mechanisms | most primary claims |\n|---|---|")
+    n_out = len(primary_ids(out["candidates"])) - len(CONSTRAINTS)
+    s.append(f"## The front: most outcome claims met (of the {n_out} primary claims other "
+             "than the two mechanism claims)\n")
+    s.append("| trials | training seeds (all trials) |\n|---|---|")
     for k, v in out["front"]["training"].items():
+        s.append(f"| {k} | {v} |")
+    s.append("\n| candidates | validation seeds |\n|---|---|")
+    for k, v in out["front"]["validation"].items():
         s.append(f"| {k} | {v} |")
     n = out["seeds"]
     s.append(f"\n## Candidates on {n} validation seeds (master seed 2)\n")
@@ -166,7 +190,7 @@ def markdown(out, ids):
         s.append("| key | value |\n|---|---|")
         for k, v in sorted(p["params"].items()):
             s.append(f"| `{k}` | {v:.4g} |" if isinstance(v, float) else f"| `{k}` | `{v}` |")
-    labels = list(out["test"])
+    labels = [l for l in out["test"] if all(out["test"][l]["seeds"].values())]
     s.append(f"\n## Held-out test: {n} seeds each of master seeds 1 and 3\n")
     s.append("| claim | " + " | ".join(f"{l}, seed {ms}" for l in labels
                                        for ms in map(str, TEST_MASTER_SEEDS)) + " |")
