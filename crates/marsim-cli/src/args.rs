@@ -203,6 +203,9 @@ pub struct ReproduceArgs {
     /// Worker threads (default: all cores; results are identical for any number).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Print nothing on standard error but errors (no progress, no status line).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

@@ -220,6 +220,30 @@ fn reproduce_writes_the_report_plots_and_tables() {
         out.to_str().unwrap(),
     ]);
     ok(&o);
+    // The status goes to standard error, as `marsim run` prints it.
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("claims hold"));
+    let quiet = t.path().join("quiet");
+    let q = marsim(&[
+        "reproduce",
+        "--seeds",
+        "1",
+        "--steps",
+        "20",
+        "--quiet",
+        "--out",
+        quiet.to_str().unwrap(),
+    ]);
+    ok(&q);
+    assert!(
+        q.stdout.is_empty() && q.stderr.is_empty(),
+        "--quiet prints nothing"
+    );
+    assert!(quiet.join("report.md").is_file());
     for f in [
         "report.md",
         "map_rate.png",
@@ -245,7 +269,7 @@ fn reproduce_writes_the_report_plots_and_tables() {
     // names the second reading before its verdict, so it is not one.
     let verdicts = |l: &str| {
         l.split('|')
-            .filter(|c| matches!(c.trim(), "yes" | "**no**"))
+            .filter(|c| matches!(c.trim(), "yes" | "**no**" | "**no** (tie)"))
             .count()
     };
     let rows: Vec<&str> = report.lines().filter(|l| verdicts(l) > 0).collect();

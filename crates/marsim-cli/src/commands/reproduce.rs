@@ -48,7 +48,11 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     // cannot be written is refused before any work.
     let staging = (!a.score).then(|| Staging::new(&a.out)).transpose()?;
     let start = Instant::now();
-    let bar = run_bar(jobs.len(), 0);
+    let bar = if a.quiet {
+        ProgressBar::hidden()
+    } else {
+        run_bar(jobs.len(), 0)
+    };
     let conds = simulate(&jobs, a.master_seed, &bar)?;
     let wall = start.elapsed().as_secs_f64();
     let (m0, (m1, m2)) = rayon::join(
@@ -106,13 +110,17 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         serde_json::to_string_pretty(&json)?.as_bytes(),
     )?;
     let dir = staging.commit()?;
-    crate::output::print_stdout(&format!(
-        "marsim: {} of {} claims hold (primary readings); {} runs in {wall:.1} s; wrote {}\n",
-        holding(&claims),
-        claims.iter().filter(|c| c.is_primary()).count(),
-        jobs.len(),
-        dir.join("report.md").display()
-    ))
+    // Status on standard error, as `marsim run` prints it.
+    if !a.quiet {
+        eprintln!(
+            "marsim: {} of {} claims hold (primary readings); {} runs in {wall:.1} s; wrote {}",
+            holding(&claims),
+            claims.iter().filter(|c| c.is_primary()).count(),
+            jobs.len(),
+            dir.join("report.md").display()
+        );
+    }
+    Ok(())
 }
 
 /// The primary claims that hold (the headline: second readings are shown

@@ -59,6 +59,17 @@ impl Claim {
         }
     }
 
+    /// The verdict as the report prints it: "yes", "**no**", or "**no**
+    /// (tie)" when the claim fails with a part exactly on its threshold
+    /// (margin 0), say two conditions equal where one must exceed the other.
+    pub fn verdict(&self) -> &'static str {
+        match (self.holds, self.margin == 0.0) {
+            (true, _) => "yes",
+            (false, true) => "**no** (tie)",
+            (false, false) => "**no**",
+        }
+    }
+
     /// Counted in the headline: not a second reading of another claim.
     pub fn is_primary(&self) -> bool {
         self.reading_of.is_none()
@@ -372,4 +383,19 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
     .into_iter()
     .chain(super::mechanisms::claims(m))
     .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reproduction::margins::lowest;
+
+    #[test]
+    fn a_claim_failing_on_a_tie_says_so() {
+        let c = |held: (bool, f64)| Claim::new("x", "#1", "", String::new(), String::new(), held);
+        // #1 and #2 equal where #1 must be the lowest: a tie.
+        assert_eq!(c(lowest([1.0, 1.0, 3.0], 0, 1.0)).verdict(), "**no** (tie)");
+        assert_eq!(c(lowest([2.0, 1.0, 3.0], 0, 1.0)).verdict(), "**no**");
+        assert_eq!(c(lowest([0.0, 1.0, 3.0], 0, 1.0)).verdict(), "yes");
+    }
 }

@@ -82,7 +82,7 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
         "| | The paper says | Our test | Measured | Holds | Other reading |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|");
-    let verdict = |c: &Claim| if c.holds { "yes" } else { "**no**" };
+    let verdict = Claim::verdict;
     for c in primaries {
         let other = claims
             .iter()
