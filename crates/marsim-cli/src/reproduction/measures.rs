@@ -92,7 +92,8 @@ pub fn longest_stall(xs: &[f64]) -> usize {
     let (mut start, mut best) = (0, 0);
     for (i, &x) in xs.iter().enumerate() {
         if !(STALL_BAND.0..=STALL_BAND.1).contains(&x) {
-            (lo.clear(), hi.clear());
+            lo.clear();
+            hi.clear();
             start = i + 1;
             continue;
         }
