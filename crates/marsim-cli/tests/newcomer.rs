@@ -60,7 +60,7 @@ fn every_bad_value_reads_key_value_allowed() {
         ),
         (
             "agents.radius=[1.0]",
-            "invalid value for `agents.radius`: [1.0] (allowed: a finite number > 0 and ≤ min(field.width, field.height) / 4 = 55)",
+            "invalid value for `agents.radius`: [1.0] (allowed: a finite number > 0 and ≤ min(field.width, field.height) / 4 = 27.5)",
         ),
         (
             "learning.g_fpmax=0",

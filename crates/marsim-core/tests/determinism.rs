@@ -173,15 +173,15 @@ fn thread_count_does_not_change_in(cfg: Config, steps: u64) {
 const GOLDEN: [(&str, &str); 3] = [
     (
         "1",
-        "42cf7ec1872184e528d50af3df390b62832b3eb2ae988d06763a8ecf6060963f",
+        "4a6591a13afaf1341053531f7e0353cbee89c603aa306c110b98464b3722b25c",
     ),
     (
         "2",
-        "2fcb4905c744c36d5fdbeadc09faae3b32d16264972fd1c57f81381706661e3c",
+        "2974eda039e5e22f92eed4f47fc6c040db61bab59b50c8f04e630478a785f6a2",
     ),
     (
         "3",
-        "eb79b3d3a3cb115ad892789a910997b0b79211c15ed3cb99f8cc6d02986004e5",
+        "0b8d6b99792fc186363f733fbe17e71a598e59356fa5ea6c40927d0e999f6dc8",
     ),
 ];
 

@@ -7,12 +7,21 @@
 
 mod common;
 
-use common::{click, click_at, harness};
+use common::{click, click_at, harness_on};
 use eframe::egui;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use marsim_core::{Config, World};
 use marsim_gui::MarsimApp;
+
+/// The window on preset 2 of issue 9's calibration: the `corner_food` field
+/// at scale 2.2, on which these tests' points were picked (a square at
+/// [48.4, 88] × [127.6, 167.2], a triangle around [154, 50], a food point
+/// at [180.4, 189.2]), whatever the default field is.
+fn harness() -> Harness<'static, MarsimApp> {
+    let p = marsim_core::config::find_preset("2").unwrap();
+    harness_on(p.on(marsim_core::config::issue9_calibration()))
+}
 
 /// A click at field point `p` of the editor's view.
 fn click_field(h: &mut Harness<'static, MarsimApp>, p: [f64; 2]) {

@@ -13,8 +13,8 @@ the front between the claims met with the mechanisms acting and without.
   claims there and the most primary claims; if none meets both, the one
   meeting `evolution-acts`. Ties go to the higher validation score, then
   the better training rank. These rules were fixed before the study ran.
-- Test: the pick, the best "without" candidate on validation and the two
-  earlier defaults, on 30 seeds each of master seeds 1 and 3.
+- Test: the pick, the best candidate whose evolution was idle on the
+  validation seeds ("best without") and the two earlier defaults, on 30 seeds each of master seeds 1 and 3.
 - The front: the most outcome claims (the primary claims other than the
   two mechanism claims, so that feasibility earns nothing by itself) met
   with the mechanisms acting, with evolution idle, and by any trial, on
@@ -106,8 +106,8 @@ def main():
     withs = lambda c: c["side"] == "with"
     pick = (best(lambda c: withs(c) and len(c["validation"]["mechanisms"]) == 2)
             or best(lambda c: withs(c) and "evolution-acts" in c["validation"]["mechanisms"]))
-    rival = best(lambda c: c["side"] == "without"
-                 or (c["side"] == "earlier" and "evolution-acts" not in c["validation"]["mechanisms"]))
+    # The best with evolution idle on the validation seeds themselves.
+    rival = best(lambda c: "evolution-acts" not in c["validation"]["mechanisms"])
     tested = [("pick", pick), ("best without", rival),
               ("issue 9's pick", next(c for c in candidates if c["name"].startswith("issue 9"))),
               ("pre-calibration", next(c for c in candidates if c["name"].startswith("pre-")))]

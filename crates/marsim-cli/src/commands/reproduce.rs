@@ -310,15 +310,24 @@ fn condition_bands(c: &Condition) -> String {
 mod tests {
     use super::*;
 
-    /// The claims the committed reproduction (30 seeds × 3000 steps) meets.
+    /// The claims the committed reproduction (30 seeds × 3000 steps, master
+    /// seed 1) meets, second readings included: all of them also hold on
+    /// the test's 10 seeds. Its two mechanism claims among them, so a
+    /// change that idles evolution or learning fails here.
     const HELD: &[&str] = &[
+        "1-plateau-stall",
+        "1-plateau",
         "1-slow",
-        "1-early-food",
+        "1-survives",
+        "1-dumpling",
+        "2-cooperative",
+        "2-by-mid",
         "2-best",
         "3-fast-start",
         "3-walls-crowd",
-        "3-low-fitness",
-        "conclusion",
+        "3-left-10pct",
+        "evolution-acts",
+        "1-high-gfp",
     ];
 
     /// The claims the full reproduction meets, on a third of the seeds: a

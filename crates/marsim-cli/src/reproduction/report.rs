@@ -73,7 +73,7 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
         s,
         "## The paper's claims beside our measurements\n\n**{held} of {} claims hold.** Two \
          sentences have a second reading in the text; the headline counts the reading argued \
-         primary (MODEL.md, \"Reproduction claims\"), and its row shows the other's verdict, \
+         primary (MODEL.md, section \"Reproduction\"), and its row shows the other's verdict, \
          whose full row follows the table.\n",
         primaries.clone().count()
     );

@@ -24,17 +24,17 @@ pub struct Layout {
 }
 
 /// The layout of the default configuration, chosen by the calibration of
-/// issue 9 (docs/calibration/README.md).
-pub const DEFAULT_LAYOUT: &str = "corner_food";
+/// issue 27 (docs/calibration/README.md).
+pub const DEFAULT_LAYOUT: &str = "food_behind_walls";
 
 /// The scale of the default configuration, chosen with it.
-pub const DEFAULT_SCALE: f64 = 2.2;
+pub const DEFAULT_SCALE: f64 = 1.1;
 
 /// Every layout.
 pub const LAYOUTS: [Layout; 4] = [
     Layout {
         name: "corner_food",
-        summary: "five obstacles; start lower left, food upper right (the default, at scale 2.2)",
+        summary: "five obstacles; start lower left, food upper right (issue 9's default, at scale 2.2)",
         text: include_str!("../../layouts/corner_food.toml"),
     },
     Layout {
@@ -49,7 +49,7 @@ pub const LAYOUTS: [Layout; 4] = [
     },
     Layout {
         name: "food_behind_walls",
-        summary: "food in a walled pocket upper right, open by a corridor",
+        summary: "food in a walled pocket upper right, open by a corridor (the default, at scale 1.1)",
         text: include_str!("../../layouts/food_behind_walls.toml"),
     },
 ];
@@ -237,8 +237,8 @@ mod tests {
         let mut again = c.clone();
         again.apply_layout(DEFAULT_LAYOUT).unwrap();
         assert_eq!(again, c);
-        // Scaled coordinates read as written: 22 × 2.2 = 48.4.
-        assert_eq!(c.field.obstacles[0].vertices[0], [48.4, 127.6]);
+        // Scaled coordinates read as written: 22 × 1.1 = 24.2, 58 × 1.1 = 63.8.
+        assert_eq!(c.field.obstacles[0].vertices[0], [24.2, 63.8]);
     }
 
     #[test]

@@ -107,6 +107,15 @@ pub fn pre_calibration() -> Config {
     c.map.spacing = 2.0;
     c.map.sp_target = SpTarget::Centre;
     c.collision.rules[2] = vec![0.0; 4];
+    // Keys whose defaults later searches changed, as they were then.
+    c.agents.initial_energy = 100.0;
+    c.steering.wall_sense = super::WallSense::Walls;
+    c.energy.sp_reward = super::SpReward::PerStep;
+    c.evolution.select = super::Selection::Fitness;
+    c.evolution.fitness_weights = super::FitnessWeights::Linear;
+    c.sonar.marks = super::SonarMarks::Echo;
+    c.map.sp_area = super::SpArea::Highest;
+    c.collision.perception_range = 10.0;
     c
 }
 
@@ -193,7 +202,10 @@ mod tests {
         for p in PRESETS {
             let c = p.config();
             assert_eq!(c.agents.count, 20);
-            assert_eq!(c.agents.initial_energy, 100.0);
+            // Eq (4)'s legend, "E_max: Initial self-energy", since issue 27
+            // (Table 1's "Energy" 100 under issue 9's calibration).
+            assert_eq!(c.agents.initial_energy, c.energy.e_max);
+            assert_eq!(p.on(issue9_calibration()).agents.initial_energy, 100.0);
             assert_eq!(c.energy.e_max, 200.0);
             assert_eq!(c.learning.g_fpup, 0.40);
             assert_eq!(c.learning.g_colup, 0.50);

@@ -129,8 +129,8 @@ impl Default for AgentConfig {
         Self {
             count: 20,
             radius: 1.0,
-            speed: 1.1,
-            initial_energy: 100.0,
+            speed: 1.4,
+            initial_energy: 200.0,
             on_block: OnBlock::Slide,
         }
     }
@@ -180,10 +180,10 @@ impl Default for SonarConfig {
     fn default() -> Self {
         Self {
             spacing_deg: 15.0,
-            range: 5.4,
+            range: 9.6,
             marks: SonarMarks::Echo,
             beam_deg: 7.5,
-            mark_fraction: 0.67,
+            mark_fraction: 0.38,
         }
     }
 }
@@ -234,12 +234,12 @@ pub enum SpAngle {
 impl Default for SteeringConfig {
     fn default() -> Self {
         Self {
-            g_s: 1.3,
+            g_s: 0.26,
             g_wall: 5.0,
             g_sp: 5.0,
-            wall_r: 2.4,
-            wall_sense: WallSense::Walls,
-            sp_angle: SpAngle::UnitSum,
+            wall_r: 2.9,
+            wall_sense: WallSense::Objects,
+            sp_angle: SpAngle::VectorSum,
         }
     }
 }
@@ -283,14 +283,14 @@ pub enum NearestAgent {
 impl Default for CollisionConfig {
     fn default() -> Self {
         Self {
-            danger_radius: 4.5,
+            danger_radius: 4.9,
             perception_range: 10.0,
             distance_peaks: vec![0.0, 1.0, 2.0],
             direction_peaks_deg: vec![-90.0, 0.0, 90.0, 180.0],
             rules: vec![
                 vec![45.0, -60.0, -45.0, 0.0],
                 vec![20.0, -30.0, -20.0, 0.0],
-                vec![-20.0, 0.0, 20.0, 0.0],
+                vec![10.0, -15.0, -10.0, 0.0],
             ],
             nearest: NearestAgent::InRange,
         }
@@ -342,11 +342,11 @@ impl Default for EnergyConfig {
     fn default() -> Self {
         Self {
             e_max: 200.0,
-            loss_per_step: 0.074,
-            g_p: 0.0018,
-            ca_reward: CaReward::None,
-            e_spmax: 1.1,
-            sp_reward: SpReward::PerStep,
+            loss_per_step: 0.69,
+            g_p: 0.0016,
+            ca_reward: CaReward::Band,
+            e_spmax: 0.71,
+            sp_reward: SpReward::PerPoint,
         }
     }
 }
@@ -388,8 +388,8 @@ impl FoodConfig {
     pub(super) fn without_layout() -> Self {
         Self {
             positions: Vec::new(),
-            energy: 3400.0,
-            e_reumax: 45.0,
+            energy: 120.0,
+            e_reumax: 46.0,
             radius: 1.0,
             respawn_region: None,
         }
@@ -462,8 +462,8 @@ impl Default for LearningConfig {
             g_coldown: 0.20,
             e_low: 0.35,
             e_high: 0.95,
-            fp_rule: FpRule::TwoBand,
-            col_rule: ColRule::Printed,
+            fp_rule: FpRule::ThreeBand,
+            col_rule: ColRule::Reversed,
         }
     }
 }
@@ -517,10 +517,10 @@ pub struct EvolutionConfig {
 impl Default for EvolutionConfig {
     fn default() -> Self {
         Self {
-            select: Selection::Fitness,
+            select: Selection::Energy,
             restart: Restart::StartRegion,
             fitness_window: 10,
-            fitness_weights: FitnessWeights::Linear,
+            fitness_weights: FitnessWeights::Uniform,
         }
     }
 }
@@ -574,10 +574,10 @@ pub struct MapConfig {
 impl Default for MapConfig {
     fn default() -> Self {
         Self {
-            spacing: 3.0,
+            spacing: 1.5,
             areas_x: 3,
             areas_y: 3,
-            sp_target: SpTarget::Nearest,
+            sp_target: SpTarget::Centre,
             sp_area: SpArea::Highest,
             sp_distance_scale: 1.0,
         }

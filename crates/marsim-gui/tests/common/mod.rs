@@ -13,7 +13,13 @@ use marsim_gui::{Autopilot, MarsimApp};
 
 /// The window on preset 2, after its first frames.
 pub fn harness() -> Harness<'static, MarsimApp> {
-    let app = MarsimApp::new(preset("2").unwrap(), "2", Autopilot::default()).unwrap();
+    harness_on(preset("2").unwrap())
+}
+
+/// The window on configuration `cfg` (shown as preset 2), after its first
+/// frames.
+pub fn harness_on(cfg: marsim_core::Config) -> Harness<'static, MarsimApp> {
+    let app = MarsimApp::new(cfg, "2", Autopilot::default()).unwrap();
     let mut h = Harness::builder()
         .with_size(egui::Vec2::new(1400.0, 900.0))
         .build_state(|ctx, app: &mut MarsimApp| app.ui(ctx), app);
