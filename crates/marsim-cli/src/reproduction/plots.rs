@@ -196,8 +196,10 @@ where
             (lo.min(b.1), hi.max(b.3))
         });
     let (lo, hi) = if lo.is_finite() && hi > lo {
+        // Headroom above the data for the legend, so that it covers no
+        // curve or band.
         let pad = 0.05 * (hi - lo);
-        (lo - pad, hi + pad)
+        (lo - pad, hi + 6.0 * pad)
     } else {
         (0.0, 1.0)
     };
@@ -237,7 +239,7 @@ where
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font((FONT, 15))
