@@ -45,10 +45,11 @@ def test_digest_after_500_steps_equals_marsim_run():
 
 def test_a_big_swarm_steps_as_marsim_run_does():
     # 600 agents: both step the swarm on the pool with its workers kept
-    # awake (from 512 agents), in batches of steps or one at a time.
-    tiles = {"field.tiles": [2, 2], "agents.count": 600}
+    # awake (from 512 agents), in batches of steps or one at a time. Six
+    # tiles, so that each start region holds its 100 agents.
+    tiles = {"field.tiles": [3, 2], "agents.count": 600}
     want = cli_digest("--preset", "2", "--seed", "5", "--steps", "30",
-                      "--set", "field.tiles=[2, 2]", "--set", "agents.count=600")
+                      "--set", "field.tiles=[3, 2]", "--set", "agents.count=600")
     batch = marsim.World(preset="2", seed=5, set=tiles)
     batch.step(20)
     batch.step(10)
