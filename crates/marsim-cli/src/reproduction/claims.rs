@@ -11,7 +11,7 @@
 //! units of a typical difference, ≥ 0 where the claim holds. Optimizers
 //! climb it between whole claims; the verdict is `holds` alone.
 
-use super::margins::{all, capped, gap, highest, lowest};
+use super::margins::{all, capped, gap, highest, lowest, within};
 use super::measures::{Measures, STALL_BAND, STALL_WIDTH};
 use super::stats::Band;
 
@@ -324,7 +324,7 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
             {
                 let u = m3.unsearched_share_final.median;
                 all(&[
-                    ((0.05..=0.20).contains(&u), gap(u, 0.05, 0.05).min(gap(0.20, u, 0.10))),
+                    within(u, (0.05, 0.20), (0.05, 0.10)),
                     (fin[2] < fin[1], gap(fin[1], fin[2], 0.01)),
                 ])
             },
@@ -340,7 +340,7 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
                 three(|m| m.map_final)
             ),
             all(&[
-                ((5.0..=20.0).contains(&u3), gap(u3, 5.0, 5.0).min(gap(20.0, u3, 10.0))),
+                within(u3, (5.0, 20.0), (5.0, 10.0)),
                 (fin[2] < fin[1], gap(fin[1], fin[2], 0.01)),
             ]),
         )

@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::Condition;
-use super::plots::{FONT, err};
+use super::plots::{FONT, draw_band, err};
 use super::stats::{Band, band};
 use super::trace::GAINS_EVERY;
 
@@ -73,24 +73,7 @@ where
             .draw()
             .map_err(err)?;
         for (name, colour, b) in [("G_fp", G_FP, &fp), ("G_col", G_COL, &col)] {
-            let mut outline: Vec<(f64, f64)> = b.iter().map(|p| (p.0, p.1.q75)).collect();
-            outline.extend(b.iter().rev().map(|p| (p.0, p.1.q25)));
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    outline,
-                    colour.mix(0.2).filled(),
-                )))
-                .map_err(err)?;
-            chart
-                .draw_series(LineSeries::new(
-                    b.iter().map(|p| (p.0, p.1.median)),
-                    colour.stroke_width(2),
-                ))
-                .map_err(err)?
-                .label(format!("{name} (median, quartiles)"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                });
+            draw_band(&mut chart, b, colour, format!("{name} (median, quartiles)"))?;
         }
         chart
             .configure_series_labels()

@@ -31,6 +31,16 @@ pub fn gap(a: f64, b: f64, unit: f64) -> f64 {
     if g.is_nan() { -1e3 } else { g.clamp(-1e3, 1e3) }
 }
 
+/// `x` inside [lo, hi], and by how much: the lesser of its distances to
+/// the two ends, each in its own unit (below `lo` in `lo_unit`, above `hi`
+/// in `hi_unit`).
+pub fn within(x: f64, (lo, hi): (f64, f64), (lo_unit, hi_unit): (f64, f64)) -> (bool, f64) {
+    (
+        (lo..=hi).contains(&x),
+        gap(x, lo, lo_unit).min(gap(hi, x, hi_unit)),
+    )
+}
+
 /// Both parts must hold: the verdict is their "and", the margin their least.
 pub fn all(parts: &[(bool, f64)]) -> (bool, f64) {
     (
@@ -59,5 +69,8 @@ mod tests {
         assert_eq!(capped(inf, 3000), 6000.0);
         assert_eq!(gap(f64::NAN, 1.0, 1.0), -1e3, "unmeasured is the worst");
         assert_eq!(all(&[(false, gap(f64::NAN, 0.0, 1.0))]), (false, -1e3));
+        // 8 in [5, 20]: 3 above the low end (units of 5), 12 below the high (of 10).
+        assert_eq!(within(8.0, (5.0, 20.0), (5.0, 10.0)), (true, 0.6));
+        assert_eq!(within(30.0, (5.0, 20.0), (5.0, 10.0)), (false, -1.0));
     }
 }

@@ -9,11 +9,12 @@ use anyhow::{Result, anyhow};
 use marsim_core::World;
 use marsim_core::geometry::Vec2;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use rayon::prelude::*;
 
 use super::Condition;
-use super::stats::band;
+use super::stats::{Band, band};
 
 /// What a field snapshot draws: walls (searched or not), agents, food.
 #[derive(Clone, Debug, Default)]
@@ -169,9 +170,9 @@ where
         .map(|r| get(r).len())
         .max()
         .unwrap_or(1);
-    // One band per condition: (step, q25, median, q75), thinned to ≤ 600 points.
+    // One band per condition: (step, band), thinned to ≤ 600 points.
     let stride = steps.div_ceil(600).max(1);
-    let bands: Vec<Vec<(f64, f64, f64, f64)>> = conds
+    let bands: Vec<Vec<(f64, Band)>> = conds
         .iter()
         .map(|c| {
             (0..steps)
@@ -183,8 +184,7 @@ where
                         .iter()
                         .filter_map(|r| get(r).get(t).copied())
                         .collect();
-                    let b = band(&xs);
-                    ((t + 1) as f64, b.q25, b.median, b.q75)
+                    ((t + 1) as f64, band(&xs))
                 })
                 .collect()
         })
@@ -193,7 +193,7 @@ where
         .iter()
         .flatten()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| {
-            (lo.min(b.1), hi.max(b.3))
+            (lo.min(b.1.q25), hi.max(b.1.q75))
         });
     let (lo, hi) = if lo.is_finite() && hi > lo {
         // Headroom above the data for the legend, so that it covers no
@@ -219,23 +219,8 @@ where
         .draw()
         .map_err(err)?;
     for (i, (c, b)) in conds.iter().zip(&bands).enumerate() {
-        let col = COLOURS[i % COLOURS.len()];
-        let mut outline: Vec<(f64, f64)> = b.iter().map(|p| (p.0, p.3)).collect();
-        outline.extend(b.iter().rev().map(|p| (p.0, p.1)));
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                outline,
-                col.mix(0.18).filled(),
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(LineSeries::new(
-                b.iter().map(|p| (p.0, p.2)),
-                col.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(format!("#{} ({} seeds)", c.name, c.runs.len()))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+        let label = format!("#{} ({} seeds)", c.name, c.runs.len());
+        draw_band(&mut chart, b, COLOURS[i % COLOURS.len()], label)?;
     }
     chart
         .configure_series_labels()
@@ -246,6 +231,40 @@ where
         .draw()
         .map_err(err)?;
     root.present().map_err(err)
+}
+
+/// The x-y chart of a band figure.
+pub(crate) type BandChart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// One band on `chart`: its interquartile range filled, its median drawn
+/// over it in `colour`, and `label` in the legend.
+pub(crate) fn draw_band<DB: DrawingBackend>(
+    chart: &mut BandChart<'_, DB>,
+    b: &[(f64, Band)],
+    colour: RGBColor,
+    label: String,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let mut outline: Vec<(f64, f64)> = b.iter().map(|p| (p.0, p.1.q75)).collect();
+    outline.extend(b.iter().rev().map(|p| (p.0, p.1.q25)));
+    chart
+        .draw_series(std::iter::once(Polygon::new(
+            outline,
+            colour.mix(0.18).filled(),
+        )))
+        .map_err(err)?;
+    chart
+        .draw_series(LineSeries::new(
+            b.iter().map(|p| (p.0, p.1.median)),
+            colour.stroke_width(2),
+        ))
+        .map_err(err)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
+    Ok(())
 }
 
 fn fields_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, conds: &[Condition]) -> Result<()>
