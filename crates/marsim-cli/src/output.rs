@@ -226,8 +226,19 @@ impl Drop for AtomicFile {
 /// The error for an output directory that cannot be made: it names the
 /// path the user gave (not our hidden staging name) and the reason.
 pub fn unwritable(target: &Path, e: &std::io::Error) -> anyhow::Error {
+    // The nearest ancestor that exists: a file there (`/dev/null/x`) is
+    // the reason, whatever the system's word for it.
+    let blocker = target
+        .ancestors()
+        .skip(1)
+        .find(|a| a.exists())
+        .filter(|a| !a.is_dir());
+    let why = match blocker {
+        Some(a) => format!("{} is not a directory", a.display()),
+        None => e.to_string(),
+    };
     input(format!(
-        "invalid value for `--out`: {} (allowed: a directory marsim can create and write; here: {e})",
+        "invalid value for `--out`: {} (allowed: a directory marsim can create and write; here: {why})",
         target.display()
     ))
 }

@@ -113,6 +113,25 @@ fn a_real_run_accounts_for_every_agent_and_death() {
         !run.join("lineages.csv").exists(),
         "--out elsewhere leaves DIR alone"
     );
+    // An earlier lineage output is replaced; a directory holding anything
+    // else is refused, as `marsim run` refuses it (issue 25, friction 7).
+    let again = [
+        "lineage",
+        run.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    assert!(marsim(&again).status.success());
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = marsim(&again);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("invalid value for `--out`"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
 }
 
 #[test]

@@ -120,6 +120,42 @@ fn config_and_experiment_files_use_the_same_words() {
 }
 
 #[test]
+fn an_unknown_key_names_the_key_meant_in_its_own_file_format() {
+    // Issue 25, frictions 2 and 3: "did you mean", not "invalid value", and
+    // an experiment file's typo offers the experiment's keys.
+    let t = tempfile::tempdir().unwrap();
+    let cfg = t.path().join("c.toml");
+    fs::write(&cfg, "[learning]\nelow = 0.3\n").unwrap();
+    let exp = t.path().join("e.toml");
+    fs::write(&exp, "preset = \"2\"\nstep = 100\n").unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["run", "--set", "learning.elow=0.3"],
+            "unknown key `learning.elow`; did you mean `learning.e_low`?",
+        ),
+        (
+            &["run", "--config", cfg.to_str().unwrap()],
+            "unknown key `learning.elow`; did you mean `learning.e_low`?",
+        ),
+        (
+            &["sweep", "--experiment", exp.to_str().unwrap()],
+            "unknown key `step`; did you mean `steps`?",
+        ),
+        (
+            &["run", "--set", "zzzz=1"],
+            "unknown key `zzzz` (allowed: a key printed by `marsim config`)",
+        ),
+    ];
+    for (args, message) in cases {
+        let o = marsim(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.trim().ends_with(message), "{args:?}: {err}");
+        assert!(!err.contains("invalid value"), "{err}");
+    }
+}
+
+#[test]
 fn a_toml_syntax_error_shows_file_line_column_and_caret() {
     let t = tempfile::tempdir().unwrap();
     let cfg = t.path().join("broken.toml");
@@ -148,6 +184,9 @@ fn an_unwritable_out_exits_2_naming_the_path_given() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains(out.to_str().unwrap()), "{err}");
     assert!(!err.contains(".tmp-"), "no hidden path: {err}");
+    // The reason in words (issue 25, friction 9), not "File exists".
+    let why = format!("here: {} is not a directory)", file.display());
+    assert!(err.trim().ends_with(&why), "{err}");
 }
 
 #[test]

@@ -133,9 +133,32 @@ impl Genealogy {
     }
 }
 
+/// The files `marsim lineage` writes.
+const WRITES: [&str; 4] = ["lineages.csv", "copies.csv", "lineages.svg", "lineages.png"];
+
+/// `--out DIR` takes a new or empty directory, a run's output, or an
+/// earlier lineage output; one that holds anything else is refused, as
+/// `marsim run` refuses it.
+fn refuse_foreign(out: &std::path::Path) -> Result<()> {
+    if !out.is_dir() {
+        return crate::output::check_target(out);
+    }
+    let ours = std::fs::read_dir(out)
+        .map_err(|e| crate::output::unwritable(out, &e))?
+        .all(|e| e.is_ok_and(|e| WRITES.iter().any(|w| e.file_name() == *w)));
+    if ours {
+        Ok(())
+    } else {
+        crate::output::check_target(out)
+    }
+}
+
 pub fn lineage(a: &LineageArgs) -> Result<()> {
     let g = read(&a.dir)?;
     let out: PathBuf = a.out.clone().unwrap_or_else(|| a.dir.clone());
+    if a.out.is_some() {
+        refuse_foreign(&out)?;
+    }
     std::fs::create_dir_all(&out).map_err(|e| crate::output::unwritable(&out, &e))?;
     if g.start > 0 && !a.quiet {
         eprintln!(

@@ -15,6 +15,20 @@ pub enum ConfigError {
         /// What is allowed.
         allowed: String,
     },
+    /// A key the file's schema does not have, with the known key most like
+    /// it, or else the keys allowed.
+    #[error("unknown key `{key}`{}", match suggestion {
+        Some(s) => format!("; did you mean `{s}`?"),
+        None => format!(" (allowed: {allowed})"),
+    })]
+    UnknownKey {
+        /// Dotted path of the key, as given.
+        key: String,
+        /// The known key most like it, if one is alike enough.
+        suggestion: Option<String>,
+        /// What is allowed there.
+        allowed: String,
+    },
     /// Text that is not TOML at all. The message is the parser's report:
     /// the line and column, then the line itself with a caret, on separate
     /// lines. No key is named: there is none yet.
@@ -50,7 +64,7 @@ impl ConfigError {
     /// is about no key.
     pub fn key(&self) -> &str {
         match self {
-            Self::Invalid { key, .. } => key,
+            Self::Invalid { key, .. } | Self::UnknownKey { key, .. } => key,
             Self::Syntax { .. } | Self::Encode { .. } => "",
         }
     }

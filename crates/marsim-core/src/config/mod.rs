@@ -5,6 +5,7 @@
 
 mod error;
 mod explain;
+mod keys;
 mod layout;
 mod layouts;
 mod presets;

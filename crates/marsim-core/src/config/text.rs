@@ -115,6 +115,9 @@ fn from_value<T: DeserializeOwned>(
         let path = e.path().to_string();
         let message = e.inner().to_string();
         let (key, unknown_key) = error_key(&path, &message);
+        if unknown_key {
+            return unknown_in_table(&key, &message);
+        }
         let value = match (given, unknown_key) {
             (_, true) => "(unknown key)".to_string(),
             (Some(v), false) => v.to_string(),
@@ -185,14 +188,6 @@ fn expected(message: &str) -> Option<&str> {
 /// What serde expected, in the words of the range errors.
 fn allowed(message: &str) -> String {
     let message = first_line(message);
-    if let Some(rest) = message.split_once("`, expected ").map(|(_, r)| r)
-        && message.starts_with("unknown field")
-    {
-        return format!(
-            "a key printed by `marsim config`: {}",
-            rest.replace('`', "")
-        );
-    }
     if message.starts_with("missing field") {
         return "a value: this key has no default".into();
     }
@@ -271,7 +266,35 @@ fn optional_key(key: &str) -> bool {
 }
 
 fn unknown(key: &str) -> ConfigError {
-    ConfigError::invalid(key, "(unknown key)", "a key printed by `marsim config`")
+    super::keys::unknown(key)
+}
+
+/// An unknown field of a file's table, from serde's "unknown field `x`,
+/// expected one of `a`, `b`": the nearest of the table's own keys (the
+/// file's schema, whatever it is: a configuration, an experiment, events).
+fn unknown_in_table(key: &str, message: &str) -> ConfigError {
+    let parent = key
+        .rsplit_once('.')
+        .map_or(String::new(), |(p, _)| format!("{p}."));
+    let fields: Vec<String> = first_line(message)
+        .split_once("`, expected ")
+        .map(|(_, rest)| {
+            rest.split('`')
+                .skip(1)
+                .step_by(2)
+                .map(|f| format!("{parent}{f}"))
+                .collect()
+        })
+        .unwrap_or_default();
+    ConfigError::UnknownKey {
+        key: key.to_string(),
+        suggestion: super::keys::nearest_of(key, fields.iter().cloned()),
+        allowed: if fields.is_empty() {
+            "a key of this file's format".into()
+        } else {
+            format!("one of {}", fields.join(", "))
+        },
+    }
 }
 
 fn parse_value(value: &str) -> toml::Value {
