@@ -226,6 +226,22 @@ impl Drop for AtomicFile {
 /// The error for an output directory that cannot be made: it names the
 /// path the user gave (not our hidden staging name) and the reason.
 pub fn unwritable(target: &Path, e: &std::io::Error) -> anyhow::Error {
+    unwritable_as(
+        "--out",
+        "a directory marsim can create and write",
+        target,
+        e,
+    )
+}
+
+/// The error for `flag`'s path `target` that cannot be written (`allowed`
+/// says what it must be), naming the file in the way when there is one.
+pub fn unwritable_as(
+    flag: &str,
+    allowed: &str,
+    target: &Path,
+    e: &std::io::Error,
+) -> anyhow::Error {
     // The nearest ancestor that exists: a file there (`/dev/null/x`) is
     // the reason, whatever the system's word for it.
     let blocker = target
@@ -238,7 +254,7 @@ pub fn unwritable(target: &Path, e: &std::io::Error) -> anyhow::Error {
         None => e.to_string(),
     };
     input(format!(
-        "invalid value for `--out`: {} (allowed: a directory marsim can create and write; here: {why})",
+        "invalid value for `{flag}`: {} (allowed: {allowed}; here: {why})",
         target.display()
     ))
 }

@@ -91,23 +91,31 @@ fn the_screenshot_shows_the_field_walls_food_and_agents() {
 
 #[test]
 fn a_screenshot_that_cannot_be_written_is_an_error() {
-    if !display("a_screenshot_that_cannot_be_written_is_an_error") {
-        return;
-    }
+    // Checked before any window or frame (issue 25, friction 4), so this
+    // needs no display: bad input, exit 2, for `gui` and `replay` alike.
     let t = tempfile::tempdir().unwrap();
     let file = t.path().join("file");
     std::fs::write(&file, "not a directory").unwrap();
     let shot = file.join("shot.png");
+    let run = t.path().join("run");
     let o = marsim(&[
-        "gui",
-        "--screenshot",
-        shot.to_str().unwrap(),
-        "--frames",
-        "3",
+        "run",
+        "--steps",
+        "5",
+        "--quiet",
+        "--out",
+        run.to_str().unwrap(),
     ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("screenshot could not be saved"), "{err}");
+    assert!(o.status.success());
+    for mut args in [vec!["gui"], vec!["replay", run.to_str().unwrap()]] {
+        args.extend(["--screenshot", shot.to_str().unwrap(), "--frames", "3"]);
+        let o = marsim(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let why = format!("here: {} is not a directory)", file.display());
+        assert!(err.contains("invalid value for `--screenshot`"), "{err}");
+        assert!(err.trim().ends_with(&why), "{err}");
+    }
 }
 
 #[test]

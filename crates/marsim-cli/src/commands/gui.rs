@@ -52,7 +52,33 @@ fn check_shot(screenshot: Option<&std::path::Path>, frames: u32) -> Result<()> {
             p.display()
         )));
     }
+    if let Some(p) = screenshot {
+        writable_dir_of(p)?;
+    }
     Ok(())
+}
+
+/// Checks, before any frame runs, that the screenshot's directory can take
+/// a new file: a probe file is made there and removed.
+fn writable_dir_of(shot: &std::path::Path) -> Result<()> {
+    let dir = match shot.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => std::path::Path::new("."),
+    };
+    let probe = dir.join(format!(".marsim-probe-{}", std::process::id()));
+    let made = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe);
+    match made {
+        Ok(_) => std::fs::remove_file(&probe).map_err(Into::into),
+        Err(e) => Err(crate::output::unwritable_as(
+            "--screenshot",
+            "a .png path in a directory marsim can write",
+            shot,
+            &e,
+        )),
+    }
 }
 
 /// `marsim replay`: the window on `course`, its timeline recorded first
