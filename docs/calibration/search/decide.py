@@ -33,7 +33,7 @@ import optuna
 from common import HERE, objective_value, score
 from constrained import CONSTRAINTS, ISSUE9_PICK, PRE_CALIBRATION
 from space import to_sets
-from validate import completed, params_of
+from validate import completed, params_of, rounded
 
 VALIDATION_MASTER_SEED = 2
 TEST_MASTER_SEEDS = [1, 3]
@@ -71,8 +71,6 @@ def main():
     both = [t for t in by_value if len(mech(t)) == len(CONSTRAINTS)]
     evo = [t for t in by_value if "evolution-acts" in mech(t) and t not in both]
     idle = [t for t in by_value if "evolution-acts" not in mech(t)]
-    rounded = lambda p: {k: (float(f"{v:.2g}") if isinstance(v, float) else v)
-                         for k, v in p.items()}
     earlier = [rounded(ISSUE9_PICK), rounded(PRE_CALIBRATION)]
     fresh = lambda t: params_of(t) not in earlier
     with_ = [t for t in both + evo if fresh(t)][: a.top]

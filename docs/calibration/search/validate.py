@@ -44,12 +44,16 @@ def completed(study):
     return [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
 
 
+def rounded(params):
+    """`params` with continuous values rounded to two significant digits: a
+    default must read as a number a person would choose, and the rounded
+    candidate is the one validated."""
+    return {k: (float(f"{v:.2g}") if isinstance(v, float) else v) for k, v in params.items()}
+
+
 def params_of(trial):
-    """The trial's parameters, continuous ones rounded to two significant
-    digits: a default must read as a number a person would choose, and the
-    rounded candidate is the one validated."""
-    return {k: (float(f"{v:.2g}") if isinstance(v, float) else v)
-            for k, v in trial.params.items()}
+    """The trial's parameters, rounded (see `rounded`)."""
+    return rounded(trial.params)
 
 
 def main():

@@ -140,12 +140,10 @@ const WRITES: [&str; 4] = ["lineages.csv", "copies.csv", "lineages.svg", "lineag
 /// earlier lineage output; one that holds anything else is refused, as
 /// `marsim run` refuses it.
 fn refuse_foreign(out: &std::path::Path) -> Result<()> {
-    if !out.is_dir() {
-        return crate::output::check_target(out);
-    }
-    let ours = std::fs::read_dir(out)
-        .map_err(|e| crate::output::unwritable(out, &e))?
-        .all(|e| e.is_ok_and(|e| WRITES.iter().any(|w| e.file_name() == *w)));
+    let ours = std::fs::read_dir(out).is_ok_and(|d| {
+        d.into_iter()
+            .all(|e| e.is_ok_and(|e| WRITES.iter().any(|w| e.file_name() == *w)))
+    });
     if ours {
         Ok(())
     } else {

@@ -82,8 +82,9 @@ impl Preset {
 /// hand-computed cases out on this world, and the calibration compares
 /// against it.
 pub fn pre_calibration() -> Config {
-    use super::{CaReward, ColRule, FpRule, NearestAgent, Restart, SpAngle, SpTarget};
-    let mut c = Config::default();
+    use super::{CaReward, FpRule, Restart, SpTarget};
+    // Issue 9's world, with the keys that its search changed as they were.
+    let mut c = issue9_calibration();
     c.field.scale = 1.0;
     c.apply_layout("corner_food")
         .unwrap_or_else(|_| c.field = super::FieldConfig::default());
@@ -92,9 +93,8 @@ pub fn pre_calibration() -> Config {
     c.sonar.mark_fraction = 1.0;
     c.steering.g_s = 1.0;
     c.steering.wall_r = std::f64::consts::PI;
-    c.steering.sp_angle = SpAngle::UnitSum;
     c.collision.danger_radius = 3.0;
-    c.collision.nearest = NearestAgent::InRange;
+    c.collision.rules[2] = vec![0.0; 4];
     c.energy.loss_per_step = 0.25;
     c.energy.g_p = 0.005;
     c.energy.ca_reward = CaReward::Band;
@@ -102,20 +102,9 @@ pub fn pre_calibration() -> Config {
     c.food.energy = 400.0;
     c.food.e_reumax = 50.0;
     c.learning.fp_rule = FpRule::ThreeBand;
-    c.learning.col_rule = ColRule::Printed;
     c.evolution.restart = Restart::InPlace;
     c.map.spacing = 2.0;
     c.map.sp_target = SpTarget::Centre;
-    c.collision.rules[2] = vec![0.0; 4];
-    // Keys whose defaults later searches changed, as they were then.
-    c.agents.initial_energy = 100.0;
-    c.steering.wall_sense = super::WallSense::Walls;
-    c.energy.sp_reward = super::SpReward::PerStep;
-    c.evolution.select = super::Selection::Fitness;
-    c.evolution.fitness_weights = super::FitnessWeights::Linear;
-    c.sonar.marks = super::SonarMarks::Echo;
-    c.map.sp_area = super::SpArea::Highest;
-    c.collision.perception_range = 10.0;
     c
 }
 
