@@ -65,8 +65,9 @@ Examples:
 Every key --set takes, with its meaning and default: `marsim config --explain`.
 Outputs in --out: timeseries.csv (one row per step), agents.csv (every
 --agents-every steps, default 50), events.csv (deaths), summary.json, and
-with --checkpoint-every, checkpoints/step-<step>.ckpt (they survive a kill).
-A resumed run writes the rows after its checkpoint.";
+with --checkpoint-every, checkpoints/step-<step>.ckpt (they and the rows up to
+them survive a kill). Resumed into its own output, a run completes its files;
+Ctrl-C saves a checkpoint and says how to go on.";
 
 const CONFIG_HELP: &str = "\
 Examples:
@@ -125,16 +126,18 @@ pub struct RunArgs {
     /// Write timeseries.csv, agents.csv, events.csv and summary.json here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Write agents.csv rows every N steps (1: every step; 0: no agents.csv).
-    #[arg(long, value_name = "N", default_value_t = 50)]
-    pub agents_every: u64,
+    /// Write agents.csv rows every N steps (1: every step; 0: no agents.csv)
+    /// [default: 50, or a resumed run's own].
+    #[arg(long, value_name = "N")]
+    pub agents_every: Option<u64>,
     /// Worker threads for sensing (results are identical for any number).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// Replay live parameter changes recorded at the window (events TOML).
     #[arg(long, value_name = "FILE")]
     pub events: Option<PathBuf>,
-    /// Write a checkpoint every N steps: DIR/checkpoints/step-<step>.ckpt.
+    /// Write a checkpoint every N steps: DIR/checkpoints/step-<step>.ckpt
+    /// (a resumed run goes on at its checkpoint's interval; 0: none).
     #[arg(long, value_name = "N", requires = "out")]
     pub checkpoint_every: Option<u64>,
     /// Go on from a checkpoint, with its configuration; --set then takes

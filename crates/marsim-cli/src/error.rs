@@ -1,5 +1,6 @@
 //! Exit codes: 2 for input the user can mend (flags, keys, values, files
-//! that do not parse), 1 for everything else (a disk that fails).
+//! that do not parse), 130 for a run stopped by Ctrl-C (as a shell counts
+//! SIGINT), 1 for everything else (a disk that fails).
 
 use marsim_core::ConfigError;
 
@@ -8,8 +9,16 @@ use marsim_core::ConfigError;
 #[error("{0}")]
 pub struct InputError(pub String);
 
+/// A run stopped by Ctrl-C, having saved what it says.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Interrupted(pub String);
+
 /// The exit status for `e`.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
+    if e.chain().any(|c| c.is::<Interrupted>()) {
+        return 130;
+    }
     let is_input = e
         .chain()
         .any(|c| c.is::<InputError>() || c.is::<ConfigError>());

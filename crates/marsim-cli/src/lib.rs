@@ -9,10 +9,12 @@ pub mod checkpoints;
 pub mod commands;
 pub mod error;
 pub mod experiment;
+pub mod interrupt;
 pub mod lineage_plot;
 pub mod load;
 pub mod output;
 pub mod reproduction;
+pub mod rows;
 pub mod summary;
 
 use std::ffi::OsString;

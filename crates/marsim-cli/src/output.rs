@@ -71,6 +71,7 @@ impl Staging {
             fs::remove_dir_all(&tmp)?;
         }
         fs::create_dir(&tmp).map_err(|e| unwritable(target, &e))?;
+        crate::interrupt::track(tmp.clone());
         Ok(Self {
             target: target.to_path_buf(),
             tmp,
@@ -121,6 +122,7 @@ impl Staging {
         }
         fs::rename(&self.tmp, &self.target)
             .with_context(|| format!("moving output to {}", self.target.display()))?;
+        crate::interrupt::untrack(&self.tmp);
         self.committed = true;
         Ok(self.target.clone())
     }
@@ -130,6 +132,7 @@ impl Drop for Staging {
     fn drop(&mut self) {
         if !self.committed {
             let _ = fs::remove_dir_all(&self.tmp);
+            crate::interrupt::untrack(&self.tmp);
         }
     }
 }
@@ -173,6 +176,7 @@ impl AtomicFile {
             .unwrap_or_else(|| "out".into());
         let tmp = target.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
         let f = fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+        crate::interrupt::track(tmp.clone());
         Ok(Self {
             target: target.to_path_buf(),
             tmp,
@@ -187,8 +191,18 @@ impl AtomicFile {
         f.commit()
     }
 
-    /// Flushes, syncs and renames the file into place.
+    /// Flushes, syncs and renames the file into place; on failure the
+    /// hidden file is removed.
     pub fn commit(mut self) -> Result<()> {
+        let done = self.finish();
+        if done.is_err() {
+            let _ = fs::remove_file(&self.tmp);
+        }
+        crate::interrupt::untrack(&self.tmp);
+        done
+    }
+
+    fn finish(&mut self) -> Result<()> {
         if let Some(w) = self.writer.take() {
             let f = w
                 .into_inner()
@@ -219,6 +233,7 @@ impl Drop for AtomicFile {
         if self.writer.is_some() {
             self.writer = None;
             let _ = fs::remove_file(&self.tmp);
+            crate::interrupt::untrack(&self.tmp);
         }
     }
 }

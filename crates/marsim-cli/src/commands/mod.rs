@@ -4,7 +4,7 @@ mod config;
 mod gui;
 pub mod lineage;
 mod presets;
-mod replay;
+pub mod replay;
 mod reproduce;
 mod run;
 pub mod sweep;

@@ -12,7 +12,7 @@ use marsim_core::{Config, World};
 
 use crate::args::ReplayArgs;
 use crate::checkpoints;
-use crate::commands::run::LIVE_CHANGES;
+use crate::commands::run::{LIVE_CHANGES, RESUMED_FROM};
 use crate::error::input;
 
 /// A recorded run, ready to step along again.
@@ -74,15 +74,19 @@ pub fn course(dir: &Path) -> Result<Course> {
         None => (World::new(cfg)?, Outcome::default()),
         Some(from) => {
             let step = from["step"].as_u64().unwrap_or_default();
+            // Its own checkpoint (resumed in place), its copy (a fork), or
+            // the file it was resumed from.
             let own = dir
                 .join(checkpoints::SUBDIR)
                 .join(checkpoints::file_name(step));
-            let file = if own.is_file() {
-                own
-            } else {
-                PathBuf::from(from["file"].as_str().unwrap_or_default())
-            };
-            let r = checkpoints::resume(&file, Some(cfg.run.steps), &[])?;
+            let copy = dir.join(RESUMED_FROM);
+            let file = [own, copy]
+                .into_iter()
+                .find(|f| f.is_file())
+                .unwrap_or_else(|| PathBuf::from(from["file"].as_str().unwrap_or_default()));
+            let r = checkpoints::take_up(&file, "DIR", Some(cfg.run.steps), &[]).with_context(
+                || format!("the checkpoint the run in {} went on from", dir.display()),
+            )?;
             (r.world, r.outcome)
         }
     };

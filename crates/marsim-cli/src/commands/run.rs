@@ -1,31 +1,36 @@
 //! `marsim run`: one headless simulation, its files and its summary.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use marsim_core::awake;
 use marsim_core::live::Changes;
-use marsim_core::{Config, STEP_COLUMNS, World};
+use marsim_core::{Config, StepStats, World};
 use serde::Serialize;
 
 use crate::args::RunArgs;
 use crate::batch::threads;
-use crate::checkpoints::{self, Checkpoints};
-use crate::error::input;
+use crate::checkpoints::{self, Checkpoints, Resumed};
+use crate::error::{Interrupted, input};
+use crate::interrupt;
 use crate::load::resolve;
 use crate::output::{Staging, check_target, print_stdout};
+use crate::rows::{self, Before, Rows};
 use crate::summary::Outcome;
 
 /// Most agents.csv rows one run may write (about 20 GB).
 const MAX_AGENT_ROWS: f64 = 2.0e8;
 
-const AGENT_COLUMNS: &str = "step,agent,x,y,heading,energy,g_fp,g_col,fitness,parent\n";
+/// `--agents-every` unless told, or unless resumed from a run that had
+/// another.
+pub const DEFAULT_AGENTS_EVERY: u64 = 50;
 /// The course's live changes (forks and `--events`), for `marsim replay`.
 pub const LIVE_CHANGES: &str = "live_changes.toml";
-const EVENT_COLUMNS: &str = "step,event,agent,parent,parent_fitness,g_fp,g_col\n";
+/// A fork's copy of the checkpoint it started from.
+pub const RESUMED_FROM: &str = "resumed_from.ckpt";
 
 pub fn run(a: &RunArgs) -> Result<()> {
     let resumed = match &a.resume {
@@ -38,12 +43,22 @@ pub fn run(a: &RunArgs) -> Result<()> {
     };
     let from = resumed.as_ref().map_or(0, |r| r.step);
     threads(a.threads)?;
-    if a.out.is_some() && a.agents_every > 0 {
-        let rows = cfg.agents.count as f64 * ((cfg.run.steps - from) / a.agents_every) as f64;
+    // A resumed run goes on as its checkpoint's run went, unless told.
+    let sidecar = resumed.as_ref().and_then(|r| r.sidecar.as_ref());
+    let agents_every = a
+        .agents_every
+        .or(sidecar.map(|s| s.agents_every))
+        .unwrap_or(DEFAULT_AGENTS_EVERY);
+    let every = match a.checkpoint_every {
+        Some(0) => None,
+        Some(n) => Some(n),
+        None => sidecar.and_then(|s| s.every),
+    };
+    if a.out.is_some() && agents_every > 0 {
+        let rows = cfg.agents.count as f64 * ((cfg.run.steps - from) / agents_every) as f64;
         if rows > MAX_AGENT_ROWS {
             return Err(input(format!(
-                "invalid value for `--agents-every`: {} (allowed: 0, or large enough that agents × steps / N ≤ {MAX_AGENT_ROWS:e} rows; here {rows:e})",
-                a.agents_every
+                "invalid value for `--agents-every`: {agents_every} (allowed: 0, or large enough that agents × steps / N ≤ {MAX_AGENT_ROWS:e} rows; here {rows:e})"
             )));
         }
     }
@@ -67,45 +82,79 @@ pub fn run(a: &RunArgs) -> Result<()> {
     };
     let mut staging = a.out.as_deref().map(Staging::new).transpose()?;
     if let Some(s) = &mut staging
-        && (in_place || a.checkpoint_every.is_some())
+        && (in_place || every.is_some())
     {
         s.carry(checkpoints::SUBDIR);
     }
+    let mut resumed_from = None;
+    let mut before = None;
+    if let (Some(r), Some(file)) = (&resumed, &a.resume) {
+        let mut copy = None;
+        if let Some(s) = &staging {
+            before = rows_before(file, r, a.quiet);
+            // A fork's output holds the checkpoint it started from, so
+            // that it replays wherever its parent has gone.
+            if !in_place {
+                s.write(RESUMED_FROM, &r.bytes)?;
+                copy = Some(RESUMED_FROM.to_string());
+            }
+        }
+        resumed_from = Some(ResumedFrom {
+            file: file.display().to_string(),
+            step: from,
+            copy,
+            rows_before: before.is_some(),
+        });
+    }
     // On a worker of the pool, so that each step's parallel phases start
     // there rather than waking the pool from outside.
-    let summary = rayon::scope(|_| {
+    let mut summary = rayon::scope(|_| {
         let (mut world, outcome) = match resumed {
             Some(r) => (r.world, r.outcome),
             None => (World::new(cfg.clone())?, Outcome::default()),
         };
-        let ckpts = match (&a.out, a.checkpoint_every) {
-            (Some(dir), Some(n)) => {
-                Some(Checkpoints::open(dir, n, if in_place { from } else { 0 })?)
-            }
+        let start = if in_place { from } else { 0 };
+        let ckpts = match (&a.out, every) {
+            (Some(dir), Some(_)) => Some(Checkpoints::open(dir, every, agents_every, start)?),
+            _ => None,
+        };
+        let rows = match (&staging, &ckpts) {
+            (Some(_), Some(c)) => Some(Rows::create(
+                &c.rows_dir(),
+                agents_every > 0,
+                before.as_ref(),
+            )?),
+            (Some(s), None) => Some(Rows::create(s.path(), agents_every > 0, before.as_ref())?),
             _ => None,
         };
         let run = Course {
             changes: &changes,
-            out: staging.as_ref(),
-            agents_every: a.agents_every,
-            checkpoints: ckpts.as_ref(),
-            resumed_from: a.resume.as_ref().map(|f| ResumedFrom {
-                file: f.display().to_string(),
-                step: from,
-            }),
+            out: a.out.as_deref(),
+            agents_every,
+            checkpoints: ckpts,
+            start,
+            resumed_from,
+            events_file: a.events.as_deref(),
         };
         // For a swarm with phases to share, the other workers spin between
         // the phases rather than sleep (waking one costs about a phase).
         let agents = world.agents().len();
-        awake::for_swarm_of(agents, || simulate(&mut world, &cfg, outcome, run))
+        awake::for_swarm_of(agents, || simulate(&mut world, &cfg, outcome, rows, run))
     })?;
     let json = serde_json::to_string_pretty(&summary).context("encoding summary.json")?;
     match staging {
         Some(s) => {
+            if let Some(rows) = summary.rows.take() {
+                rows.finish(s.path())?;
+            }
             if !course.change.is_empty() {
                 s.write(LIVE_CHANGES, course.to_toml()?.as_bytes())?;
             }
             s.write("summary.json", json.as_bytes())?;
+            if let Some(d) = &a.out {
+                // A killed run's rows, taken up now, or no longer needed.
+                let _ = std::fs::remove_dir_all(d.join(checkpoints::SUBDIR).join(rows::SUBDIR));
+            }
             let dir = s.commit()?;
             if !a.quiet {
                 eprintln!("marsim: wrote {}", dir.display());
@@ -114,6 +163,26 @@ pub fn run(a: &RunArgs) -> Result<()> {
         None => print_stdout(&format!("{json}\n"))?,
     }
     Ok(())
+}
+
+/// The rows before the checkpoint of resumed run `r` (from `file`), to
+/// start its output's files with; none, with a note saying so, where they
+/// can't be found.
+fn rows_before(file: &Path, r: &Resumed, quiet: bool) -> Option<Before> {
+    let why = match &r.sidecar {
+        Some(side) => match checkpoints::rows_before(file, side, r.step) {
+            Ok(b) => return Some(b),
+            Err(why) => why,
+        },
+        None => format!("{} has no sidecar listing them", file.display()),
+    };
+    if !quiet {
+        eprintln!(
+            "marsim: note: the rows before step {} are not at hand ({why}); the output's files start after it",
+            r.step
+        );
+    }
+    None
 }
 
 /// Reads an events file and checks every change in turn against `cfg`, so
@@ -194,47 +263,49 @@ struct Summary {
     wall_time_s: f64,
     agent_steps_per_s: f64,
     config: Config,
+    /// The row files, still to be moved into the output.
+    #[serde(skip)]
+    rows: Option<Rows>,
 }
 
 #[derive(Serialize)]
 struct ResumedFrom {
     file: String,
     step: u64,
+    /// The copy of the checkpoint in the output, if it was resumed into
+    /// another directory than its own.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    copy: Option<String>,
+    /// Whether the files hold the rows before the checkpoint too.
+    rows_before: bool,
 }
 
 /// How a run goes beyond its configuration: changes, outputs, checkpoints.
 struct Course<'a> {
     changes: &'a Changes,
-    out: Option<&'a Staging>,
+    out: Option<&'a Path>,
     agents_every: u64,
-    checkpoints: Option<&'a Checkpoints>,
+    checkpoints: Option<Checkpoints>,
+    /// The first step of this course of the output's checkpoints.
+    start: u64,
     resumed_from: Option<ResumedFrom>,
+    events_file: Option<&'a Path>,
 }
 
-fn simulate(world: &mut World, cfg: &Config, mut outcome: Outcome, run: Course) -> Result<Summary> {
+fn simulate(
+    world: &mut World,
+    cfg: &Config,
+    mut outcome: Outcome,
+    mut rows: Option<Rows>,
+    run: Course,
+) -> Result<Summary> {
     let Course {
         changes,
-        out,
         agents_every,
         ..
     } = run;
     let steps = cfg.run.steps;
     let from = world.step_count();
-    let mut series = out.map(|s| s.create("timeseries.csv")).transpose()?;
-    let mut agents = out
-        .filter(|_| agents_every > 0)
-        .map(|s| s.create("agents.csv"))
-        .transpose()?;
-    let mut events = out.map(|s| s.create("events.csv")).transpose()?;
-    if let Some(w) = &mut series {
-        writeln!(w, "{}", STEP_COLUMNS.join(","))?;
-    }
-    if let Some(w) = &mut agents {
-        w.write_all(AGENT_COLUMNS.as_bytes())?;
-    }
-    if let Some(w) = &mut events {
-        w.write_all(EVENT_COLUMNS.as_bytes())?;
-    }
     let bar = ProgressBar::new(steps - from).with_style(
         ProgressStyle::with_template(
             "{spinner} step {pos}/{len} [{bar:30}] {elapsed_precise} elapsed, ETA {eta}",
@@ -242,6 +313,7 @@ fn simulate(world: &mut World, cfg: &Config, mut outcome: Outcome, run: Course) 
         .map(|s| s.progress_chars("=> "))
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    interrupt::listen();
     let start = Instant::now();
     for _ in from..steps {
         for ch in changes.due(world.step_count()) {
@@ -249,37 +321,22 @@ fn simulate(world: &mut World, cfg: &Config, mut outcome: Outcome, run: Course) 
         }
         let last = world.step();
         outcome.update(&last);
-        if let Some(w) = &mut series {
-            writeln!(w, "{}", last.csv())?;
+        if let Some(r) = &mut rows {
+            write_rows(r, world, &last, agents_every)?;
         }
-        if let Some(w) = &mut agents
-            && last.step % agents_every == 0
+        if let Some(c) = &run.checkpoints
+            && c.due(last.step)
         {
-            write_agents(w, world)?;
-        }
-        if let Some(c) = run.checkpoints {
-            c.after_step(world, &outcome)?;
-        }
-        if let Some(w) = &mut events {
-            for d in world.deaths() {
-                let parent = d.parent.map_or(String::new(), |p| p.to_string());
-                writeln!(
-                    w,
-                    "{},death,{},{},{},{},{}",
-                    d.step, d.agent, parent, d.parent_fitness, d.g_fp, d.g_col
-                )?;
-            }
+            c.save(world, &outcome, rows.as_mut())?;
         }
         bar.inc(1);
+        if interrupt::requested() && world.step_count() < steps {
+            bar.finish_and_clear();
+            return Err(stop(world, &outcome, rows, &run));
+        }
     }
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    for w in [series, agents, events].into_iter().flatten() {
-        w.into_inner()
-            .map_err(|e| e.into_error())
-            .context("writing output")?
-            .sync_all()?;
-    }
     Ok(Summary {
         marsim_version: env!("CARGO_PKG_VERSION"),
         seed: cfg.run.seed,
@@ -292,7 +349,70 @@ fn simulate(world: &mut World, cfg: &Config, mut outcome: Outcome, run: Course) 
         wall_time_s: wall,
         agent_steps_per_s: ((steps - from) as f64 * cfg.agents.count as f64) / wall.max(1e-9),
         config: cfg.clone(),
+        rows,
     })
+}
+
+/// The rows of the step just taken: its timeseries row, its deaths, and
+/// the agents if due.
+fn write_rows(rows: &mut Rows, world: &World, last: &StepStats, agents_every: u64) -> Result<()> {
+    if let Some(w) = rows.file(rows::TIMESERIES) {
+        writeln!(w, "{}", last.csv())?;
+    }
+    if let Some(w) = rows.file(rows::EVENTS) {
+        for d in world.deaths() {
+            let parent = d.parent.map_or(String::new(), |p| p.to_string());
+            writeln!(
+                w,
+                "{},death,{},{},{},{},{}",
+                d.step, d.agent, parent, d.parent_fitness, d.g_fp, d.g_col
+            )?;
+        }
+    }
+    if let Some(w) = rows.file(rows::AGENTS)
+        && last.step % agents_every == 0
+    {
+        write_agents(w, world)?;
+    }
+    Ok(())
+}
+
+/// Ctrl-C: saves a checkpoint at this step and the rows so far beside it
+/// (with `--out`), and gives the error that says how to go on.
+fn stop(world: &World, outcome: &Outcome, rows: Option<Rows>, run: &Course) -> anyhow::Error {
+    let step = world.step_count();
+    let Some(out) = run.out else {
+        return Interrupted(format!("stopped at step {step}; nothing saved (no --out)")).into();
+    };
+    let saved = (|| -> Result<PathBuf> {
+        let opened;
+        let c = match &run.checkpoints {
+            Some(c) => c,
+            None => {
+                opened = Checkpoints::open(out, None, run.agents_every, run.start)?;
+                &opened
+            }
+        };
+        let mut rows = rows.map(|r| r.relocate(&c.rows_dir())).transpose()?;
+        c.save(world, outcome, rows.as_mut())
+    })();
+    match saved {
+        Ok(path) => {
+            let events = run
+                .events_file
+                .map_or(String::new(), |f| format!(" --events {}", f.display()));
+            Interrupted(format!(
+                "stopped at step {step}; saved {}; go on with:\n  marsim run --resume {} --out {}{events}",
+                path.display(),
+                path.display(),
+                out.display()
+            ))
+            .into()
+        }
+        Err(e) => e.context(format!(
+            "stopped at step {step}, but saving a checkpoint failed"
+        )),
+    }
 }
 
 fn write_agents(w: &mut impl Write, world: &World) -> std::io::Result<()> {

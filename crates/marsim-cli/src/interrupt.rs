@@ -1,0 +1,76 @@
+//! Ctrl-C. The first SIGINT asks a run to stop after its current step (it
+//! then saves a checkpoint and its rows, and says how to go on); a second
+//! one, or the first where no run listens, exits at once. Either way the
+//! hidden files and directories being written are removed first, so no
+//! `.NAME.tmp-PID` is left behind.
+//!
+//! Only the `marsim` binary installs the handler: in Python, Ctrl-C stays
+//! Python's, and [`requested`] is always false.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Set by the first Ctrl-C where a run listens.
+static STOP: AtomicBool = AtomicBool::new(false);
+/// Whether a run is listening (it polls [`requested`] between steps).
+static LISTENING: AtomicBool = AtomicBool::new(false);
+/// The hidden paths being written now, removed on an exit at once.
+static TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Installs the handler (once, from `main`).
+pub fn install() {
+    // Without a handler Ctrl-C still stops marsim, only less tidily.
+    let _ = ctrlc::set_handler(|| {
+        if LISTENING.load(Ordering::SeqCst) && !STOP.swap(true, Ordering::SeqCst) {
+            eprintln!(
+                "\nmarsim: stopping after this step to save a checkpoint (Ctrl-C again to quit at once)"
+            );
+            return;
+        }
+        remove_temps();
+        std::process::exit(130);
+    });
+}
+
+/// From now on the first Ctrl-C asks for a stop instead of exiting.
+pub fn listen() {
+    LISTENING.store(true, Ordering::SeqCst);
+}
+
+/// Whether Ctrl-C has asked the run to stop.
+pub fn requested() -> bool {
+    STOP.load(Ordering::SeqCst)
+}
+
+/// Notes that hidden `path` is being written, to be removed on an exit.
+pub fn track(path: PathBuf) {
+    if let Ok(mut t) = TEMPS.lock() {
+        t.push(path);
+    }
+}
+
+/// `path` is finished or gone.
+pub fn untrack(path: &std::path::Path) {
+    if let Ok(mut t) = TEMPS.lock() {
+        t.retain(|p| p != path);
+    }
+}
+
+fn remove_temps() {
+    let Ok(t) = TEMPS.lock() else { return };
+    for p in t.iter() {
+        // A file or a directory; the writer may still add to it, so try
+        // again if a directory was not yet empty.
+        for _ in 0..10 {
+            let gone = if p.is_dir() {
+                std::fs::remove_dir_all(p).is_ok()
+            } else {
+                std::fs::remove_file(p).is_ok()
+            };
+            if gone || !p.exists() {
+                break;
+            }
+        }
+    }
+}
