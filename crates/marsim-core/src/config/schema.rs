@@ -118,7 +118,9 @@ pub struct AgentConfig {
     pub radius: f64,
     /// Distance moved per step, in field units per step.
     pub speed: f64,
-    /// Self-energy at the start and after a death (Table 1 "Energy").
+    /// Self-energy at the start and after a death. The default, 200, is
+    /// eq (4)'s legend "E_max: Initial self-energy (Maximum energy)";
+    /// Table 1's row "Energy" gives 100 (search 27 chose; see MODEL.md).
     pub initial_energy: f64,
     /// What a blocked move does.
     pub on_block: OnBlock,
