@@ -9,6 +9,7 @@ pub mod checkpoints;
 pub mod commands;
 pub mod error;
 pub mod experiment;
+pub mod fuzzing;
 pub mod interrupt;
 pub mod lineage_plot;
 pub mod load;

@@ -227,13 +227,19 @@ pub fn encode(cfg: &Config, state: &State, outcome: &Outcome) -> Result<Vec<u8>,
     };
     let bytes =
         postcard::to_stdvec(&body).map_err(|e| CheckpointError::Malformed(e.to_string()))?;
-    let mut out = Vec::with_capacity(HEADER + bytes.len() + CHECKSUM);
+    Ok(seal(&bytes))
+}
+
+/// A checkpoint file around encoded `body` bytes: the header (magic,
+/// format, length) before them and their SHA-256 after.
+pub fn seal(body: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER + body.len() + CHECKSUM);
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&FORMAT.to_le_bytes());
-    out.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
-    out.extend_from_slice(&bytes);
-    out.extend_from_slice(&Sha256::digest(&bytes));
-    Ok(out)
+    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    out.extend_from_slice(body);
+    out.extend_from_slice(&Sha256::digest(body));
+    out
 }
 
 /// Reads a checkpoint file: header, checksum, body, and the configuration

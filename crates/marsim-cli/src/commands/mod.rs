@@ -6,7 +6,7 @@ pub mod lineage;
 mod presets;
 pub mod replay;
 mod reproduce;
-mod run;
+pub(crate) mod run;
 pub mod sweep;
 
 use anyhow::Result;

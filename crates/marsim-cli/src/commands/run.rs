@@ -196,35 +196,36 @@ fn load_changes(path: &Path, cfg: &Config, from: u64) -> Result<Changes> {
             path.display()
         ))
     })?;
-    let mut changes =
-        Changes::from_toml(&text).with_context(|| format!("in events {}", path.display()))?;
+    check_changes(&text, &format!("events {}", path.display()), cfg, from)
+}
+
+/// [`load_changes`] on the text of events file `name`.
+pub(crate) fn check_changes(text: &str, name: &str, cfg: &Config, from: u64) -> Result<Changes> {
+    let mut changes = Changes::from_toml(text).with_context(|| format!("in {name}"))?;
     changes.change.retain(|c| c.step >= from);
     let mut c = cfg.clone();
     for (i, ch) in changes.change.iter().enumerate() {
         if ch.step >= cfg.run.steps {
             return Err(input(format!(
-                "invalid value for `change[{i}].step`: {} (allowed: below the run's {} steps) in events {}",
-                ch.step,
-                cfg.run.steps,
-                path.display()
+                "invalid value for `change[{i}].step`: {} (allowed: below the run's {} steps) in {name}",
+                ch.step, cfg.run.steps,
             )));
         }
         let mut was = c.clone();
         was.set(&ch.key, &ch.old)
-            .with_context(|| format!("in events {}, change[{i}].old", path.display()))?;
+            .with_context(|| format!("in {name}, change[{i}].old"))?;
         if was != c {
             return Err(input(format!(
-                "invalid value for `change[{i}].old`: {} (allowed: the value `{}` has at step {} in this configuration, {}; were the events recorded with another config?) in events {}",
+                "invalid value for `change[{i}].old`: {} (allowed: the value `{}` has at step {} in this configuration, {}; were the events recorded with another config?) in {name}",
                 ch.old,
                 ch.key,
                 ch.step,
                 c.get(&ch.key).unwrap_or_default(),
-                path.display()
             )));
         }
         c.set(&ch.key, &ch.new)
             .and_then(|()| c.validate())
-            .with_context(|| format!("in events {}, change[{i}]", path.display()))?;
+            .with_context(|| format!("in {name}, change[{i}]"))?;
     }
     Ok(changes)
 }
