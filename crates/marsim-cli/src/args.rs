@@ -3,6 +3,9 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use marsim_core::config::limits::{AGENTS, SEED, STEPS};
+
+use crate::batch::MAX_THREADS;
 
 /// marsim: the multi-agent robot simulator of Maeda (FLAIRS 1999).
 #[derive(Debug, Parser)]
@@ -115,30 +118,30 @@ pub struct RunArgs {
     #[command(flatten)]
     pub source: Source,
     /// Master seed (overrides run.seed).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<u64>(0, SEED))]
     pub seed: Option<u64>,
     /// Number of steps (overrides run.steps; default 3000).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<u64>(1, STEPS))]
     pub steps: Option<u64>,
     /// Number of agents (overrides agents.count).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>(1, AGENTS as u64))]
     pub agents: Option<usize>,
     /// Write timeseries.csv, agents.csv, events.csv and summary.json here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Write agents.csv rows every N steps (1: every step; 0: no agents.csv)
     /// [default: 50, or a resumed run's own].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<u64>(0, STEPS))]
     pub agents_every: Option<u64>,
     /// Worker threads for sensing (results are identical for any number).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>(1, MAX_THREADS as u64))]
     pub threads: Option<usize>,
     /// Replay live parameter changes recorded at the window (events TOML).
     #[arg(long, value_name = "FILE")]
     pub events: Option<PathBuf>,
     /// Write a checkpoint every N steps: DIR/checkpoints/step-<step>.ckpt
     /// (a resumed run goes on at its checkpoint's interval; 0: none).
-    #[arg(long, value_name = "N", requires = "out")]
+    #[arg(long, value_name = "N", requires = "out", allow_negative_numbers = true, value_parser = whole::<u64>(0, STEPS))]
     pub checkpoint_every: Option<u64>,
     /// Go on from a checkpoint, with its configuration; --set then takes
     /// live keys only (a fork), and --steps is the run's last step.
@@ -174,7 +177,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub resume: bool,
     /// Worker threads (default: all cores; results are identical for any number).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>(1, MAX_THREADS as u64))]
     pub threads: Option<usize>,
     /// Print nothing on standard error but errors (no progress bar either).
     #[arg(long, short)]
@@ -184,13 +187,13 @@ pub struct SweepArgs {
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
     /// Seeds per initial condition.
-    #[arg(long, value_name = "N", default_value_t = 30)]
+    #[arg(long, value_name = "N", default_value_t = 30, allow_negative_numbers = true, value_parser = whole::<usize>(1, 100_000))]
     pub seeds: usize,
     /// Steps per run ("generations" in the paper).
-    #[arg(long, value_name = "N", default_value_t = 3000)]
+    #[arg(long, value_name = "N", default_value_t = 3000, allow_negative_numbers = true, value_parser = whole::<u64>(1, STEPS))]
     pub steps: u64,
     /// Master seed; run k's seed is derived from (master seed, k).
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true, value_parser = whole::<u64>(0, SEED))]
     pub master_seed: u64,
     /// Override one key in all three conditions (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -204,7 +207,7 @@ pub struct ReproduceArgs {
     #[arg(long)]
     pub score: bool,
     /// Worker threads (default: all cores; results are identical for any number).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>(1, MAX_THREADS as u64))]
     pub threads: Option<usize>,
     /// Print nothing on standard error but errors (no progress, no status line).
     #[arg(long, short)]
@@ -217,14 +220,17 @@ pub struct ReplayArgs {
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
     /// Open at this step of the run.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<u64>(0, STEPS))]
     pub at: Option<u64>,
     /// Run --frames frames (paused at --at), save the window as this PNG and exit.
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
     /// Frames to run before the screenshot (with --screenshot).
-    #[arg(long, value_name = "N", default_value_t = 3)]
+    #[arg(long, value_name = "N", default_value_t = 3, allow_negative_numbers = true, value_parser = whole::<u32>(1, 1_000_000))]
     pub frames: u32,
+    /// The window's size in points, WIDTHxHEIGHT (e.g. 1280x800).
+    #[arg(long, value_name = "WxH", default_value = "1400x900", value_parser = window_size)]
+    pub size: [f32; 2],
 }
 
 #[derive(Debug, Args)]
@@ -251,6 +257,42 @@ pub struct GuiArgs {
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
     /// Frames to run before the screenshot (with --screenshot).
-    #[arg(long, value_name = "N", default_value_t = 60)]
+    #[arg(long, value_name = "N", default_value_t = 60, allow_negative_numbers = true, value_parser = whole::<u32>(1, 1_000_000))]
     pub frames: u32,
+    /// Open in the field editor, paused (with --screenshot: a picture of it).
+    #[arg(long)]
+    pub edit: bool,
+    /// The window's size in points, WIDTHxHEIGHT (e.g. 1280x800).
+    #[arg(long, value_name = "WxH", default_value = "1400x900", value_parser = window_size)]
+    pub size: [f32; 2],
+}
+
+/// The parser of a whole-number flag in `lo..=hi`: `-5`, `1.5` or `abc`
+/// gets clap's "invalid value '-5' for '--steps <N>'" with the range.
+fn whole<T: TryFrom<u64>>(
+    lo: u64,
+    hi: u64,
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static {
+    move |s: &str| {
+        s.trim()
+            .parse::<u64>()
+            .ok()
+            .filter(|n| (lo..=hi).contains(n))
+            .and_then(|n| T::try_from(n).ok())
+            .ok_or_else(|| format!("allowed: a whole number from {lo} to {hi}"))
+    }
+}
+
+/// The parser of `--size WIDTHxHEIGHT`, each side 320 to 8192 points.
+fn window_size(s: &str) -> Result<[f32; 2], String> {
+    let side = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|n| (320..=8192).contains(n))
+    };
+    match s.split_once(['x', 'X']).map(|(w, h)| (side(w), side(h))) {
+        Some((Some(w), Some(h))) => Ok([w as f32, h as f32]),
+        _ => Err("allowed: WIDTHxHEIGHT in points, each 320 to 8192, e.g. 1280x800".into()),
+    }
 }

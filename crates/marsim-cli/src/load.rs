@@ -35,8 +35,30 @@ pub fn apply_sets(cfg: &mut Config, sets: &[String]) -> Result<()> {
         .iter()
         .map(|kv| split_set(kv))
         .collect::<Result<Vec<_>>>()?;
-    cfg.set_all(pairs).map_err(|(_, e)| e)?;
+    cfg.set_all(pairs)
+        .map_err(|(i, e)| anyhow::Error::new(e).context(format!("in --set {}", sets[i])))?;
     Ok(())
+}
+
+/// Validates `cfg`, made with `sets`: an error about a key one of them
+/// set says so, "in --set KEY=VALUE: …", as an error in a file names the
+/// file.
+pub fn validate(cfg: &Config, sets: &[String]) -> Result<()> {
+    cfg.validate().map_err(|e| {
+        let key = e.key().to_string();
+        let by = sets.iter().rev().find(|kv| {
+            split_set(kv).is_ok_and(|(k, _)| {
+                !k.is_empty()
+                    && key
+                        .strip_prefix(k)
+                        .is_some_and(|r| r.is_empty() || r.starts_with(['.', '[']))
+            })
+        });
+        match by {
+            Some(kv) => anyhow::Error::new(e).context(format!("in --set {kv}")),
+            None => e.into(),
+        }
+    })
 }
 
 /// One `--set` argument as (key, value).

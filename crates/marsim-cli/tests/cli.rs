@@ -218,9 +218,11 @@ fn bad_keys_values_and_types_exit_2_naming_the_key() {
         (&["--set", "energy.e_max=inf"], "energy.e_max"),
         (&["--set", "field.width=-5"], "field.width"),
         (&["--set", "field.width=1e12"], "field.width"),
-        (&["--agents", "0"], "agents.count"),
-        (&["--agents", "1000000000000"], "agents.count"),
-        (&["--steps", "0"], "run.steps"),
+        (&["--agents", "0"], "--agents"),
+        (&["--agents", "1000000000000"], "--agents"),
+        (&["--steps", "0"], "--steps"),
+        (&["--steps", "-5"], "from 1 to 100000000"),
+        (&["--seed", "-1"], "--seed"),
         (&["--set", "learning.e_low=0.99"], "learning.e_low"),
         (
             &["--set", "field.obstacles[0].vertices=[[1.0,1.0],[2.0,2.0]]"],
@@ -366,5 +368,5 @@ fn quiet_runs_and_sweeps_print_nothing_but_errors() {
     assert!(s.status.success() && s.stderr.is_empty(), "{}", stderr(&s));
     let bad = marsim(&["run", "--quiet", "--steps", "0"]);
     assert_eq!(bad.status.code(), Some(2));
-    assert!(stderr(&bad).contains("run.steps"), "errors still print");
+    assert!(stderr(&bad).contains("--steps"), "errors still print");
 }

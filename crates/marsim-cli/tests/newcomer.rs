@@ -74,9 +74,17 @@ fn every_bad_value_reads_key_value_allowed() {
     for (set, message) in cases {
         let o = marsim(&["run", "--steps", "5", "--set", set]);
         assert_eq!(o.status.code(), Some(2), "{set}");
+        // An error about the key a --set gave names that --set first, as
+        // an error in a file names the file; one about another key can't.
+        let key = set.split('=').next().unwrap();
+        let prefix = if message.contains(&format!("`{key}`")) {
+            format!("in --set {set}: ")
+        } else {
+            String::new()
+        };
         assert_eq!(
             stderr(&o).trim(),
-            format!("marsim: error: {message}"),
+            format!("marsim: error: {prefix}{message}"),
             "{set}"
         );
     }

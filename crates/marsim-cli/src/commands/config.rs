@@ -12,7 +12,7 @@ pub fn config(a: &ConfigArgs) -> Result<()> {
         return print_stdout(&format!("{}\n", marsim_core::Config::json_schema()));
     }
     let cfg = resolve(&a.source)?;
-    cfg.validate()?;
+    crate::load::validate(&cfg, &a.source.set)?;
     let text = if a.explain {
         cfg.to_toml_explained()?
     } else {

@@ -240,7 +240,7 @@ fn jobs(
         for k in 0..seeds {
             let mut cfg = base.clone();
             cfg.run.seed = derive_seed(master_seed, k as u64);
-            cfg.validate()?;
+            crate::load::validate(&cfg, sets)?;
             jobs.push((c, cfg));
         }
     }

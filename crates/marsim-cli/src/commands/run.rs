@@ -205,27 +205,29 @@ pub(crate) fn check_changes(text: &str, name: &str, cfg: &Config, from: u64) -> 
     changes.change.retain(|c| c.step >= from);
     let mut c = cfg.clone();
     for (i, ch) in changes.change.iter().enumerate() {
+        let at = || format!("in {name}, change[{i}]");
         if ch.step >= cfg.run.steps {
             return Err(input(format!(
-                "invalid value for `change[{i}].step`: {} (allowed: below the run's {} steps) in {name}",
+                "invalid value for `change[{i}].step`: {} (allowed: below the run's {} steps)",
                 ch.step, cfg.run.steps,
-            )));
+            ))
+            .context(at()));
         }
         let mut was = c.clone();
-        was.set(&ch.key, &ch.old)
-            .with_context(|| format!("in {name}, change[{i}].old"))?;
+        was.set(&ch.key, &ch.old).with_context(at)?;
         if was != c {
             return Err(input(format!(
-                "invalid value for `change[{i}].old`: {} (allowed: the value `{}` has at step {} in this configuration, {}; were the events recorded with another config?) in {name}",
+                "invalid value for `change[{i}].old`: {} (allowed: the value `{}` has at step {} in this configuration, {}; were the events recorded with another config?)",
                 ch.old,
                 ch.key,
                 ch.step,
                 c.get(&ch.key).unwrap_or_default(),
-            )));
+            ))
+            .context(at()));
         }
         c.set(&ch.key, &ch.new)
             .and_then(|()| c.validate())
-            .with_context(|| format!("in {name}, change[{i}]"))?;
+            .with_context(at)?;
     }
     Ok(changes)
 }
@@ -242,7 +244,7 @@ fn configure(a: &RunArgs) -> Result<Config> {
     if let Some(n) = a.agents {
         cfg.agents.count = n;
     }
-    cfg.validate()?;
+    crate::load::validate(&cfg, &a.source.set)?;
     Ok(cfg)
 }
 
