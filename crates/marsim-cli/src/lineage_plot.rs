@@ -19,6 +19,10 @@ const COLOURED: usize = 24;
 /// Most copies drawn as branches (evenly chosen among those that change
 /// lineage).
 const BRANCHES: usize = 400;
+/// The legend's width, in pixels, right of the plot.
+const LEGEND: u32 = 250;
+/// The colour of the lineages not drawn on their own.
+const OTHERS: RGBColor = RGBColor(200, 200, 200);
 
 /// The bands' data: sample steps and each band's size at each. Bands are
 /// the shown lineages, then one for the rest, so memory goes with the
@@ -131,10 +135,32 @@ pub fn write(dir: &Path, g: &Genealogy) -> Result<()> {
     Ok(())
 }
 
+/// Tableau's ten colours, then two more: the largest lineages' colours,
+/// each far from the others.
+const PALETTE: [RGBColor; 12] = [
+    RGBColor(78, 121, 167),
+    RGBColor(242, 142, 43),
+    RGBColor(225, 87, 89),
+    RGBColor(118, 183, 178),
+    RGBColor(89, 161, 79),
+    RGBColor(237, 201, 72),
+    RGBColor(176, 122, 161),
+    RGBColor(255, 157, 167),
+    RGBColor(156, 117, 95),
+    RGBColor(186, 176, 172),
+    RGBColor(31, 119, 180),
+    RGBColor(148, 103, 189),
+];
+
+/// The colour of the lineage drawn `rank`-th largest: one lineage, one
+/// colour, for the whole plot.
 fn colour(rank: usize) -> RGBColor {
+    if let Some(&c) = PALETTE.get(rank) {
+        return c;
+    }
     let h = (rank as f64 * 0.618_034).fract();
-    let c = HSLColor(h, 0.65, 0.55);
-    let (r, g, b) = c.rgb();
+    let l = if rank % 2 == 0 { 0.45 } else { 0.65 };
+    let (r, g, b) = HSLColor(h, 0.6, l).rgb();
     RGBColor(r, g, b)
 }
 
@@ -147,11 +173,15 @@ where
         "Lineages of group evolution: {} founders, {} surviving at step {}",
         g.agents, b.surviving, g.end
     );
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, (FONT, 22))
+    let root = root.titled(&title, (FONT, 22)).map_err(err)?;
+    let (plot, side) = root.split_horizontally(root.dim_in_pixel().0.saturating_sub(LEGEND));
+    legend(&side, g, b)?;
+    // Whole agents: at most one tick per agent.
+    let y_ticks = g.agents.clamp(1, 10) + 1;
+    let mut chart = ChartBuilder::on(&plot)
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(60)
+        .y_label_area_size(29 + 9 * g.agents.max(1).ilog10())
         .build_cartesian_2d(
             g.start as f64..g.end.max(g.start + 1) as f64,
             0.0..g.agents as f64,
@@ -162,6 +192,8 @@ where
         .x_desc("step")
         .y_desc("agents, by founding lineage")
         .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_labels(y_ticks)
+        .y_label_formatter(&|y| format!("{y:.0}"))
         .label_style((FONT, 14))
         .draw()
         .map_err(err)?;
@@ -189,11 +221,7 @@ where
                 .rev()
                 .map(|(&t, &y)| (t as f64, y)),
         );
-        let fill = if k < b.shown.len() {
-            colour(k)
-        } else {
-            RGBColor(200, 200, 200)
-        };
+        let fill = if k < b.shown.len() { colour(k) } else { OTHERS };
         chart
             .draw_series(std::iter::once(Polygon::new(
                 outline,
@@ -223,5 +251,51 @@ where
     });
     chart.draw_series(branches).map_err(err)?;
     root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The legend: each lineage drawn on its own, top band first, with its
+/// agents at the end, then "others" with how many lineages it holds.
+fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, g: &Genealogy, b: &Bands) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    // Band k's most agents at any sample, and at the end.
+    let size = |k: usize| {
+        let peak = b.sizes.iter().map(|s| s[k]).max().unwrap_or(0);
+        let end = b.sizes.last().map_or(0, |s| s[k]);
+        format!("most {peak}, end {end}")
+    };
+    let mut rows: Vec<(RGBColor, String)> = b
+        .shown
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| (colour(k), format!("agent {f}'s: {}", size(k))))
+        .collect();
+    let others = g.agents - b.shown.len();
+    if others > 0 {
+        let label = format!("{others} others: {}", size(b.shown.len()));
+        rows.push((OTHERS, label));
+    }
+    // Top band first, as the bands stack.
+    rows.reverse();
+    let style = TextStyle::from((FONT, 13).into_font()).color(&BLACK);
+    let line = 19;
+    area.draw(&Text::new(
+        "lineage (founder): agents",
+        (8, 20),
+        style.clone(),
+    ))
+    .map_err(err)?;
+    for (i, (fill, label)) in rows.iter().enumerate() {
+        let y = 44 + i as i32 * line;
+        area.draw(&Rectangle::new(
+            [(8, y), (24, y + 12)],
+            fill.mix(0.85).filled(),
+        ))
+        .map_err(err)?;
+        area.draw(&Text::new(label.as_str(), (30, y), style.clone()))
+            .map_err(err)?;
+    }
     Ok(())
 }

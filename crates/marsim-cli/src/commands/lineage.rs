@@ -48,7 +48,13 @@ pub fn read(dir: &Path) -> Result<Genealogy> {
             .ok_or_else(|| bad(&summary, format!("no whole number `{k}`")))
     };
     let (agents, end) = (number("agents")? as usize, number("steps")?);
-    let start = s["resumed_from"]["step"].as_u64().unwrap_or(0);
+    // A resumed run whose files hold the rows before its checkpoint too
+    // starts at 0, as the run it completes.
+    let from = &s["resumed_from"];
+    let start = match from["rows_before"].as_bool() {
+        Some(true) => 0,
+        _ => from["step"].as_u64().unwrap_or(0),
+    };
     let events = dir.join("events.csv");
     let text = std::fs::read_to_string(&events).map_err(|e| bad(&events, e))?;
     let mut steps: Vec<(u64, Vec<Death>)> = Vec::new();
