@@ -40,6 +40,34 @@ fn near(c: [u8; 3], rgb: [u8; 3], tol: i32) -> bool {
 }
 
 #[test]
+fn gui_edit_screenshots_the_editor_without_a_click() {
+    if !display("gui_edit_screenshots_the_editor_without_a_click") {
+        return;
+    }
+    let t = tempfile::tempdir().unwrap();
+    let (edit, plain) = (t.path().join("edit.png"), t.path().join("plain.png"));
+    for (shot, extra) in [(&edit, vec!["--edit"]), (&plain, vec![])] {
+        let mut args = vec!["gui", "--size", "1280x800", "--frames", "3"];
+        args.extend(extra);
+        args.extend(["--screenshot", shot.to_str().unwrap()]);
+        let o = marsim(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // Paused in the editor: no step was run.
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(err.contains(" 0 steps"), shot == &edit, "{err}");
+    }
+    let (a, b) = (
+        image::open(&edit).unwrap().to_rgba8(),
+        image::open(&plain).unwrap().to_rgba8(),
+    );
+    assert_eq!((a.width(), a.height()), (1280, 800), "--size");
+    assert!(
+        a.as_raw() != b.as_raw(),
+        "the editor looks like the plain window"
+    );
+}
+
+#[test]
 fn the_screenshot_shows_the_field_walls_food_and_agents() {
     if !display("the_screenshot_shows_the_field_walls_food_and_agents") {
         return;

@@ -26,6 +26,10 @@ pub struct Autopilot {
     pub frames: u32,
     /// Keep the session paused meanwhile (a replay's picture of one step).
     pub hold: bool,
+    /// Open in the field editor (`marsim gui --edit`), paused.
+    pub edit: bool,
+    /// The window's inner size in points (default 1400 × 900).
+    pub size: Option<[f32; 2]>,
 }
 
 /// The whole window's state.
@@ -55,6 +59,8 @@ pub struct MarsimApp {
     shot_path: Option<PathBuf>,
     /// Set when the autopilot has saved its screenshot.
     pub done: bool,
+    /// The steps the timeline's x axis showed in the last frame.
+    pub timeline_x: [f64; 2],
     /// Why the autopilot's screenshot could not be saved.
     pub failure: Option<String>,
 }
@@ -72,9 +78,10 @@ impl MarsimApp {
     /// A window over `session` (e.g. a replay, [`Session::replaying`]).
     pub fn with_session(mut session: Session, autopilot: Autopilot) -> Self {
         let seed_text = session.world().config().run.seed.to_string();
-        if autopilot.screenshot.is_some() && !autopilot.hold {
+        if autopilot.screenshot.is_some() && !autopilot.hold && !autopilot.edit {
             session.start();
         }
+        let edit = autopilot.edit.then(|| EditView::new(&session.pending));
         Self {
             session,
             view: FieldView::default(),
@@ -83,7 +90,7 @@ impl MarsimApp {
             export_dir: "marsim-export".into(),
             state_file: String::new(),
             goto: String::new(),
-            edit: None,
+            edit,
             digest: None,
             seed_text,
             steps_per_frame: 1,
@@ -95,6 +102,7 @@ impl MarsimApp {
             last_frame: None,
             shot_path: None,
             done: false,
+            timeline_x: [0.0, 0.0],
             failure: None,
         }
     }
@@ -148,7 +156,8 @@ impl MarsimApp {
             .show(ctx, |ui| {
                 crate::replay::controls(ui, &mut self.session, &mut self.goto, &mut self.status);
                 ui.label("Fitness and map creation rate");
-                graphs::timeline(ui, &self.session, self.selected, ui.available_height());
+                self.timeline_x =
+                    graphs::timeline(ui, &self.session, self.selected, ui.available_height());
             });
         let central = egui::Frame::central_panel(&ctx.style()).fill(Color32::TRANSPARENT);
         egui::CentralPanel::default()
@@ -194,20 +203,27 @@ impl MarsimApp {
             if ui.button("Restart").on_hover_text("same seed").clicked() {
                 self.restart(false);
             }
-            if ui.button("Restart (new seed)").clicked() {
+            if ui
+                .button("New seed")
+                .on_hover_text("restart with a new seed, derived from the old one")
+                .clicked()
+            {
                 self.restart(true);
             }
             ui.separator();
             self.edit_toggle(ui);
             self.states(ui);
             ui.separator();
+            // Narrow enough that the whole bar fits one row at 1280 points.
+            ui.spacing_mut().slider_width = 80.0;
             ui.add_enabled(
                 !self.fastest,
                 egui::Slider::new(&mut self.steps_per_frame, 1..=1000)
                     .logarithmic(true)
                     .text("steps/frame"),
             );
-            ui.checkbox(&mut self.fastest, "as fast as possible");
+            ui.checkbox(&mut self.fastest, "fastest")
+                .on_hover_text("as many steps as the frame's budget takes");
             ui.separator();
             self.setup(ui);
         });
@@ -237,14 +253,23 @@ impl MarsimApp {
         });
     }
 
+    /// What the preset box shows: the preset, "config file", or in a
+    /// replay "as recorded".
+    pub fn preset_text(&self) -> &str {
+        if self.session.replay.is_some() {
+            "as recorded"
+        } else if self.session.preset.is_empty() {
+            "config file"
+        } else {
+            &self.session.preset
+        }
+    }
+
     fn setup(&mut self, ui: &mut egui::Ui) {
         let mut chosen = None;
         egui::ComboBox::from_label("preset")
-            .selected_text(if self.session.preset.is_empty() {
-                "file"
-            } else {
-                &self.session.preset
-            })
+            .width(90.0)
+            .selected_text(self.preset_text())
             .show_ui(ui, |ui| {
                 for p in marsim_core::config::PRESETS {
                     if ui
@@ -259,7 +284,7 @@ impl MarsimApp {
                 }
             });
         ui.label("seed");
-        ui.add(egui::TextEdit::singleline(&mut self.seed_text).desired_width(90.0));
+        ui.add(egui::TextEdit::singleline(&mut self.seed_text).desired_width(70.0));
         let load = ui.button("Load").clicked();
         if chosen.is_none() && !load {
             return;

@@ -78,16 +78,26 @@ pub fn bars(ui: &mut egui::Ui, w: &World, height: f32) {
 }
 
 /// Fitness of each agent (or its spread) and the map creation rate
-/// (×100, on the same axis) against the step.
-pub fn timeline(ui: &mut egui::Ui, s: &Session, selected: Option<usize>, height: f32) {
+/// (×100, on the same axis) against the step. Gives the steps the x axis
+/// shows.
+pub fn timeline(ui: &mut egui::Ui, s: &Session, selected: Option<usize>, height: f32) -> [f64; 2] {
     let t = &s.traces;
+    // The x axis starts at the step the traces start from (0 for a new
+    // run, even before its first step), not in negative steps.
+    let from = t
+        .steps
+        .first()
+        .map_or(s.step_count() as f64, |&x| (x - 1.0).max(0.0));
     let plot = Plot::new("timeline")
         .height(height)
         .legend(Legend::default())
+        .include_x(from)
+        .include_x(from + 10.0)
+        .set_margin_fraction(egui::Vec2::new(0.0, 0.05))
         .include_y(0.0)
         .x_axis_label("step")
         .allow_scroll(false);
-    plot.show(ui, |p| {
+    let shown = plot.show(ui, |p| {
         let map: Vec<[f64; 2]> = t
             .steps
             .iter()
@@ -134,6 +144,8 @@ pub fn timeline(ui: &mut egui::Ui, s: &Session, selected: Option<usize>, height:
             }
         }
     });
+    let b = shown.transform.bounds();
+    [b.min()[0], b.max()[0]]
 }
 
 /// A band line: name, which quantile, shade and width.

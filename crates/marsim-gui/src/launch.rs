@@ -58,11 +58,12 @@ pub fn run_session(session: Session, autopilot: Autopilot) -> Result<Report, Gui
 
 fn open(app: MarsimApp) -> Result<Report, GuiError> {
     let wants_shot = app.autopilot.screenshot.is_some();
+    let size = app.autopilot.size.unwrap_or([1400.0, 900.0]);
     let report = Arc::new(Mutex::new(Report::default()));
     let shared = Arc::clone(&report);
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1400.0, 900.0])
+            .with_inner_size(size)
             .with_title("marsim — Maeda (1999) multi-agent robot simulator"),
         renderer: eframe::Renderer::Glow,
         vsync: false,

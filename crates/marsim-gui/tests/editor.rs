@@ -168,3 +168,20 @@ fn delete_and_move_edit_what_they_touch() {
         before.start
     );
 }
+
+#[test]
+fn the_autopilot_can_open_the_editor_directly() {
+    // `marsim gui --edit`: the editor, paused, with no click.
+    let auto = marsim_gui::Autopilot {
+        edit: true,
+        ..Default::default()
+    };
+    let app = MarsimApp::new(marsim_core::config::preset("2").unwrap(), "2", auto).unwrap();
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .build_state(|ctx, app: &mut MarsimApp| app.ui(ctx), app);
+    h.run_steps(3);
+    assert!(h.state().edit.is_some(), "the editor is open");
+    assert!(h.query_by_label("add obstacle vertices").is_some());
+    assert_eq!(h.state().session.step_count(), 0, "paused");
+}

@@ -53,7 +53,7 @@ fn start_pause_step_and_restart_drive_the_simulation() {
         h.state().session.world().digest(),
         headless(preset("2").unwrap(), 0, &Changes::default())
     );
-    click(&mut h, "Restart (new seed)");
+    click(&mut h, "New seed");
     let seed = h.state().session.world().config().run.seed;
     assert_ne!(seed, 1);
     click(&mut h, "End");
@@ -226,4 +226,47 @@ fn exports_load_back_and_match_the_headless_run() {
     assert_eq!(headless(cfg, steps, &events), s.world().digest());
     let leftovers = std::fs::read_dir(dir.path()).unwrap().count();
     assert_eq!(leftovers, 2, "no temporary files left");
+}
+
+/// The window at `width` × 800 points, after its first frames.
+fn harness_of_width(width: f32) -> egui_kittest::Harness<'static, marsim_gui::MarsimApp> {
+    let app = marsim_gui::MarsimApp::new(preset("2").unwrap(), "2", Default::default()).unwrap();
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::Vec2::new(width, 800.0))
+        .build_state(|ctx, app: &mut marsim_gui::MarsimApp| app.ui(ctx), app);
+    h.run_steps(2);
+    h
+}
+
+/// Whether the toolbar's first and last controls share a row.
+fn one_row(h: &egui_kittest::Harness<'static, marsim_gui::MarsimApp>) -> bool {
+    let (first, last) = (
+        h.get_by_label("Start").rect(),
+        h.get_by_label("Load").rect(),
+    );
+    (first.center().y - last.center().y).abs() < 1.0
+}
+
+#[test]
+fn the_toolbar_fits_one_row_at_1280_points() {
+    assert!(
+        one_row(&harness_of_width(1280.0)),
+        "the toolbar wraps at 1280 points"
+    );
+    // The check can fail: a narrower window wraps it.
+    assert!(
+        !one_row(&harness_of_width(900.0)),
+        "no wrap even at 900 points?"
+    );
+}
+
+#[test]
+fn at_step_0_the_timeline_starts_at_step_0() {
+    let h = harness_of_width(1400.0);
+    assert_eq!(h.state().session.step_count(), 0);
+    let [from, to] = h.state().timeline_x;
+    assert!(
+        from.abs() < 1e-9 && to > from,
+        "the x axis shows steps {from} to {to}"
+    );
 }

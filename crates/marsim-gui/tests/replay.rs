@@ -115,3 +115,9 @@ fn an_edit_during_a_replay_starts_a_new_course_from_there() {
         headless(cfg, 403, &mine)
     );
 }
+
+#[test]
+fn in_a_replay_the_preset_box_says_as_recorded() {
+    let h = replay_window();
+    assert_eq!(h.state().preset_text(), "as recorded");
+}

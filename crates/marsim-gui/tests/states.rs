@@ -168,7 +168,7 @@ fn run_info_shows_the_digest_of_marsim_run() {
     steps(&mut h, 9);
     let want = format!("digest {}", headless(9, &Changes::default()));
     assert!(h.query_by_label(&want).is_some(), "Run info shows {want}");
-    click(&mut h, "Restart (new seed)");
+    click(&mut h, "New seed");
     let now = format!("digest {}", h.state().session.world().digest());
     h.run_steps(1);
     assert!(

@@ -19,7 +19,7 @@ pub fn gui(a: &GuiArgs) -> Result<()> {
     if let Some(s) = a.seed {
         cfg.run.seed = s;
     }
-    cfg.validate()?;
+    crate::load::validate(&cfg, &a.source.set)?;
     check_shot(a.screenshot.as_deref(), a.frames)?;
     if cfg.run.steps > MAX_WINDOW_STEPS {
         return Err(input(format!(
@@ -112,6 +112,8 @@ fn open_replay(c: Course, a: &ReplayArgs) -> Result<()> {
         screenshot: a.screenshot.clone(),
         frames: a.frames,
         hold: true,
+        edit: false,
+        size: Some(a.size),
     };
     let r = marsim_gui::run_session(session, autopilot).map_err(|e| match e {
         marsim_gui::GuiError::NoDisplay => input(e.to_string()),
@@ -136,6 +138,8 @@ fn open(cfg: marsim_core::Config, preset: &str, a: &GuiArgs) -> Result<()> {
         screenshot: a.screenshot.clone(),
         frames: a.frames,
         hold: false,
+        edit: a.edit,
+        size: Some(a.size),
     };
     let r = marsim_gui::run(cfg, preset, autopilot).map_err(|e| match e {
         // The user can mend this one: exit 2, one line.
