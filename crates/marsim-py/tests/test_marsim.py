@@ -136,7 +136,9 @@ def test_set_live_changes_the_run_as_events_do(tmp_path):
         (lambda: marsim.World().set_live("agents.count", 5), "agents.count"),
         (lambda: marsim.World().set_live("energy.g_p", "nan"), "energy.g_p"),
         (lambda: marsim.World().step(-1), "n"),
-        (lambda: marsim.run(steps=0), "run.steps"),
+        (lambda: marsim.run(steps=0), "steps"),
+        (lambda: marsim.run(steps=-5), "steps"),
+        (lambda: marsim.run(steps=100_000_001), "steps"),
         (lambda: marsim.config(set={"agents.count": 0}), "agents.count"),
         (lambda: marsim.sweep({"steps": 10, "seeds": [1], "nope": 1}, out="/tmp/marsim-bad-sweep"), "nope"),
     ],
@@ -191,8 +193,9 @@ def test_a_stopped_sweep_resumes(cli_sweep, tmp_path):
     # Stop it after a few runs: the later runs' parts and the tables gone.
     for f in ["timeseries.csv", "summary.csv"] + [f"runs/{i:06}.{e}" for i in range(5, 8) for e in ("csv", "json")]:
         (out / f).unlink()
-    with pytest.raises(marsim.ConfigError, match="--resume"):
+    with pytest.raises(marsim.ConfigError, match="resume=True") as e:
         marsim.sweep(exp, out=out)
+    assert "--" not in str(e.value), str(e.value)
     # A resumed run reruns only what is missing: a kept part stays as it was.
     kept = (out / "runs/000002.json").stat().st_mtime_ns
     marsim.sweep(exp, out=out, resume=True)
@@ -264,8 +267,9 @@ def test_run_checkpoints_and_resumes_and_forks(tmp_path):
     assert marsim.World.load(ckpt).digest() == cli_digest("--preset", "2", "--steps", "100")
     again = marsim.run(resume=ckpt, steps=300)
     assert again.digest == base.digest
-    assert again.timeseries["step"][0] == 101
-    assert again.timeseries.equals(base.timeseries.filter(pl.col("step") > 100))
+    # The rows before the checkpoint too: the resumed tables are the whole run's.
+    assert again.timeseries.equals(base.timeseries)
+    assert again.agents.equals(base.agents)
     fork = marsim.run(resume=ckpt, steps=300, set={"steering.g_sp": 8})
     assert fork.digest != base.digest
     with pytest.raises(marsim.ConfigError, match="agents.count"):
@@ -289,3 +293,27 @@ def test_a_damaged_checkpoint_raises_config_error(tmp_path):
             marsim.World.load(p)
     with pytest.raises(marsim.ConfigError, match="path"):
         marsim.World.load(tmp_path / "missing.ckpt")
+
+
+def test_errors_speak_python_and_ranges_agree_with_the_cli(tmp_path):
+    with pytest.raises(marsim.ConfigError) as e:
+        marsim.run(resume=tmp_path / "missing.ckpt", out=tmp_path / "o")
+    assert "`resume`" in str(e.value) and "--" not in str(e.value), str(e.value)
+    for steps in (0, -5, 100_000_001):
+        with pytest.raises(marsim.ConfigError) as e:
+            marsim.run(steps=steps)
+        assert "`steps`" in str(e.value) and "1 to 100000000" in str(e.value), str(e.value)
+        assert "--" not in str(e.value), str(e.value)
+    # The CLI's range is the same.
+    for steps in ("0", "-5", "100000001"):
+        assert "1 to 100000000" in cli("run", "--steps", steps, check=False).stderr
+
+
+def test_a_refused_dict_sweep_leaves_no_file_and_names_none(tmp_path):
+    out = tmp_path / "s"
+    with pytest.raises(marsim.ConfigError) as e:
+        marsim.sweep({"steps": 10, "seeds": [1], "set": {"learning.elow": 0.3}}, out=out)
+    assert "learning.e_low" in str(e.value), str(e.value)
+    assert ".experiment.toml" not in str(e.value), str(e.value)
+    assert "the experiment dict" in str(e.value), str(e.value)
+    assert list(tmp_path.iterdir()) == []

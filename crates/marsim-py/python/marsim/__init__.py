@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import tempfile
 from dataclasses import dataclass, field
@@ -131,6 +132,29 @@ def _toml_text(what: str, table: Mapping[str, Any]) -> str:
         raise ConfigError(f"invalid value for `{what}`: {e}") from None
 
 
+_FLAG = re.compile(r"'?`?--([a-z][a-z-]*)(?: <[A-Z_.]+>)?`?'?")
+
+
+def _cli(argv: List[str], names: Mapping[str, str], files: Mapping[str, str] = {}) -> None:
+    """``marsim`` with ``argv``, its errors in this API's words: a flag
+    ``--agents-every`` is the argument ``agents_every`` (or what ``names``
+    gives), and a file marsim wrote for the call is named as ``files``
+    says, not by its path."""
+    try:
+        _core.cli(argv)
+    except ConfigError as e:
+        raise ConfigError(_pythonic(str(e), names, files)) from None
+
+
+def _pythonic(msg: str, names: Mapping[str, str], files: Mapping[str, str] = {}) -> str:
+    msg = msg.split("\n\nFor more information")[0].strip()
+    msg = msg[len("error: ") :] if msg.startswith("error: ") else msg
+    msg = _FLAG.sub(lambda m: f"`{names.get(m.group(1), m.group(1).replace('-', '_'))}`", msg)
+    for path, name in files.items():
+        msg = msg.replace(path, name)
+    return msg
+
+
 def _resolve(
     preset: Optional[str],
     config: Config,
@@ -221,8 +245,10 @@ class World:
     def save(self, path: PathLike) -> Path:
         """Writes a checkpoint of the world now to ``path`` (whole: a hidden
         file renamed into place), in the format ``marsim run --resume`` and
-        the window's *Load state* read. Returns the path."""
+        the window's *Load state* read; its directory is made if need be.
+        Returns the path."""
         target = Path(path)
+        target.parent.mkdir(parents=True, exist_ok=True)
         tmp = target.with_name(f".{target.name}.tmp-{os.getpid()}")
         try:
             tmp.write_bytes(self._world.checkpoint())
@@ -284,7 +310,7 @@ def run(
     seed: Optional[int] = 1,
     steps: Optional[int] = 3000,
     set: Optional[Mapping[str, Any]] = None,
-    agents_every: int = 0,
+    agents_every: Optional[int] = None,
     events: Optional[PathLike] = None,
     out: Optional[PathLike] = None,
     checkpoint_every: Optional[int] = None,
@@ -293,7 +319,8 @@ def run(
     """One headless run through ``marsim run``'s own code.
 
     ``steps`` overrides ``run.steps`` (``None`` keeps the configuration's),
-    ``agents_every`` writes the agents' rows every N steps (0: none),
+    ``agents_every`` writes the agents' rows every N steps (0: none;
+    ``None``: as ``marsim run``, every 50 steps, or a resumed run's own),
     ``events`` replays an events file recorded at the window, and ``out``
     keeps the files there (a new directory) instead of a temporary one.
     ``checkpoint_every`` writes ``out/checkpoints/step-<step>.ckpt`` every N
@@ -301,7 +328,9 @@ def run(
     ``marsim run --resume`` does: its configuration is the checkpoint's
     (``preset``, ``config`` and ``seed`` are not used), ``set`` may change
     live keys only (a fork), ``steps`` is the run's last step, and the
-    tables hold the steps after the checkpoint."""
+    tables hold the rows before the checkpoint too where its files are at
+    hand. Resumed into its own ``out``, a run completes that output, as
+    ``marsim run --resume`` does."""
     tmp = tempfile.mkdtemp(prefix="marsim-")
     try:
         target = Path(out) if out is not None else Path(tmp) / "run"
@@ -313,7 +342,9 @@ def run(
             source = ["--resume", os.fspath(resume)]
             for k, v in _sets(set):
                 source += ["--set", f"{k}={v}"]
-        argv = ["run", "--quiet", *source, "--agents-every", str(agents_every), "--out", str(target)]
+        argv = ["run", "--quiet", *source, "--out", str(target)]
+        if agents_every is not None:
+            argv += ["--agents-every", str(agents_every)]
         if checkpoint_every is not None:
             if out is None:
                 raise ConfigError("invalid value for `checkpoint_every`: needs `out`, where the checkpoints go")
@@ -322,7 +353,7 @@ def run(
             argv += ["--steps", str(steps)]
         if events is not None:
             argv += ["--events", os.fspath(events)]
-        _core.cli(argv)
+        _cli(argv, {}, {str(Path(tmp) / "config.toml"): "the configuration"})
         import polars as pl
 
         agents_csv = target / "agents.csv"
@@ -348,16 +379,22 @@ class SweepResult:
     out: Path = field(default_factory=Path)
 
 
-def _experiment_file(experiment: Union[Mapping[str, Any], PathLike], out: Path) -> Path:
+def _experiment_file(experiment: Union[Mapping[str, Any], PathLike], out: Path) -> tuple:
+    """The experiment file to run, and what to put back if the run is
+    refused: for a dict, written as ``<out name>.experiment.toml`` beside
+    ``out``, the file's earlier text (``""`` where there was none);
+    ``None`` where nothing was written."""
     if isinstance(experiment, Mapping):
         path = out.parent / f"{out.name}.experiment.toml"
-        out.parent.mkdir(parents=True, exist_ok=True)
         text = _toml_text("experiment", experiment)
-        if not (path.is_file() and path.read_text(encoding="utf-8") == text):
-            path.write_text(text, encoding="utf-8")
-        return path.resolve()
+        before = path.read_text(encoding="utf-8") if path.is_file() else ""
+        if before == text:
+            return path.resolve(), None
+        out.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        return path.resolve(), before
     if isinstance(experiment, (str, os.PathLike)):
-        return Path(experiment).resolve()
+        return Path(experiment).resolve(), None
     raise ConfigError(
         f"invalid value for `experiment`: {experiment!r} (allowed: a path to an experiment file, or a dict of its content)"
     )
@@ -391,17 +428,30 @@ def sweep(
         stem = Path(experiment).stem if isinstance(experiment, (str, os.PathLike)) else "sweep"
         out = Path("runs") / f"sweep-{stem}"
     out = Path(out).resolve()
-    path = _experiment_file(experiment, out)
-    if client is None:
-        argv = ["sweep", "--quiet", "--experiment", str(path), "--out", str(out)]
-        _core.cli(argv + (["--resume"] if resume else []))
-    else:
-        todo = _core.sweep_open(str(path), str(out), resume)
-        futures = client.map(
-            _run_parts, [str(path)] * len(todo), [str(out)] * len(todo), [[i] for i in todo], pure=False
-        )
-        client.gather(futures)
-        _core.sweep_finish(str(path), str(out))
+    path, before = _experiment_file(experiment, out)
+    names = {"resume": "resume=True", "experiment": "experiment"}
+    files = {str(path): "the experiment dict"} if isinstance(experiment, Mapping) else {}
+    try:
+        if client is None:
+            argv = ["sweep", "--quiet", "--experiment", str(path), "--out", str(out)]
+            _cli(argv + (["--resume"] if resume else []), names, files)
+        else:
+            try:
+                todo = _core.sweep_open(str(path), str(out), resume)
+            except ConfigError as e:
+                raise ConfigError(_pythonic(str(e), names, files)) from None
+            futures = client.map(
+                _run_parts, [str(path)] * len(todo), [str(out)] * len(todo), [[i] for i in todo], pure=False
+            )
+            client.gather(futures)
+            _core.sweep_finish(str(path), str(out))
+    except ConfigError:
+        # A refused dict leaves no file of ours behind.
+        if before == "":
+            path.unlink(missing_ok=True)
+        elif before is not None:
+            path.write_text(before, encoding="utf-8")
+        raise
     return SweepResult(
         timeseries=_read_csv(out / "timeseries.csv"),
         summary=_read_csv(out / "summary.csv"),
