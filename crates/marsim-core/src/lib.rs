@@ -58,4 +58,4 @@ pub mod world;
 
 pub use config::{Config, ConfigError};
 pub use record::{STEP_COLUMNS, StepStats};
-pub use world::World;
+pub use world::{Control, OBSERVATION, OBSERVATION_NAMES, World};

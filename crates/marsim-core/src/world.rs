@@ -27,8 +27,11 @@ use crate::sonar::Sonars;
 use crate::spatial::Grid;
 use crate::tiling::Tiling;
 
+mod control;
 mod life;
 mod report;
+
+pub use control::{Control, OBSERVATION, OBSERVATION_NAMES};
 
 /// The agents' grid: cells wide enough for every neighbourhood query.
 fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
@@ -89,6 +92,16 @@ pub struct World {
     new_points: Vec<u32>,
     deaths: Vec<Death>,
     moves: MoveScratch,
+    /// Whether the agents were sensed since the last step ([`World::sense`]).
+    sensed: bool,
+    /// Under outside control ([`Control`], not state): each agent's G_sp
+    /// and G_wall of the last action, its G_fp and G_col as chosen, those
+    /// the paper's learning and evolution made of them, and E_all before
+    /// the restarts.
+    steer_gains: Vec<[f64; 2]>,
+    chosen: Vec<[f64; 2]>,
+    paper: Vec<[f64; 2]>,
+    energy_spent: Vec<f64>,
 }
 
 impl World {
@@ -183,6 +196,11 @@ impl World {
             new_points: vec![0; n],
             deaths: Vec::new(),
             moves: MoveScratch::default(),
+            sensed: false,
+            steer_gains: Vec::new(),
+            chosen: Vec::new(),
+            paper: Vec::new(),
+            energy_spent: Vec::new(),
         }
     }
 
@@ -206,6 +224,7 @@ impl World {
         self.sonars = Sonars::new(cfg.sonar.spacing_deg, cfg.sonar.range);
         self.agent_grid = agent_grid(&cfg, &self.arena);
         self.cfg = cfg;
+        self.sensed = false;
         // A kept answer may rest on the old value.
         self.kept.clear();
         Ok(old)
@@ -213,14 +232,17 @@ impl World {
 
     /// One step of Figure 4's flowchart for every agent.
     pub fn step(&mut self) -> StepStats {
-        self.agent_grid.rebuild_points_par(&self.agents.pos); // index the snapshot
-        self.sense_and_decide(); // sense → decide, all from the snapshot
+        self.sense(); // index the snapshot; sense → decide, all from it
         // move, and map (mark what the sonars sensed) beside it
         let blocked = self.move_and_map();
         let visits = self.update_energy(); // energy: eqs (3)–(7)
         self.learn(); // learn: eqs (8), (9)
         self.evolve(); // evolve: eq (10), the fittest's gains to the dead
         self.step += 1;
+        self.sensed = false;
+        self.paper.clear();
+        self.energy_spent.clear();
+        self.steer_gains.clear();
         self.record(blocked, visits) // record
     }
 

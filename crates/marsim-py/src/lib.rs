@@ -11,6 +11,8 @@
 
 use std::path::PathBuf;
 
+mod env;
+
 use marsim_cli::commands::sweep::Sweep;
 use marsim_cli::load::apply_sets;
 use marsim_core::awake;
@@ -308,6 +310,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STEP_COLUMNS", STEP_COLUMNS.to_vec())?;
     m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<World>()?;
+    m.add_class::<env::VecWorld>()?;
+    m.add("OBSERVATION", marsim_core::OBSERVATION)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(resolve, m)?)?;
     m.add_function(wrap_pyfunction!(config_json, m)?)?;

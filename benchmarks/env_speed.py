@@ -1,0 +1,111 @@
+"""Agent-steps per second of marsim.env with random actions, observations
+included (issue 24's benchmark; not a test). Run with nothing else on the
+machine:
+
+    python benchmarks/env_speed.py            # VecEnv 64 x 20 at 1 and 2 threads, parallel_env
+    python benchmarks/env_speed.py --vmas     # and VMAS's discovery, if `vmas` is installed
+
+Each figure is the median of --repeats timings of --steps steps after a
+warm-up; VecEnv's thread counts run in fresh processes (RAYON_NUM_THREADS).
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+VEC = """
+import json, sys, time
+import numpy as np
+from marsim import env
+worlds, steps, repeats = {worlds}, {steps}, {repeats}
+v = env.VecEnv(worlds, seed=1, max_steps=100_000)
+v.reset()
+rng = np.random.default_rng(0)
+acts = [rng.uniform(v.action_low, v.action_high, (worlds, v.agents, 4)) for _ in range(8)]
+for i in range(50):
+    v.step(acts[i % 8])
+rates = []
+for _ in range(repeats):
+    t = time.perf_counter()
+    for i in range(steps):
+        v.step(acts[i % 8])
+    rates.append(worlds * v.agents * steps / (time.perf_counter() - t))
+print(json.dumps(rates))
+"""
+
+
+def vecenv(threads: int, worlds: int, steps: int, repeats: int) -> float:
+    code = VEC.format(worlds=worlds, steps=steps, repeats=repeats)
+    p = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "RAYON_NUM_THREADS": str(threads)},
+        check=True,
+    )
+    return statistics.median(json.loads(p.stdout))
+
+
+def parallel(steps: int, repeats: int) -> float:
+    import numpy as np
+    from marsim import env
+
+    e = env.parallel_env(max_steps=100_000)
+    e.reset(seed=1)
+    rng = np.random.default_rng(0)
+    space = e.action_space("agent_0")
+    acts = [{a: rng.uniform(space.low, space.high) for a in e.possible_agents} for _ in range(8)]
+    for i in range(50):
+        e.step(acts[i % 8])
+    rates = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for i in range(steps):
+            e.step(acts[i % 8])
+        rates.append(len(e.possible_agents) * steps / (time.perf_counter() - t))
+    return statistics.median(rates)
+
+
+def vmas(worlds: int, steps: int, repeats: int) -> float:
+    import torch
+    import vmas as vm
+
+    torch.set_num_threads(2)
+    e = vm.make_env("discovery", num_envs=worlds, device="cpu", n_agents=20, continuous_actions=True)
+    e.reset()
+    rates = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for _ in range(steps):
+            e.step([e.get_random_action(a) for a in e.agents])
+        rates.append(worlds * 20 * steps / (time.perf_counter() - t))
+    return statistics.median(rates)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--worlds", type=int, default=64)
+    ap.add_argument("--steps", type=int, default=300)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--vmas", action="store_true", help="also VMAS's discovery scenario (needs vmas and torch)")
+    a = ap.parse_args()
+    rows = []
+    for threads in (1, 2):
+        r = vecenv(threads, a.worlds, a.steps, a.repeats)
+        rows.append((f"VecEnv {a.worlds} worlds x 20 agents, {threads} thread(s)", r))
+    rows.append(("parallel_env, one world stepped from Python", parallel(a.steps * 10, a.repeats)))
+    if a.vmas:
+        try:
+            rows.append((f"VMAS discovery, {a.worlds} worlds x 20 agents, 2 threads", vmas(a.worlds, a.steps, a.repeats)))
+        except ImportError as e:
+            rows.append((f"VMAS: not installed ({e.name})", float("nan")))
+    for name, r in rows:
+        print(f"{name:60s} {r / 1e6:8.3f} M agent-steps/s")
+
+
+if __name__ == "__main__":
+    main()

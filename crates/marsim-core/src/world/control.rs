@@ -1,0 +1,246 @@
+//! The step under outside control, for reinforcement learning
+//! (`marsim.env`): a policy's four gains in place of the paper's learning,
+//! eqs (8)–(9), or its turn in place of eq (2); and what each agent
+//! observes. Not the paper's model, which is [`World::step`]: everything
+//! else here (sensing, the fuzzy rules, moves, energy, fitness, restarts)
+//! is that step's own code, so a policy that returns what eqs (8)–(9)
+//! would set ([`World::paper_gains`]) walks the paper's trajectory to the
+//! bit.
+
+use crate::geometry::{Vec2, wrap_angle};
+use crate::sonar::SONARS;
+use crate::steering::{Gains, steering_angle};
+
+use super::World;
+
+/// What a policy sets for each agent this step.
+#[derive(Clone, Copy, Debug)]
+pub enum Control<'a> {
+    /// Each agent's [G_fp, G_col, G_sp, G_wall], each in
+    /// [0, [`World::gain_max`]]: they steer this step by eq (2), and the
+    /// agent keeps them in place of what eqs (8)–(9) would make of them.
+    Gains(&'a [[f64; 4]]),
+    /// Each agent's turn this step, radians in [−π, π], in place of eq
+    /// (2)'s; the gains then learn as in the paper, unused.
+    Steer(&'a [f64]),
+}
+
+/// The length of one agent's observation ([`World::observe`]).
+pub const OBSERVATION: usize = SONARS + 9 + 1 + 4;
+
+/// The name of each entry of an observation, in order.
+pub const OBSERVATION_NAMES: [&str; OBSERVATION] = [
+    "sonar_0",
+    "sonar_1",
+    "sonar_2",
+    "sonar_3",
+    "sonar_4",
+    "sonar_5",
+    "sonar_6",
+    "sonar_7",
+    "food_sin",
+    "food_cos",
+    "food_distance",
+    "target_sin",
+    "target_cos",
+    "target_distance",
+    "agent_sin",
+    "agent_cos",
+    "agent_distance",
+    "energy",
+    "g_fp",
+    "g_col",
+    "g_sp",
+    "g_wall",
+];
+
+impl World {
+    /// Indexes the agents and senses (and decides by the paper's rules)
+    /// now, if not done since the last step: the next step starts from
+    /// this sensing, which is the very one it would have made, so an
+    /// observation costs no second sensing.
+    pub fn sense(&mut self) {
+        if !self.sensed {
+            self.agent_grid.rebuild_points_par(&self.agents.pos);
+            self.sense_and_decide();
+            self.sensed = true;
+        }
+    }
+
+    /// The largest gain a [`Control::Gains`] action may set, for each of
+    /// G_fp, G_col, G_sp and G_wall: the learnt ones' maxima, and for the
+    /// constant two (which the paper gives no maximum) the larger of those.
+    pub fn gain_max(&self) -> [f64; 4] {
+        let l = &self.cfg.learning;
+        let both = l.g_fpmax.max(l.g_colmax);
+        [l.g_fpmax, l.g_colmax, both, both]
+    }
+
+    /// One step of Figure 4 with `control` in place of the paper's
+    /// decision (see [`Control`]); `copy_gains` says whether the dead take
+    /// the fittest's gains (eq (10)'s group evolution) or restart with the
+    /// initial ones. The actions must be checked before: one per agent,
+    /// finite and in range.
+    pub fn step_under(&mut self, control: Control<'_>, copy_gains: bool) -> crate::StepStats {
+        self.sense();
+        let g_s = self.cfg.steering.g_s;
+        match control {
+            Control::Gains(g) => {
+                for (i, g) in g.iter().enumerate() {
+                    (self.agents.g_fp[i], self.agents.g_col[i]) = (g[0], g[1]);
+                    self.theta[i] = steering_angle(
+                        self.agents.heading[i],
+                        g_s,
+                        self.perceptions[i].angles,
+                        Gains {
+                            fp: g[0],
+                            col: g[1],
+                            sp: g[2],
+                            wall: g[3],
+                        },
+                    );
+                }
+                self.steer_gains.clear();
+                self.steer_gains.extend(g.iter().map(|g| [g[2], g[3]]));
+            }
+            Control::Steer(t) => {
+                for (i, &t) in t.iter().enumerate() {
+                    self.theta[i] = wrap_angle(self.agents.heading[i] + t);
+                }
+            }
+        }
+        let blocked = self.move_and_map();
+        let visits = self.update_energy();
+        self.energy_spent.clear();
+        self.energy_spent.extend_from_slice(&self.agents.energy);
+        let a = &self.agents;
+        let gains = |i: usize| [a.g_fp[i], a.g_col[i]];
+        self.chosen.clear();
+        self.chosen.extend((0..a.len()).map(gains));
+        // The paper's learning and evolution, for paper_gains; a policy's
+        // own gains are put back after.
+        self.learn();
+        self.evolve();
+        let a = &self.agents;
+        self.paper.clear();
+        self.paper
+            .extend((0..a.len()).map(|i| [a.g_fp[i], a.g_col[i]]));
+        if let Control::Gains(_) = control {
+            let initial = [self.cfg.learning.g_fp, self.cfg.learning.g_col];
+            for d in &self.deaths {
+                self.chosen[d.agent as usize] = match d.parent {
+                    Some(p) if copy_gains => self.chosen[p as usize],
+                    _ => initial,
+                };
+            }
+            for (i, &[fp, col]) in self.chosen.iter().enumerate() {
+                (self.agents.g_fp[i], self.agents.g_col[i]) = (fp, col);
+            }
+        }
+        self.step += 1;
+        self.sensed = false;
+        self.record(blocked, visits)
+    }
+
+    /// The gains the paper's step would have left each agent with after the
+    /// last step, [G_fp, G_col, G_sp, G_wall]: eqs (8)–(9) applied to the
+    /// gains it steered with, and for the dead the fittest's (eq (10)). As
+    /// a policy for [`Control::Gains`] it walks [`World::step`]'s course.
+    pub fn paper_gains(&self) -> Vec<[f64; 4]> {
+        let s = &self.cfg.steering;
+        let a = &self.agents;
+        (0..a.len())
+            .map(|i| {
+                let [fp, col] = self
+                    .paper
+                    .get(i)
+                    .copied()
+                    .unwrap_or([a.g_fp[i], a.g_col[i]]);
+                [fp, col, s.g_sp, s.g_wall]
+            })
+            .collect()
+    }
+
+    /// Each agent's self-energy after the last step's energy phase, before
+    /// the dead restart (E_all of eq (7)); the current energy before any
+    /// step under control.
+    pub fn energy_spent(&self) -> &[f64] {
+        if self.energy_spent.len() == self.agents.len() {
+            &self.energy_spent
+        } else {
+            &self.agents.energy
+        }
+    }
+
+    /// Sets each agent's G_fp and G_col (as `paper_gains` gives them), for
+    /// comparing a controlled world with a paper one.
+    pub fn set_gains(&mut self, gains: &[[f64; 4]]) {
+        for (i, g) in gains.iter().enumerate().take(self.agents.len()) {
+            (self.agents.g_fp[i], self.agents.g_col[i]) = (g[0], g[1]);
+        }
+        self.sensed = false;
+    }
+
+    /// Writes each agent's observation ([`OBSERVATION_NAMES`]) into `out`,
+    /// agent after agent, from sensing now ([`World::sense`]):
+    /// - the eight sonar distances / the sonar range (1: no echo);
+    /// - the bearing from the heading (sin, cos) and the distance of the
+    ///   food point steered to, of the map-search target, and of the
+    ///   nearest agent in the perception range: distances over the field's
+    ///   diagonal, over it, and over the perception range; (0, 0, 1) where
+    ///   there is none;
+    /// - the self-energy / E_max;
+    /// - the gains it steers with / [`World::gain_max`].
+    pub fn observe(&mut self, out: &mut [f32]) {
+        self.sense();
+        let n = self.agents.len();
+        let range = self.cfg.sonar.range;
+        let diagonal = self.arena.width().hypot(self.arena.height());
+        let near = self.cfg.collision.perception_range;
+        let max = self.gain_max();
+        let e_max = self.cfg.energy.e_max;
+        let sp_wall = |i: usize| {
+            self.steer_gains
+                .get(i)
+                .copied()
+                .unwrap_or([self.cfg.steering.g_sp, self.cfg.steering.g_wall])
+        };
+        for (i, o) in out.chunks_exact_mut(OBSERVATION).take(n).enumerate() {
+            let p = &self.perceptions[i];
+            let (pos, heading) = (self.agents.pos[i], self.agents.heading[i]);
+            for (o, d) in o.iter_mut().zip(&p.scan.dist) {
+                *o = (d / range).clamp(0.0, 1.0) as f32;
+            }
+            let towards = |q: Vec2, scale: f64| {
+                let d = q - pos;
+                let b = wrap_angle(d.y.atan2(d.x) - heading);
+                [
+                    b.sin() as f32,
+                    b.cos() as f32,
+                    (d.length() / scale).min(1.0) as f32,
+                ]
+            };
+            let none = [0.0, 0.0, 1.0];
+            let food = p
+                .food_target
+                .map_or(none, |k| towards(self.food.points()[k].pos, diagonal));
+            let target = p.sp_target.map_or(none, |q| towards(q, diagonal));
+            let agent = p.nearest.as_ref().map_or(none, |nb| {
+                [
+                    nb.bearing.sin() as f32,
+                    nb.bearing.cos() as f32,
+                    (nb.distance / near).min(1.0) as f32,
+                ]
+            });
+            o[SONARS..SONARS + 3].copy_from_slice(&food);
+            o[SONARS + 3..SONARS + 6].copy_from_slice(&target);
+            o[SONARS + 6..SONARS + 9].copy_from_slice(&agent);
+            o[SONARS + 9] = (self.agents.energy[i] / e_max) as f32;
+            let [sp, wall] = sp_wall(i);
+            let g = [self.agents.g_fp[i], self.agents.g_col[i], sp, wall];
+            for ((o, g), max) in o[SONARS + 10..].iter_mut().zip(g).zip(max) {
+                *o = (g / max) as f32;
+            }
+        }
+    }
+}

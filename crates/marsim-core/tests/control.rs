@@ -1,0 +1,108 @@
+//! The step under outside control (`World::step_under`), which the RL
+//! environment drives: with the paper's own learning as the policy it
+//! walks `World::step`'s course to the bit; sensing ahead for an
+//! observation changes nothing; observations and turns read as documented.
+
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use marsim_core::config::preset;
+use marsim_core::{Config, Control, OBSERVATION, World};
+
+/// Preset 3 with a costly step, so that agents die and evolution copies.
+fn dying() -> Config {
+    let mut cfg = preset("3").unwrap();
+    cfg.set("energy.loss_per_step", "1.5").unwrap();
+    cfg
+}
+
+#[test]
+fn the_paper_learning_as_policy_walks_the_paper_course_to_the_bit() {
+    let mut paper = World::new(dying()).unwrap();
+    let mut env = World::new(dying()).unwrap();
+    let mut obs = vec![0.0f32; env.agents().len() * OBSERVATION];
+    let mut deaths = 0;
+    for _ in 0..400 {
+        let gains = env.paper_gains();
+        env.observe(&mut obs); // sensing ahead, as the env does
+        env.step_under(Control::Gains(&gains), true);
+        paper.step();
+        deaths += paper.deaths().len();
+        let (a, b) = (paper.agents(), env.agents());
+        assert_eq!(a.pos, b.pos, "step {}", paper.step_count());
+        assert_eq!(a.energy, b.energy);
+        assert_eq!(a.fitness, b.fitness);
+        assert_eq!(
+            env.paper_gains().iter().map(|g| g[0]).collect::<Vec<_>>(),
+            a.g_fp
+        );
+    }
+    assert!(deaths > 20, "evolution ran: {deaths} deaths");
+    let gains = env.paper_gains();
+    env.set_gains(&gains);
+    assert_eq!(env.digest(), paper.digest());
+}
+
+#[test]
+fn sensing_ahead_changes_no_bit() {
+    let (mut a, mut b) = (World::new(dying()).unwrap(), World::new(dying()).unwrap());
+    let mut obs = vec![0.0f32; a.agents().len() * OBSERVATION];
+    for _ in 0..200 {
+        a.step();
+        b.observe(&mut obs);
+        b.sense();
+        b.step();
+    }
+    assert_eq!(a.digest(), b.digest());
+}
+
+#[test]
+fn an_observation_reads_as_documented() {
+    let mut w = World::new(preset("2").unwrap()).unwrap();
+    let n = w.agents().len();
+    let mut obs = vec![f32::NAN; n * OBSERVATION];
+    w.observe(&mut obs);
+    assert!(obs.iter().all(|x| x.is_finite()), "every entry written");
+    let e_max = w.config().energy.e_max;
+    let max = w.gain_max();
+    for (i, o) in obs.chunks(OBSERVATION).enumerate() {
+        assert!(
+            o[..8].iter().all(|&d| (0.0..=1.0).contains(&d)),
+            "sonars scaled"
+        );
+        for k in [8, 11, 14] {
+            let (s, c) = (f64::from(o[k]), f64::from(o[k + 1]));
+            assert!(
+                (s * s + c * c - 1.0).abs() < 1e-5 || (s, c) == (0.0, 0.0),
+                "a bearing"
+            );
+            assert!((0.0..=1.0).contains(&o[k + 2]));
+        }
+        assert_eq!(o[17], (w.agents().energy[i] / e_max) as f32);
+        assert_eq!(o[18], (w.agents().g_fp[i] / max[0]) as f32);
+        assert_eq!(o[21], (w.config().steering.g_wall / max[3]) as f32);
+    }
+}
+
+#[test]
+fn a_zero_turn_goes_straight_ahead() {
+    let mut w = World::new(preset("2").unwrap()).unwrap();
+    let before = w.agents().pos.clone();
+    let heading = w.agents().heading.clone();
+    let turns = vec![0.0; before.len()];
+    let stats = w.step_under(Control::Steer(&turns), true);
+    let speed = w.config().agents.speed;
+    let mut straight = 0;
+    for i in 0..before.len() {
+        let step = w.agents().pos[i] - before[i];
+        let ahead = glam::DVec2::new(heading[i].cos(), heading[i].sin()) * speed;
+        if (step - ahead).length() < 1e-12 {
+            straight += 1;
+        }
+    }
+    // Every unblocked agent moved straight ahead at full speed.
+    assert!(
+        straight + stats.collisions as usize >= before.len(),
+        "{straight} straight"
+    );
+    assert!(straight > 0);
+}
