@@ -92,6 +92,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--vmas", action="store_true", help="also VMAS's discovery scenario (needs vmas and torch)")
+    ap.add_argument("--vmas-worlds", type=int, default=1024, help="VMAS's batch beside --worlds (its best is 1k-4k)")
     a = ap.parse_args()
     rows = []
     for threads in (1, 2):
@@ -100,7 +101,8 @@ def main() -> None:
     rows.append(("parallel_env, one world stepped from Python", parallel(a.steps * 10, a.repeats)))
     if a.vmas:
         try:
-            rows.append((f"VMAS discovery, {a.worlds} worlds x 20 agents, 2 threads", vmas(a.worlds, a.steps, a.repeats)))
+            for n, steps in ((a.worlds, a.steps), (a.vmas_worlds, max(a.steps // 10, 10))):
+                rows.append((f"VMAS discovery, {n} worlds x 20 agents, 2 threads", vmas(n, steps, a.repeats)))
         except ImportError as e:
             rows.append((f"VMAS: not installed ({e.name})", float("nan")))
     for name, r in rows:
