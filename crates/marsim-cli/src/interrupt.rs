@@ -28,7 +28,10 @@ pub fn install() {
             );
             return;
         }
-        remove_temps();
+        // The list stays locked until the exit: no hidden file can be
+        // made after its removal ([`create_hidden`] waits on the lock).
+        let temps = TEMPS.lock().unwrap_or_else(|e| e.into_inner());
+        remove_all(&temps);
         std::process::exit(130);
     });
 }
@@ -43,11 +46,17 @@ pub fn requested() -> bool {
     STOP.load(Ordering::SeqCst)
 }
 
-/// Notes that hidden `path` is being written, to be removed on an exit.
-pub fn track(path: PathBuf) {
-    if let Ok(mut t) = TEMPS.lock() {
-        t.push(path);
-    }
+/// Makes hidden `path` with `make` and notes it for removal on an exit at
+/// once, both under the list's lock: an exit then comes before the path
+/// exists or after it is noted, never between.
+pub fn create_hidden<T>(
+    path: &std::path::Path,
+    make: impl FnOnce() -> std::io::Result<T>,
+) -> std::io::Result<T> {
+    let mut temps = TEMPS.lock().unwrap_or_else(|e| e.into_inner());
+    let made = make()?;
+    temps.push(path.to_path_buf());
+    Ok(made)
 }
 
 /// `path` is finished or gone.
@@ -57,9 +66,8 @@ pub fn untrack(path: &std::path::Path) {
     }
 }
 
-fn remove_temps() {
-    let Ok(t) = TEMPS.lock() else { return };
-    for p in t.iter() {
+fn remove_all(temps: &[PathBuf]) {
+    for p in temps {
         // A file or a directory; the writer may still add to it, so try
         // again if a directory was not yet empty.
         for _ in 0..10 {

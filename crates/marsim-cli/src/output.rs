@@ -70,8 +70,8 @@ impl Staging {
         if tmp.exists() {
             fs::remove_dir_all(&tmp)?;
         }
-        fs::create_dir(&tmp).map_err(|e| unwritable(target, &e))?;
-        crate::interrupt::track(tmp.clone());
+        crate::interrupt::create_hidden(&tmp, || fs::create_dir(&tmp))
+            .map_err(|e| unwritable(target, &e))?;
         Ok(Self {
             target: target.to_path_buf(),
             tmp,
@@ -175,8 +175,8 @@ impl AtomicFile {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "out".into());
         let tmp = target.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-        let f = fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-        crate::interrupt::track(tmp.clone());
+        let f = crate::interrupt::create_hidden(&tmp, || fs::File::create(&tmp))
+            .with_context(|| format!("creating {}", tmp.display()))?;
         Ok(Self {
             target: target.to_path_buf(),
             tmp,

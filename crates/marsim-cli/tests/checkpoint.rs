@@ -82,10 +82,10 @@ fn hidden(dir: &Path) -> Vec<String> {
 }
 
 /// Starts `args` and SIGKILLs it once its output has the checkpoint of
-/// step `at`, and then either rows past that checkpoint on disk or 50 ms:
+/// step `at`, and then either rows past that checkpoint on disk or `wait`:
 /// a kill between two checkpoints. Returns the checkpoints it left, and
 /// whether rows past the checkpoint were on disk.
-fn kill_after(args: &[&str], out: &Path, at: u64) -> (Vec<u64>, bool) {
+fn kill_after(args: &[&str], out: &Path, at: u64, wait: Duration) -> (Vec<u64>, bool) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_marsim"))
         .args(args)
         .stdout(Stdio::null())
@@ -117,7 +117,7 @@ fn kill_after(args: &[&str], out: &Path, at: u64) -> (Vec<u64>, bool) {
         })
     };
     let since = Instant::now();
-    while !past() && since.elapsed() < Duration::from_millis(50) {
+    while !past() && since.elapsed() < wait {
         std::thread::sleep(Duration::from_millis(1));
     }
     let cut = past();
@@ -141,16 +141,22 @@ fn resume_in_place(out: &Path) {
 /// goes on checkpointing untold) and resumed in place each time ends with
 /// the uninterrupted run's files, byte for byte. Gives whether a kill left
 /// rows past its checkpoint on disk, for the resume to cut.
-fn killed_twice_ends_as_the_whole_run(model: &[&str], every: u64, kills: [u64; 2]) -> bool {
+fn killed_twice_ends_as_the_whole_run(
+    model: &[&str],
+    every: u64,
+    kills: [u64; 2],
+    wait: Duration,
+) -> bool {
     let t = tempfile::tempdir().unwrap();
     let (killed, whole) = (t.path().join("killed"), t.path().join("whole"));
     let e = every.to_string();
     let run = [model, &["--checkpoint-every", &e, "--quiet", "--out"]].concat();
     ok(&[&run[..], &[s(&whole)]].concat());
 
-    let (left, cut) = kill_after(&[&run[..], &[s(&killed)]].concat(), &killed, kills[0]);
+    let (left, cut) = kill_after(&[&run[..], &[s(&killed)]].concat(), &killed, kills[0], wait);
     assert!(left.iter().all(|s| s % every == 0), "{left:?}");
-    let cut_again = resume_in_place_then_kill(&killed, left.last().copied().unwrap(), kills[1]);
+    let cut_again =
+        resume_in_place_then_kill(&killed, left.last().copied().unwrap(), kills[1], wait);
     resume_in_place(&killed);
 
     for f in FILES {
@@ -175,10 +181,10 @@ fn killed_twice_ends_as_the_whole_run(model: &[&str], every: u64, kills: [u64; 2
 /// Resumes `out` in place from `from` and SIGKILLs the resumed run once it
 /// has written the checkpoint of step `at`: written without being told
 /// `--checkpoint-every` again.
-fn resume_in_place_then_kill(out: &Path, from: u64, at: u64) -> bool {
+fn resume_in_place_then_kill(out: &Path, from: u64, at: u64, wait: Duration) -> bool {
     let ckpt = out.join(format!("checkpoints/step-{from}.ckpt"));
     let args = ["run", "--resume", s(&ckpt), "--quiet", "--out", s(out)];
-    let (left, cut) = kill_after(&args, out, at);
+    let (left, cut) = kill_after(&args, out, at, wait);
     assert!(left.contains(&from) && left.contains(&at), "{left:?}");
     cut
 }
@@ -195,7 +201,7 @@ fn killed_runs_of_presets_1_to_3_resume_to_the_same_bytes() {
             "--agents-every",
             "10",
         ];
-        killed_twice_ends_as_the_whole_run(&model, 300, [600, 1800]);
+        killed_twice_ends_as_the_whole_run(&model, 300, [600, 1800], Duration::from_millis(50));
     }
 }
 
@@ -214,7 +220,9 @@ fn a_killed_tiled_run_of_1000_agents_resumes_to_the_same_bytes() {
         "--agents-every",
         "1",
     ];
-    let cut = killed_twice_ends_as_the_whole_run(&model, 50, [50, 150]);
+    // Up to 10 s for its rows past the checkpoint to reach the disk (the
+    // 1 MB buffer fills in about ten steps; a loaded machine is slow).
+    let cut = killed_twice_ends_as_the_whole_run(&model, 50, [50, 150], Duration::from_secs(10));
     assert!(
         cut,
         "no kill left rows past its checkpoint for the resume to cut"
