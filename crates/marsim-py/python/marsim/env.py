@@ -164,27 +164,38 @@ class MarsimParallelEnv(ParallelEnv):
         if not self.agents:
             raise ConfigError("invalid call of `step`: the episode is over (allowed: after reset())")
         w, k = self._w, self._act_space.shape[0]
-        for i, a in enumerate(self.agents):
+        try:
+            a = np.array([actions[a] for a in self.agents], dtype=np.float64)
+        except (KeyError, ValueError, TypeError):
+            a = None
+        n = len(self.agents)
+        if a is None or not (a.shape == (n, k) or (k == 1 and a.shape == (n,))):
+            self._refuse(actions, k)
+        w.actions[0] = a.reshape(n, k)
+        w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents)
+        w.core.observe(w.obs)
+        done = w.core.step_count(0) >= w.max_steps
+        agents = self.agents
+        # One copy of the block; each agent's row is a view of it.
+        obs = dict(zip(agents, w.obs[0].copy()))
+        rewards = dict(zip(agents, w.rewards[0].tolist()))
+        terminations = dict.fromkeys(agents, False)
+        truncations = dict.fromkeys(agents, done)
+        infos = {a: {"restarted": p != -1, "parent": p} for a, p in zip(agents, w.parents[0].tolist())}
+        if done:
+            self.agents = []
+        return obs, rewards, terminations, truncations, infos
+
+    def _refuse(self, actions: Mapping[str, Any], k: int) -> None:
+        """Raises the ``ValueError`` that names the first agent whose action
+        is missing or of the wrong shape."""
+        for a in self.agents:
             if a not in actions:
                 raise ValueError(f"invalid action for {a}: none given (allowed: an action for every agent)")
             v = np.asarray(actions[a], dtype=np.float64)
             if v.shape not in ((k,), () if k == 1 else (k,)):
                 raise ValueError(f"invalid action for {a}: shape {v.shape} (allowed: shape ({k},))")
-            w.actions[0, i] = v.reshape(k)
-        w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents)
-        w.core.observe(w.obs)
-        done = w.core.step_count(0) >= w.max_steps
-        obs = {a: w.obs[0, i].copy() for i, a in enumerate(self.agents)}
-        rewards = {a: float(w.rewards[0, i]) for i, a in enumerate(self.agents)}
-        terminations = {a: False for a in self.agents}
-        truncations = {a: done for a in self.agents}
-        infos = {
-            a: {"restarted": bool(w.parents[0, i] != -1), "parent": int(w.parents[0, i])}
-            for i, a in enumerate(self.agents)
-        }
-        if done:
-            self.agents = []
-        return obs, rewards, terminations, truncations, infos
+        raise ValueError(f"invalid value for `actions`: not one array of shape ({k},) per agent")
 
     def paper_gains(self) -> Dict[str, np.ndarray]:
         """The gains the paper's learning (eqs (8)–(9)) and evolution (eq
