@@ -5,10 +5,13 @@
 //! whole before any world moves. One world is `parallel_env`; N is
 //! `VecEnv`: the same code, so N worlds give the bits of N envs.
 
+use marsim_core::checkpoint::{CheckpointError, decode};
+use marsim_core::outcome::Outcome;
 use marsim_core::{Config, Control, OBSERVATION, OBSERVATION_NAMES, World};
 use numpy::{PyReadonlyArray3, PyReadwriteArray2, PyReadwriteArray3, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyBytes;
 use rayon::prelude::*;
 
 use crate::{ConfigError, config_err};
@@ -161,6 +164,32 @@ impl VecWorld {
 
     fn digest(&self, i: usize) -> String {
         self.slots[i].world.digest()
+    }
+
+    /// World `i` as checkpoint bytes (for pickling an env).
+    fn checkpoint<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = self.slots[i]
+            .world
+            .checkpoint(&Outcome::default())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// Replaces world `i` with the world of checkpoint `bytes` (same size).
+    fn restore(&mut self, i: usize, bytes: &[u8]) -> PyResult<()> {
+        let bad = |e: CheckpointError| ConfigError::new_err(format!("invalid checkpoint: {e}"));
+        let (cfg, body) = decode(bytes).map_err(bad)?;
+        let w = World::resume(cfg, body.state).map_err(bad)?;
+        if w.agents().len() != self.agents || i >= self.slots.len() {
+            return Err(ConfigError::new_err(format!(
+                "invalid checkpoint: world {i} of {} agents (allowed: a world below {} of {} agents)",
+                w.agents().len(),
+                self.slots.len(),
+                self.agents
+            )));
+        }
+        self.slots[i] = Slot::new(w);
+        Ok(())
     }
 
     /// World `i`'s map creation rate and its agents' mean fitness (eq

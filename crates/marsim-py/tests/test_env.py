@@ -139,3 +139,22 @@ def test_the_marl_example_smoke_run_writes_its_table(tmp_path):
     assert len(rows) == 4 and rows[2].startswith("| trained") and rows[3].startswith("| paper")
     res = json.loads((tmp_path / "results.json").read_text())
     assert [r["seed"] for r in res["paper"]] == [1001, 1002]
+
+
+def test_a_pickled_env_goes_on_to_the_same_bits():
+    # Subprocess vector envs (SB3, SuperSuit's concat, Ray) pickle envs.
+    import pickle
+
+    e = env.parallel_env(set=LOSSY, max_steps=100)
+    e.reset(seed=2)
+    rng = np.random.default_rng(1)
+    space = e.action_space("agent_0")
+    for _ in range(30):
+        e.step({a: rng.uniform(space.low, space.high) for a in e.agents})
+    copy = pickle.loads(pickle.dumps(e))
+    assert copy.digest(aligned=False) == e.digest(aligned=False) and copy.step_count == 30
+    for _ in range(30):
+        acts = {a: rng.uniform(space.low, space.high) for a in e.agents}
+        e.step(acts)
+        copy.step(acts)
+    assert copy.digest(aligned=False) == e.digest(aligned=False)

@@ -73,6 +73,7 @@ class _Worlds:
     """The worlds of one env, their seeds and the buffers of their arrays."""
 
     def __init__(self, n, preset, config, seed, set, control, reward, max_steps, evolution, on_death):
+        self.args = (n, preset, config, seed, set, control, reward, max_steps, evolution, on_death)
         if on_death != "respawn":
             raise ConfigError(
                 f'invalid value for `on_death`: {on_death!r} (allowed: "respawn", the paper\'s restart; '
@@ -97,6 +98,18 @@ class _Worlds:
         self.parents = np.full((n, self.agents), -1, np.int64)
         self.high = np.asarray(self.core.action_max, np.float64)
         self.low = np.zeros(k) if control == "gains" else -self.high
+
+    def __getstate__(self) -> dict:
+        # Pickled (for subprocess vector envs, Ray, SuperSuit's concat) as
+        # the arguments, each world's checkpoint and the seed generators.
+        worlds = [self.core.checkpoint(k) for k in range(len(self.seeds))]
+        return {"args": self.args, "worlds": worlds, "rngs": self.rngs}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(*state["args"])
+        for k, b in enumerate(state["worlds"]):
+            self.core.restore(k, b)
+        self.rngs = state["rngs"]
 
     def _toml(self, seed: Optional[int]) -> str:
         return _resolve(self.preset, self.config, seed, self.set)
