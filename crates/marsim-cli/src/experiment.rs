@@ -111,20 +111,7 @@ pub struct RunSpec {
 impl Experiment {
     /// Reads and checks the experiment file at `path`.
     pub fn load(path: &Path) -> Result<Self> {
-        let bad = |e: std::io::Error| {
-            input(format!(
-                "invalid value for `--experiment`: {} ({e})",
-                path.display()
-            ))
-        };
-        let meta = std::fs::metadata(path).map_err(bad)?;
-        if meta.len() > MAX_FILE_BYTES {
-            return Err(input(format!(
-                "invalid value for `--experiment`: {} (allowed: a file of at most {MAX_FILE_BYTES} bytes)",
-                path.display()
-            )));
-        }
-        let text = std::fs::read_to_string(path).map_err(bad)?;
+        let text = crate::load::read_text(path, "--experiment", MAX_FILE_BYTES)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Self::parse(&text, dir).with_context(|| format!("in experiment {}", path.display()))
     }
@@ -147,9 +134,7 @@ impl Experiment {
             }
             (_, Some(p)) => {
                 let path = dir.join(p);
-                let t = std::fs::read_to_string(&path).map_err(|e| {
-                    input(format!("invalid value for `config`: {} ({e})", p.display()))
-                })?;
+                let t = crate::load::read_text(&path, "config", crate::load::MAX_CONFIG_BYTES)?;
                 Config::from_toml(&t).with_context(|| format!("in config {}", path.display()))?
             }
             (Some(name), None) => preset(name)?,

@@ -11,8 +11,8 @@ use marsim_core::config::preset;
 use crate::args::Source;
 use crate::error::input;
 
-/// Largest configuration file read, in bytes.
-const MAX_CONFIG_BYTES: u64 = 16 << 20;
+/// Largest configuration or events file read, in bytes.
+pub const MAX_CONFIG_BYTES: u64 = 16 << 20;
 
 /// The configuration named by `src`, overrides applied, not yet validated.
 pub fn resolve(src: &Source) -> Result<Config> {
@@ -72,30 +72,29 @@ pub fn split_set(kv: &str) -> Result<(&str, &str)> {
 }
 
 fn read_config(path: &Path) -> Result<String> {
-    let mut text = String::new();
-    let limit = MAX_CONFIG_BYTES + 1;
-    let n = if path == Path::new("-") {
-        std::io::stdin().take(limit).read_to_string(&mut text)
-    } else {
-        let f = std::fs::File::open(path).map_err(|e| {
-            input(format!(
-                "invalid value for `--config`: {} ({e})",
-                path.display()
-            ))
-        })?;
-        f.take(limit).read_to_string(&mut text)
-    }
-    .map_err(|e| {
+    read_text(path, "--config", MAX_CONFIG_BYTES)
+}
+
+/// The text of `flag`'s file `path` (`-`: standard input), read through a
+/// bound of `limit` bytes, so that `/dev/zero` or a huge file is refused
+/// rather than read into memory whole.
+pub fn read_text(path: &Path, flag: &str, limit: u64) -> Result<String> {
+    let bad = |why: String| {
         input(format!(
-            "invalid value for `--config`: {} is not UTF-8 text ({e})",
+            "invalid value for `{flag}`: {} ({why})",
             path.display()
         ))
-    })?;
-    if n as u64 > MAX_CONFIG_BYTES {
-        return Err(input(format!(
-            "invalid value for `--config`: {} (allowed: a file of at most {MAX_CONFIG_BYTES} bytes)",
-            path.display()
-        )));
+    };
+    let mut bytes = Vec::new();
+    let n = if path == Path::new("-") {
+        std::io::stdin().take(limit + 1).read_to_end(&mut bytes)
+    } else {
+        let f = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
+        f.take(limit + 1).read_to_end(&mut bytes)
     }
-    Ok(text)
+    .map_err(|e| bad(e.to_string()))?;
+    if n as u64 > limit {
+        return Err(bad(format!("allowed: a file of at most {limit} bytes")));
+    }
+    String::from_utf8(bytes).map_err(|e| bad(format!("not UTF-8 text: {e}")))
 }

@@ -277,6 +277,46 @@ fn bad_config_files_exit_2() {
 }
 
 #[test]
+fn endless_or_binary_input_files_are_refused_not_read_whole() {
+    // /dev/zero never ends: each reader stops at its bound and says so.
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = tmp.path().join("exp.toml");
+    fs::write(&exp, "config = \"/dev/zero\"\nsteps = 5\nseeds = [1]\n").unwrap();
+    let binary = tmp.path().join("binary.toml");
+    fs::write(&binary, [0xff, 0xfe, 0x00]).unwrap();
+    let out = tmp.path().join("never");
+    let o = out.to_str().unwrap();
+    let cases: [(Vec<&str>, &str); 5] = [
+        (
+            vec!["run", "--steps", "5", "--events", "/dev/zero"],
+            "`--events`: /dev/zero (allowed: a file of at most",
+        ),
+        (
+            vec!["run", "--steps", "5", "--config", "/dev/zero"],
+            "`--config`: /dev/zero (allowed: a file of at most",
+        ),
+        (
+            vec!["sweep", "--experiment", "/dev/zero", "--out", o],
+            "`--experiment`: /dev/zero (allowed: a file of at most",
+        ),
+        (
+            vec!["sweep", "--experiment", exp.to_str().unwrap(), "--out", o],
+            "`config`: /dev/zero (allowed: a file of at most",
+        ),
+        (
+            vec!["run", "--steps", "5", "--events", binary.to_str().unwrap()],
+            "not UTF-8 text",
+        ),
+    ];
+    for (args, needle) in cases {
+        let r = marsim(&args);
+        assert_eq!(r.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&r).contains(needle), "{args:?}: {}", stderr(&r));
+        assert!(!out.exists());
+    }
+}
+
+#[test]
 fn existing_foreign_directory_is_never_replaced() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("mine");

@@ -190,12 +190,7 @@ fn rows_before(file: &Path, r: &Resumed, quiet: bool) -> Option<Before> {
 /// `from` takes the changes before it as made (they are in its checkpoint's
 /// configuration) and replays the rest.
 fn load_changes(path: &Path, cfg: &Config, from: u64) -> Result<Changes> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        input(format!(
-            "invalid value for `--events`: {} ({e})",
-            path.display()
-        ))
-    })?;
+    let text = crate::load::read_text(path, "--events", crate::load::MAX_CONFIG_BYTES)?;
     check_changes(&text, &format!("events {}", path.display()), cfg, from)
 }
 
