@@ -74,6 +74,33 @@ fn check_shape(what: &str, shape: &[usize], want: [usize; 3]) -> PyResult<()> {
     Ok(())
 }
 
+impl VecWorld {
+    /// World `i`, or the error naming it.
+    fn world(&self, i: usize) -> PyResult<&World> {
+        self.slots.get(i).map(|s| &s.world).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "invalid value for `world`: {i} (allowed: 0 to {})",
+                self.slots.len() - 1
+            ))
+        })
+    }
+
+    /// Puts world `w` in place of world `i`, which must exist and have
+    /// as many agents; `what` opens the error otherwise.
+    fn put(&mut self, i: usize, w: World, what: &str) -> PyResult<()> {
+        if w.agents().len() != self.agents || i >= self.slots.len() {
+            return Err(ConfigError::new_err(format!(
+                "{what}: world {i} of {} agents (allowed: a world below {} of {} agents)",
+                w.agents().len(),
+                self.slots.len(),
+                self.agents
+            )));
+        }
+        self.slots[i] = Slot::new(w);
+        Ok(())
+    }
+}
+
 #[pymethods]
 impl VecWorld {
     /// Worlds of the configurations `configs` (TOML), each validated; all
@@ -111,16 +138,7 @@ impl VecWorld {
     /// Replaces world `i` with a new one of `config` (same size).
     fn reset(&mut self, i: usize, config: &str) -> PyResult<()> {
         let w = world_of(config)?;
-        if w.agents().len() != self.agents || i >= self.slots.len() {
-            return Err(ConfigError::new_err(format!(
-                "invalid value for `config`: world {i} of {} agents (allowed: a world below {} of {} agents)",
-                w.agents().len(),
-                self.slots.len(),
-                self.agents
-            )));
-        }
-        self.slots[i] = Slot::new(w);
-        Ok(())
+        self.put(i, w, "invalid value for `config`")
     }
 
     #[getter]
@@ -154,22 +172,22 @@ impl VecWorld {
         OBSERVATION_NAMES.to_vec()
     }
 
-    fn step_count(&self, i: usize) -> u64 {
-        self.slots[i].world.step_count()
+    fn step_count(&self, i: usize) -> PyResult<u64> {
+        Ok(self.world(i)?.step_count())
     }
 
-    fn run_steps(&self, i: usize) -> u64 {
-        self.slots[i].world.config().run.steps
+    fn run_steps(&self, i: usize) -> PyResult<u64> {
+        Ok(self.world(i)?.config().run.steps)
     }
 
-    fn digest(&self, i: usize) -> String {
-        self.slots[i].world.digest()
+    fn digest(&self, i: usize) -> PyResult<String> {
+        Ok(self.world(i)?.digest())
     }
 
     /// World `i` as checkpoint bytes (for pickling an env).
     fn checkpoint<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = self.slots[i]
-            .world
+        let bytes = self
+            .world(i)?
             .checkpoint(&Outcome::default())
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(PyBytes::new(py, &bytes))
@@ -180,16 +198,7 @@ impl VecWorld {
         let bad = |e: CheckpointError| ConfigError::new_err(format!("invalid checkpoint: {e}"));
         let (cfg, body) = decode(bytes).map_err(bad)?;
         let w = World::resume(cfg, body.state).map_err(bad)?;
-        if w.agents().len() != self.agents || i >= self.slots.len() {
-            return Err(ConfigError::new_err(format!(
-                "invalid checkpoint: world {i} of {} agents (allowed: a world below {} of {} agents)",
-                w.agents().len(),
-                self.slots.len(),
-                self.agents
-            )));
-        }
-        self.slots[i] = Slot::new(w);
-        Ok(())
+        self.put(i, w, "invalid checkpoint")
     }
 
     /// World `i`'s map creation rate and its agents' mean fitness (eq
@@ -238,9 +247,10 @@ impl VecWorld {
 
     /// Sets world `i`'s G_fp and G_col from `paper_gains`' array (to
     /// compare its digest with a paper world's).
-    fn align_gains(&mut self, i: usize) {
-        let g = self.slots[i].world.paper_gains();
+    fn align_gains(&mut self, i: usize) -> PyResult<()> {
+        let g = self.world(i)?.paper_gains();
         self.slots[i].world.set_gains(&g);
+        Ok(())
     }
 
     /// One step of every world under `actions` [worlds, agents,

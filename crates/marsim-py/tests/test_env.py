@@ -36,9 +36,9 @@ def test_the_paper_learning_as_policy_is_the_paper_world_to_the_bit():
         w.step()
         restarts += sum(i["restarted"] for i in infos.values())
     assert restarts > 10, f"evolution ran: {restarts} restarts"
+    # Unaligned, the env holds the gains it steered with, not the learnt ones.
+    assert e.digest(aligned=False) != w.digest()
     assert e.digest() == w.digest()
-    # Without the alignment the env holds the gains it steered with.
-    assert e.digest(aligned=False) == e.digest()  # aligned already
 
 
 def run(seed, actions_seed, steps=80, **kw):
@@ -76,6 +76,8 @@ def test_bad_actions_raise_naming_the_agent_and_change_nothing():
         with pytest.raises(ValueError, match=needle):
             e.step(bad)
         assert e.digest(aligned=False) == before and e.step_count == 0
+    with pytest.raises(ValueError, match="world"):
+        env.VecEnv(2).digest(7)  # no such world: an error, not a panic
     with pytest.raises(marsim.ConfigError, match="on_death"):
         env.parallel_env(on_death="vanish")
     with pytest.raises(marsim.ConfigError, match="reward"):

@@ -170,8 +170,11 @@ class MarsimParallelEnv(ParallelEnv):
         self._w.reset(0, seed)
         self.agents = self.possible_agents[:]
         self._w.core.observe(self._w.obs)
-        obs = {a: self._w.obs[0, i].copy() for i, a in enumerate(self.agents)}
-        return obs, {a: {} for a in self.agents}
+        return self._observations(), {a: {} for a in self.agents}
+
+    def _observations(self) -> Dict[str, np.ndarray]:
+        """Each agent's observation: one copy of the block, a view per agent."""
+        return dict(zip(self.agents, self._w.obs[0].copy()))
 
     def step(self, actions: Mapping[str, Any]):
         if not self.agents:
@@ -189,8 +192,7 @@ class MarsimParallelEnv(ParallelEnv):
         w.core.observe(w.obs)
         done = w.core.step_count(0) >= w.max_steps
         agents = self.agents
-        # One copy of the block; each agent's row is a view of it.
-        obs = dict(zip(agents, w.obs[0].copy()))
+        obs = self._observations()
         rewards = dict(zip(agents, w.rewards[0].tolist()))
         terminations = dict.fromkeys(agents, False)
         truncations = dict.fromkeys(agents, done)
