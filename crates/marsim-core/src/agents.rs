@@ -57,6 +57,35 @@ impl Agents {
         self.pos.is_empty()
     }
 
+    /// Agents `keep` only (indices in increasing order), renumbered
+    /// `0..keep.len()`; a parent that is not kept becomes `None`.
+    pub fn select(&self, keep: &[usize]) -> Self {
+        fn pick<T: Clone>(v: &[T], keep: &[usize]) -> Vec<T> {
+            keep.iter().map(|&i| v[i].clone()).collect()
+        }
+        let mut renumber = vec![None; self.len()];
+        for (j, &i) in keep.iter().enumerate() {
+            renumber[i] = Some(j as u32);
+        }
+        Self {
+            pos: pick(&self.pos, keep),
+            heading: pick(&self.heading, keep),
+            facing: pick(&self.facing, keep),
+            energy: pick(&self.energy, keep),
+            g_fp: pick(&self.g_fp, keep),
+            g_col: pick(&self.g_col, keep),
+            fitness: pick(&self.fitness, keep),
+            last_food: pick(&self.last_food, keep),
+            in_danger: pick(&self.in_danger, keep),
+            parent: keep
+                .iter()
+                .map(|&i| self.parent[i].and_then(|p| renumber[p as usize]))
+                .collect(),
+            deaths: pick(&self.deaths, keep),
+            history: self.history.select(keep),
+        }
+    }
+
     /// Places `agents.count` agents at random free places of the start
     /// region, not overlapping, with random headings and Table 1's initial
     /// energy and gains. Agent `i` starts in the start region of tile

@@ -95,6 +95,22 @@ impl History {
             && self.len.iter().all(|&l| l as usize <= self.window)
     }
 
+    /// The histories of agents `keep` only, in that order.
+    pub fn select(&self, keep: &[usize]) -> Self {
+        let w = self.window;
+        let blocks = |v: &[f64]| {
+            keep.iter()
+                .flat_map(|&i| v[i * w..(i + 1) * w].iter().copied())
+                .collect()
+        };
+        Self {
+            window: w,
+            energy: blocks(&self.energy),
+            payoff: blocks(&self.payoff),
+            len: keep.iter().map(|&i| self.len[i]).collect(),
+        }
+    }
+
     /// Forgets agent `i`'s past (a new life).
     pub fn clear(&mut self, i: usize) {
         self.len[i] = 0;

@@ -106,3 +106,87 @@ fn a_zero_turn_goes_straight_ahead() {
     );
     assert!(straight > 0);
 }
+
+#[test]
+fn a_world_without_no_agent_goes_on_to_the_same_bits() {
+    let (mut a, mut b) = (World::new(dying()).unwrap(), World::new(dying()).unwrap());
+    let n = a.agents().len();
+    let (mut oa, mut ob) = (vec![0.0f32; n * OBSERVATION], vec![0.0f32; n * OBSERVATION]);
+    for t in 0..300 {
+        // G_sp and G_wall off the paper's, so that the observations show
+        // whether the last action's gains went with the agents.
+        let max = a.gain_max();
+        let odd = |g: Vec<[f64; 4]>| -> Vec<[f64; 4]> {
+            g.iter()
+                .map(|g| [g[0], g[1], 0.5 * max[2], 0.25 * max[3]])
+                .collect()
+        };
+        let (ga, gb) = (odd(a.paper_gains()), odd(b.paper_gains()));
+        a.step_under(Control::Gains(&ga), true);
+        b.step_under(Control::Gains(&gb), true);
+        if t % 100 == 50 {
+            b = b.without_agents(&vec![false; n]).unwrap().unwrap();
+        }
+        a.observe(&mut oa);
+        b.observe(&mut ob);
+        assert_eq!(oa, ob, "step {t}");
+        assert_eq!(a.paper_gains(), b.paper_gains());
+    }
+    assert_eq!(a.digest(), b.digest());
+}
+
+#[test]
+fn the_removed_agents_are_gone_and_the_rest_renumbered_in_order() {
+    let mut w = World::new(dying()).unwrap();
+    let n = w.agents().len();
+    while w.deaths().len() < 2 {
+        let g = w.paper_gains();
+        w.step_under(Control::Gains(&g), true);
+    }
+    let mut gone = vec![false; n];
+    for d in w.deaths() {
+        gone[d.agent as usize] = true;
+    }
+    let rest = w.without_agents(&gone).unwrap().unwrap();
+    let keep: Vec<usize> = (0..n).filter(|&i| !gone[i]).collect();
+    let (a, b) = (w.agents(), rest.agents());
+    assert_eq!(b.len(), keep.len());
+    assert_eq!(rest.config().agents.count, keep.len());
+    for (j, &i) in keep.iter().enumerate() {
+        assert_eq!(
+            (b.pos[j], b.energy[j], b.fitness[j]),
+            (a.pos[i], a.energy[i], a.fitness[i])
+        );
+        assert_eq!(
+            b.history
+                .fitness(j, rest.config().evolution.fitness_weights),
+            a.fitness[i]
+        );
+        let parent = a.parent[i].and_then(|p| keep.iter().position(|&k| k == p as usize));
+        assert_eq!(b.parent[j], parent.map(|p| p as u32), "agent {i}");
+    }
+    assert_eq!(rest.step_count(), w.step_count());
+    assert!(w.without_agents(&vec![true; n]).unwrap().is_none());
+}
+
+#[test]
+fn an_agent_alone_sees_no_agent() {
+    let mut w = World::new(preset("2").unwrap()).unwrap();
+    let n = w.agents().len();
+    let mut obs = vec![0.0f32; n * OBSERVATION];
+    w.observe(&mut obs);
+    let seen = (0..n).filter(|i| obs[i * OBSERVATION + 16] < 1.0).count();
+    assert!(seen > 0, "some agent sees another at the start");
+    let gone: Vec<bool> = (0..n).map(|i| i != 0).collect();
+    let mut alone = w.without_agents(&gone).unwrap().unwrap();
+    let mut one = vec![0.0f32; OBSERVATION];
+    alone.observe(&mut one);
+    assert_eq!(one[14..17], [0.0, 0.0, 1.0]);
+    // Fewer bodies can only lengthen an echo.
+    assert!(
+        (0..8).all(|k| one[k] >= obs[k]),
+        "{:?} against {:?}",
+        &one[..8],
+        &obs[..8]
+    );
+}

@@ -32,22 +32,118 @@ impl Mode {
     }
 }
 
-/// One world and its buffers.
+/// One world and its buffers. `ids` is the row of each of its agents in
+/// the arrays: `0..agents` until `on_death="remove"` removes some.
 struct Slot {
     world: World,
+    ids: Vec<usize>,
     gains: Vec<[f64; 4]>,
     turns: Vec<f64>,
     energy_before: Vec<f64>,
+    obs: Vec<f32>,
 }
 
 impl Slot {
     fn new(world: World) -> Self {
+        let ids = (0..world.agents().len()).collect();
+        Self::with_ids(world, ids)
+    }
+
+    fn with_ids(world: World, ids: Vec<usize>) -> Self {
         Self {
             world,
+            ids,
             gains: Vec::new(),
             turns: Vec::new(),
             energy_before: Vec::new(),
+            obs: Vec::new(),
         }
+    }
+
+    /// Writes the observations into `out` (all rows), zeros in the rows
+    /// of removed agents.
+    fn observe(&mut self, out: &mut [f32]) {
+        if self.ids.len() * OBSERVATION == out.len() {
+            return self.world.observe(out);
+        }
+        out.fill(0.0);
+        if self.ids.is_empty() {
+            return;
+        }
+        self.obs.resize(self.ids.len() * OBSERVATION, 0.0);
+        self.world.observe(&mut self.obs);
+        for (&row, o) in self.ids.iter().zip(self.obs.chunks_exact(OBSERVATION)) {
+            out[row * OBSERVATION..(row + 1) * OBSERVATION].copy_from_slice(o);
+        }
+    }
+
+    /// One step under the actions `act` of every row (those of removed
+    /// agents unread); each row's reward and restart (see `VecWorld::step`)
+    /// into `reward` and `parent`. A world with no agents left stands still.
+    fn step(
+        &mut self,
+        mode: Mode,
+        copy: bool,
+        act: &[f64],
+        [w_energy, w_map]: [f64; 2],
+        reward: &mut [f32],
+        parent: &mut [i64],
+    ) -> Result<(), CheckpointError> {
+        reward.fill(0.0);
+        parent.fill(-3);
+        if self.ids.is_empty() {
+            return Ok(());
+        }
+        self.energy_before.clear();
+        self.energy_before
+            .extend_from_slice(&self.world.agents().energy);
+        let found = self.world.map().searched_count();
+        let k = mode.width();
+        let rows = self.ids.iter().map(|&r| &act[r * k..(r + 1) * k]);
+        match mode {
+            Mode::Gains => {
+                self.gains.clear();
+                self.gains.extend(rows.map(|g| [g[0], g[1], g[2], g[3]]));
+                self.world.step_under(Control::Gains(&self.gains), copy);
+            }
+            Mode::Steer => {
+                self.turns.clear();
+                self.turns.extend(rows.map(|t| t[0]));
+                self.world.step_under(Control::Steer(&self.turns), copy);
+            }
+        }
+        let team = (self.world.map().searched_count() - found) as f64;
+        let spent = self.world.energy_spent();
+        for (j, &row) in self.ids.iter().enumerate() {
+            reward[row] = (w_energy * (spent[j] - self.energy_before[j]) + w_map * team) as f32;
+            parent[row] = -1;
+        }
+        for d in self.world.deaths() {
+            parent[self.ids[d.agent as usize]] =
+                d.parent.map_or(-2, |p| self.ids[p as usize] as i64);
+        }
+        Ok(())
+    }
+
+    /// Removes this step's dead (`on_death="remove"`); a world left with
+    /// none keeps its last state with no rows.
+    fn remove_dead(&mut self) -> Result<(), CheckpointError> {
+        if self.world.deaths().is_empty() {
+            return Ok(());
+        }
+        let mut gone = vec![false; self.ids.len()];
+        for d in self.world.deaths() {
+            gone[d.agent as usize] = true;
+        }
+        if let Some(w) = self.world.without_agents(&gone)? {
+            self.world = w;
+        }
+        let mut k = 0;
+        self.ids.retain(|_| {
+            k += 1;
+            !gone[k - 1]
+        });
+        Ok(())
     }
 }
 
@@ -56,6 +152,7 @@ pub struct VecWorld {
     slots: Vec<Slot>,
     mode: Mode,
     copy_gains: bool,
+    remove: bool,
     agents: usize,
 }
 
@@ -85,18 +182,24 @@ impl VecWorld {
         })
     }
 
-    /// Puts world `w` in place of world `i`, which must exist and have
-    /// as many agents; `what` opens the error otherwise.
-    fn put(&mut self, i: usize, w: World, what: &str) -> PyResult<()> {
-        if w.agents().len() != self.agents || i >= self.slots.len() {
+    /// Puts world `w` in place of world `i`, which must exist, its agents
+    /// in the rows `ids` (increasing, below `agents`; all rows if `None`);
+    /// `what` opens the error otherwise.
+    fn put(&mut self, i: usize, w: World, ids: Option<Vec<usize>>, what: &str) -> PyResult<()> {
+        let ids = ids.unwrap_or_else(|| (0..self.agents).collect());
+        // A world whose agents are all removed keeps its last state, no rows.
+        let rows = (ids.is_empty() || ids.len() == w.agents().len())
+            && ids.windows(2).all(|p| p[0] < p[1])
+            && ids.last().is_none_or(|&r| r < self.agents);
+        if !rows || i >= self.slots.len() || (ids.len() < self.agents && !self.remove) {
             return Err(ConfigError::new_err(format!(
-                "{what}: world {i} of {} agents (allowed: a world below {} of {} agents)",
+                "{what}: world {i} of {} agents in rows {ids:?} (allowed: a world below {} of {} agents, fewer only with on_death=\"remove\", in increasing rows)",
                 w.agents().len(),
                 self.slots.len(),
                 self.agents
             )));
         }
-        self.slots[i] = Slot::new(w);
+        self.slots[i] = Slot::with_ids(w, ids);
         Ok(())
     }
 }
@@ -105,9 +208,12 @@ impl VecWorld {
 impl VecWorld {
     /// Worlds of the configurations `configs` (TOML), each validated; all
     /// must have the same number of agents. `control` is "gains" or
-    /// "steer"; `evolution` says whether the dead take the fittest's gains.
+    /// "steer"; `evolution` says whether the dead take the fittest's gains;
+    /// `remove`, whether the dead are removed after the step (their rows
+    /// then read zeros and their actions are ignored).
     #[new]
-    fn new(configs: Vec<String>, control: &str, evolution: bool) -> PyResult<Self> {
+    #[pyo3(signature = (configs, control, evolution, remove=false))]
+    fn new(configs: Vec<String>, control: &str, evolution: bool, remove: bool) -> PyResult<Self> {
         let mode = match control {
             "gains" => Mode::Gains,
             "steer" => Mode::Steer,
@@ -131,6 +237,7 @@ impl VecWorld {
             slots,
             mode,
             copy_gains: evolution,
+            remove,
             agents,
         })
     }
@@ -138,7 +245,7 @@ impl VecWorld {
     /// Replaces world `i` with a new one of `config` (same size).
     fn reset(&mut self, i: usize, config: &str) -> PyResult<()> {
         let w = world_of(config)?;
-        self.put(i, w, "invalid value for `config`")
+        self.put(i, w, None, "invalid value for `config`")
     }
 
     #[getter]
@@ -193,12 +300,21 @@ impl VecWorld {
         Ok(PyBytes::new(py, &bytes))
     }
 
-    /// Replaces world `i` with the world of checkpoint `bytes` (same size).
-    fn restore(&mut self, i: usize, bytes: &[u8]) -> PyResult<()> {
+    /// Replaces world `i` with the world of checkpoint `bytes`, its agents
+    /// in rows `ids` (all rows if `None`).
+    #[pyo3(signature = (i, bytes, ids=None))]
+    fn restore(&mut self, i: usize, bytes: &[u8], ids: Option<Vec<usize>>) -> PyResult<()> {
         let bad = |e: CheckpointError| ConfigError::new_err(format!("invalid checkpoint: {e}"));
         let (cfg, body) = decode(bytes).map_err(bad)?;
         let w = World::resume(cfg, body.state).map_err(bad)?;
-        self.put(i, w, "invalid checkpoint")
+        self.put(i, w, ids, "invalid checkpoint")
+    }
+
+    /// The rows of world `i`'s agents still in it (all, unless
+    /// `on_death="remove"` removed some).
+    fn rows(&self, i: usize) -> PyResult<Vec<usize>> {
+        self.world(i)?;
+        Ok(self.slots[i].ids.clone())
     }
 
     /// World `i`'s map creation rate and its agents' mean fitness (eq
@@ -225,7 +341,7 @@ impl VecWorld {
             self.slots
                 .par_iter_mut()
                 .zip(buf.par_chunks_mut(per))
-                .for_each(|(s, o)| s.world.observe(o));
+                .for_each(|(s, o)| s.observe(o));
         });
         Ok(())
     }
@@ -238,8 +354,9 @@ impl VecWorld {
             .as_slice_mut()
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         for (s, o) in self.slots.iter().zip(buf.chunks_mut(self.agents * 4)) {
-            for (g, o) in s.world.paper_gains().iter().zip(o.chunks_mut(4)) {
-                o.copy_from_slice(g);
+            o.fill(0.0);
+            for (g, &row) in s.world.paper_gains().iter().zip(&s.ids) {
+                o[row * 4..row * 4 + 4].copy_from_slice(g);
             }
         }
         Ok(())
@@ -257,7 +374,9 @@ impl VecWorld {
     /// action_size]; each agent's reward (`w_energy` × its change of
     /// self-energy, eq (7), + `w_map` × the wall points its group found)
     /// into `rewards` [worlds, agents], and into `restarted` the parent an
-    /// agent restarted with this step (−2 with none), −1 if it lives on.
+    /// agent restarted with this step (−2 with none), −1 if it lives on,
+    /// −3 if it is not in the world (removed, with `remove`, this step or
+    /// before: its reward is its last change of self-energy, then 0).
     /// A NaN or out-of-range action is refused, naming the world, agent and
     /// entry, before any world moves.
     fn step(
@@ -291,7 +410,10 @@ impl VecWorld {
         };
         for (j, &v) in acts.iter().enumerate() {
             let (w, i, e) = (j / (a * k), (j / k) % a, j % k);
-            if !(v.is_finite() && lo[e] <= v && v <= hi[e]) {
+            let ids = &self.slots[w].ids;
+            let ignored = ids.len() < a && ids.binary_search(&i).is_err();
+            let fine = v.is_finite() && lo[e] <= v && v <= hi[e];
+            if !(ignored || fine) {
                 return Err(PyValueError::new_err(format!(
                     "invalid action for agent_{i} (world {w}), entry {e}: {v} (allowed: a finite number from {} to {})",
                     lo[e], hi[e]
@@ -304,42 +426,27 @@ impl VecWorld {
         let restarted = restarted
             .as_slice_mut()
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let (mode, copy) = (self.mode, self.copy_gains);
+        let (mode, copy, remove) = (self.mode, self.copy_gains, self.remove);
         py.allow_threads(|| {
             self.slots
                 .par_iter_mut()
                 .zip(acts.par_chunks(a * k))
                 .zip(rewards.par_chunks_mut(a))
                 .zip(restarted.par_chunks_mut(a))
-                .for_each(|(((s, act), reward), parent)| {
-                    s.energy_before.clear();
-                    s.energy_before.extend_from_slice(&s.world.agents().energy);
-                    let found = s.world.map().searched_count();
-                    match mode {
-                        Mode::Gains => {
-                            s.gains.clear();
-                            s.gains
-                                .extend(act.chunks(4).map(|g| [g[0], g[1], g[2], g[3]]));
-                            s.world.step_under(Control::Gains(&s.gains), copy);
-                        }
-                        Mode::Steer => {
-                            s.turns.clear();
-                            s.turns.extend_from_slice(act);
-                            s.world.step_under(Control::Steer(&s.turns), copy);
+                .map(|(((s, act), reward), parent)| {
+                    s.step(mode, copy, act, [w_energy, w_map], reward, parent)?;
+                    if remove {
+                        s.remove_dead()?;
+                        parent.fill(-3);
+                        for &row in &s.ids {
+                            parent[row] = -1;
                         }
                     }
-                    let team = (s.world.map().searched_count() - found) as f64;
-                    let spent = s.world.energy_spent();
-                    for i in 0..reward.len() {
-                        reward[i] =
-                            (w_energy * (spent[i] - s.energy_before[i]) + w_map * team) as f32;
-                    }
-                    parent.fill(-1);
-                    for d in s.world.deaths() {
-                        parent[d.agent as usize] = d.parent.map_or(-2, i64::from);
-                    }
-                });
-        });
+                    Ok(())
+                })
+                .collect::<Result<(), CheckpointError>>()
+        })
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(())
     }
 }

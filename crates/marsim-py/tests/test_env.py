@@ -160,3 +160,76 @@ def test_a_pickled_env_goes_on_to_the_same_bits():
         e.step(acts)
         copy.step(acts)
     assert copy.digest(aligned=False) == e.digest(aligned=False)
+
+
+REMOVE = dict(preset="3", set=LOSSY, on_death="remove")
+
+
+def test_removed_agents_pass_pettingzoo_tests_and_leave_the_world():
+    parallel_api_test(env.parallel_env(max_steps=300, **REMOVE), num_cycles=300)
+    parallel_seed_test(lambda: env.parallel_env(max_steps=150, **REMOVE), num_cycles=150)
+    e = env.parallel_env(max_steps=400, **REMOVE)
+    r = env.parallel_env(preset="3", set=LOSSY, max_steps=400)  # the same world, respawning
+    e.reset(seed=4)
+    r.reset(seed=4)
+    n = len(e.possible_agents)
+    high = e.action_space("agent_0").high
+    removed, first = [], None
+    while e.agents:
+        # Each agent's own G_sp, so that its observation shows whether its
+        # action reached it after others were removed.
+        acts = {a: np.array([*g[:2], high[2] * (e._row[a] + 1) / (n + 1), g[3]]) for a, g in e.paper_gains().items()}
+        obs, rew, term, trunc, infos = e.step(acts)
+        if first is None:
+            r.step({a: acts[a] for a in r.agents})
+            if any(term.values()):
+                first = e.step_count
+            else:
+                assert e.digest(aligned=False) == r.digest(aligned=False)
+        for a, t in term.items():
+            assert infos[a].get("removed", False) == t and not (t and trunc[a])
+            if t:
+                assert rew[a] < 0 and a not in e.agents
+                removed.append(a)
+            else:
+                assert obs[a][20] == np.float32((e._row[a] + 1) / (n + 1))
+        assert set(e.agents) == {f"agent_{i}" for i in e._w.core.rows(0)}
+    assert first is not None and len(removed) > 5, f"agents died: {len(removed)} by step {e.step_count}"
+    assert len(set(removed)) == len(removed)
+    with pytest.raises(marsim.ConfigError, match="evolution"):
+        env.parallel_env(evolution=True, **REMOVE)
+    with pytest.raises(marsim.ConfigError, match="on_death"):
+        env.GymVectorEnv(1, **REMOVE)
+
+
+def test_a_vecenv_removes_as_separate_envs_and_pickles():
+    import pickle
+
+    v = env.VecEnv(2, seed=21, max_steps=200, **REMOVE)
+    single = [env.parallel_env(seed=21 + k, max_steps=200, **REMOVE) for k in range(2)]
+    v.reset()
+    for e in single:
+        e.reset()
+    rng = np.random.default_rng(3)
+    gone, actions = 0, []
+    for t in range(260):
+        a = rng.uniform(v.action_low, v.action_high, (2, v.agents, 4))
+        actions.append(a)
+        obs, rew, term, trunc, infos = v.step(a)
+        gone += int(term.sum())
+        for k, e in enumerate(single):
+            if not e.agents:
+                e.reset()
+            o, rw, tm, _, _ = e.step({x: a[k, e._row[x]] for x in e.agents})
+            if "final_observation" not in infos or k not in infos["final_observation"]:
+                for x in o:
+                    assert (obs[k, e._row[x]] == o[x]).all() and rew[k, e._row[x]] == rw[x]
+                    assert term[k, e._row[x]] == tm[x]
+        if t == 150:
+            assert len(v._w.core.rows(0)) < v.agents, "some were removed before the pickling"
+            v2 = pickle.loads(pickle.dumps(v))
+    assert gone > 5
+    assert [v.digest(k, aligned=False) for k in range(2)] == [e.digest(aligned=False) for e in single]
+    for a in actions[151:]:
+        v2.step(a)
+    assert [v2.digest(k, aligned=False) for k in range(2)] == [v.digest(k, aligned=False) for k in range(2)]

@@ -7,6 +7,7 @@
 //! would set ([`World::paper_gains`]) walks the paper's trajectory to the
 //! bit.
 
+use crate::checkpoint::CheckpointError;
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sonar::SONARS;
 use crate::steering::{Gains, steering_angle};
@@ -159,6 +160,36 @@ impl World {
                 [fp, col, s.g_sp, s.g_wall]
             })
             .collect()
+    }
+
+    /// This world without the agents where `gone` is true, the others
+    /// renumbered in order (`marsim.env`'s `on_death="remove"`); `None` if
+    /// none would be left. It is the resumed checkpoint of this world with
+    /// those agents cut out of the state (and `agents.count` lowered), so
+    /// it steps as a world of the rest would; the gains of the last action
+    /// and the paper's gains of the kept agents go with them.
+    pub fn without_agents(&self, gone: &[bool]) -> Result<Option<World>, CheckpointError> {
+        let keep: Vec<usize> = (0..self.agents.len())
+            .filter(|&i| !gone.get(i).copied().unwrap_or(false))
+            .collect();
+        if keep.is_empty() {
+            return Ok(None);
+        }
+        let mut state = self.state();
+        state.agents = state.agents.select(&keep);
+        let mut cfg = self.cfg.clone();
+        cfg.agents.count = keep.len();
+        let mut w = World::resume(cfg, state)?;
+        let kept = |v: &[[f64; 2]]| -> Vec<[f64; 2]> {
+            if v.len() == self.agents.len() {
+                keep.iter().map(|&i| v[i]).collect()
+            } else {
+                Vec::new()
+            }
+        };
+        w.steer_gains = kept(&self.steer_gains);
+        w.paper = kept(&self.paper);
+        Ok(Some(w))
     }
 
     /// Each agent's self-energy after the last step's energy phase, before

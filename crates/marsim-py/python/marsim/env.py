@@ -28,7 +28,12 @@ found this step, shared; or a dict of weights of the two, e.g.
 
 Deaths: the dead restart as in the paper (``on_death="respawn"``; their
 ``infos`` say ``restarted`` and the ``parent`` whose gains they took with
-``evolution=True``; without, they restart with the initial gains).
+``evolution=True``; without, they restart with the initial gains). With
+``on_death="remove"`` a dead agent terminates instead: its last reward is
+its loss of self-energy, its ``infos`` say ``removed``, and it leaves the
+world (the others no longer sense, meet or feed beside it); the episode
+ends when none is left. ``evolution`` then copies nothing, so it must be
+False.
 """
 
 from __future__ import annotations
@@ -74,10 +79,15 @@ class _Worlds:
 
     def __init__(self, n, preset, config, seed, set, control, reward, max_steps, evolution, on_death):
         self.args = (n, preset, config, seed, set, control, reward, max_steps, evolution, on_death)
-        if on_death != "respawn":
+        if on_death not in ("respawn", "remove"):
             raise ConfigError(
                 f'invalid value for `on_death`: {on_death!r} (allowed: "respawn", the paper\'s restart; '
-                '"remove" is not built yet)'
+                '"remove", the dead terminate)'
+            )
+        if on_death == "remove" and evolution:
+            raise ConfigError(
+                'invalid value for `evolution`: True with on_death="remove" (allowed: False; '
+                "the removed take no gains, so evolution would copy nothing)"
             )
         if isinstance(max_steps, bool) or not isinstance(max_steps, int) or not 1 <= max_steps <= 100_000_000:
             raise ConfigError(f"invalid value for `max_steps`: {max_steps!r} (allowed: a whole number from 1 to 100000000)")
@@ -89,7 +99,8 @@ class _Worlds:
         base = json.loads(_core.config_json(self._toml(seed)))["run"]["seed"]
         self.seeds = [base + k for k in range(n)]
         self.rngs = [np.random.default_rng(s) for s in self.seeds]
-        self.core = _core.VecWorld([self._toml(s) for s in self.seeds], control, bool(evolution))
+        self.remove = on_death == "remove"
+        self.core = _core.VecWorld([self._toml(s) for s in self.seeds], control, bool(evolution), self.remove)
         self.agents = self.core.agents
         k = self.core.action_size
         self.obs = np.zeros((n, self.agents, _core.OBSERVATION), np.float32)
@@ -102,13 +113,14 @@ class _Worlds:
     def __getstate__(self) -> dict:
         # Pickled (for subprocess vector envs, Ray, SuperSuit's concat) as
         # the arguments, each world's checkpoint and the seed generators.
-        worlds = [self.core.checkpoint(k) for k in range(len(self.seeds))]
+        n = len(self.seeds)
+        worlds = [(self.core.checkpoint(k), self.core.rows(k)) for k in range(n)]
         return {"args": self.args, "worlds": worlds, "rngs": self.rngs}
 
     def __setstate__(self, state: dict) -> None:
         self.__init__(*state["args"])
-        for k, b in enumerate(state["worlds"]):
-            self.core.restore(k, b)
+        for k, (b, rows) in enumerate(state["worlds"]):
+            self.core.restore(k, b, rows)
         self.rngs = state["rngs"]
 
     def _toml(self, seed: Optional[int]) -> str:
@@ -151,6 +163,7 @@ class MarsimParallelEnv(ParallelEnv):
         self._seed = seed
         self._started = False
         self.possible_agents = [f"agent_{i}" for i in range(self._w.agents)]
+        self._row = {a: i for i, a in enumerate(self.possible_agents)}
         self.agents = []
         self.observation_names = OBSERVATION_NAMES
         self._obs_space = spaces.Box(-1.0, 1.0, (_core.OBSERVATION,), np.float32)
@@ -172,9 +185,13 @@ class MarsimParallelEnv(ParallelEnv):
         self._w.core.observe(self._w.obs)
         return self._observations(), {a: {} for a in self.agents}
 
-    def _observations(self) -> Dict[str, np.ndarray]:
+    def _observations(self, agents=None) -> Dict[str, np.ndarray]:
         """Each agent's observation: one copy of the block, a view per agent."""
-        return dict(zip(self.agents, self._w.obs[0].copy()))
+        agents = self.agents if agents is None else agents
+        obs = self._w.obs[0]
+        if len(agents) < len(self.possible_agents):
+            obs = obs[[self._row[a] for a in agents]]
+        return dict(zip(agents, obs.copy()))
 
     def step(self, actions: Mapping[str, Any]):
         if not self.agents:
@@ -184,21 +201,26 @@ class MarsimParallelEnv(ParallelEnv):
             a = np.array([actions[a] for a in self.agents], dtype=np.float64)
         except (KeyError, ValueError, TypeError):
             a = None
-        n = len(self.agents)
+        n, agents = len(self.agents), self.agents
         if a is None or not (a.shape == (n, k) or (k == 1 and a.shape == (n,))):
             self._refuse(actions, k)
-        w.actions[0] = a.reshape(n, k)
+        whole = n == len(self.possible_agents)
+        rows = slice(None) if whole else [self._row[x] for x in agents]
+        w.actions[0][rows] = a.reshape(n, k)
         w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents)
         w.core.observe(w.obs)
-        done = w.core.step_count(0) >= w.max_steps
-        agents = self.agents
-        obs = self._observations()
-        rewards = dict(zip(agents, w.rewards[0].tolist()))
-        terminations = dict.fromkeys(agents, False)
-        truncations = dict.fromkeys(agents, done)
-        infos = {a: {"restarted": p != -1, "parent": p} for a, p in zip(agents, w.parents[0].tolist())}
-        if done:
-            self.agents = []
+        obs = self._observations(agents)
+        rewards = dict(zip(agents, w.rewards[0][rows].tolist()))
+        parents = w.parents[0][rows].tolist()
+        gone = [p == -3 for p in parents]
+        done = w.core.step_count(0) >= w.max_steps or all(gone)
+        terminations = dict(zip(agents, gone))
+        truncations = {x: done and not g for x, g in zip(agents, gone)}
+        infos = {
+            x: {"restarted": p not in (-1, -3), "parent": -1 if p == -3 else p, **({"removed": True} if g else {})}
+            for x, p, g in zip(agents, parents, gone)
+        }
+        self.agents = [] if done else [x for x, g in zip(agents, gone) if not g] if any(gone) else agents
         return obs, rewards, terminations, truncations, infos
 
     def _refuse(self, actions: Mapping[str, Any], k: int) -> None:
@@ -218,7 +240,7 @@ class MarsimParallelEnv(ParallelEnv):
         own learning as a policy."""
         out = np.zeros((1, self._w.agents, 4))
         self._w.core.paper_gains(out)
-        return {a: out[0, i] for i, a in enumerate(self.possible_agents)}
+        return {a: out[0, self._row[a]] for a in (self.agents or self.possible_agents)}
 
     def digest(self, aligned: bool = True) -> str:
         """The world's SHA-256 digest; ``aligned`` first sets the gains to
@@ -247,7 +269,10 @@ class VecEnv:
     place by the next call (copy what you keep). World ``k`` starts with
     seed ``seed + k`` and is, bit for bit, ``parallel_env(seed=seed + k)``.
     A world that reaches ``max_steps`` resets itself; its last observation
-    is then in ``infos["final_observation"][k]``."""
+    is then in ``infos["final_observation"][k]``. With
+    ``on_death="remove"`` the dead terminate: their rows read zeros and
+    their actions are ignored until their world, once every agent is gone
+    (or at ``max_steps``), resets itself."""
 
     def __init__(
         self,
@@ -260,10 +285,11 @@ class VecEnv:
         reward: Any = "energy",
         max_steps: int = 3000,
         evolution: bool = False,
+        on_death: str = "respawn",
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or not 1 <= num_envs <= 1_000_000:
             raise ConfigError(f"invalid value for `num_envs`: {num_envs!r} (allowed: a whole number from 1 to 1000000)")
-        self._w = _Worlds(num_envs, preset, config, seed, set, control, reward, max_steps, evolution, "respawn")
+        self._w = _Worlds(num_envs, preset, config, seed, set, control, reward, max_steps, evolution, on_death)
         self.num_envs = num_envs
         self.agents = self._w.agents
         self.observation_names = OBSERVATION_NAMES
@@ -282,8 +308,8 @@ class VecEnv:
         """Steps every world; returns ``(obs, rewards, terminations,
         truncations, infos)``, the first four arrays of ``[num_envs,
         agents]`` (obs with the observation last), ``infos`` a dict of
-        ``parent`` (−1: lived on; −2: restarted without one) and, where a
-        world ended, ``final_observation``."""
+        ``parent`` (−1: lived on; −2: restarted without one; −3: not in the
+        world, removed) and, where a world ended, ``final_observation``."""
         w = self._w
         a = np.ascontiguousarray(actions, dtype=np.float64)
         if a.shape != w.actions.shape:
@@ -291,12 +317,16 @@ class VecEnv:
         w.core.step(a, w.w_energy, w.w_map, w.rewards, w.parents)
         w.core.observe(w.obs)
         infos: Dict[str, Any] = {"parent": w.parents}
-        ended = [k for k in range(self.num_envs) if w.core.step_count(k) >= w.max_steps]
+        np.equal(w.parents, -3, out=self._term)
+        ended = [
+            k for k in range(self.num_envs)
+            if w.core.step_count(k) >= w.max_steps or (w.remove and self._term[k].all())
+        ]
         self._trunc[:] = False
         if ended:
             infos["final_observation"] = {k: w.obs[k].copy() for k in ended}
             for k in ended:
-                self._trunc[k] = True
+                self._trunc[k] = ~self._term[k]
                 w.reset(k, None)
             w.core.observe(w.obs)
         return w.obs, w.rewards, self._term, self._trunc, infos
@@ -331,6 +361,11 @@ class GymVectorEnv:
     metadata = {"autoreset_mode": "same-step"}
 
     def __init__(self, num_worlds: int, **kwargs: Any) -> None:
+        if kwargs.get("on_death", "respawn") != "respawn":
+            raise ConfigError(
+                f"invalid value for `on_death`: {kwargs['on_death']!r} (allowed: \"respawn\"; a batch of "
+                "one shared policy has a fixed set of agents: use VecEnv or parallel_env to remove the dead)"
+            )
         self.vec = VecEnv(num_worlds, **kwargs)
         self.num_envs = num_worlds * self.vec.agents
         k = len(self.vec.action_high)
