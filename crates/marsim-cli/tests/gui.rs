@@ -164,3 +164,41 @@ fn bad_gui_flags_exit_2_before_any_window() {
         assert!(err.contains(key), "{args:?}: {err}");
     }
 }
+
+/// The window's (and the browser page's) `summary.json` download is `marsim
+/// run`'s, but for the run's timings: the same outcome, digest and
+/// configuration after the same steps.
+#[test]
+fn the_windows_summary_json_is_marsim_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = marsim(&[
+        "run",
+        "--preset",
+        "3",
+        "--seed",
+        "4",
+        "--steps",
+        "300",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut cli: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for k in ["wall_time_s", "agent_steps_per_s"] {
+        cli.as_object_mut().unwrap().remove(k);
+    }
+    let mut cfg = marsim_core::config::preset("3").unwrap();
+    (cfg.run.seed, cfg.run.steps) = (4, 300);
+    let mut s = marsim_gui::Session::new(cfg, "3").unwrap();
+    s.start();
+    while s.state == marsim_gui::RunState::Running {
+        s.advance(std::time::Duration::from_secs(1));
+    }
+    let window: serde_json::Value =
+        serde_json::from_str(&marsim_gui::summary_json(&s).unwrap()).unwrap();
+    assert_eq!(s.step_count(), 300);
+    assert_eq!(window, cli);
+}

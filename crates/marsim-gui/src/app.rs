@@ -4,7 +4,8 @@
 //! draws one frame from an `egui::Context`, so tests drive it headless.
 
 use std::path::PathBuf;
-use std::time::Instant;
+
+use web_time::Instant;
 
 use eframe::egui::{self, Color32, RichText};
 use marsim_core::Config;
@@ -12,6 +13,7 @@ use marsim_core::Config;
 use crate::edit_view::EditView;
 use crate::export;
 use crate::field::FieldView;
+use crate::files::{Inbox, Wanted};
 use crate::graphs;
 use crate::inspect;
 use crate::params;
@@ -63,6 +65,8 @@ pub struct MarsimApp {
     pub timeline_x: [f64; 2],
     /// Why the autopilot's screenshot could not be saved.
     pub failure: Option<String>,
+    /// Files asked for (the browser's picker answers in a later frame).
+    pub inbox: Inbox,
 }
 
 impl MarsimApp {
@@ -104,7 +108,14 @@ impl MarsimApp {
             done: false,
             timeline_x: [0.0, 0.0],
             failure: None,
+            inbox: Inbox::default(),
         }
+    }
+
+    /// Steps as fast as the frame budget allows (the "fastest" box), or
+    /// at the steps per frame set.
+    pub fn set_fastest(&mut self, on: bool) {
+        self.fastest = on;
     }
 
     /// Mean frames per second since the first frame.
@@ -125,6 +136,13 @@ impl MarsimApp {
         }
         self.last_frame = Some(now);
         self.frames += 1;
+        for (want, file) in self.inbox.take() {
+            match (want, &mut self.edit) {
+                (Wanted::Scenario, Some(ev)) => ev.opened(Ok(file)),
+                (Wanted::Scenario, None) => {}
+                (Wanted::State, _) => self.load_state(Ok(file)),
+            }
+        }
         self.session.speed = if self.fastest {
             Speed::Fastest
         } else {
@@ -327,14 +345,18 @@ impl MarsimApp {
         params::panel(ui, &mut self.session, &mut self.status);
         ui.separator();
         ui.heading("Export");
-        ui.horizontal(|ui| {
-            ui.label("folder");
-            ui.text_edit_singleline(&mut self.export_dir);
-        });
-        ui.horizontal(|ui| {
-            ui.label("state file");
-            ui.text_edit_singleline(&mut self.state_file);
-        });
+        if cfg!(target_arch = "wasm32") {
+            ui.label("files download; Load state and Open TOML ask for a file");
+        } else {
+            ui.horizontal(|ui| {
+                ui.label("folder");
+                ui.text_edit_singleline(&mut self.export_dir);
+            });
+            ui.horizontal(|ui| {
+                ui.label("state file");
+                ui.text_edit_singleline(&mut self.state_file);
+            });
+        }
         ui.horizontal_wrapped(|ui| {
             let dir = PathBuf::from(&self.export_dir);
             if ui.button("config + events").clicked() {
@@ -354,6 +376,12 @@ impl MarsimApp {
             }
             if ui.button("time series CSV").clicked() {
                 self.status = match export::timeseries(&self.session, &dir) {
+                    Ok(p) => format!("wrote {}", p.display()),
+                    Err(e) => e.to_string(),
+                };
+            }
+            if ui.button("summary.json").clicked() {
+                self.status = match export::summary(&self.session, &dir) {
                     Ok(p) => format!("wrote {}", p.display()),
                     Err(e) => e.to_string(),
                 };

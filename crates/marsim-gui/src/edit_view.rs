@@ -10,6 +10,7 @@ use marsim_core::Config;
 
 use crate::app::MarsimApp;
 use crate::editor::Editor;
+use crate::files::{Opened, Wanted};
 
 /// What a click does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,6 +40,8 @@ pub enum Action {
     Run(Box<Config>),
     /// Leave the editor, keeping the run as it was.
     Leave,
+    /// Open a scenario TOML (the file named, or the browser's picker).
+    Open,
 }
 
 /// The editor and its view.
@@ -67,6 +70,15 @@ impl EditView {
             drag: None,
             frame: (Pos2::ZERO, 1.0, [cfg.field.width, cfg.field.height]),
         }
+    }
+
+    /// Takes an opened scenario file (or why it could not be read).
+    pub fn opened(&mut self, file: Result<Opened, String>) {
+        self.status =
+            match file.and_then(|(name, b)| self.editor.open_bytes(&name, &b).map(|()| name)) {
+                Ok(name) => format!("opened {name}"),
+                Err(e) => e,
+            };
     }
 
     /// Where field point `p` was drawn in the last frame.
@@ -129,10 +141,7 @@ impl EditView {
                 };
             }
             if ui.button("Open TOML").clicked() {
-                self.status = match self.editor.open_file(&path) {
-                    Ok(()) => format!("opened {}", path.display()),
-                    Err(e) => e,
-                };
+                action = Some(Action::Open);
             }
             ui.label(&self.status);
         });
@@ -315,6 +324,11 @@ impl MarsimApp {
                 }
             }
             Some(Action::Leave) => self.edit = None,
+            Some(Action::Open) => {
+                if let Some(r) = self.inbox.ask(ui.ctx(), Wanted::Scenario, &ev.file) {
+                    ev.opened(r);
+                }
+            }
             None => {}
         }
         true

@@ -212,8 +212,15 @@ impl Editor {
     /// Opens a configuration file: its field becomes the draft (undoably),
     /// its other keys the ones kept around it.
     pub fn open_file(&mut self, path: &Path) -> Result<(), String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let cfg = Config::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        self.open_bytes(&path.display().to_string(), &bytes)
+    }
+
+    /// [`Editor::open_file`] of a file's bytes (from the browser's picker),
+    /// `name` heading an error.
+    pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), String> {
+        let text = std::str::from_utf8(bytes).map_err(|_| format!("{name}: not UTF-8 text"))?;
+        let cfg = Config::from_toml(text).map_err(|e| format!("{name}: {e}"))?;
         let next = Self::new(&cfg);
         self.base = next.base;
         self.open.clear();

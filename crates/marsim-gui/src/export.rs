@@ -1,11 +1,9 @@
 //! What the window saves: the configuration the run started from (TOML
 //! that `marsim run --config` loads), its live changes (for `--events`), the
-//! time series as `marsim run` writes it, and PNG screenshots. Every file is
-//! written beside its target and renamed into place, so none is ever left
-//! half-written.
+//! time series and the summary as `marsim run` writes them, and PNG
+//! screenshots. Every file goes through [`crate::files::save`]: written
+//! atomically on the desktop, downloaded in the browser.
 
-use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use eframe::egui::ColorImage;
@@ -25,29 +23,13 @@ pub enum ExportError {
     Encode { path: PathBuf, message: String },
 }
 
-/// Writes `bytes` to `path` atomically, creating its directory.
+/// Saves `bytes` as `path` ([`crate::files::save`]), naming the path in
+/// the error.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
-    let io = |source| ExportError::Io {
+    crate::files::save(path, bytes).map_err(|source| ExportError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        fs::create_dir_all(dir).map_err(io)?;
-    }
-    let name = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy());
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result.map_err(io)
+    })
 }
 
 /// Writes `config.toml` and `events.toml` into `dir`: together they repeat
@@ -84,6 +66,46 @@ pub fn timeseries_csv(s: &Session) -> String {
 pub fn timeseries(s: &Session, dir: &Path) -> Result<PathBuf, ExportError> {
     let path = dir.join("timeseries.csv");
     write_atomic(&path, timeseries_csv(s).as_bytes())?;
+    Ok(path)
+}
+
+/// `summary.json` as `marsim run` writes it for the steps so far, without
+/// its timings (a window's run has no wall time of its own) and its
+/// resume record.
+pub fn summary_json(s: &Session) -> Result<String, ExportError> {
+    let w = s.world();
+    let cfg = s
+        .replay_config()
+        .map_err(|e| encode("summary.json", e.to_string()))?;
+    let mut v = serde_json::json!({
+        "marsim_version": env!("CARGO_PKG_VERSION"),
+        "seed": w.config().run.seed,
+        "steps": w.step_count(),
+        "agents": w.agents().len(),
+    });
+    let outcome =
+        serde_json::to_value(&s.outcome).map_err(|e| encode("summary.json", e.to_string()))?;
+    if let (Some(m), serde_json::Value::Object(o)) = (v.as_object_mut(), outcome) {
+        m.extend(o);
+        m.insert("digest".into(), w.digest().into());
+        m.insert("live_changes".into(), s.changes.change.len().into());
+        let c = serde_json::to_value(&cfg).map_err(|e| encode("summary.json", e.to_string()))?;
+        m.insert("config".into(), c);
+    }
+    serde_json::to_string_pretty(&v).map_err(|e| encode("summary.json", e.to_string()))
+}
+
+fn encode(path: &str, message: String) -> ExportError {
+    ExportError::Encode {
+        path: PathBuf::from(path),
+        message,
+    }
+}
+
+/// Writes `summary.json` into `dir`.
+pub fn summary(s: &Session, dir: &Path) -> Result<PathBuf, ExportError> {
+    let path = dir.join("summary.json");
+    write_atomic(&path, summary_json(s)?.as_bytes())?;
     Ok(path)
 }
 

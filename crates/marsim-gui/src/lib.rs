@@ -14,9 +14,12 @@ mod edit_view;
 mod editor;
 mod export;
 mod field;
+mod files;
 mod graphs;
 mod inspect;
+#[cfg(not(target_arch = "wasm32"))]
 mod launch;
+mod page;
 mod params;
 mod replay;
 mod session;
@@ -25,10 +28,13 @@ mod traces;
 
 pub use app::{Autopilot, MarsimApp, parse_seed};
 pub use edit_view::{EditView, Tool};
-pub use export::{ExportError, config_and_events, timeseries_csv};
+pub use export::{ExportError, config_and_events, summary_json, timeseries_csv};
 pub use field::{FieldView, PINK, WALL, agent_screen_pos, energy_colour, pick};
+pub use files::{Inbox, Opened, Wanted};
 pub use inspect::describe;
+#[cfg(not(target_arch = "wasm32"))]
 pub use launch::{GuiError, Report, run, run_session};
+pub use page::{PageRun, page_run};
 pub use params::GROUPS;
 pub use replay::Replay;
 pub use session::{RunState, Session, Speed};

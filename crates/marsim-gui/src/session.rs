@@ -4,7 +4,9 @@
 //! only reads the model, so it follows `marsim run` step for step.
 
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use marsim_core::checkpoint::{CheckpointError, decode};
 use marsim_core::config::preset;

@@ -8,6 +8,7 @@ use eframe::egui;
 
 use crate::app::MarsimApp;
 use crate::export;
+use crate::files::{Opened, Wanted};
 
 impl MarsimApp {
     /// Save state, Load state and Fork here: checkpoints that `marsim run
@@ -28,28 +29,13 @@ impl MarsimApp {
         }
         if ui
             .button("Load state")
-            .on_hover_text("the checkpoint named under Export → state file")
+            .on_hover_text(
+                "the checkpoint named under Export → state file (in a browser, a file you pick)",
+            )
             .clicked()
+            && let Some(file) = self.inbox.ask(ui.ctx(), Wanted::State, &self.state_file)
         {
-            let path = PathBuf::from(&self.state_file);
-            let loaded = std::fs::read(&path)
-                .map_err(|e| e.to_string())
-                .and_then(|b| {
-                    self.session
-                        .resume(&b, path.clone())
-                        .map_err(|e| e.to_string())
-                });
-            match loaded {
-                Ok(()) => {
-                    self.after_restart();
-                    self.status = format!(
-                        "loaded {} at step {}",
-                        path.display(),
-                        self.session.step_count()
-                    );
-                }
-                Err(e) => self.status = format!("cannot load {}: {e}", path.display()),
-            }
+            self.load_state(file);
         }
         if ui
             .button("Fork here")
@@ -62,6 +48,23 @@ impl MarsimApp {
                 Err(e) => e,
             };
         }
+    }
+
+    /// Goes on from an opened checkpoint (or says why it cannot).
+    pub(crate) fn load_state(&mut self, file: Result<Opened, String>) {
+        let loaded = file.and_then(|(name, b)| {
+            self.session
+                .resume(&b, PathBuf::from(&name))
+                .map(|()| name.clone())
+                .map_err(|e| format!("cannot load {name}: {e}"))
+        });
+        self.status = match loaded {
+            Ok(name) => {
+                self.after_restart();
+                format!("loaded {name} at step {}", self.session.step_count())
+            }
+            Err(e) => e,
+        };
     }
 
     /// Writes a checkpoint and names it as the state file.

@@ -176,3 +176,52 @@ fn run_info_shows_the_digest_of_marsim_run() {
         "a restart shows its own digest"
     );
 }
+
+/// The browser's way in: a file the picker delivers through the inbox is
+/// taken at the next frame, a checkpoint by Load state and a scenario by
+/// the open editor, as the desktop's typed path is.
+#[test]
+fn files_from_the_inbox_load_at_the_next_frame() {
+    let t = tempfile::tempdir().unwrap();
+    let mut h = harness(t.path());
+    steps(&mut h, 9);
+    let bytes = h.state().session.checkpoint().unwrap();
+    let saved = h.state().session.world().digest();
+    steps(&mut h, 4);
+    let inbox = h.state().inbox.clone();
+    inbox.put(marsim_gui::Wanted::State, ("picked.ckpt".into(), bytes));
+    h.run();
+    let s = &h.state().session;
+    assert_eq!((s.step_count(), s.world().digest()), (9, saved));
+    assert!(
+        h.state().status.contains("loaded picked.ckpt"),
+        "{}",
+        h.state().status
+    );
+    inbox.put(
+        marsim_gui::Wanted::State,
+        ("junk.ckpt".into(), b"not a checkpoint".to_vec()),
+    );
+    h.run();
+    assert!(
+        h.state().status.starts_with("cannot load junk.ckpt"),
+        "{}",
+        h.state().status
+    );
+    assert_eq!(
+        h.state().session.step_count(),
+        9,
+        "a bad file changes nothing"
+    );
+    click(&mut h, "Edit field");
+    let mut cfg = preset("2").unwrap();
+    cfg.food.positions.truncate(1);
+    inbox.put(
+        marsim_gui::Wanted::Scenario,
+        ("one-food.toml".into(), cfg.to_toml().unwrap().into_bytes()),
+    );
+    h.run();
+    let ev = h.state().edit.as_ref().unwrap();
+    assert_eq!(ev.status, "opened one-food.toml");
+    assert_eq!(ev.editor.config().food.positions.len(), 1);
+}
