@@ -319,13 +319,13 @@ impl VecWorld {
 
     /// World `i`'s map creation rate and its agents' mean fitness (eq
     /// (10)), as `timeseries.csv` has them.
-    fn measures(&self, i: usize) -> (f64, f64) {
-        let w = &self.slots[i].world;
+    fn measures(&self, i: usize) -> PyResult<(f64, f64)> {
+        let w = self.world(i)?;
         let f = &w.agents().fitness;
-        (
+        Ok((
             w.map().rate(),
             f.iter().sum::<f64>() / f.len().max(1) as f64,
-        )
+        ))
     }
 
     /// Writes every world's observations into `out` [worlds, agents,

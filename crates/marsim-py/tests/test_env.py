@@ -76,8 +76,10 @@ def test_bad_actions_raise_naming_the_agent_and_change_nothing():
         with pytest.raises(ValueError, match=needle):
             e.step(bad)
         assert e.digest(aligned=False) == before and e.step_count == 0
-    with pytest.raises(ValueError, match="world"):
-        env.VecEnv(2).digest(7)  # no such world: an error, not a panic
+    v = env.VecEnv(2)
+    for call in (v.digest, v.measures, v.step_count):  # no such world: an error, not a panic
+        with pytest.raises(ValueError, match="world"):
+            call(7)
     with pytest.raises(marsim.ConfigError, match="on_death"):
         env.parallel_env(on_death="vanish")
     with pytest.raises(marsim.ConfigError, match="reward"):
