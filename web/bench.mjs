@@ -2,16 +2,13 @@
 // Chromium (Debian's, software WebGL), on web/dist/ served from localhost.
 // A fresh browser per case; each figure is the median of --runs runs.
 //
-//   npm install --prefix /tmp/pw playwright-core      (from npm, no browser download)
+//   npm install --prefix /tmp/pw playwright-core@1.66.1   (from npm, no browser download)
 //   python3 -m http.server -d web/dist 8765 &
 //   NODE_PATH=/tmp/pw/node_modules node web/bench.mjs [--url http://127.0.0.1:8765] [--runs 3]
 //
 // Prints a Markdown table: first frame (ms after navigation started),
 // steps per second, and frames per second of each case.
-import { createRequire } from "node:module";
-
-// require (not import) so that NODE_PATH finds playwright-core.
-const { chromium } = createRequire(import.meta.url)("playwright-core");
+import { launch, status, stopped } from "./page.mjs";
 
 const arg = (name, dflt) => {
   const i = process.argv.indexOf(name);
@@ -25,21 +22,14 @@ const CASES = [
   ["1 000 agents (5×10 tiles), 1 step a frame", "preset=2&seed=1&agents=1000&field.tiles=[5,10]&run_to=300"],
   ["1 000 agents (5×10 tiles), fastest", "preset=2&seed=1&agents=1000&field.tiles=[5,10]&run_to=600&fastest=1"],
 ];
-const FLAGS = [
-  "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-];
 
 async function once(query) {
-  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: FLAGS });
+  const browser = await launch();
   try {
     const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
     await page.goto(`${url}/index.html?${query}`);
-    await page.waitForFunction(
-      () => document.getElementById("marsim-status")?.dataset.state === "stopped" ||
-        document.getElementById("marsim-status")?.dataset.error,
-      null, { timeout: 600000, polling: 200 });
-    return await page.evaluate(() => ({ ...document.getElementById("marsim-status").dataset }));
+    await stopped(page, true);
+    return await status(page);
   } finally {
     await browser.close();
   }

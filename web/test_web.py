@@ -4,7 +4,10 @@ with seed 1 to step 500, and the digest the page writes into its document
 must be the one `marsim run --preset 2 --seed 1 --steps 500` prints. A
 screenshot of that step must show pink (unmapped) and black (mapped) walls
 and agents. The checks are tried on the faults they must catch: a blank
-page, a wrong digest, a page that never reaches step 500.
+page, a wrong digest, a page that never reaches step 500. And the page's
+files, clicked as a user would (web/files_test.mjs, playwright-core):
+the time series and summary it downloads are `marsim run`'s, and Load
+state goes on from `marsim run`'s checkpoint.
 
 Needs web/dist/ (bash web/build.sh), chromium, and the marsim binary
 (MARSIM_BIN, or target/debug/marsim). Without them every test here skips
@@ -168,3 +171,39 @@ def served(directory: Path):
             yield f"http://127.0.0.1:{httpd.server_address[1]}"
         finally:
             httpd.shutdown()
+
+
+def playwright_path() -> str:
+    """NODE_PATH holding playwright-core (from npm; .ci/run installs it)."""
+    path = os.environ.get("NODE_PATH", "")
+    found = any((Path(p) / "playwright-core").is_dir() for p in path.split(os.pathsep) if p)
+    need(bool(shutil.which("node")) and found,
+         "no node with playwright-core on NODE_PATH: npm install --prefix /tmp/pw playwright-core")
+    return path
+
+
+def test_files_download_and_load_as_marsim_runs(server, tmp_path):
+    # Clicked as a user would: Export's "time series CSV" and "summary.json"
+    # download marsim run's files, and Load state takes its checkpoint.
+    node_path = playwright_path()
+    need(Path(MARSIM).is_file(), f"no marsim binary at {MARSIM}")
+    native = tmp_path / "native"
+    subprocess.run([MARSIM, "run", "--preset", "2", "--seed", "1", "--steps", "200", "--checkpoint-every", "100",
+                    "--quiet", "--out", str(native)], check=True, capture_output=True)
+    got = tmp_path / "page"
+    got.mkdir()
+    p = subprocess.run(
+        ["node", str(ROOT / "web" / "files_test.mjs"), f"{server}/index.html?preset=2&seed=1&run_to=200&fastest=1",
+         str(got), str(native / "checkpoints" / "step-100.ckpt")],
+        capture_output=True, text=True, timeout=400, env={**os.environ, "NODE_PATH": node_path},
+    )
+    assert p.returncode == 0, p.stderr[-2000:]
+    result = json.loads((got / "result.json").read_text())
+    assert result["saved"] == {"timeseries": "timeseries.csv", "summary": "summary.json"}
+    assert (got / "timeseries.csv").read_bytes() == (native / "timeseries.csv").read_bytes()
+    summary = json.loads((native / "summary.json").read_text())
+    for k in ("wall_time_s", "agent_steps_per_s"):
+        del summary[k]
+    assert json.loads((got / "summary.json").read_text()) == summary
+    loaded = result["loaded"]
+    assert (loaded["step"], loaded["digest"]) == ("100", native_digest("2", 1, 100))

@@ -142,7 +142,16 @@ mod web {
         a.set_href(&url);
         a.set_download(name);
         a.click();
-        web_sys::Url::revoke_object_url(&url).map_err(js)
+        // Freed a minute later, not at once: some browsers read the Blob
+        // after the click has returned.
+        let free = Closure::once_into_js(move || {
+            let _ = web_sys::Url::revoke_object_url(&url);
+        });
+        web_sys::window()
+            .ok_or_else(|| "no window".to_string())?
+            .set_timeout_with_callback_and_timeout_and_arguments_0(free.unchecked_ref(), 60_000)
+            .map(|_| ())
+            .map_err(js)
     }
 
     /// Opens the file picker; the picked file goes into `inbox`, and the
