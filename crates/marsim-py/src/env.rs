@@ -300,13 +300,35 @@ impl VecWorld {
         Ok(PyBytes::new(py, &bytes))
     }
 
+    /// World `i`'s control memory (`World::control_memory`: the last
+    /// action's G_sp and G_wall, the paper's gains), which a checkpoint
+    /// does not hold, for pickling.
+    fn control_memory(&self, i: usize) -> PyResult<[Vec<[f64; 2]>; 2]> {
+        Ok(self.world(i)?.control_memory())
+    }
+
     /// Replaces world `i` with the world of checkpoint `bytes`, its agents
-    /// in rows `ids` (all rows if `None`).
-    #[pyo3(signature = (i, bytes, ids=None))]
-    fn restore(&mut self, i: usize, bytes: &[u8], ids: Option<Vec<usize>>) -> PyResult<()> {
+    /// in rows `ids` (all rows if `None`), with `memory` from
+    /// `control_memory` if given.
+    #[pyo3(signature = (i, bytes, ids=None, memory=None))]
+    fn restore(
+        &mut self,
+        i: usize,
+        bytes: &[u8],
+        ids: Option<Vec<usize>>,
+        memory: Option<[Vec<[f64; 2]>; 2]>,
+    ) -> PyResult<()> {
         let bad = |e: CheckpointError| ConfigError::new_err(format!("invalid checkpoint: {e}"));
         let (cfg, body) = decode(bytes).map_err(bad)?;
-        let w = World::resume(cfg, body.state).map_err(bad)?;
+        let mut w = World::resume(cfg, body.state).map_err(bad)?;
+        if let Some(m) = memory
+            && !w.set_control_memory(m)
+        {
+            return Err(ConfigError::new_err(format!(
+                "invalid value for `memory`: not {} agents' gains (allowed: what control_memory gave)",
+                w.agents().len()
+            )));
+        }
         self.put(i, w, ids, "invalid checkpoint")
     }
 

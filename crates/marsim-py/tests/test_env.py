@@ -157,6 +157,12 @@ def test_a_pickled_env_goes_on_to_the_same_bits():
         e.step({a: rng.uniform(space.low, space.high) for a in e.agents})
     copy = pickle.loads(pickle.dumps(e))
     assert copy.digest(aligned=False) == e.digest(aligned=False) and copy.step_count == 30
+    # What a checkpoint does not hold goes too: the observation shows the
+    # last action's G_sp and G_wall, and the paper's gains are the same.
+    for x in (e, copy):
+        x._w.core.observe(x._w.obs)
+    assert (copy._w.obs == e._w.obs).all()
+    assert all((copy.paper_gains()[a] == g).all() for a, g in e.paper_gains().items())
     for _ in range(30):
         acts = {a: rng.uniform(space.low, space.high) for a in e.agents}
         e.step(acts)

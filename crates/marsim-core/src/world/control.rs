@@ -192,6 +192,31 @@ impl World {
         Ok(Some(w))
     }
 
+    /// What outside control keeps beyond the model's state: each agent's
+    /// G_sp and G_wall of the last action, and the G_fp and G_col the
+    /// paper's learning made of the last step ([`World::paper_gains`]);
+    /// empty before any step under control. A checkpoint holds the model's
+    /// state only; with [`World::set_control_memory`] the resumed world
+    /// observes and answers `paper_gains` as the saved one did.
+    pub fn control_memory(&self) -> [Vec<[f64; 2]>; 2] {
+        [self.steer_gains.clone(), self.paper.clone()]
+    }
+
+    /// Puts back [`World::control_memory`]; a part of another length than
+    /// the agents' is refused (false) and nothing changes.
+    pub fn set_control_memory(&mut self, [steer, paper]: [Vec<[f64; 2]>; 2]) -> bool {
+        let n = self.agents.len();
+        if [&steer, &paper]
+            .iter()
+            .any(|v| !v.is_empty() && v.len() != n)
+        {
+            return false;
+        }
+        (self.steer_gains, self.paper) = (steer, paper);
+        self.sensed = false;
+        true
+    }
+
     /// Each agent's self-energy after the last step's energy phase, before
     /// the dead restart (E_all of eq (7)); the current energy before any
     /// step under control.

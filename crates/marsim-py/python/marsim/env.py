@@ -113,14 +113,16 @@ class _Worlds:
     def __getstate__(self) -> dict:
         # Pickled (for subprocess vector envs, Ray, SuperSuit's concat) as
         # the arguments, each world's checkpoint and the seed generators.
-        n = len(self.seeds)
-        worlds = [(self.core.checkpoint(k), self.core.rows(k)) for k in range(n)]
+        # The control memory (the last action's G_sp and G_wall, the
+        # paper's gains) goes too: a checkpoint holds the model's state only.
+        c = self.core
+        worlds = [(c.checkpoint(k), c.rows(k), c.control_memory(k)) for k in range(len(self.seeds))]
         return {"args": self.args, "worlds": worlds, "rngs": self.rngs}
 
     def __setstate__(self, state: dict) -> None:
         self.__init__(*state["args"])
-        for k, (b, rows) in enumerate(state["worlds"]):
-            self.core.restore(k, b, rows)
+        for k, (b, rows, memory) in enumerate(state["worlds"]):
+            self.core.restore(k, b, rows, memory)
         self.rngs = state["rngs"]
 
     def _toml(self, seed: Optional[int]) -> str:
