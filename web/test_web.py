@@ -54,11 +54,8 @@ def need(ok: bool, why: str) -> None:
 def server():
     need((DIST / "index.html").is_file(), "web/dist/ is not built: bash web/build.sh")
     need(Path(CHROMIUM).is_file(), "no chromium: apt-get install chromium")
-    handler = functools.partial(Handler, directory=str(DIST))
-    with socketserver.TCPServer(("127.0.0.1", 0), handler) as httpd:
-        threading.Thread(target=httpd.serve_forever, daemon=True).start()
-        yield f"http://127.0.0.1:{httpd.server_address[1]}"
-        httpd.shutdown()
+    with served(DIST) as url:
+        yield url
 
 
 class Handler(http.server.SimpleHTTPRequestHandler):
@@ -164,6 +161,7 @@ def test_the_checks_fail_on_a_wrong_digest_a_stalled_page_and_a_blank_one(server
 
 @contextlib.contextmanager
 def served(directory: Path):
+    """`directory` on a local server at 127.0.0.1 (a free port), as its URL."""
     handler = functools.partial(Handler, directory=str(directory))
     with socketserver.TCPServer(("127.0.0.1", 0), handler) as httpd:
         threading.Thread(target=httpd.serve_forever, daemon=True).start()
