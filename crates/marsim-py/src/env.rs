@@ -138,11 +138,10 @@ impl Slot {
         if let Some(w) = self.world.without_agents(&gone)? {
             self.world = w;
         }
-        let mut k = 0;
-        self.ids.retain(|_| {
-            k += 1;
-            !gone[k - 1]
-        });
+        self.ids = (self.ids.iter().zip(&gone))
+            .filter(|&(_, &g)| !g)
+            .map(|(&row, _)| row)
+            .collect();
         Ok(())
     }
 }

@@ -185,15 +185,13 @@ class MarsimParallelEnv(ParallelEnv):
         self._w.reset(0, seed)
         self.agents = self.possible_agents[:]
         self._w.core.observe(self._w.obs)
-        return self._observations(), {a: {} for a in self.agents}
+        return self._observations(self.agents, slice(None)), {a: {} for a in self.agents}
 
-    def _observations(self, agents=None) -> Dict[str, np.ndarray]:
-        """Each agent's observation: one copy of the block, a view per agent."""
-        agents = self.agents if agents is None else agents
-        obs = self._w.obs[0]
-        if len(agents) < len(self.possible_agents):
-            obs = obs[[self._row[a] for a in agents]]
-        return dict(zip(agents, obs.copy()))
+    def _observations(self, agents, rows) -> Dict[str, np.ndarray]:
+        """Each agent's observation (``rows``: the agents' rows, or all):
+        one copy of the block, a view per agent."""
+        block = self._w.obs[0][rows]  # a slice is a view, a row list a copy
+        return dict(zip(agents, block.copy() if isinstance(rows, slice) else block))
 
     def step(self, actions: Mapping[str, Any]):
         if not self.agents:
@@ -211,7 +209,7 @@ class MarsimParallelEnv(ParallelEnv):
         w.actions[0][rows] = a.reshape(n, k)
         w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents)
         w.core.observe(w.obs)
-        obs = self._observations(agents)
+        obs = self._observations(agents, rows)
         rewards = dict(zip(agents, w.rewards[0][rows].tolist()))
         parents = w.parents[0][rows].tolist()
         gone = [p == -3 for p in parents]
@@ -222,7 +220,10 @@ class MarsimParallelEnv(ParallelEnv):
             x: {"restarted": p not in (-1, -3), "parent": -1 if p == -3 else p, **({"removed": True} if g else {})}
             for x, p, g in zip(agents, parents, gone)
         }
-        self.agents = [] if done else [x for x, g in zip(agents, gone) if not g] if any(gone) else agents
+        if done:
+            self.agents = []
+        elif any(gone):
+            self.agents = [x for x, g in zip(agents, gone) if not g]
         return obs, rewards, terminations, truncations, infos
 
     def _refuse(self, actions: Mapping[str, Any], k: int) -> None:
