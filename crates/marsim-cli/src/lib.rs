@@ -14,6 +14,7 @@ pub mod interrupt;
 pub mod lineage_plot;
 pub mod load;
 pub mod output;
+pub mod owners;
 pub mod reproduction;
 pub mod rows;
 pub mod summary;

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use crate::error::input;
+use crate::owners::{self, Writer};
 
 /// A directory being written; it becomes `target` on [`Staging::commit`]
 /// and vanishes if dropped before.
@@ -17,45 +18,15 @@ pub struct Staging {
     /// Subdirectories written into the target itself, which the finished
     /// output takes over.
     carried: Vec<String>,
+    writer: Writer,
     committed: bool,
 }
 
-/// Files that mark a directory as a marsim output we may replace.
-const MARKER: &str = "summary.json";
-/// What a run killed before its end leaves in its output: its checkpoints.
-const INTERRUPTED: &str = "checkpoints";
-
-/// Checks that `target` can be written (absent, empty, or an earlier marsim
-/// output) before any work is done.
-pub fn check_target(target: &Path) -> Result<()> {
-    if !target.exists() {
-        return Ok(());
-    }
-    if !target.is_dir() {
-        return Err(input(format!(
-            "invalid value for `--out`: {} (allowed: a directory path; this is a file)",
-            target.display()
-        )));
-    }
-    let names = fs::read_dir(target)
-        .map_err(|e| unwritable(target, &e))?
-        .map(|e| e.map(|e| e.file_name()))
-        .collect::<std::io::Result<Vec<_>>>()
-        .map_err(|e| unwritable(target, &e))?;
-    let interrupted = names.len() == 1 && target.join(INTERRUPTED).is_dir();
-    if names.is_empty() || interrupted || target.join(MARKER).is_file() {
-        return Ok(());
-    }
-    Err(input(format!(
-        "invalid value for `--out`: {} (allowed: a new or empty directory, or an earlier marsim output to replace)",
-        target.display()
-    )))
-}
-
 impl Staging {
-    /// Starts writing the output that will become `target`.
-    pub fn new(target: &Path) -> Result<Self> {
-        check_target(target)?;
+    /// Starts writing `writer`'s output that will become `target` (its
+    /// `--out`, checked by [`owners::check`]).
+    pub fn new(target: &Path, writer: Writer) -> Result<Self> {
+        owners::check(target, "--out", writer)?;
         let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -76,6 +47,7 @@ impl Staging {
             target: target.to_path_buf(),
             tmp,
             carried: Vec::new(),
+            writer,
             committed: false,
         })
     }
@@ -108,7 +80,7 @@ impl Staging {
 
     /// Moves the finished directory into place, replacing an earlier output.
     pub fn commit(mut self) -> Result<PathBuf> {
-        check_target(&self.target)?;
+        owners::check(&self.target, "--out", self.writer)?;
         for name in &self.carried {
             let kept = self.target.join(name);
             if kept.is_dir() {

@@ -336,19 +336,99 @@ fn existing_foreign_directory_is_never_replaced() {
             .status
             .success()
     );
-    fs::write(ours.join("stale.txt"), "old").unwrap();
     assert!(
         marsim(&["run", "--steps", "6", "--out", ours.to_str().unwrap()])
             .status
             .success()
     );
-    assert!(!ours.join("stale.txt").exists());
     assert_eq!(
         String::from_utf8(read(&ours, "timeseries.csv"))
             .unwrap()
             .lines()
             .count(),
         7
+    );
+    // A file marsim did not write, put into its output, makes it the
+    // user's: refused, and named.
+    fs::write(ours.join("notes.txt"), "mine").unwrap();
+    let o = marsim(&["run", "--steps", "5", "--out", ours.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("holds files `marsim run` did not write: notes.txt (allowed"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(fs::read_to_string(ours.join("notes.txt")).unwrap(), "mine");
+}
+
+/// Every command that takes `--out` follows one rule: it writes over its
+/// own output only, and refuses another command's, naming that command.
+#[test]
+fn no_command_replaces_another_commands_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let run_s = run.to_str().unwrap();
+    assert!(
+        marsim(&["run", "--steps", "5", "--out", run_s])
+            .status
+            .success()
+    );
+    let before = read(&run, "summary.json");
+    let exp = tmp.path().join("exp.toml");
+    fs::write(&exp, "steps = 5\nreplicates = 1\n").unwrap();
+    let refused = |args: &[&str], needle: &str| {
+        let o = marsim(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    };
+    refused(
+        &["reproduce", "--seeds", "1", "--steps", "10", "--out", run_s],
+        "holds the output of `marsim run` (allowed: a new or empty directory, or an earlier `marsim reproduce` output to replace)",
+    );
+    refused(
+        &[
+            "sweep",
+            "--experiment",
+            exp.to_str().unwrap(),
+            "--out",
+            run_s,
+        ],
+        "holds the output of `marsim run`",
+    );
+    // The run is as it was: the same files, the same bytes.
+    assert_eq!(read(&run, "summary.json"), before);
+    let mut names: Vec<_> = fs::read_dir(&run)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["agents.csv", "events.csv", "summary.json", "timeseries.csv"]
+    );
+    // A lineage may go into a run's output (its default place).
+    assert!(
+        marsim(&["lineage", run_s, "--out", run_s, "--quiet"])
+            .status
+            .success()
+    );
+    // A report is refused by run and lineage alike.
+    let report = tmp.path().join("report");
+    let report_s = report.to_str().unwrap();
+    fs::create_dir(&report).unwrap();
+    fs::write(report.join("report.md"), "# a report").unwrap();
+    fs::write(report.join("summary.json"), "{}").unwrap();
+    refused(
+        &["run", "--steps", "5", "--out", report_s],
+        "holds the output of `marsim reproduce`",
+    );
+    refused(
+        &["lineage", run_s, "--out", report_s],
+        "holds the output of `marsim reproduce` (allowed: a new or empty directory, a `marsim run` output, or an earlier `marsim lineage` output)",
+    );
+    assert_eq!(
+        fs::read_to_string(report.join("report.md")).unwrap(),
+        "# a report"
     );
 }
 

@@ -139,29 +139,13 @@ impl Genealogy {
     }
 }
 
-/// The files `marsim lineage` writes.
-const WRITES: [&str; 4] = ["lineages.csv", "copies.csv", "lineages.svg", "lineages.png"];
-
-/// `--out DIR` takes a new or empty directory, a run's output, or an
-/// earlier lineage output; one that holds anything else is refused, as
-/// `marsim run` refuses it.
-fn refuse_foreign(out: &std::path::Path) -> Result<()> {
-    let ours = std::fs::read_dir(out).is_ok_and(|d| {
-        d.into_iter()
-            .all(|e| e.is_ok_and(|e| WRITES.iter().any(|w| e.file_name() == *w)))
-    });
-    if ours {
-        Ok(())
-    } else {
-        crate::output::check_target(out)
-    }
-}
-
 pub fn lineage(a: &LineageArgs) -> Result<()> {
     let g = read(&a.dir)?;
     let out: PathBuf = a.out.clone().unwrap_or_else(|| a.dir.clone());
     if a.out.is_some() {
-        refuse_foreign(&out)?;
+        // A new or empty directory, a run's output, or an earlier
+        // lineage output; anything else is refused, as every --out is.
+        crate::owners::check(&out, "--out", crate::owners::Writer::Lineage)?;
     }
     std::fs::create_dir_all(&out).map_err(|e| crate::output::unwritable(&out, &e))?;
     if g.start > 0 && !a.quiet {

@@ -16,6 +16,7 @@ use crate::batch::{run_all, run_bar, run_one, threads};
 use crate::error::input;
 use crate::load::{apply_sets, split_set};
 use crate::output::{Staging, print_stdout};
+use crate::owners::Writer;
 use crate::reproduction::{
     Claim, Condition, FieldSnapshot, Measures, RunData, RunInfo, Trace, band, claims, measures,
     report, write_plots,
@@ -46,7 +47,9 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     threads(a.threads)?;
     // The output directory is made before the runs, so that one that
     // cannot be written is refused before any work.
-    let staging = (!a.score).then(|| Staging::new(&a.out)).transpose()?;
+    let staging = (!a.score)
+        .then(|| Staging::new(&a.out, Writer::Reproduce))
+        .transpose()?;
     let start = Instant::now();
     let bar = if a.quiet {
         ProgressBar::hidden()

@@ -17,7 +17,8 @@ use crate::checkpoints::{self, Checkpoints, Resumed};
 use crate::error::{Interrupted, input};
 use crate::interrupt;
 use crate::load::resolve;
-use crate::output::{Staging, check_target, print_stdout};
+use crate::output::{Staging, print_stdout};
+use crate::owners::{self, Writer};
 use crate::rows::{self, Before, Rows};
 use crate::summary::Outcome;
 
@@ -63,7 +64,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         }
     }
     if let Some(dir) = &a.out {
-        check_target(dir)?;
+        owners::check(dir, "--out", Writer::Run)?;
     }
     let changes = match &a.events {
         Some(path) => load_changes(path, &cfg, from)?,
@@ -80,7 +81,11 @@ pub fn run(a: &RunArgs) -> Result<()> {
         (Some(f), Some(o)) => checkpoints::is_inside(f, o),
         _ => false,
     };
-    let mut staging = a.out.as_deref().map(Staging::new).transpose()?;
+    let mut staging = a
+        .out
+        .as_deref()
+        .map(|d| Staging::new(d, Writer::Run))
+        .transpose()?;
     if let Some(s) = &mut staging
         && (in_place || every.is_some())
     {

@@ -26,7 +26,7 @@ use crate::experiment::{Experiment, RunSpec};
 use crate::output::{AtomicFile, csv_field};
 use crate::summary::{Outcome, outcome_columns};
 
-const MANIFEST: &str = "manifest.json";
+pub const MANIFEST: &str = "manifest.json";
 
 #[derive(Serialize, Deserialize)]
 struct Manifest {
@@ -217,12 +217,7 @@ fn open_dir(
         old.resumed_at.push(now);
         return Ok(old);
     }
-    if out.exists() && (!out.is_dir() || fs::read_dir(out)?.next().is_some()) {
-        return Err(input(format!(
-            "the sweep directory {} holds other files: give --out a new or empty directory, or the directory of a sweep to --resume",
-            out.display()
-        )));
-    }
+    crate::owners::check(out, "--out", crate::owners::Writer::Sweep)?;
     if resume {
         return Err(input(format!(
             "invalid value for `--resume`: {} holds no sweep to resume (allowed: a directory an earlier sweep wrote)",
