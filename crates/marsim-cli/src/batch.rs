@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use marsim_core::{Config, StepStats, World};
 use rayon::prelude::*;
 
-use crate::error::input;
+use crate::error::{Interrupted, input};
 use crate::summary::Outcome;
 
 /// Most worker threads.
@@ -24,7 +24,8 @@ pub struct RunResult {
 
 /// Runs `cfg` to its end, handing every `record_every`-th step's statistics
 /// and the world after it to `row` as it goes (so nothing grows with the
-/// run's length); `last` sees the final world (e.g. to draw it).
+/// run's length); `last` sees the final world (e.g. to draw it). Ctrl-C
+/// stops it before its next step, with an [`Interrupted`] error.
 pub fn run_one(
     cfg: &Config,
     record_every: u64,
@@ -35,6 +36,10 @@ pub fn run_one(
     let mut world = World::new(cfg.clone())?;
     let mut outcome = Outcome::default();
     for _ in 0..cfg.run.steps {
+        if crate::interrupt::requested() {
+            let step = world.step_count();
+            return Err(Interrupted(format!("a run stopped at step {step}")).into());
+        }
         let s = world.step();
         outcome.update(&s);
         if s.step % record_every.max(1) == 0 {

@@ -4,8 +4,10 @@
 //! hidden files and directories being written are removed first, so no
 //! `.NAME.tmp-PID` is left behind.
 //!
-//! Only the `marsim` binary installs the handler: in Python, Ctrl-C stays
-//! Python's, and [`requested`] is always false.
+//! Only the `marsim` binary installs the handler. In Python, Ctrl-C stays
+//! Python's: the package polls Python's signals while a command runs and
+//! calls [`request`] when one comes, so a run stops, saves and says how to
+//! go on just as it does on the command line.
 
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -15,6 +17,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 static STOP: AtomicBool = AtomicBool::new(false);
 /// Whether a run is listening (it polls [`requested`] between steps).
 static LISTENING: AtomicBool = AtomicBool::new(false);
+/// What a first Ctrl-C says the listening command will do.
+static STOPPING: Mutex<&str> = Mutex::new("stopping");
 /// The hidden paths being written now, removed on an exit at once.
 static TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
@@ -23,9 +27,8 @@ pub fn install() {
     // Without a handler Ctrl-C still stops marsim, only less tidily.
     let _ = ctrlc::set_handler(|| {
         if LISTENING.load(Ordering::SeqCst) && !STOP.swap(true, Ordering::SeqCst) {
-            eprintln!(
-                "\nmarsim: stopping after this step to save a checkpoint (Ctrl-C again to quit at once)"
-            );
+            let what = *STOPPING.lock().unwrap_or_else(|e| e.into_inner());
+            eprintln!("\nmarsim: {what} (Ctrl-C again to quit at once)");
             return;
         }
         // The list stays locked until the exit: no hidden file can be
@@ -36,9 +39,23 @@ pub fn install() {
     });
 }
 
-/// From now on the first Ctrl-C asks for a stop instead of exiting.
-pub fn listen() {
+/// From now on the first Ctrl-C asks for a stop instead of exiting, and
+/// says `stopping`: what the command will do.
+pub fn listen(stopping: &'static str) {
+    *STOPPING.lock().unwrap_or_else(|e| e.into_inner()) = stopping;
     LISTENING.store(true, Ordering::SeqCst);
+}
+
+/// Asks the running command to stop, as a first Ctrl-C does (for a host
+/// that receives the signal itself, such as Python).
+pub fn request() {
+    STOP.store(true, Ordering::SeqCst);
+}
+
+/// Forgets an earlier request, before a new command starts (a host runs
+/// many commands in one process).
+pub fn reset() {
+    STOP.store(false, Ordering::SeqCst);
 }
 
 /// Whether Ctrl-C has asked the run to stop.

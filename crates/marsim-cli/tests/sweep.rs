@@ -396,3 +396,85 @@ fn run_replays_live_changes_from_an_events_file() {
         assert!(err.contains(key), "{text}: {err}");
     }
 }
+
+/// Ctrl-C stops a sweep with what is done and the command that finishes it
+/// (issue 35, friction 6: it used to exit 130 saying nothing); the sweep
+/// so finished has the tables of one never stopped.
+#[test]
+fn ctrl_c_stops_a_sweep_and_says_how_to_finish_it() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let t = tempfile::tempdir().unwrap();
+    let exp = t.path().join("long.toml");
+    fs::write(
+        &exp,
+        "preset = \"2\"\nsteps = 1500\nrecord_every = 100\nreplicates = 12\n",
+    )
+    .unwrap();
+    let (out, whole) = (t.path().join("s"), t.path().join("whole"));
+    let args = [
+        "sweep",
+        "--experiment",
+        exp.to_str().unwrap(),
+        "--threads",
+        "2",
+    ];
+    let child = Command::new(env!("CARGO_BIN_EXE_marsim"))
+        .args(args)
+        .args(["--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Once a run is done, Ctrl-C.
+    let start = Instant::now();
+    while fs::read_dir(out.join("runs")).map_or(0, |d| d.count()) == 0 {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no run finished"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .output()
+        .unwrap();
+    assert!(kill.status.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("runs done; finish with:"), "{err}");
+    let finish = err.lines().last().unwrap().trim();
+    assert!(
+        finish.starts_with("marsim sweep --experiment ") && finish.ends_with(" --resume"),
+        "{err}"
+    );
+    assert!(
+        !out.join("summary.csv").exists(),
+        "the sweep had finished: {err}"
+    );
+    let mut again: Vec<&str> = finish.split(' ').skip(1).collect();
+    again.push("--quiet");
+    ok(&marsim(&again));
+    ok(&marsim(
+        &[&args[..], &["--quiet", "--out", whole.to_str().unwrap()]].concat(),
+    ));
+    for f in ["timeseries.csv", "summary.csv"] {
+        let strip = |p: &Path| {
+            // wall_time_s differs between the two; the rest must not.
+            let text = fs::read_to_string(p.join(f)).unwrap();
+            let cols: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+            let wall = cols.iter().position(|c| *c == "wall_time_s");
+            text.lines()
+                .map(|l| {
+                    let mut v: Vec<&str> = l.split(',').collect();
+                    if let Some(w) = wall {
+                        v.remove(w);
+                    }
+                    v.join(",")
+                })
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(strip(&out), strip(&whole), "{f} differs");
+    }
+}

@@ -10,10 +10,14 @@
 //! bad input as errors, and PyO3 turns any panic into a Python exception.
 
 use std::path::PathBuf;
+use std::sync::mpsc::RecvTimeoutError;
+use std::time::{Duration, Instant};
 
 mod env;
 
 use marsim_cli::commands::sweep::Sweep;
+use marsim_cli::error::Interrupted;
+use marsim_cli::interrupt;
 use marsim_cli::load::apply_sets;
 use marsim_core::awake;
 use marsim_core::checkpoint::{CheckpointError, decode};
@@ -22,7 +26,7 @@ use marsim_core::outcome::Outcome;
 use marsim_core::{Config, STEP_COLUMNS, StepStats, World as CoreWorld};
 use numpy::IntoPyArray;
 use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
@@ -84,11 +88,60 @@ fn config_json(toml_text: &str) -> PyResult<String> {
     serde_json::to_string(&cfg).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
-/// Runs `marsim` with `argv` (without the program's name) in this process.
+/// How often a waiting call looks at Python's signals: Ctrl-C (or a
+/// notebook's interrupt) is seen within this.
+const SIGNAL_POLL: Duration = Duration::from_millis(20);
+
+/// Runs `marsim` with `argv` (without the program's name) in this process,
+/// on a thread of its own, while this one waits without the GIL and looks
+/// at Python's signals every [`SIGNAL_POLL`]. A Ctrl-C asks the command to
+/// stop as the command line's first Ctrl-C does (a run stops after its
+/// step and, with `--out`, saves a checkpoint and its rows), and raises
+/// `KeyboardInterrupt` with what the command said.
 #[pyfunction]
 fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<()> {
-    let full = std::iter::once("marsim".to_string()).chain(argv);
-    py.allow_threads(|| marsim_cli::invoke(full)).map_err(to_py)
+    let full: Vec<String> = std::iter::once("marsim".to_string()).chain(argv).collect();
+    interrupt::reset();
+    let (done, mut result) = std::sync::mpsc::channel();
+    std::thread::scope(|s| {
+        let worker = s.spawn(move || {
+            let _ = done.send(marsim_cli::invoke(full));
+        });
+        let mut signal = None;
+        let outcome = loop {
+            // The receiver goes into the GIL-free wait and back (it is not
+            // Sync, so it cannot be lent).
+            let got;
+            (result, got) = py.allow_threads(move || {
+                let got = result.recv_timeout(SIGNAL_POLL);
+                (result, got)
+            });
+            match got {
+                Ok(r) => break Some(r),
+                Err(RecvTimeoutError::Disconnected) => break None,
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+            if signal.is_none()
+                && let Err(e) = py.check_signals()
+            {
+                interrupt::request();
+                signal = Some(e);
+            }
+        };
+        let _ = worker.join();
+        match (outcome, signal) {
+            (None, _) => Err(PyRuntimeError::new_err(
+                "marsim stopped without a result (a panic)",
+            )),
+            (Some(Err(e)), _) if e.chain().any(|c| c.is::<Interrupted>()) => {
+                Err(PyKeyboardInterrupt::new_err(format!("{e:#}")))
+            }
+            // A command that finished before it saw the request: the
+            // signal's own exception, as Python would have raised it.
+            (Some(_), Some(sig)) => Err(sig),
+            (Some(r), None) => r.map_err(to_py),
+        }
+    })
 }
 
 /// Opens (or, with `resume`, reopens) the sweep directory `out` for the
@@ -191,22 +244,33 @@ impl World {
     /// `None` when `n` is 0 and no step ran yet. A big swarm's steps run as
     /// `marsim run` runs them, on a worker of the pool with the others kept
     /// awake (`awake::for_swarm_of`); a small one's where they are called
-    /// (entering the pool would cost more than it saved).
+    /// (entering the pool would cost more than it saved). The steps go in
+    /// slices of about [`SIGNAL_POLL`], Python's signals looked at between
+    /// them: Ctrl-C raises `KeyboardInterrupt` at once, the world left
+    /// after its last whole step.
     #[pyo3(signature = (n=1))]
     fn step<'py>(&mut self, py: Python<'py>, n: u64) -> PyResult<Option<Bound<'py, PyDict>>> {
         let agents = self.world.agents().len();
-        let (w, o) = (&mut self.world, &mut self.outcome);
-        let run = || {
-            (0..n)
-                .map(|_| {
+        let mut left = n;
+        while left > 0 {
+            let (w, o) = (&mut self.world, &mut self.outcome);
+            let slice = || {
+                let start = Instant::now();
+                let (mut done, mut last) = (0, None);
+                while done < left && (done == 0 || start.elapsed() < SIGNAL_POLL) {
                     let s = w.step();
                     o.update(&s);
-                    s
-                })
-                .last()
-        };
-        if let Some(s) = py.allow_threads(|| awake::for_swarm_of(agents, run)) {
-            self.last = Some(s);
+                    last = Some(s);
+                    done += 1;
+                }
+                (done, last)
+            };
+            let (done, last) = py.allow_threads(|| awake::for_swarm_of(agents, slice));
+            left -= done;
+            if last.is_some() {
+                self.last = last;
+            }
+            py.check_signals()?;
         }
         self.last.as_ref().map(|s| stats_dict(py, s)).transpose()
     }

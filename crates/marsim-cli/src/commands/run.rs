@@ -316,7 +316,11 @@ fn simulate(
         .map(|s| s.progress_chars("=> "))
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    interrupt::listen();
+    interrupt::listen(if run.out.is_some() {
+        "stopping after this step to save a checkpoint"
+    } else {
+        "stopping after this step (nothing is saved without --out)"
+    });
     let start = Instant::now();
     for _ in from..steps {
         for ch in changes.due(world.step_count()) {

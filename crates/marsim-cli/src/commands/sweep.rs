@@ -86,12 +86,32 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     } else {
         run_bar(s.runs.len(), s.runs.len() - todo.len())
     };
-    run_all(&todo, &bar, |r| s.run(r))?;
+    crate::interrupt::listen("stopping the runs; the finished ones are kept");
+    if let Err(e) = run_all(&todo, &bar, |r| s.run(r)) {
+        return Err(stopped(e, a, &s, &out));
+    }
     s.finish()?;
     if !a.quiet {
         eprintln!("marsim: wrote {}", out.display());
     }
     Ok(())
+}
+
+/// Ctrl-C during the runs: how many are done, and the command that
+/// finishes the sweep (its finished runs are kept in `runs/`); any other
+/// error as it came.
+fn stopped(e: anyhow::Error, a: &SweepArgs, s: &Sweep, out: &Path) -> anyhow::Error {
+    if !e.chain().any(|c| c.is::<crate::error::Interrupted>()) {
+        return e;
+    }
+    let done = s.runs.len() - s.todo().len();
+    crate::error::Interrupted(format!(
+        "stopped with {done} of {} runs done; finish with:\n  marsim sweep --experiment {} --out {} --resume",
+        s.runs.len(),
+        a.experiment.display(),
+        out.display()
+    ))
+    .into()
 }
 
 /// A sweep in its output directory, in three parts that may run on

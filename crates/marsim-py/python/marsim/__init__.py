@@ -204,7 +204,9 @@ class World:
     def step(self, n: int = 1) -> Optional[Dict[str, float]]:
         """Runs ``n`` steps, without the GIL, and returns the last step's
         statistics (the columns of ``timeseries.csv``); ``None`` if no step
-        has run yet."""
+        has run yet. Ctrl-C (or a notebook's interrupt) raises
+        ``KeyboardInterrupt`` within a few tens of milliseconds, the world
+        left after its last whole step (``step_count`` says which)."""
         if isinstance(n, bool) or not isinstance(n, int) or n < 0:
             raise ConfigError(f"invalid value for `n`: {n!r} (allowed: a whole number, 0 or more)")
         return self._world.step(n)
@@ -330,7 +332,11 @@ def run(
     live keys only (a fork), ``steps`` is the run's last step, and the
     tables hold the rows before the checkpoint too where its files are at
     hand. Resumed into its own ``out``, a run completes that output, as
-    ``marsim run --resume`` does."""
+    ``marsim run --resume`` does.
+
+    Ctrl-C stops the run after its step and raises ``KeyboardInterrupt``;
+    with ``out`` it first saves a checkpoint and the rows there, and the
+    message gives the call that goes on."""
     tmp = tempfile.mkdtemp(prefix="marsim-")
     try:
         target = Path(out) if out is not None else Path(tmp) / "run"
@@ -353,7 +359,10 @@ def run(
             argv += ["--steps", str(steps)]
         if events is not None:
             argv += ["--events", os.fspath(events)]
-        _cli(argv, {}, {str(Path(tmp) / "config.toml"): "the configuration"})
+        try:
+            _cli(argv, {}, {str(Path(tmp) / "config.toml"): "the configuration"})
+        except KeyboardInterrupt as e:
+            raise KeyboardInterrupt(_how_to_go_on(str(e), out, events)) from None
         import polars as pl
 
         agents_csv = target / "agents.csv"
@@ -366,6 +375,26 @@ def run(
         )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+_STOPPED = re.compile(r"stopped at step (\d+); saved (.+?); go on with")
+
+
+def _how_to_go_on(msg: str, out: Optional[PathLike], events: Optional[PathLike]) -> str:
+    """What a run stopped by Ctrl-C says, in this API's words: where it
+    stopped and the call that goes on (with ``out``: its checkpoint and
+    rows were saved there)."""
+    m = _STOPPED.search(msg)
+    if m is None:
+        return msg
+    step, ckpt = m.group(1), m.group(2)
+    if out is None:
+        return f"stopped at step {step}; nothing saved (give `out` to keep a checkpoint)"
+    more = f", events={os.fspath(events)!r}" if events is not None else ""
+    return (
+        f"stopped at step {step}; saved {ckpt}; go on with:\n"
+        f"  marsim.run(resume={ckpt!r}, out={os.fspath(out)!r}{more})"
+    )
 
 
 @dataclass
@@ -434,7 +463,13 @@ def sweep(
     try:
         if client is None:
             argv = ["sweep", "--quiet", "--experiment", str(path), "--out", str(out)]
-            _cli(argv + (["--resume"] if resume else []), names, files)
+            try:
+                _cli(argv + (["--resume"] if resume else []), names, files)
+            except KeyboardInterrupt as e:
+                done = str(e).split(";")[0]
+                raise KeyboardInterrupt(
+                    f"{done}; finish with: marsim.sweep(..., out={str(out)!r}, resume=True)"
+                ) from None
         else:
             try:
                 todo = _core.sweep_open(str(path), str(out), resume)
