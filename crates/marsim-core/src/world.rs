@@ -29,6 +29,7 @@ use crate::tiling::Tiling;
 
 mod control;
 mod life;
+#[path = "record/report.rs"]
 mod report;
 
 pub use control::{Control, OBSERVATION, OBSERVATION_NAMES};
