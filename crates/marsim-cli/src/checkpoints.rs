@@ -16,8 +16,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use marsim_core::checkpoint::decode;
-use marsim_core::live::Change;
+use marsim_core::record::checkpoint::decode;
+use marsim_core::record::live::Change;
 use marsim_core::{Config, World};
 use serde::{Deserialize, Serialize};
 
@@ -196,7 +196,7 @@ pub fn take_up(path: &Path, what: &str, steps: Option<u64>, sets: &[String]) -> 
     let mut forks = Vec::new();
     for kv in sets {
         let (key, value) = split_set(kv)?;
-        if !marsim_core::live::is_live(key) {
+        if !marsim_core::record::live::is_live(key) {
             return Err(input(format!(
                 "invalid value for `--set`: {kv} (allowed with --resume: a live key, one that can change while running, as in the window; `{key}` takes effect only on restart, so start a new run instead)"
             )));

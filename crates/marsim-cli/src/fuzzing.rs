@@ -12,8 +12,8 @@
 
 use std::path::Path;
 
-use marsim_core::checkpoint::{decode, seal};
-use marsim_core::live::Changes;
+use marsim_core::record::checkpoint::{decode, seal};
+use marsim_core::record::live::Changes;
 use marsim_core::{Config, World};
 
 use crate::commands::run::check_changes;

@@ -11,11 +11,11 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsim_core::World;
-use marsim_core::checkpoint::decode;
 use marsim_core::config::find_preset;
-use marsim_core::live::Changes;
-use marsim_core::outcome::Outcome;
-use marsim_core::timeline::{KEYFRAME_EVERY, Timeline};
+use marsim_core::record::checkpoint::decode;
+use marsim_core::record::live::Changes;
+use marsim_core::record::outcome::Outcome;
+use marsim_core::record::timeline::{KEYFRAME_EVERY, Timeline};
 
 fn world(n: usize, tiles: [usize; 2]) -> World {
     let mut cfg = find_preset("2").expect("preset 2 exists").config();

@@ -18,8 +18,9 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use marsim_core::World;
 use marsim_core::config::{Config, find_preset};
-use marsim_core::{World, awake};
+use marsim_core::index::awake;
 
 /// Steps run before measuring, so that the map, gains and deaths are under way.
 const WARM_UP_STEPS: usize = 50;

@@ -11,10 +11,10 @@ use glam::DVec2;
 pub type Vec2 = DVec2;
 
 /// `atan2(y, x)` in radians, portable: [`libm::atan2`]'s bits, by
-/// [`crate::atan::atan2`].
+/// [`crate::index::atan::atan2`].
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    crate::atan::atan2(y, x)
+    crate::index::atan::atan2(y, x)
 }
 
 /// [`angle_of`] of each vector given, their operations side by side;
@@ -23,7 +23,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 pub fn angles_of<const N: usize>(v: [Option<Vec2>; N]) -> [Option<f64>; N] {
     // Absent vectors take an ordinary stand-in, so that no lane branches.
     let u = v.map(|v| v.unwrap_or(Vec2::new(2.0, 1.0)));
-    let a = crate::atan::atan2_lanes(u.map(|u| u.y), u.map(|u| u.x));
+    let a = crate::index::atan::atan2_lanes(u.map(|u| u.y), u.map(|u| u.x));
     std::array::from_fn(|k| v[k].map(|_| a[k]))
 }
 

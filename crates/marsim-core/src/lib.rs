@@ -21,71 +21,14 @@
 //! ```
 #![warn(missing_docs)]
 
-#[path = "model/agents.rs"]
-pub mod agents;
-#[path = "index/area_points.rs"]
-pub mod area_points;
-#[path = "model/arena.rs"]
-pub mod arena;
-#[path = "index/atan.rs"]
-pub mod atan;
-#[path = "index/awake.rs"]
-pub mod awake;
-#[path = "index/best_areas.rs"]
-pub mod best_areas;
-#[path = "record/checkpoint.rs"]
-pub mod checkpoint;
-#[path = "model/collision.rs"]
-pub mod collision;
 pub mod config;
-#[path = "model/energy.rs"]
-pub mod energy;
-#[path = "model/evolution.rs"]
-pub mod evolution;
-#[path = "model/food.rs"]
-pub mod food;
 pub mod geometry;
-#[path = "record/grouping.rs"]
-pub mod grouping;
-#[path = "index/kept.rs"]
-pub mod kept;
-#[path = "model/learning.rs"]
-pub mod learning;
-#[path = "record/lineage.rs"]
-pub mod lineage;
-#[path = "record/live.rs"]
-pub mod live;
-#[path = "model/map.rs"]
-pub mod map;
-#[path = "model/motion.rs"]
-pub mod motion;
-#[path = "index/move_groups.rs"]
-pub mod move_groups;
-#[path = "record/outcome.rs"]
-pub mod outcome;
-#[path = "model/perception.rs"]
-pub mod perception;
-#[path = "record/stats.rs"]
+pub mod index;
+pub mod model;
 pub mod record;
 pub mod rng;
-#[path = "model/sighting.rs"]
-pub mod sighting;
-#[path = "model/sonar.rs"]
-pub mod sonar;
-#[path = "index/spatial.rs"]
-pub mod spatial;
-#[path = "model/steering.rs"]
-pub mod steering;
-#[path = "model/tiling.rs"]
-pub mod tiling;
-#[path = "record/timeline.rs"]
-pub mod timeline;
-#[path = "index/tree.rs"]
-pub mod tree;
-#[path = "index/wall_runs.rs"]
-pub mod wall_runs;
 pub mod world;
 
 pub use config::{Config, ConfigError};
-pub use record::{STEP_COLUMNS, StepStats};
+pub use record::stats::{STEP_COLUMNS, StepStats};
 pub use world::{Control, OBSERVATION, OBSERVATION_NAMES, World};

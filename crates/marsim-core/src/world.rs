@@ -8,28 +8,29 @@
 
 use rayon::prelude::*;
 
-use crate::agents::Agents;
-use crate::arena::Arena;
-use crate::checkpoint::{CheckpointError, RngState, State, check_agents, pack_bits, set_bits};
-use crate::collision::RuleBase;
 use crate::config::{Config, ConfigError};
-use crate::evolution::Death;
-use crate::food::Food;
-use crate::kept::Kept;
-use crate::map::SearchMap;
-use crate::motion::{Blocked, MoveScratch, Stride, apply_moves};
-use crate::move_groups::{Listed, Near, Sensed, lower_pairs};
-use crate::outcome::Outcome;
-use crate::perception::{Brief, Perception, Scratch, Snapshot, perceive};
-use crate::record::StepStats;
+use crate::index::kept::Kept;
+use crate::index::move_groups::{Listed, Near, Sensed, lower_pairs};
+use crate::index::spatial::Grid;
+use crate::model::agents::Agents;
+use crate::model::arena::Arena;
+use crate::model::collision::RuleBase;
+use crate::model::evolution::Death;
+use crate::model::food::Food;
+use crate::model::map::SearchMap;
+use crate::model::motion::{Blocked, MoveScratch, Stride, apply_moves};
+use crate::model::perception::{Brief, Perception, Scratch, Snapshot, perceive};
+use crate::model::sonar::Sonars;
+use crate::model::tiling::Tiling;
+use crate::record::checkpoint::{
+    CheckpointError, RngState, State, check_agents, pack_bits, set_bits,
+};
+use crate::record::outcome::Outcome;
+use crate::record::stats::StepStats;
 use crate::rng::{ModelRng, run_rng};
-use crate::sonar::Sonars;
-use crate::spatial::Grid;
-use crate::tiling::Tiling;
 
 mod control;
 mod life;
-#[path = "record/report.rs"]
 mod report;
 
 pub use control::{Control, OBSERVATION, OBSERVATION_NAMES};
@@ -55,11 +56,11 @@ fn layout(cfg: &Config) -> (Tiling, Arena) {
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
 /// Each item also lists its agents' close ones for the move.
-const PAR_CHUNK: usize = crate::move_groups::LIST_CHUNK;
+const PAR_CHUNK: usize = crate::index::move_groups::LIST_CHUNK;
 
 /// From this many agents the move and the map phase run side by side
 /// (from the size at which `marsim run` keeps the other workers awake).
-const SIDE_BY_SIDE: usize = crate::awake::AGENTS_TO_SHARE;
+const SIDE_BY_SIDE: usize = crate::index::awake::AGENTS_TO_SHARE;
 
 /// A running simulation.
 pub struct World {
@@ -121,7 +122,7 @@ impl World {
     }
 
     /// The world of a checkpoint: `cfg` in force and `state` reached (see
-    /// [`crate::checkpoint`]). Stepping it goes on exactly as the world that
+    /// [`crate::record::checkpoint`]). Stepping it goes on exactly as the world that
     /// was saved would have.
     pub fn resume(cfg: Config, state: State) -> Result<Self, CheckpointError> {
         cfg.validate()?;
@@ -165,7 +166,7 @@ impl World {
     /// The checkpoint file of this world now, carrying the run's `outcome`
     /// so far.
     pub fn checkpoint(&self, outcome: &Outcome) -> Result<Vec<u8>, CheckpointError> {
-        crate::checkpoint::encode(&self.cfg, &self.state(), outcome)
+        crate::record::checkpoint::encode(&self.cfg, &self.state(), outcome)
     }
 
     /// The parts every world has, around its agents and RNG.
@@ -208,9 +209,9 @@ impl World {
     /// Changes the live parameter `key` to `value` (TOML) between steps, as
     /// the paper's slider knobs do, and returns the old value. The whole
     /// configuration is validated; a refused change leaves the world as it
-    /// was. Keys that need a restart ([`crate::live::is_live`]) are refused.
+    /// was. Keys that need a restart ([`crate::record::live::is_live`]) are refused.
     pub fn set_live(&mut self, key: &str, value: &str) -> Result<String, ConfigError> {
-        if !crate::live::is_live(key) {
+        if !crate::record::live::is_live(key) {
             return Err(ConfigError::invalid(
                 key,
                 value,
@@ -333,7 +334,7 @@ impl World {
         let cfg = &self.cfg;
         let sensed =
             (cfg.sonar.range + 2.0 * cfg.agents.radius).max(cfg.collision.perception_range);
-        Some(crate::move_groups::reach(self.stride())).filter(|&r| r <= sensed)
+        Some(crate::index::move_groups::reach(self.stride())).filter(|&r| r <= sensed)
     }
 
     /// The move phase and the map phase side by side: the moves read and

@@ -32,7 +32,7 @@ fn run_checking(w: &mut World, steps: u64, mut check: impl FnMut(&Snapshot, &Wor
 /// The per-agent state before a step.
 struct Snapshot {
     energy: Vec<f64>,
-    last_food: Vec<Option<marsim_core::food::FoodId>>,
+    last_food: Vec<Option<marsim_core::model::food::FoodId>>,
     deaths: Vec<u32>,
 }
 

@@ -1,9 +1,9 @@
 //! Checkpoints: a world saved at step t and resumed goes on to the bit as
 //! the uninterrupted run, and a damaged file is refused, never trusted.
 
-use marsim_core::checkpoint::{CheckpointError, FORMAT, decode};
 use marsim_core::config::{Restart, preset};
-use marsim_core::outcome::Outcome;
+use marsim_core::record::checkpoint::{CheckpointError, FORMAT, decode};
+use marsim_core::record::outcome::Outcome;
 use marsim_core::{Config, StepStats, World};
 use proptest::prelude::*;
 

@@ -129,7 +129,7 @@ fn config() -> impl Strategy<Value = (Config, u64)> {
 struct Before {
     map_rate: f64,
     searched: usize,
-    last_food: Vec<Option<marsim_core::food::FoodId>>,
+    last_food: Vec<Option<marsim_core::model::food::FoodId>>,
 }
 
 impl Before {

@@ -308,7 +308,7 @@ impl FieldView {
             return;
         };
         let cfg = w.config();
-        let offsets = marsim_core::sonar::sonar_offsets(cfg.sonar.spacing_deg);
+        let offsets = marsim_core::model::sonar::sonar_offsets(cfg.sonar.spacing_deg);
         for (k, o) in offsets.iter().enumerate() {
             let dir = marsim_core::geometry::unit(heading + o.angle);
             let from = pos + dir * cfg.agents.radius;

@@ -6,7 +6,7 @@
 
 use eframe::egui;
 use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints};
-use marsim_core::sonar::Echo;
+use marsim_core::model::sonar::Echo;
 
 use crate::session::Session;
 

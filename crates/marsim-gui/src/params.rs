@@ -7,7 +7,7 @@ use std::ops::RangeInclusive;
 
 use eframe::egui;
 use marsim_core::Config;
-use marsim_core::live::is_live;
+use marsim_core::record::live::is_live;
 
 use crate::session::Session;
 

@@ -4,10 +4,10 @@
 
 use eframe::egui;
 use marsim_core::World;
-use marsim_core::lineage::Lineages;
-use marsim_core::live::Changes;
-use marsim_core::outcome::Outcome;
-use marsim_core::timeline::{KEYFRAME_EVERY, Timeline};
+use marsim_core::record::lineage::Lineages;
+use marsim_core::record::live::Changes;
+use marsim_core::record::outcome::Outcome;
+use marsim_core::record::timeline::{KEYFRAME_EVERY, Timeline};
 
 use crate::session::Session;
 use crate::traces::Traces;

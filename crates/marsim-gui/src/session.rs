@@ -8,11 +8,11 @@ use std::time::Duration;
 
 use web_time::Instant;
 
-use marsim_core::checkpoint::{CheckpointError, decode};
 use marsim_core::config::preset;
-use marsim_core::lineage::Lineages;
-use marsim_core::live::{Change, Changes, is_live};
-use marsim_core::outcome::Outcome;
+use marsim_core::record::checkpoint::{CheckpointError, decode};
+use marsim_core::record::lineage::Lineages;
+use marsim_core::record::live::{Change, Changes, is_live};
+use marsim_core::record::outcome::Outcome;
 use marsim_core::rng::derive_seed;
 use marsim_core::{Config, ConfigError, StepStats, World};
 
@@ -146,7 +146,7 @@ impl Session {
             .extend(a.pos.iter().copied().zip(a.heading.iter().copied()));
         let course = self.replay.as_ref().map(|r| r.timeline.changes());
         let due = course.is_some_and(|c| !c.due(self.world.step_count()).is_empty());
-        let s = marsim_core::timeline::advance(
+        let s = marsim_core::record::timeline::advance(
             &mut self.world,
             course.unwrap_or(&Changes::default()),
             &mut self.outcome,

@@ -10,7 +10,7 @@ use eframe::egui;
 use egui_kittest::kittest::Queryable;
 use marsim_core::World;
 use marsim_core::config::preset;
-use marsim_core::live::Changes;
+use marsim_core::record::live::Changes;
 use marsim_gui::{RunState, agent_screen_pos};
 
 #[test]

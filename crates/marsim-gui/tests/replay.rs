@@ -12,8 +12,8 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use marsim_core::World;
 use marsim_core::config::preset;
-use marsim_core::live::{Change, Changes};
-use marsim_core::outcome::Outcome;
+use marsim_core::record::live::{Change, Changes};
+use marsim_core::record::outcome::Outcome;
 use marsim_gui::{Autopilot, MarsimApp, Replay, RunState, Session};
 
 /// Preset 2 for 1500 steps, with one live change at step 700.

@@ -10,9 +10,9 @@ use common::click;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use marsim_core::World;
-use marsim_core::checkpoint::decode;
 use marsim_core::config::preset;
-use marsim_core::live::{Change, Changes};
+use marsim_core::record::checkpoint::decode;
+use marsim_core::record::live::{Change, Changes};
 use marsim_gui::{MarsimApp, RunState};
 
 fn harness(dir: &std::path::Path) -> Harness<'static, MarsimApp> {

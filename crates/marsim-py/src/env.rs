@@ -5,8 +5,8 @@
 //! whole before any world moves. One world is `parallel_env`; N is
 //! `VecEnv`: the same code, so N worlds give the bits of N envs.
 
-use marsim_core::checkpoint::{CheckpointError, decode};
-use marsim_core::outcome::Outcome;
+use marsim_core::record::checkpoint::{CheckpointError, decode};
+use marsim_core::record::outcome::Outcome;
 use marsim_core::{Config, Control, OBSERVATION, OBSERVATION_NAMES, World};
 use numpy::{PyReadonlyArray3, PyReadwriteArray2, PyReadwriteArray3, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;

@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use marsim_core::evolution::Death;
-use marsim_core::lineage::Lineages;
+use marsim_core::model::evolution::Death;
+use marsim_core::record::lineage::Lineages;
 
 use crate::args::LineageArgs;
 use crate::error::input;

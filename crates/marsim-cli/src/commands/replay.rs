@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use marsim_core::live::Changes;
-use marsim_core::outcome::Outcome;
+use marsim_core::record::live::Changes;
+use marsim_core::record::outcome::Outcome;
 use marsim_core::{Config, World};
 
 use crate::args::ReplayArgs;

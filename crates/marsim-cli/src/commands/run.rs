@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use marsim_core::awake;
-use marsim_core::live::Changes;
+use marsim_core::index::awake;
+use marsim_core::record::live::Changes;
 use marsim_core::{Config, StepStats, World};
 use serde::Serialize;
 

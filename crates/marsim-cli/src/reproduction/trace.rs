@@ -3,8 +3,8 @@
 //! 4.2 read (early food visits, which walls were mapped first, who found
 //! new points, how the agents grouped late in the run).
 
-use marsim_core::grouping::grouping;
-use marsim_core::lineage::Lineages;
+use marsim_core::record::grouping::grouping;
+use marsim_core::record::lineage::Lineages;
 use marsim_core::{StepStats, World};
 
 /// Late in the run, the grouping is sampled every this many steps.

@@ -11,8 +11,8 @@
 //! its answer depends on the set alone.
 
 use crate::geometry::{Segment, Vec2};
-use crate::tree::PointTree;
-use crate::wall_runs::WallRuns;
+use crate::index::tree::PointTree;
+use crate::index::wall_runs::WallRuns;
 
 /// Up to this many unsearched points, an area's list is scanned; beyond,
 /// its tree is searched (measured on preset 2 tiled 20 × 20: a scan of 60 to

@@ -12,7 +12,7 @@
 //! paper: the answer is that of a scan of the whole list, to the bit.
 
 use crate::geometry::Vec2;
-use crate::spatial::Grid;
+use crate::index::spatial::Grid;
 
 /// The lattice's mark for an area that is not among the best.
 const NOT_BEST: u32 = u32::MAX;

@@ -21,8 +21,8 @@
 //!
 //! Other candidates leaving only make d₂ larger. The owners of the
 //! candidates check both before a kept answer is used; see
-//! [`crate::food::Food::nearest_kept`] and
-//! [`crate::map::SearchMap::search_target_kept`]. In debug builds each kept
+//! [`crate::model::food::Food::nearest_kept`] and
+//! [`crate::model::map::SearchMap::search_target_kept`]. In debug builds each kept
 //! answer is compared with a fresh search.
 //!
 //! The third question, the nearest unsearched point of the area, is asked
@@ -30,11 +30,11 @@
 //! tiled 20 × 25 with 10 000 agents (points are 3 apart along a wall, so
 //! d₂ − d₁ is small), and finding d₂ cost what the kept steps saved.
 
-use crate::best_areas::BestAreas;
 use crate::config::{MapConfig, SpArea, SpTarget};
-use crate::food::FoodId;
 use crate::geometry::Vec2;
-use crate::map::SearchMap;
+use crate::index::best_areas::BestAreas;
+use crate::model::food::FoodId;
+use crate::model::map::SearchMap;
 
 /// Relative slack for rounding. A computed distance is within a few ulps
 /// (about 1e-16 relative) of the true one; this is far wider.
@@ -81,7 +81,7 @@ impl Lease {
     }
 }
 
-/// A kept food point: [`crate::food::Food::nearest_kept`]'s answer.
+/// A kept food point: [`crate::model::food::Food::nearest_kept`]'s answer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KeptFood {
     /// The food point excluded (the last visited) when it was found.
@@ -160,9 +160,9 @@ impl SearchMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::arena::Arena;
     use crate::config::find_preset;
-    use crate::food::Food;
+    use crate::model::arena::Arena;
+    use crate::model::food::Food;
     use proptest::prelude::*;
     use rand::{Rng, SeedableRng};
 

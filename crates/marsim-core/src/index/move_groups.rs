@@ -1,5 +1,5 @@
 //! The move phase in parallel, to the bit (Figure 4, "move"; see
-//! [`crate::motion`]).
+//! [`crate::model::motion`]).
 //!
 //! Moves are applied one agent at a time in move order, and an agent's move
 //! reads the current positions of the agents near it. Two agents whose
@@ -16,8 +16,8 @@
 use rayon::prelude::*;
 
 use crate::geometry::Vec2;
-use crate::motion::Stride;
-use crate::spatial::Grid;
+use crate::index::spatial::Grid;
+use crate::model::motion::Stride;
 
 /// How far apart (step-start positions) two agents' moves may touch: the
 /// look-around of a move's end, `2·radius + speed`, plus the move, `speed`,
@@ -39,7 +39,7 @@ pub enum Near<'a> {
 /// Agents per [`Listed`] chunk: sensing's work item.
 pub const LIST_CHUNK: usize = 256;
 
-/// The close lists ([`crate::perception::Perception::close`]) of a chunk of
+/// The close lists ([`crate::model::perception::Perception::close`]) of a chunk of
 /// [`LIST_CHUNK`] agents, one after another, as sensing copies them for the
 /// move to read in sequence (a big swarm's perceptions do not stay in cache).
 #[derive(Clone, Debug, Default)]
@@ -87,7 +87,7 @@ impl Listed {
 /// step's start.
 #[derive(Clone, Copy, Debug)]
 pub struct Sensed<'a> {
-    /// Each agent's others ([`crate::perception::Perception::close`]), in
+    /// Each agent's others ([`crate::model::perception::Perception::close`]), in
     /// chunks of [`LIST_CHUNK`] agents.
     pub lists: &'a [Listed],
     /// The pairs of those lists, each once as [`lower_pairs`] gives them, in
@@ -265,7 +265,7 @@ impl MoveGroups {
         self.starts.extend([0, n as u32]);
         self.members.clear();
         self.members
-            .extend(crate::motion::move_order(first, n).map(|i| i as u32));
+            .extend(crate::model::motion::move_order(first, n).map(|i| i as u32));
         self.slot.clear();
         self.slot.resize(n, 0);
         for (s, &i) in self.members.iter().enumerate() {
@@ -326,7 +326,7 @@ const HIGH: u32 = 1 << 31;
 mod tests {
     use super::*;
     use crate::config::OnBlock;
-    use crate::perception::Perception;
+    use crate::model::perception::Perception;
 
     #[test]
     fn listed_chunks_give_every_agent_its_own_list() {

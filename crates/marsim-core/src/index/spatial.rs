@@ -7,7 +7,6 @@
 
 use crate::geometry::{Segment, Vec2};
 
-#[path = "spatial/bands.rs"]
 mod bands;
 
 /// Most cells a grid may have; larger fields get coarser cells.

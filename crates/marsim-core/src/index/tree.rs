@@ -1,7 +1,7 @@
 //! A static 2-d tree over a fixed set of points, some of them live: exact
 //! nearest-live-point queries in O(log n), for ΔS_sp's nearest unsearched
 //! point of an area with many points left (section 2.2; see
-//! [`crate::area_points`]). (For the few best areas and food points, a scan
+//! [`crate::index::area_points`]). (For the few best areas and food points, a scan
 //! or a grid measured faster: a tree's descent mispredicts.)
 //!
 //! The points are split at the median of their wider side down to leaves of

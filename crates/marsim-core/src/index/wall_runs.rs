@@ -1,7 +1,7 @@
 //! The unsearched search points of each map area as runs along the walls
 //! (section 2.2), so that ΔS_sp's "nearest unsearched point of the chosen
 //! area" costs a few operations a wall instead of one a point. Not a
-//! mechanism of the paper: the answer is [`crate::area_points`]'s, to the bit.
+//! mechanism of the paper: the answer is [`crate::index::area_points`]'s, to the bit.
 //!
 //! A run is a stretch of one wall segment's points that lie in one area:
 //! point j of the run sits at `a + t_j·(b − a)`, with `t_j` evenly spaced.
@@ -217,7 +217,7 @@ mod tests {
     /// Wall ends, `((ax, ay), (bx, by))`.
     type Walls = [((f64, f64), (f64, f64))];
 
-    /// Walls cut as [`crate::map::SearchMap`] cuts them: ⌈L / spacing⌉
+    /// Walls cut as [`crate::model::map::SearchMap`] cuts them: ⌈L / spacing⌉
     /// pieces, a point at each middle; areas a 3 × 3 lattice over 0..30.
     fn cut(walls: &Walls, spacing: f64) -> (Vec<Segment>, Vec<u32>, Vec<Vec2>, Vec<u32>) {
         let segments: Vec<Segment> = walls

@@ -8,13 +8,13 @@
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::arena::Arena;
 use crate::config::{Config, ConfigError};
-use crate::evolution::History;
-use crate::food::{FoodId, random_free_place};
 use crate::geometry::{Vec2, unit, wrap_angle};
-use crate::spatial::Grid;
-use crate::tiling::Tiling;
+use crate::index::spatial::Grid;
+use crate::model::arena::Arena;
+use crate::model::evolution::History;
+use crate::model::food::{FoodId, random_free_place};
+use crate::model::tiling::Tiling;
 
 /// The state of every agent, structure-of-arrays.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -7,7 +7,7 @@
 
 use crate::config::{FieldConfig, Rect};
 use crate::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
-use crate::spatial::Grid;
+use crate::index::spatial::Grid;
 
 /// Which boundary a wall segment belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

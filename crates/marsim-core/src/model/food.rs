@@ -5,11 +5,11 @@
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::arena::Arena;
 use crate::config::FoodConfig;
 use crate::geometry::Vec2;
-use crate::kept::{KeptFood, Lease};
-use crate::spatial::Grid;
+use crate::index::kept::{KeptFood, Lease};
+use crate::index::spatial::Grid;
+use crate::model::arena::Arena;
 
 /// Identity of a food point; a respawned point gets a new one.
 pub type FoodId = u64;
@@ -99,7 +99,7 @@ impl Food {
     }
 
     /// [`Food::nearest_except`], kept in `kept` from step to step while it
-    /// provably holds (see [`crate::kept`]).
+    /// provably holds (see [`crate::index::kept`]).
     pub fn nearest_kept(
         &self,
         p: Vec2,

@@ -8,12 +8,12 @@
 //! non-search rate is the fraction of its points not yet searched, and the
 //! map creation rate is searched / total over the whole map.
 
-use crate::area_points::AreaPoints;
-use crate::arena::Arena;
-use crate::best_areas::BestAreas;
 use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::geometry::Vec2;
-use crate::spatial::Grid;
+use crate::index::area_points::AreaPoints;
+use crate::index::best_areas::BestAreas;
+use crate::index::spatial::Grid;
+use crate::model::arena::Arena;
 
 /// The shared map of searched wall points.
 #[derive(Clone, Debug)]
@@ -410,7 +410,7 @@ mod tests {
     fn many_areas_keep_their_own_points() {
         let mut cfg = crate::config::pre_calibration();
         cfg.field.tiles = [100, 100];
-        let t = crate::tiling::Tiling::new(&cfg);
+        let t = crate::model::tiling::Tiling::new(&cfg);
         let m = SearchMap::new(&Arena::new(&t.field(&cfg.field), 10.0), &t.map(&cfg.map));
         assert_eq!(m.areas(), (300, 300));
         let (w, h) = (t.size().x / 300.0, t.size().y / 300.0);

@@ -10,15 +10,15 @@
 //! block is counted. Moves are applied one agent at a time, so that no two
 //! bodies ever overlap, starting each step at a different agent
 //! (`step mod n`) so that no agent always moves first. (Agents too far
-//! apart to touch move side by side, see [`crate::move_groups`], with the
+//! apart to touch move side by side, see [`crate::index::move_groups`], with the
 //! same result.)
 
 use rayon::prelude::*;
 
-use crate::arena::Arena;
 use crate::config::OnBlock;
 use crate::geometry::{Vec2, unit};
-use crate::move_groups::{MoveGroups, Near};
+use crate::index::move_groups::{MoveGroups, Near};
+use crate::model::arena::Arena;
 
 /// How many moves a step blocked, by cause.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -259,9 +259,9 @@ fn check(
 mod tests {
     use super::*;
     use crate::config::Config;
-    use crate::move_groups::{Listed, Sensed, lower_pairs};
-    use crate::perception::Perception;
-    use crate::spatial::Grid;
+    use crate::index::move_groups::{Listed, Sensed, lower_pairs};
+    use crate::index::spatial::Grid;
+    use crate::model::perception::Perception;
     use std::f64::consts::{FRAC_PI_2, PI};
 
     fn setup(pos: &[Vec2]) -> (Arena, Grid) {
@@ -407,7 +407,7 @@ mod tests {
             }
             // Sensing's lists of the others within reach, in place of the
             // grid, give the same moves.
-            let r2 = crate::move_groups::reach(s).powi(2);
+            let r2 = crate::index::move_groups::reach(s).powi(2);
             let sensed: Vec<Perception> = start
                 .iter()
                 .enumerate()

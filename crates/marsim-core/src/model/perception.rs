@@ -5,18 +5,18 @@
 //! were when the step began), so the order in which agents are processed
 //! cannot bias the result, and the agents can be processed in parallel.
 
-use crate::arena::Arena;
-use crate::best_areas::BestAreas;
-use crate::collision::{Inference, RuleBase};
 use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
-use crate::food::{Food, FoodId};
 use crate::geometry::{Vec2, angles_of, turn_from};
-use crate::kept::Kept;
-use crate::map::SearchMap;
-use crate::sighting::{Beams, sighted_points};
-use crate::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
-use crate::spatial::Grid;
-use crate::steering::{
+use crate::index::best_areas::BestAreas;
+use crate::index::kept::Kept;
+use crate::index::spatial::Grid;
+use crate::model::arena::Arena;
+use crate::model::collision::{Inference, RuleBase};
+use crate::model::food::{Food, FoodId};
+use crate::model::map::SearchMap;
+use crate::model::sighting::{Beams, sighted_points};
+use crate::model::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
+use crate::model::steering::{
     Angles, Gains, map_search_sum, map_search_turn, steering_angle, wall_avoidance_angle,
 };
 
@@ -57,7 +57,7 @@ pub struct Perception {
     /// range and in sight (empty, and unallocated, otherwise).
     pub sighted: Vec<u32>,
     /// The other agents whose centres lay within
-    /// [`crate::move_groups::reach`] (those this agent's move may meet), in
+    /// [`crate::index::move_groups::reach`] (those this agent's move may meet), in
     /// a fixed order, when sensing reaches that far (see
     /// [`Snapshot::close_reach`]); empty otherwise.
     pub close: Vec<u32>,
@@ -142,7 +142,7 @@ pub struct Scratch {
 /// Sense, then decide, for agent `i` (Figure 4's first two boxes), into
 /// `out` (written in place: a `Perception` is large, and its `sighted` list
 /// keeps its allocation from step to step). `kept` holds the agent's
-/// nearest answers of the step before (see [`crate::kept`]).
+/// nearest answers of the step before (see [`crate::index::kept`]).
 pub fn perceive(
     s: &Snapshot,
     i: usize,

@@ -2,15 +2,15 @@
 //! non-search area in the locomotion, the searched attribute is set").
 //!
 //! With `sonar.marks = "echo"` (the default) a sonar marks the piece of wall
-//! its echo lands on; that is [`crate::perception`]'s work. With `"beam"`,
+//! its echo lands on; that is [`crate::model::perception`]'s work. With `"beam"`,
 //! each sonar sees a beam `sonar.beam_deg` wide on each side of its axis,
 //! and every unsearched point in a beam, within range and in line of sight,
 //! is marked; half the sonar spacing (7.5°) tiles the whole ±60° fan. Only
 //! walls hide points; agents do not (the map holds only walls).
 
 use crate::geometry::{Segment, Vec2};
-use crate::map::SearchMap;
-use crate::sonar::{SONARS, Sonars};
+use crate::model::map::SearchMap;
+use crate::model::sonar::{SONARS, Sonars};
 
 /// Whether no wall but `own` (the one holding `to`) crosses the sight line
 /// from `from` to `to`; `walls` must hold every segment near the line.
@@ -75,7 +75,7 @@ pub fn sighted_points(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::arena::Arena;
+    use crate::model::arena::Arena;
 
     #[test]
     fn a_wall_hides_what_lies_behind_it() {

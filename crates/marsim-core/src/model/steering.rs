@@ -15,7 +15,7 @@ use crate::geometry::{Vec2, relative_angle, wrap_angle};
 ///
 /// `el_min` is the number (0…7) of the sonar with the nearest echo, `dist`
 /// its reading and `s_lim` the sonar range (field units), `r` the gain in
-/// radians. With sonars numbered from the left (see [`crate::sonar`]), an
+/// radians. With sonars numbered from the left (see [`crate::model::sonar`]), an
 /// obstacle on the left gives a right (negative) turn, and one straight ahead
 /// the largest turn.
 pub fn wall_avoidance_angle(el_min: usize, dist: f64, s_lim: f64, r: f64) -> f64 {

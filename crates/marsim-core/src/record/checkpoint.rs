@@ -22,10 +22,10 @@ use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::agents::Agents;
 use crate::config::{Config, ConfigError};
-use crate::food::{FoodId, FoodPoint};
-use crate::outcome::Outcome;
+use crate::model::agents::Agents;
+use crate::model::food::{FoodId, FoodPoint};
+use crate::record::outcome::Outcome;
 use crate::rng::ModelRng;
 
 /// The file's first bytes.

@@ -7,7 +7,7 @@
 //! loop.
 
 use crate::geometry::Vec2;
-use crate::spatial::Grid;
+use crate::index::spatial::Grid;
 
 /// The grouping of a population at one moment.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -8,7 +8,7 @@
 //! founds its own lineage again. A lineage is *surviving* while some agent
 //! belongs to it.
 
-use crate::evolution::Death;
+use crate::model::evolution::Death;
 
 /// One copy: at `step`, `agent` took `parent`'s gains and moved from
 /// lineage `from` to lineage `to`.

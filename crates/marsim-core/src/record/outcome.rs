@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::record::{STEP_COLUMNS, StepStats};
+use crate::record::stats::{STEP_COLUMNS, StepStats};
 
 /// Totals over the run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

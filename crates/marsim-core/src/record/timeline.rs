@@ -8,11 +8,11 @@
 //! checkpoint it resumed from) to its last.
 
 use crate::World;
-use crate::checkpoint::{CheckpointError, State};
 use crate::config::Config;
-use crate::live::Changes;
-use crate::outcome::Outcome;
-use crate::record::StepStats;
+use crate::record::checkpoint::{CheckpointError, State};
+use crate::record::live::Changes;
+use crate::record::outcome::Outcome;
+use crate::record::stats::StepStats;
 
 /// Steps between keyframes by default: a seek steps at most this many.
 pub const KEYFRAME_EVERY: u64 = 100;
@@ -141,7 +141,7 @@ impl Timeline {
 mod tests {
     use super::*;
     use crate::config::preset;
-    use crate::live::Change;
+    use crate::record::live::Change;
 
     fn course() -> (Config, Changes) {
         let mut cfg = preset("2").expect("preset 2");

@@ -10,21 +10,21 @@
 use rayon::prelude::*;
 
 use super::World;
-use crate::arena::Arena;
 use crate::config::{Config, Restart, SpReward};
-use crate::energy::{
+use crate::geometry::Vec2;
+use crate::index::spatial::Grid;
+use crate::model::arena::Arena;
+use crate::model::energy::{
     collision_avoidance_energy, locomotion_loss, map_creation_reward, target_reaching_reward,
     total_energy,
 };
-use crate::evolution::{Death, select_parent};
-use crate::food::random_free_place;
-use crate::geometry::Vec2;
-use crate::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
-use crate::map::SearchMap;
-use crate::motion::move_order;
+use crate::model::evolution::{Death, select_parent};
+use crate::model::food::random_free_place;
+use crate::model::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
+use crate::model::map::SearchMap;
+use crate::model::motion::move_order;
+use crate::model::tiling::Tiling;
 use crate::rng::ModelRng;
-use crate::spatial::Grid;
-use crate::tiling::Tiling;
 
 /// Agents per parallel work item in these phases.
 const CHUNK: usize = 1024;

@@ -8,7 +8,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use marsim_core::World;
 use marsim_core::config::preset;
-use marsim_core::live::Changes;
+use marsim_core::record::live::Changes;
 use marsim_gui::{Autopilot, MarsimApp};
 
 /// The window on preset 2, after its first frames.

@@ -22,7 +22,7 @@ const CHUNK: usize = 4096;
 /// tiled, 2 threads: 10 000 agents, 18 → 15 ns per agent; 100 000, 36 →
 /// 22; and with the workers awake, 1000 agents 2–6 % faster steps, with the
 /// map's marks beside the move from the same size).
-const BANDED: usize = crate::awake::AGENTS_TO_SHARE;
+const BANDED: usize = crate::index::awake::AGENTS_TO_SHARE;
 
 impl Grid {
     /// [`Grid::rebuild_points`], on every worker of rayon's pool when there

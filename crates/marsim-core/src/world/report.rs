@@ -2,8 +2,8 @@
 //! statistics, and the digest of the whole state that pins a trajectory.
 
 use super::World;
-use crate::motion::Blocked;
-use crate::record::{StateHasher, StepStats};
+use crate::model::motion::Blocked;
+use crate::record::stats::{StateHasher, StepStats};
 
 impl World {
     /// The step's statistics, from its blocked moves and food visits.

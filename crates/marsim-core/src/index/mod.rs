@@ -1,0 +1,24 @@
+//! Structures that answer a model question faster: none is a rule of the
+//! paper. Each states the plain rule whose answer it gives, and gives that
+//! answer to the bit (the golden digests and the tests that compare each
+//! with its plain rule pin it), so a port may drop any of them for a scan.
+//!
+//! | structure | the plain rule it answers |
+//! |---|---|
+//! | [`spatial`] (and its bands) | every agent, wall, point or food within a distance: a scan of all |
+//! | [`best_areas`] | the areas with the highest non-search rate, and the nearest of them |
+//! | [`area_points`], [`wall_runs`], [`tree`] | the nearest unsearched point of an area |
+//! | [`kept`] | the nearest food point or search target, kept while it provably still holds |
+//! | [`move_groups`] | the move in index order (Figure 4's "move"), in parallel where moves cannot meet |
+//! | [`atan`] | `atan2`, bit for bit libm's, several at once |
+//! | [`awake`] | when rayon's workers run (never what they compute) |
+
+pub mod area_points;
+pub mod atan;
+pub mod awake;
+pub mod best_areas;
+pub mod kept;
+pub mod move_groups;
+pub mod spatial;
+pub mod tree;
+pub mod wall_runs;
