@@ -44,7 +44,9 @@ pub struct AreaPoints {
 
 impl AreaPoints {
     /// Every point (positions `points`, areas `area_of`) unsearched, in
-    /// `areas` areas.
+    /// `areas` areas, searched in lists and trees (the tests' entry: the
+    /// map builds them by [`AreaPoints::on_walls`]).
+    #[cfg(test)]
     pub fn new(points: &[Vec2], area_of: &[u32], areas: usize) -> Self {
         Self::lists(points, area_of, areas, true)
     }
@@ -93,7 +95,7 @@ impl AreaPoints {
         }
     }
 
-    /// [`AreaPoints::new`] for points cut from walls, `segments[s]`'s being
+    /// The lists for points cut from walls, `segments[s]`'s being
     /// `points[offsets[s]..offsets[s + 1]]` at the middles of equal pieces:
     /// [`AreaPoints::nearest`] then looks along the walls ([`WallRuns`]).
     pub fn on_walls(
@@ -110,6 +112,7 @@ impl AreaPoints {
     }
 
     /// Unsearched points left in area `a`.
+    #[cfg(test)]
     pub fn left(&self, a: usize) -> usize {
         self.left[a] as usize
     }

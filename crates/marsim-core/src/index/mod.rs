@@ -13,12 +13,12 @@
 //! | [`atan`] | `atan2`, bit for bit libm's, several at once |
 //! | [`awake`] | when rayon's workers run (never what they compute) |
 
-pub mod area_points;
-pub mod atan;
+pub(crate) mod area_points;
+pub(crate) mod atan;
 pub mod awake;
-pub mod best_areas;
-pub mod kept;
-pub mod move_groups;
-pub mod spatial;
-pub mod tree;
-pub mod wall_runs;
+pub(crate) mod best_areas;
+pub(crate) mod kept;
+pub(crate) mod move_groups;
+pub(crate) mod spatial;
+pub(crate) mod tree;
+pub(crate) mod wall_runs;

@@ -282,12 +282,8 @@ impl MoveGroups {
         self.starts.len() - 1
     }
 
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     /// The group agent `i` is in (its root's id).
+    #[cfg(test)]
     pub fn group_of(&self, i: usize) -> u32 {
         self.parent[i]
     }

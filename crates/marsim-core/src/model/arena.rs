@@ -116,7 +116,7 @@ impl Arena {
 
     /// Fills `out` with the ids of the segments that may come within `r` of
     /// `p`, each once, in increasing order.
-    pub fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
+    pub(crate) fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
         self.index.for_each_near(p, r, |i| out.push(i));
         // Cells list a long segment several times; short lists are the rule.
@@ -128,7 +128,7 @@ impl Arena {
     /// copying: those of the 3 × 3 cells around `p`. `None` if `r` exceeds a
     /// cell, when [`Arena::segments_near`] must be used.
     #[inline]
-    pub fn walls_around(&self, p: Vec2, r: f64) -> Option<&[u32]> {
+    pub(crate) fn walls_around(&self, p: Vec2, r: f64) -> Option<&[u32]> {
         if r > self.index.cell_size() {
             return None;
         }
@@ -171,7 +171,7 @@ impl Arena {
     /// The wall that stops the move from `from` to `to`, if any: of the
     /// segments the move would touch or cross, the one nearest to `from`,
     /// which must itself be free (at least `clearance` from every wall).
-    pub fn blocking_wall(
+    pub(crate) fn blocking_wall(
         &self,
         from: Vec2,
         to: Vec2,
@@ -225,7 +225,7 @@ fn neighbourhoods(index: &Grid) -> (Vec<u32>, Vec<u32>) {
 }
 
 /// The smallest axis-aligned box holding all `points`.
-pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
+pub(crate) fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
     points.iter().fold(
         (Vec2::splat(f64::INFINITY), Vec2::splat(f64::NEG_INFINITY)),
         |(lo, hi), v| (lo.min(*v), hi.max(*v)),

@@ -49,7 +49,7 @@ impl History {
     /// [`History::push`] of every agent's `energy` and `payoff`, then
     /// [`History::fitness`] into `fitness`, agents in parallel: in work
     /// items of [`RECORD_CHUNK`] agents, each a plain loop over its blocks.
-    pub fn record_all(
+    pub(crate) fn record_all(
         &mut self,
         energy: &[f64],
         payoff: &[f64],
@@ -88,7 +88,7 @@ impl History {
 
     /// Whether the blocks fit `len()` agents over `window()` steps, each
     /// with at most `window()` records (a check on restored histories).
-    pub fn is_consistent(&self) -> bool {
+    pub(crate) fn is_consistent(&self) -> bool {
         let n = self.len.len() * self.window;
         self.energy.len() == n
             && self.payoff.len() == n

@@ -93,14 +93,14 @@ impl Food {
 
     /// The nearest food point to `p` other than the one with id `except`
     /// ("Agent robot never go toward the previous food point"), as an index.
-    pub fn nearest_except(&self, p: Vec2, except: Option<FoodId>) -> Option<usize> {
+    pub(crate) fn nearest_except(&self, p: Vec2, except: Option<FoodId>) -> Option<usize> {
         self.nearest_other(p, except, u32::MAX)
             .map(|(i, _)| i as usize)
     }
 
     /// [`Food::nearest_except`], kept in `kept` from step to step while it
     /// provably holds (see [`crate::index::kept`]).
-    pub fn nearest_kept(
+    pub(crate) fn nearest_kept(
         &self,
         p: Vec2,
         except: Option<FoodId>,
@@ -223,7 +223,7 @@ impl Food {
 
 /// A uniformly random point of `region` where a disc of `clearance` is free
 /// of walls and satisfies `accept`, or `None` after many attempts.
-pub fn random_free_place(
+pub(crate) fn random_free_place(
     arena: &Arena,
     (lo, hi): (Vec2, Vec2),
     clearance: f64,

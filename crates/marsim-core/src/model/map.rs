@@ -132,7 +132,7 @@ impl SearchMap {
     }
 
     /// The point whose piece holds position `t ∈ [0, 1]` of `segment`.
-    pub fn point_at(&self, segment: u32, t: f64) -> u32 {
+    pub(crate) fn point_at(&self, segment: u32, t: f64) -> u32 {
         let r = self.segment_points(segment);
         let n = r.len();
         let k = ((t * n as f64) as usize).min(n - 1);
@@ -140,12 +140,12 @@ impl SearchMap {
     }
 
     /// The wall segment point `k` lies on.
-    pub fn segment_of(&self, k: u32) -> u32 {
+    pub(crate) fn segment_of(&self, k: u32) -> u32 {
         (self.offsets.partition_point(|&o| o <= k) - 1) as u32
     }
 
     /// Every unsearched point within `r` of `p`, in a fixed order.
-    pub fn for_each_unsearched_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
+    pub(crate) fn for_each_unsearched_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
         self.grid.for_each_point_near(p, r, |k, q| {
             if !self.searched[k as usize] {
                 f(k, q);
@@ -207,7 +207,7 @@ impl SearchMap {
     }
 
     /// The areas `list` as the best, indexed for [`SearchMap::nearest_area`].
-    pub fn best_of(&self, list: impl IntoIterator<Item = usize>) -> BestAreas {
+    pub(crate) fn best_of(&self, list: impl IntoIterator<Item = usize>) -> BestAreas {
         let list: Vec<usize> = list.into_iter().collect();
         let centres = list.iter().map(|&a| self.area_centres[a]).collect();
         let level = list.first().map_or(0.0, |&a| self.area_rate(a));
@@ -216,7 +216,7 @@ impl SearchMap {
     }
 
     /// Whether `p` lies in area `a`.
-    pub fn in_area(&self, p: Vec2, a: usize) -> bool {
+    pub(crate) fn in_area(&self, p: Vec2, a: usize) -> bool {
         let c = self.area_centre(a);
         let half = self.area_size * 0.5;
         (p.x - c.x).abs() <= half.x && (p.y - c.y).abs() <= half.y
@@ -224,12 +224,12 @@ impl SearchMap {
 
     /// The nearest unsearched point of area `a` to `p`, the lower point on
     /// a tie.
-    pub fn nearest_unsearched(&self, p: Vec2, a: usize) -> Option<Vec2> {
+    pub(crate) fn nearest_unsearched(&self, p: Vec2, a: usize) -> Option<Vec2> {
         self.area_points.nearest(p, a).map(|(_, q)| q)
     }
 
     /// The unsearched point nearest to `p` on the whole map.
-    pub fn nearest_unsearched_anywhere(&self, p: Vec2) -> Option<Vec2> {
+    pub(crate) fn nearest_unsearched_anywhere(&self, p: Vec2) -> Option<Vec2> {
         self.grid
             .nearest(
                 p,
@@ -247,7 +247,7 @@ impl SearchMap {
     /// highest non-search rate / (1 + d / (scale · side)), d the distance
     /// from `p` to the area (0 inside), side the mean side of an area; the
     /// lower index on a tie. O(areas).
-    pub fn weighted_area(&self, p: Vec2, scale: f64) -> Option<usize> {
+    pub(crate) fn weighted_area(&self, p: Vec2, scale: f64) -> Option<usize> {
         let side = 0.5 * (self.area_size.x + self.area_size.y);
         let half = self.area_size * 0.5;
         let mut best: Option<(usize, f64)> = None;
@@ -269,7 +269,7 @@ impl SearchMap {
 
     /// The area of `best` whose centre is nearest to `p`, the lower index
     /// on a tie (see [`BestAreas::nearest`]).
-    pub fn nearest_area(&self, p: Vec2, best: &BestAreas) -> Option<usize> {
+    pub(crate) fn nearest_area(&self, p: Vec2, best: &BestAreas) -> Option<usize> {
         best.nearest(p)
     }
 
@@ -277,7 +277,7 @@ impl SearchMap {
     /// 3.2), given the areas sharing the highest non-search rate: first the
     /// area (`m.sp_area`), then the point in it (`m.sp_target`). `None` once
     /// the map is complete.
-    pub fn search_target(&self, p: Vec2, best: &BestAreas, m: &MapConfig) -> Option<Vec2> {
+    pub(crate) fn search_target(&self, p: Vec2, best: &BestAreas, m: &MapConfig) -> Option<Vec2> {
         if m.sp_target == SpTarget::NearestAnywhere {
             return self.nearest_unsearched_anywhere(p);
         }

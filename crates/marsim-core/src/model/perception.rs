@@ -67,7 +67,7 @@ pub struct Perception {
 /// kept apart in a short record so that those passes over all the agents
 /// read memory in sequence (a perception is nearly half a kilobyte).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Brief {
+pub(crate) struct Brief {
     /// [`Perception::food_distance`].
     pub food_distance: f64,
     /// The distance D_r of [`Perception::nearest`], if any.
@@ -132,7 +132,7 @@ pub struct Snapshot<'a> {
 
 /// Reusable buffers for one worker.
 #[derive(Default)]
-pub struct Scratch {
+pub(crate) struct Scratch {
     walls: Vec<u32>,
     agents: Vec<(u32, Vec2)>,
     targets: Targets,
@@ -143,7 +143,7 @@ pub struct Scratch {
 /// `out` (written in place: a `Perception` is large, and its `sighted` list
 /// keeps its allocation from step to step). `kept` holds the agent's
 /// nearest answers of the step before (see [`crate::index::kept`]).
-pub fn perceive(
+pub(crate) fn perceive(
     s: &Snapshot,
     i: usize,
     scratch: &mut Scratch,

@@ -124,7 +124,7 @@ impl Body {
 
 /// A wall candidate prepared for many rays from one origin.
 #[derive(Clone, Copy, Debug)]
-pub struct WallTarget {
+pub(crate) struct WallTarget {
     id: u32,
     /// Segment start minus the ray origin.
     w: Vec2,
@@ -136,7 +136,7 @@ pub struct WallTarget {
 
 /// An agent candidate prepared for many rays from one origin.
 #[derive(Clone, Copy, Debug)]
-pub struct AgentTarget {
+pub(crate) struct AgentTarget {
     id: u32,
     /// Ray origin minus the agent's centre.
     m: Vec2,
@@ -146,7 +146,7 @@ pub struct AgentTarget {
 
 /// Candidates prepared for one scan; reused between scans.
 #[derive(Clone, Debug, Default)]
-pub struct Targets {
+pub(crate) struct Targets {
     forward: Vec2,
     walls: Vec<WallTarget>,
     agents: Vec<AgentTarget>,
@@ -154,7 +154,7 @@ pub struct Targets {
 
 /// Prepares the candidate walls and agents (id, centre) for [`scan_prepared`],
 /// dropping agents that no ray of the fan can meet.
-pub fn prepare(
+pub(crate) fn prepare(
     body: Body,
     sonars: &Sonars,
     segments: &[Segment],
@@ -246,7 +246,7 @@ pub fn scan(
 /// tests as [`Segment::ray_hit`] and [`crate::geometry::ray_circle`], laid
 /// out candidate by candidate over the eight rays, without branches, so that
 /// the compiler can keep the rays in vector registers.
-pub fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out: &mut Scan) {
+pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out: &mut Scan) {
     let range = sonars.range;
     out.dist = [range; SONARS];
     out.echo = [Echo::Nothing; SONARS];

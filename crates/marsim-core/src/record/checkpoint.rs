@@ -135,7 +135,7 @@ impl RngState {
 }
 
 /// Packs flags into 64-bit words, flag k at bit k % 64 of word k / 64.
-pub fn pack_bits(flags: &[bool]) -> Vec<u64> {
+pub(crate) fn pack_bits(flags: &[bool]) -> Vec<u64> {
     let mut words = vec![0u64; flags.len().div_ceil(64)];
     for (k, _) in flags.iter().enumerate().filter(|(_, f)| **f) {
         words[k / 64] |= 1 << (k % 64);
@@ -145,7 +145,7 @@ pub fn pack_bits(flags: &[bool]) -> Vec<u64> {
 
 /// The indices of the set bits below `n`, or `None` when `words` does not
 /// hold exactly `n` flags.
-pub fn set_bits(words: &[u64], n: usize) -> Option<Vec<u32>> {
+pub(crate) fn set_bits(words: &[u64], n: usize) -> Option<Vec<u32>> {
     if words.len() != n.div_ceil(64) {
         return None;
     }
@@ -164,7 +164,7 @@ pub fn set_bits(words: &[u64], n: usize) -> Option<Vec<u32>> {
 /// Checks that restored `agents` fit `cfg`: one entry per agent in every
 /// array, histories of the configured window, parents that are agents,
 /// finite positions, headings, energies and gains.
-pub fn check_agents(cfg: &Config, a: &Agents) -> Result<(), CheckpointError> {
+pub(crate) fn check_agents(cfg: &Config, a: &Agents) -> Result<(), CheckpointError> {
     let malformed = CheckpointError::Malformed;
     let n = cfg.agents.count;
     let lens = [

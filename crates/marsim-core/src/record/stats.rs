@@ -101,18 +101,18 @@ impl StepStats {
 
 /// A SHA-256 of little-endian numbers, fed in a fixed order.
 #[derive(Default)]
-pub struct StateHasher(Sha256);
+pub(crate) struct StateHasher(Sha256);
 
 impl StateHasher {
     /// Feeds floats by their exact bits.
-    pub fn floats(&mut self, xs: impl IntoIterator<Item = f64>) {
+    pub(crate) fn floats(&mut self, xs: impl IntoIterator<Item = f64>) {
         for x in xs {
             self.0.update(x.to_bits().to_le_bytes());
         }
     }
 
     /// Feeds integers.
-    pub fn ints(&mut self, xs: impl IntoIterator<Item = u64>) {
+    pub(crate) fn ints(&mut self, xs: impl IntoIterator<Item = u64>) {
         for x in xs {
             self.0.update(x.to_le_bytes());
         }
