@@ -6,11 +6,8 @@
 //! their effects in documented orders, so a run is a pure function of its
 //! configuration and seed.
 
-use rayon::prelude::*;
-
 use crate::config::{Config, ConfigError};
-use crate::index::kept::Kept;
-use crate::index::move_groups::{Listed, Near, Sensed, lower_pairs};
+use crate::index::move_groups::{Near, Sensed};
 use crate::index::spatial::Grid;
 use crate::model::agents::Agents;
 use crate::model::arena::Arena;
@@ -19,7 +16,7 @@ use crate::model::evolution::Death;
 use crate::model::food::Food;
 use crate::model::map::SearchMap;
 use crate::model::motion::{Blocked, MoveScratch, Stride, apply_moves};
-use crate::model::perception::{Brief, Perception, Scratch, Snapshot, perceive};
+use crate::model::perception::{Perception, Snapshot};
 use crate::model::sonar::Sonars;
 use crate::model::tiling::Tiling;
 use crate::record::checkpoint::{
@@ -32,8 +29,10 @@ use crate::rng::{ModelRng, run_rng};
 mod control;
 mod life;
 mod report;
+mod sensing;
 
 pub use control::{Control, OBSERVATION, OBSERVATION_NAMES};
+use sensing::Sensing;
 
 /// The agents' grid: cells wide enough for every neighbourhood query.
 fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
@@ -54,10 +53,6 @@ fn layout(cfg: &Config) -> (Tiling, Arena) {
     (tiling, arena)
 }
 
-/// Agents per parallel work item: below this, sensing stays on one thread.
-/// Each item also lists its agents' close ones for the move.
-const PAR_CHUNK: usize = crate::index::move_groups::LIST_CHUNK;
-
 /// From this many agents the move and the map phase run side by side
 /// (from the size at which `marsim run` keeps the other workers awake).
 const SIDE_BY_SIDE: usize = crate::index::awake::AGENTS_TO_SHARE;
@@ -75,23 +70,9 @@ pub struct World {
     step: u64,
     agent_grid: Grid,
     sonars: Sonars,
-    perceptions: Vec<Perception>,
-    /// What the phases after the move read of each perception, in sequence.
-    briefs: Vec<Brief>,
-    /// Each agent's nearest answers, kept while they hold (not state: a
-    /// resumed run finds them again).
-    kept: Vec<Kept>,
-    /// What sensing gathers for the phases after it, and its buffers, one
-    /// of each per work item: the pairs of agents within the move's reach,
-    /// each agent's close ones, and the points the agents' echoes mark (in
-    /// agent order), so that those phases read them in sequence.
-    close_pairs: Vec<Vec<(u32, u32)>>,
-    close_lists: Vec<Listed>,
-    marks: Vec<Vec<u32>>,
-    scratch: Vec<Scratch>,
-    theta: Vec<f64>,
+    /// What sensing and deciding leave for the rest of the step.
+    sensing: Sensing,
     payoff: Vec<f64>,
-    new_points: Vec<u32>,
     deaths: Vec<Death>,
     moves: MoveScratch,
     /// Whether the agents were sensed since the last step ([`World::sense`]).
@@ -186,16 +167,8 @@ impl World {
             agents,
             rng,
             step: 0,
-            perceptions: Vec::with_capacity(n),
-            briefs: Vec::with_capacity(n),
-            kept: Vec::with_capacity(n),
-            close_pairs: Vec::new(),
-            close_lists: Vec::new(),
-            marks: Vec::new(),
-            scratch: Vec::new(),
-            theta: vec![0.0; n],
+            sensing: Sensing::new(n),
             payoff: vec![0.0; n],
-            new_points: vec![0; n],
             deaths: Vec::new(),
             moves: MoveScratch::default(),
             sensed: false,
@@ -228,7 +201,7 @@ impl World {
         self.cfg = cfg;
         self.sensed = false;
         // A kept answer may rest on the old value.
-        self.kept.clear();
+        self.sensing.kept.clear();
         Ok(old)
     }
 
@@ -248,6 +221,8 @@ impl World {
         self.record(blocked, visits) // record
     }
 
+    /// Sense and decide (Figure 4's first boxes): the step-start snapshot
+    /// that every agent reads, then each agent's perception and θ.
     fn sense_and_decide(&mut self) {
         let best_areas = self.map.best_areas();
         let snap = Snapshot {
@@ -267,52 +242,7 @@ impl World {
             sonars: &self.sonars,
             close_reach: self.close_reach(),
         };
-        let n = self.agents.len();
-        self.perceptions.resize_with(n, Perception::default);
-        self.kept.resize(n, Kept::default());
-        // The pairs within the move's reach, the close lists and the marks
-        // are gathered here, where the perceptions are fresh in cache and
-        // the work runs in parallel; so are θ, the brief the later phases
-        // read, and the count of new points. Each work item keeps its
-        // buffers from step to step.
-        let items = n.div_ceil(PAR_CHUNK);
-        self.scratch.resize_with(items, Scratch::default);
-        self.close_pairs.resize_with(items, Vec::new);
-        self.close_lists.resize_with(items, Listed::default);
-        self.marks.resize_with(items, Vec::new);
-        self.theta.resize(n, 0.0);
-        self.briefs.resize(n, Brief::default());
-        self.new_points.resize(n, 0);
-        let chunks = (self.perceptions.par_chunks_mut(PAR_CHUNK))
-            .zip(self.kept.par_chunks_mut(PAR_CHUNK))
-            .zip(self.theta.par_chunks_mut(PAR_CHUNK))
-            .zip(self.briefs.par_chunks_mut(PAR_CHUNK))
-            .zip(self.new_points.par_chunks_mut(PAR_CHUNK));
-        let buffers = (self.scratch.par_iter_mut())
-            .zip(&mut self.close_pairs)
-            .zip(&mut self.close_lists)
-            .zip(&mut self.marks);
-        chunks.zip(buffers).enumerate().for_each(
-            |(
-                c,
-                (((((outs, kept), theta), briefs), counts), (((scratch, pairs), lists), marks)),
-            )| {
-                pairs.clear();
-                lists.clear();
-                marks.clear();
-                let agents = outs.iter_mut().zip(kept).zip(theta).zip(briefs).zip(counts);
-                for (k, ((((out, kept), theta), brief), count)) in agents.enumerate() {
-                    let i = c * PAR_CHUNK + k;
-                    perceive(&snap, i, scratch, kept, out);
-                    pairs.extend(lower_pairs(i, &out.close));
-                    lists.push(&out.close);
-                    let before = marks.len();
-                    marks.extend(out.new_points());
-                    *count = (marks.len() - before) as u32;
-                    (*theta, *brief) = (out.theta, Brief::of(out));
-                }
-            },
-        );
+        self.sensing.sense_and_decide(&snap, self.agents.len());
     }
 
     fn first_mover(&self) -> usize {
@@ -346,14 +276,18 @@ impl World {
         // Sensing lists the close agents whenever it looks far enough.
         let near = match self.close_reach() {
             Some(_) => Near::Sensed(Sensed {
-                lists: &self.close_lists,
-                pairs: &self.close_pairs,
+                lists: &self.sensing.close_lists,
+                pairs: &self.sensing.close_pairs,
             }),
             None => Near::Grid(&self.agent_grid),
         };
         let (a, moves) = (&mut self.agents, &mut self.moves);
-        let (map, marks, sensed) = (&mut self.map, &self.marks, &self.perceptions);
-        let (turn, arena) = (&self.theta, &self.arena);
+        let (map, marks, sensed) = (
+            &mut self.map,
+            &self.sensing.marks,
+            &self.sensing.perceptions,
+        );
+        let (turn, arena) = (&self.sensing.theta, &self.arena);
         let mut do_move = || {
             let (pos, heading, facing) = (&mut a.pos, &mut a.heading, &mut a.facing);
             apply_moves(
@@ -410,7 +344,7 @@ impl World {
     /// What each agent sensed and decided in the last step (empty before
     /// the first).
     pub fn perceptions(&self) -> &[Perception] {
-        &self.perceptions
+        &self.sensing.perceptions
     }
 
     /// Deaths of the last step.

@@ -89,10 +89,10 @@ impl World {
             Control::Gains(g) => {
                 for (i, g) in g.iter().enumerate() {
                     (self.agents.g_fp[i], self.agents.g_col[i]) = (g[0], g[1]);
-                    self.theta[i] = steering_angle(
+                    self.sensing.theta[i] = steering_angle(
                         self.agents.heading[i],
                         g_s,
-                        self.perceptions[i].angles,
+                        self.sensing.perceptions[i].angles,
                         Gains {
                             fp: g[0],
                             col: g[1],
@@ -106,7 +106,7 @@ impl World {
             }
             Control::Steer(t) => {
                 for (i, &t) in t.iter().enumerate() {
-                    self.theta[i] = wrap_angle(self.agents.heading[i] + t);
+                    self.sensing.theta[i] = wrap_angle(self.agents.heading[i] + t);
                 }
             }
         }
@@ -262,7 +262,7 @@ impl World {
                 .unwrap_or([self.cfg.steering.g_sp, self.cfg.steering.g_wall])
         };
         for (i, o) in out.chunks_exact_mut(OBSERVATION).take(n).enumerate() {
-            let p = &self.perceptions[i];
+            let p = &self.sensing.perceptions[i];
             let (pos, heading) = (self.agents.pos[i], self.agents.heading[i]);
             for (o, d) in o.iter_mut().zip(&p.scan.dist) {
                 *o = (d / range).clamp(0.0, 1.0) as f32;

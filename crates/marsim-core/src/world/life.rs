@@ -47,7 +47,7 @@ impl World {
             // most `speed` since: nothing nearer than that can be reached
             // (with a hair of slack for rounding).
             let may_reach =
-                self.briefs[i].food_distance <= (reach + cfg.agents.speed) * (1.0 + 1e-9);
+                self.sensing.briefs[i].food_distance <= (reach + cfg.agents.speed) * (1.0 + 1e-9);
             if let Some(f) = may_reach
                 .then(|| self.food.reached(a.pos[i], reach, a.last_food[i]))
                 .flatten()
@@ -63,8 +63,8 @@ impl World {
             .par_iter_mut()
             .zip(&mut a.in_danger)
             .zip(&mut self.payoff)
-            .zip(&self.briefs)
-            .zip(&self.new_points)
+            .zip(&self.sensing.briefs)
+            .zip(&self.sensing.new_points)
             .with_min_len(CHUNK)
             .for_each(|((((energy, in_danger), payoff), p), &new)| {
                 let (e_o, tr) = (*energy, *payoff);
@@ -138,7 +138,7 @@ impl World {
             .par_iter_mut()
             .zip(&mut a.g_col)
             .zip(&a.energy)
-            .zip(&self.briefs)
+            .zip(&self.sensing.briefs)
             .with_min_len(CHUNK)
             .filter(|((_, energy), _)| **energy >= 0.0)
             .for_each(|(((g_fp, g_col), &energy), p)| {

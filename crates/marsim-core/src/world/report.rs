@@ -26,7 +26,7 @@ impl World {
             blocked_agent: blocked.agent,
             in_danger: t.in_danger,
             food_visits,
-            new_points: self.new_points.iter().sum(),
+            new_points: self.sensing.new_points.iter().sum(),
             unsearched_points: (self.map.len() - self.map.searched_count()) as u32,
         }
     }

@@ -1,0 +1,151 @@
+//! What sensing and deciding leave for the rest of the step (Figure 4's
+//! first boxes, "sense" and "decide"), and the work items that fill it in
+//! parallel: each item is a run of agents with its outputs and its own
+//! buffers, so an agent's result depends on the snapshot and itself alone
+//! and the bits are the same on any number of threads.
+
+use rayon::prelude::*;
+
+use crate::index::kept::Kept;
+use crate::index::move_groups::{LIST_CHUNK, Listed, lower_pairs};
+use crate::model::perception::{Brief, Perception, Scratch, Snapshot, perceive};
+
+/// Agents per parallel work item: below this, sensing stays on one thread.
+/// Each item also lists its agents' close ones for the move.
+pub(super) const PAR_CHUNK: usize = LIST_CHUNK;
+
+/// The step's sensing: per agent, and per work item.
+#[derive(Default)]
+pub(super) struct Sensing {
+    /// What each agent sensed and decided.
+    pub perceptions: Vec<Perception>,
+    /// Each agent's nearest answers, kept while they hold (not state: a
+    /// resumed run finds them again).
+    pub kept: Vec<Kept>,
+    /// Each agent's chosen heading θ, by eq (2).
+    pub theta: Vec<f64>,
+    /// What the phases after the move read of each perception, in sequence.
+    pub briefs: Vec<Brief>,
+    /// How many search points each agent's echoes mark.
+    pub new_points: Vec<u32>,
+    /// Per work item, for the phases after sensing to read in sequence:
+    /// the pairs of agents within the move's reach, each agent's close
+    /// ones, and the points the agents' echoes mark (in agent order).
+    pub close_pairs: Vec<Vec<(u32, u32)>>,
+    pub close_lists: Vec<Listed>,
+    pub marks: Vec<Vec<u32>>,
+    /// Per work item, the sonar's and searches' scratch space.
+    scratch: Vec<Scratch>,
+}
+
+/// One work item: the agents from `first` on, what sensing writes for
+/// each of them, and the item's own buffers.
+struct WorkItem<'a> {
+    first: usize,
+    perceptions: &'a mut [Perception],
+    kept: &'a mut [Kept],
+    theta: &'a mut [f64],
+    briefs: &'a mut [Brief],
+    new_points: &'a mut [u32],
+    scratch: &'a mut Scratch,
+    close_pairs: &'a mut Vec<(u32, u32)>,
+    close_list: &'a mut Listed,
+    marks: &'a mut Vec<u32>,
+}
+
+impl Sensing {
+    /// Room for `n` agents' headings and counts (what a step reads before
+    /// the first sensing).
+    pub fn new(n: usize) -> Self {
+        Self {
+            perceptions: Vec::with_capacity(n),
+            kept: Vec::with_capacity(n),
+            theta: vec![0.0; n],
+            briefs: Vec::with_capacity(n),
+            new_points: vec![0; n],
+            ..Self::default()
+        }
+    }
+
+    /// Senses and decides for all `n` agents from `snap`, one work item of
+    /// [`PAR_CHUNK`] agents at a time, the items in parallel. The pairs
+    /// within the move's reach, the close lists and the marks are gathered
+    /// here, where the perceptions are fresh in cache; so are θ, the brief
+    /// the later phases read, and the count of new points. Each item keeps
+    /// its buffers from step to step.
+    pub fn sense_and_decide(&mut self, snap: &Snapshot, n: usize) {
+        self.perceptions.resize_with(n, Perception::default);
+        self.kept.resize(n, Kept::default());
+        self.theta.resize(n, 0.0);
+        self.briefs.resize(n, Brief::default());
+        self.new_points.resize(n, 0);
+        let items = n.div_ceil(PAR_CHUNK);
+        self.scratch.resize_with(items, Scratch::default);
+        self.close_pairs.resize_with(items, Vec::new);
+        self.close_lists.resize_with(items, Listed::default);
+        self.marks.resize_with(items, Vec::new);
+        self.work_items()
+            .into_par_iter()
+            .for_each(|item| item.sense_and_decide(snap));
+    }
+
+    /// The agents and the buffers cut into work items, in agent order.
+    fn work_items(&mut self) -> Vec<WorkItem<'_>> {
+        let mut perceptions = self.perceptions.chunks_mut(PAR_CHUNK);
+        let mut kept = self.kept.chunks_mut(PAR_CHUNK);
+        let mut theta = self.theta.chunks_mut(PAR_CHUNK);
+        let mut briefs = self.briefs.chunks_mut(PAR_CHUNK);
+        let mut new_points = self.new_points.chunks_mut(PAR_CHUNK);
+        let mut items = Vec::with_capacity(self.scratch.len());
+        let buffers = (self.scratch.iter_mut())
+            .zip(&mut self.close_pairs)
+            .zip(&mut self.close_lists)
+            .zip(&mut self.marks);
+        for (c, (((scratch, close_pairs), close_list), marks)) in buffers.enumerate() {
+            let (Some(perceptions), Some(kept), Some(theta), Some(briefs), Some(new_points)) = (
+                perceptions.next(),
+                kept.next(),
+                theta.next(),
+                briefs.next(),
+                new_points.next(),
+            ) else {
+                break;
+            };
+            items.push(WorkItem {
+                first: c * PAR_CHUNK,
+                perceptions,
+                kept,
+                theta,
+                briefs,
+                new_points,
+                scratch,
+                close_pairs,
+                close_list,
+                marks,
+            });
+        }
+        items
+    }
+}
+
+impl WorkItem<'_> {
+    /// Each agent of the item perceives and decides, then hands on what the
+    /// later phases read: its pairs and close list for the move, the points
+    /// its echoes mark for the map, its θ and its brief.
+    fn sense_and_decide(self, snap: &Snapshot) {
+        self.close_pairs.clear();
+        self.close_list.clear();
+        self.marks.clear();
+        for (k, out) in self.perceptions.iter_mut().enumerate() {
+            let i = self.first + k;
+            perceive(snap, i, self.scratch, &mut self.kept[k], out);
+            self.close_pairs.extend(lower_pairs(i, &out.close));
+            self.close_list.push(&out.close);
+            let before = self.marks.len();
+            self.marks.extend(out.new_points());
+            self.new_points[k] = (self.marks.len() - before) as u32;
+            self.theta[k] = out.theta;
+            self.briefs[k] = Brief::of(out);
+        }
+    }
+}
