@@ -28,7 +28,7 @@ use crate::rows::{self, Before, Lengths, Rows};
 use crate::summary::Outcome;
 
 /// The subdirectory of an output that holds its checkpoints.
-pub const SUBDIR: &str = "checkpoints";
+pub const SUBDIR: &str = crate::owners::CHECKPOINTS;
 
 /// The file name of the checkpoint after `step` steps.
 pub fn file_name(step: u64) -> String {
@@ -82,7 +82,7 @@ impl Checkpoints {
             ));
         }
         let dir = out.join(SUBDIR);
-        fs::create_dir_all(&dir).map_err(|e| crate::output::unwritable(out, &e))?;
+        fs::create_dir_all(&dir).map_err(|e| crate::error::unwritable(out, &e))?;
         for entry in fs::read_dir(&dir)? {
             let entry = entry?;
             let name = entry.file_name();

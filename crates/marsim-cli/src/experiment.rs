@@ -31,6 +31,8 @@ use serde::Deserialize;
 
 use crate::error::input;
 
+mod runs;
+
 /// Most runs one sweep may hold.
 pub const MAX_RUNS: usize = 1_000_000;
 /// Most recorded rows (runs × steps / record_every) one sweep may write.
@@ -207,77 +209,10 @@ impl Experiment {
         }
         Ok(exp)
     }
-
-    /// Number of grid points (1 with no grid).
-    pub fn points(&self) -> usize {
-        self.axes
-            .iter()
-            .fold(1usize, |n, a| n.saturating_mul(a.values.len()))
-    }
-
-    /// Every run, in order, each configuration validated.
-    pub fn runs(&self) -> Result<Vec<RunSpec>> {
-        let mut out = Vec::with_capacity(self.points() * self.seeds.len());
-        for point in 0..self.points() {
-            let mut rest = point;
-            let mut picks = vec![0; self.axes.len()];
-            for (k, a) in self.axes.iter().enumerate().rev() {
-                picks[k] = rest % a.values.len();
-                rest /= a.values.len();
-            }
-            let picked: Vec<(&str, &toml::Value)> = self
-                .axes
-                .iter()
-                .zip(&picks)
-                .map(|(a, &i)| (a.key.as_str(), &a.values[i]))
-                .collect();
-            let mut cfg = match picked.iter().find(|(k, _)| *k == PRESET) {
-                Some((_, v)) => preset(&csv_value(v)).context("in [grid] preset")?,
-                None => self.base.clone(),
-            };
-            // [set] before [grid], but the keys that replace or rescale the
-            // whole layout before either, so the others refine it.
-            let keys: Vec<(&str, &toml::Value, &str)> = self
-                .sets
-                .iter()
-                .map(|(k, v)| (k.as_str(), v, "[set]"))
-                .chain(
-                    picked
-                        .iter()
-                        .filter(|(k, _)| *k != PRESET)
-                        .map(|&(k, v)| (k, v, "[grid]")),
-                )
-                .collect();
-            apply_keys(&mut cfg, keys)?;
-            cfg.run.steps = self.steps;
-            let values: Vec<String> = picked.iter().map(|(_, v)| csv_value(v)).collect();
-            for &seed in &self.seeds {
-                let mut c = cfg.clone();
-                c.run.seed = seed;
-                let id = out.len();
-                c.validate().with_context(|| {
-                    let point: Vec<String> = self
-                        .axes
-                        .iter()
-                        .zip(&values)
-                        .map(|(a, v)| format!("{}={v}", a.key))
-                        .collect();
-                    format!("in run {id} ({}, seed {seed})", point.join(", "))
-                })?;
-                out.push(RunSpec {
-                    id,
-                    seed,
-                    values: values.clone(),
-                    config: c,
-                });
-            }
-        }
-        Ok(out)
-    }
 }
 
 /// The grid key that swaps the base preset (e.g. `preset = ["1", "2", "3"]`).
-const PRESET: &str = "preset";
+pub(crate) const PRESET: &str = "preset";
 
 /// Applies `[set]` alone.
 fn apply_sets(cfg: &mut Config, sets: &[(String, toml::Value)]) -> Result<()> {
@@ -289,7 +224,7 @@ fn apply_sets(cfg: &mut Config, sets: &[(String, toml::Value)]) -> Result<()> {
 
 /// Applies (key, value, table) as `Config::set_all` does: in order, but
 /// the keys which replace or rescale the whole layout first.
-fn apply_keys(cfg: &mut Config, keys: Vec<(&str, &toml::Value, &str)>) -> Result<()> {
+pub(crate) fn apply_keys(cfg: &mut Config, keys: Vec<(&str, &toml::Value, &str)>) -> Result<()> {
     let texts: Vec<String> = keys.iter().map(|(_, v, _)| v.to_string()).collect();
     cfg.set_all(
         keys.iter()
@@ -380,14 +315,6 @@ fn seeds(f: &File) -> Result<Vec<u64>> {
         )));
     }
     Ok(seeds)
-}
-
-/// A swept value as one CSV field's content: strings bare, the rest as TOML.
-fn csv_value(v: &toml::Value) -> String {
-    match v {
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
 }
 
 #[cfg(test)]

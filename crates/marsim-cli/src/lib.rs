@@ -10,6 +10,7 @@ pub mod commands;
 pub mod error;
 pub mod experiment;
 pub mod fuzzing;
+pub mod genealogy;
 pub mod interrupt;
 pub mod lineage_plot;
 pub mod load;

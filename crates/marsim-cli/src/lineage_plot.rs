@@ -9,7 +9,7 @@ use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::commands::lineage::Genealogy;
+use crate::genealogy::Genealogy;
 use crate::reproduction::{FONT, font, plot_error as err};
 
 /// Most x samples of the bands.

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use crate::error::input;
+use crate::error::unwritable;
 use crate::owners::{self, Writer};
 
 /// A directory being written; it becomes `target` on [`Staging::commit`]
@@ -208,42 +208,6 @@ impl Drop for AtomicFile {
             crate::interrupt::untrack(&self.tmp);
         }
     }
-}
-
-/// The error for an output directory that cannot be made: it names the
-/// path the user gave (not our hidden staging name) and the reason.
-pub fn unwritable(target: &Path, e: &std::io::Error) -> anyhow::Error {
-    unwritable_as(
-        "--out",
-        "a directory marsim can create and write",
-        target,
-        e,
-    )
-}
-
-/// The error for `flag`'s path `target` that cannot be written (`allowed`
-/// says what it must be), naming the file in the way when there is one.
-pub fn unwritable_as(
-    flag: &str,
-    allowed: &str,
-    target: &Path,
-    e: &std::io::Error,
-) -> anyhow::Error {
-    // The nearest ancestor that exists: a file there (`/dev/null/x`) is
-    // the reason, whatever the system's word for it.
-    let blocker = target
-        .ancestors()
-        .skip(1)
-        .find(|a| a.exists())
-        .filter(|a| !a.is_dir());
-    let why = match blocker {
-        Some(a) => format!("{} is not a directory", a.display()),
-        None => e.to_string(),
-    };
-    input(format!(
-        "invalid value for `{flag}`: {} (allowed: {allowed}; here: {why})",
-        target.display()
-    ))
 }
 
 /// Writes `text` to standard output. A reader that has gone away

@@ -29,14 +29,23 @@ pub enum Writer {
 /// The files `marsim lineage` writes (into a run's output by default).
 pub const LINEAGE_FILES: [&str; 4] = ["lineages.csv", "copies.csv", "lineages.svg", "lineages.png"];
 
+/// The course's live changes (forks and `--events`), for `marsim replay`.
+pub const LIVE_CHANGES: &str = "live_changes.toml";
+/// A fork's copy of the checkpoint it started from.
+pub const RESUMED_FROM: &str = "resumed_from.ckpt";
+/// The subdirectory of a run's output that holds its checkpoints.
+pub const CHECKPOINTS: &str = "checkpoints";
+/// A sweep's record of what it runs.
+pub const MANIFEST: &str = "manifest.json";
+
 const RUN_FILES: [&str; 7] = [
     "summary.json",
     crate::rows::TIMESERIES,
     crate::rows::EVENTS,
     crate::rows::AGENTS,
-    crate::commands::run::LIVE_CHANGES,
-    crate::commands::run::RESUMED_FROM,
-    crate::checkpoints::SUBDIR,
+    LIVE_CHANGES,
+    RESUMED_FROM,
+    CHECKPOINTS,
 ];
 
 const REPRODUCE_FILES: [&str; 14] = [
@@ -56,12 +65,7 @@ const REPRODUCE_FILES: [&str; 14] = [
     "gains.svg",
 ];
 
-const SWEEP_FILES: [&str; 4] = [
-    crate::commands::sweep::MANIFEST,
-    "runs",
-    "timeseries.csv",
-    "summary.csv",
-];
+const SWEEP_FILES: [&str; 4] = [MANIFEST, "runs", "timeseries.csv", "summary.csv"];
 
 impl Writer {
     const ALL: [Writer; 4] = [
@@ -98,10 +102,10 @@ impl Writer {
     fn made(self, names: &[String]) -> bool {
         let has = |n: &str| names.iter().any(|x| x == n);
         let keys = match self {
-            Writer::Run if names.len() == 1 => has(crate::checkpoints::SUBDIR),
+            Writer::Run if names.len() == 1 => has(CHECKPOINTS),
             Writer::Run => has("summary.json") && has(crate::rows::TIMESERIES),
             Writer::Reproduce => has("report.md"),
-            Writer::Sweep => has(crate::commands::sweep::MANIFEST),
+            Writer::Sweep => has(MANIFEST),
             Writer::Lineage => has("lineages.csv"),
         };
         keys && names.iter().all(|n| self.writes(n))
@@ -165,7 +169,7 @@ pub fn check(target: &Path, flag: &str, writer: Writer) -> Result<()> {
             target.display()
         )));
     }
-    let found = contents(target).map_err(|e| crate::output::unwritable(target, &e))?;
+    let found = contents(target).map_err(|e| crate::error::unwritable(target, &e))?;
     let allowed = match writer {
         Writer::Lineage => {
             "a new or empty directory, a `marsim run` output, or an earlier `marsim lineage` output"

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use web_time::Instant;
 
-use eframe::egui::{self, Color32, RichText};
+use eframe::egui::{self, Color32};
 use marsim_core::Config;
 
 use crate::edit_view::EditView;
@@ -18,6 +18,10 @@ use crate::graphs;
 use crate::inspect;
 use crate::params;
 use crate::session::{FRAME_BUDGET, RunState, Session, Speed};
+
+mod edit;
+mod timeline;
+mod toolbar;
 
 /// Unattended runs: take a screenshot after some frames, then close.
 #[derive(Clone, Debug, Default)]
@@ -172,7 +176,7 @@ impl MarsimApp {
             .resizable(true)
             .default_height(230.0)
             .show(ctx, |ui| {
-                crate::replay::controls(ui, &mut self.session, &mut self.goto, &mut self.status);
+                timeline::controls(ui, &mut self.session, &mut self.goto, &mut self.status);
                 ui.label("Fitness and map creation rate");
                 self.timeline_x =
                     graphs::timeline(ui, &self.session, self.selected, ui.available_height());
@@ -200,133 +204,6 @@ impl MarsimApp {
         }
         if self.session.state == RunState::Running || self.autopilot.screenshot.is_some() {
             ctx.request_repaint();
-        }
-    }
-
-    fn controls(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            let s = &mut self.session;
-            if ui.button("Start").clicked() {
-                s.start();
-            }
-            if ui.button("Pause").clicked() {
-                s.pause();
-            }
-            if ui.button("Step").clicked() {
-                s.step_once();
-            }
-            if ui.button("End").clicked() {
-                s.end();
-            }
-            if ui.button("Restart").on_hover_text("same seed").clicked() {
-                self.restart(false);
-            }
-            if ui
-                .button("New seed")
-                .on_hover_text("restart with a new seed, derived from the old one")
-                .clicked()
-            {
-                self.restart(true);
-            }
-            ui.separator();
-            self.edit_toggle(ui);
-            self.states(ui);
-            ui.separator();
-            // Narrow enough that the whole bar fits one row at 1280 points.
-            ui.spacing_mut().slider_width = 80.0;
-            ui.add_enabled(
-                !self.fastest,
-                egui::Slider::new(&mut self.steps_per_frame, 1..=1000)
-                    .logarithmic(true)
-                    .text("steps/frame"),
-            );
-            ui.checkbox(&mut self.fastest, "fastest")
-                .on_hover_text("as many steps as the frame's budget takes");
-            ui.separator();
-            self.setup(ui);
-        });
-        ui.horizontal(|ui| {
-            let s = &self.session;
-            let w = s.world();
-            let state = match s.state {
-                RunState::Paused => "paused",
-                RunState::Running => "running",
-                RunState::Ended => "ended",
-            };
-            ui.label(format!(
-                "step {} / {}   {state}   map creation rate {:.3}   agents {}   seed {}   {:.0} fps",
-                s.step_count(),
-                w.config().run.steps,
-                w.map().rate(),
-                w.agents().len(),
-                w.config().run.seed,
-                self.fps
-            ));
-            if s.restart_needed() {
-                ui.label(RichText::new("edits wait for Restart").color(Color32::from_rgb(200, 120, 0)));
-            }
-            if !self.status.is_empty() {
-                ui.label(RichText::new(&self.status).color(Color32::from_rgb(200, 40, 40)));
-            }
-        });
-    }
-
-    /// What the preset box shows: the preset, "config file", or in a
-    /// replay "as recorded".
-    pub fn preset_text(&self) -> &str {
-        if self.session.replay.is_some() {
-            "as recorded"
-        } else if self.session.preset.is_empty() {
-            "config file"
-        } else {
-            &self.session.preset
-        }
-    }
-
-    fn setup(&mut self, ui: &mut egui::Ui) {
-        let mut chosen = None;
-        egui::ComboBox::from_label("preset")
-            .width(90.0)
-            .selected_text(self.preset_text())
-            .show_ui(ui, |ui| {
-                for p in marsim_core::config::PRESETS {
-                    if ui
-                        .selectable_label(
-                            self.session.preset == p.name,
-                            format!("{} ({})", p.name, p.alias),
-                        )
-                        .clicked()
-                    {
-                        chosen = Some(p.name);
-                    }
-                }
-            });
-        ui.label("seed");
-        ui.add(egui::TextEdit::singleline(&mut self.seed_text).desired_width(70.0));
-        let load = ui.button("Load").clicked();
-        if chosen.is_none() && !load {
-            return;
-        }
-        let seed = match parse_seed(&self.seed_text) {
-            Ok(seed) => seed,
-            Err(e) => {
-                self.status = e;
-                return;
-            }
-        };
-        let result = match chosen {
-            Some(name) => self.session.load_preset(name, seed),
-            None => {
-                // Load keeps every edit (and --set override); only the seed changes.
-                let mut cfg = self.session.pending.clone();
-                cfg.run.seed = seed;
-                let preset = self.session.preset.clone();
-                self.session.load(cfg, &preset)
-            }
-        };
-        match result {
-            Ok(()) => self.after_restart(),
-            Err(e) => self.status = e.to_string(),
         }
     }
 

@@ -2,14 +2,12 @@
 //! graphs' traces kept at every keyframe, so that a seek to any step shows
 //! the field, the bars and the graphs as they were at that step.
 
-use eframe::egui;
 use marsim_core::World;
 use marsim_core::record::lineage::Lineages;
 use marsim_core::record::live::Changes;
 use marsim_core::record::outcome::Outcome;
 use marsim_core::record::timeline::{KEYFRAME_EVERY, Timeline};
 
-use crate::session::Session;
 use crate::traces::Traces;
 
 /// A recorded course and the traces at each of its keyframes.
@@ -60,46 +58,5 @@ impl Replay {
     /// The digest of the course's last state, to check a recording by.
     pub fn final_digest(&self) -> &str {
         &self.final_digest
-    }
-}
-
-/// The timeline's controls, above the graphs while a run is replayed: a
-/// slider over the course's steps, a step back, and a step to go to.
-pub fn controls(ui: &mut egui::Ui, s: &mut Session, goto: &mut String, status: &mut String) {
-    let Some(r) = &s.replay else {
-        return;
-    };
-    let (start, end, source) = (r.timeline.start(), r.timeline.end(), r.source.clone());
-    let mut target = None;
-    ui.horizontal(|ui| {
-        ui.label(format!("replay of {source}"));
-        let mut t = s.step_count();
-        ui.spacing_mut().slider_width = (ui.available_width() - 420.0).max(150.0);
-        let slider = egui::Slider::new(&mut t, start..=end).text("timeline step");
-        if ui.add(slider).changed() {
-            target = Some(t);
-        }
-        if ui.button("◀ step back").clicked() {
-            target = Some(s.step_count().saturating_sub(1));
-        }
-        let label = ui.label("go to");
-        let edit = ui
-            .add(egui::TextEdit::singleline(goto).desired_width(70.0))
-            .labelled_by(label.id);
-        if edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
-            match goto.trim().parse::<u64>() {
-                Ok(t) => target = Some(t),
-                Err(_) => {
-                    *status = format!(
-                        "invalid value for `go to`: {goto:?} (allowed: a step from {start} to {end})"
-                    )
-                }
-            }
-        }
-    });
-    if let Some(t) = target
-        && let Err(e) = s.seek(t)
-    {
-        *status = e.to_string();
     }
 }

@@ -3,8 +3,7 @@
 
 use anyhow::Result;
 
-use crate::args::{GuiArgs, ReplayArgs};
-use crate::commands::replay::Course;
+use crate::args::GuiArgs;
 use crate::error::input;
 use crate::load::resolve;
 
@@ -38,7 +37,7 @@ pub fn gui(a: &GuiArgs) -> Result<()> {
 }
 
 /// Checks `--screenshot` and `--frames`.
-fn check_shot(screenshot: Option<&std::path::Path>, frames: u32) -> Result<()> {
+pub(crate) fn check_shot(screenshot: Option<&std::path::Path>, frames: u32) -> Result<()> {
     if !(1..=MAX_FRAMES).contains(&frames) {
         return Err(input(format!(
             "invalid value for `--frames`: {frames} (allowed: 1 to {MAX_FRAMES})"
@@ -72,64 +71,13 @@ fn writable_dir_of(shot: &std::path::Path) -> Result<()> {
         .open(&probe);
     match made {
         Ok(_) => std::fs::remove_file(&probe).map_err(Into::into),
-        Err(e) => Err(crate::output::unwritable_as(
+        Err(e) => Err(crate::error::unwritable_as(
             "--screenshot",
             "a .png path in a directory marsim can write",
             shot,
             &e,
         )),
     }
-}
-
-/// `marsim replay`: the window on `course`, its timeline recorded first
-/// and checked against the run's digest.
-pub fn replay(course: Course, a: &ReplayArgs) -> Result<()> {
-    check_shot(a.screenshot.as_deref(), a.frames)?;
-    let end = course.world.config().run.steps;
-    if let Some(t) = a.at.filter(|&t| t < course.world.step_count() || t > end) {
-        return Err(input(format!(
-            "invalid value for `--at`: {t} (allowed: a step of the run, {} to {end})",
-            course.world.step_count()
-        )));
-    }
-    open_replay(course, a)
-}
-
-#[cfg(feature = "gui")]
-fn open_replay(c: Course, a: &ReplayArgs) -> Result<()> {
-    let source = a.dir.display().to_string();
-    let replay = marsim_gui::Replay::record(c.world, c.outcome, c.changes, &source);
-    if replay.final_digest() != c.digest {
-        eprintln!(
-            "marsim: warning: {source} does not replay to its recorded digest (made by another marsim version, or edited?); showing the course as this marsim runs it"
-        );
-    }
-    let mut session = marsim_gui::Session::replaying(replay).map_err(|e| input(e.to_string()))?;
-    if let Some(t) = a.at {
-        session.seek(t).map_err(|e| input(e.to_string()))?;
-    }
-    let autopilot = marsim_gui::Autopilot {
-        screenshot: a.screenshot.clone(),
-        frames: a.frames,
-        hold: true,
-        edit: false,
-        size: Some(a.size),
-    };
-    let r = marsim_gui::run_session(session, autopilot).map_err(|e| match e {
-        marsim_gui::GuiError::NoDisplay => input(e.to_string()),
-        e => e.into(),
-    })?;
-    if let Some(p) = &a.screenshot {
-        eprintln!("marsim: wrote {} at step {}", p.display(), r.steps);
-    }
-    Ok(())
-}
-
-#[cfg(not(feature = "gui"))]
-fn open_replay(_c: Course, _a: &ReplayArgs) -> Result<()> {
-    Err(input(
-        "invalid command `replay`: this marsim was built without the window (--no-default-features); rebuild with the default features",
-    ))
 }
 
 #[cfg(feature = "gui")]

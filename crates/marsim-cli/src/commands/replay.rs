@@ -100,5 +100,56 @@ pub fn course(dir: &Path) -> Result<Course> {
 
 pub fn replay(a: &ReplayArgs) -> Result<()> {
     let c = course(&a.dir)?;
-    crate::commands::gui::replay(c, a)
+    open(c, a)
+}
+
+/// `marsim replay`: the window on `course`, its timeline recorded first
+/// and checked against the run's digest.
+fn open(course: Course, a: &ReplayArgs) -> Result<()> {
+    crate::commands::gui::check_shot(a.screenshot.as_deref(), a.frames)?;
+    let end = course.world.config().run.steps;
+    if let Some(t) = a.at.filter(|&t| t < course.world.step_count() || t > end) {
+        return Err(input(format!(
+            "invalid value for `--at`: {t} (allowed: a step of the run, {} to {end})",
+            course.world.step_count()
+        )));
+    }
+    open_replay(course, a)
+}
+
+#[cfg(feature = "gui")]
+fn open_replay(c: Course, a: &ReplayArgs) -> Result<()> {
+    let source = a.dir.display().to_string();
+    let replay = marsim_gui::Replay::record(c.world, c.outcome, c.changes, &source);
+    if replay.final_digest() != c.digest {
+        eprintln!(
+            "marsim: warning: {source} does not replay to its recorded digest (made by another marsim version, or edited?); showing the course as this marsim runs it"
+        );
+    }
+    let mut session = marsim_gui::Session::replaying(replay).map_err(|e| input(e.to_string()))?;
+    if let Some(t) = a.at {
+        session.seek(t).map_err(|e| input(e.to_string()))?;
+    }
+    let autopilot = marsim_gui::Autopilot {
+        screenshot: a.screenshot.clone(),
+        frames: a.frames,
+        hold: true,
+        edit: false,
+        size: Some(a.size),
+    };
+    let r = marsim_gui::run_session(session, autopilot).map_err(|e| match e {
+        marsim_gui::GuiError::NoDisplay => input(e.to_string()),
+        e => e.into(),
+    })?;
+    if let Some(p) = &a.screenshot {
+        eprintln!("marsim: wrote {} at step {}", p.display(), r.steps);
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "gui"))]
+fn open_replay(_c: Course, _a: &ReplayArgs) -> Result<()> {
+    Err(input(
+        "invalid command `replay`: this marsim was built without the window (--no-default-features); rebuild with the default features",
+    ))
 }

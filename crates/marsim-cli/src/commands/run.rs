@@ -1,26 +1,25 @@
 //! `marsim run`: one headless simulation, its files and its summary.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::path::Path;
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use marsim_core::index::awake;
 use marsim_core::record::live::Changes;
-use marsim_core::{Config, StepStats, World};
+use marsim_core::{Config, World};
 use serde::Serialize;
 
 use crate::args::RunArgs;
 use crate::batch::threads;
 use crate::checkpoints::{self, Checkpoints, Resumed};
-use crate::error::{Interrupted, input};
-use crate::interrupt;
+use crate::error::input;
 use crate::load::resolve;
 use crate::output::{Staging, print_stdout};
 use crate::owners::{self, Writer};
 use crate::rows::{self, Before, Rows};
+
+mod stepping;
 use crate::summary::Outcome;
+use stepping::simulate;
 
 /// Most agents.csv rows one run may write (about 20 GB).
 const MAX_AGENT_ROWS: f64 = 2.0e8;
@@ -28,10 +27,7 @@ const MAX_AGENT_ROWS: f64 = 2.0e8;
 /// `--agents-every` unless told, or unless resumed from a run that had
 /// another.
 pub const DEFAULT_AGENTS_EVERY: u64 = 50;
-/// The course's live changes (forks and `--events`), for `marsim replay`.
-pub const LIVE_CHANGES: &str = "live_changes.toml";
-/// A fork's copy of the checkpoint it started from.
-pub const RESUMED_FROM: &str = "resumed_from.ckpt";
+pub use crate::owners::{LIVE_CHANGES, RESUMED_FROM};
 
 pub fn run(a: &RunArgs) -> Result<()> {
     let resumed = match &a.resume {
@@ -293,146 +289,4 @@ struct Course<'a> {
     start: u64,
     resumed_from: Option<ResumedFrom>,
     events_file: Option<&'a Path>,
-}
-
-fn simulate(
-    world: &mut World,
-    cfg: &Config,
-    mut outcome: Outcome,
-    mut rows: Option<Rows>,
-    run: Course,
-) -> Result<Summary> {
-    let Course {
-        changes,
-        agents_every,
-        ..
-    } = run;
-    let steps = cfg.run.steps;
-    let from = world.step_count();
-    let bar = ProgressBar::new(steps - from).with_style(
-        ProgressStyle::with_template(
-            "{spinner} step {pos}/{len} [{bar:30}] {elapsed_precise} elapsed, ETA {eta}",
-        )
-        .map(|s| s.progress_chars("=> "))
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    interrupt::listen(if run.out.is_some() {
-        "stopping after this step to save a checkpoint"
-    } else {
-        "stopping after this step (nothing is saved without --out)"
-    });
-    let start = Instant::now();
-    for _ in from..steps {
-        for ch in changes.due(world.step_count()) {
-            world.set_live(&ch.key, &ch.new)?;
-        }
-        let last = world.step();
-        outcome.update(&last);
-        if let Some(r) = &mut rows {
-            write_rows(r, world, &last, agents_every)?;
-        }
-        if let Some(c) = &run.checkpoints
-            && c.due(last.step)
-        {
-            c.save(world, &outcome, rows.as_mut())?;
-        }
-        bar.inc(1);
-        if interrupt::requested() && world.step_count() < steps {
-            bar.finish_and_clear();
-            return Err(stop(world, &outcome, rows, &run));
-        }
-    }
-    bar.finish_and_clear();
-    let wall = start.elapsed().as_secs_f64();
-    Ok(Summary {
-        marsim_version: env!("CARGO_PKG_VERSION"),
-        seed: cfg.run.seed,
-        steps,
-        agents: cfg.agents.count,
-        outcome,
-        digest: world.digest(),
-        live_changes: changes.change.len(),
-        resumed_from: run.resumed_from,
-        wall_time_s: wall,
-        agent_steps_per_s: ((steps - from) as f64 * cfg.agents.count as f64) / wall.max(1e-9),
-        config: cfg.clone(),
-        rows,
-    })
-}
-
-/// The rows of the step just taken: its timeseries row, its deaths, and
-/// the agents if due.
-fn write_rows(rows: &mut Rows, world: &World, last: &StepStats, agents_every: u64) -> Result<()> {
-    if let Some(w) = rows.file(rows::TIMESERIES) {
-        writeln!(w, "{}", last.csv())?;
-    }
-    if let Some(w) = rows.file(rows::EVENTS) {
-        for d in world.deaths() {
-            let parent = d.parent.map_or(String::new(), |p| p.to_string());
-            writeln!(
-                w,
-                "{},death,{},{},{},{},{}",
-                d.step, d.agent, parent, d.parent_fitness, d.g_fp, d.g_col
-            )?;
-        }
-    }
-    if let Some(w) = rows.file(rows::AGENTS)
-        && last.step % agents_every == 0
-    {
-        write_agents(w, world)?;
-    }
-    Ok(())
-}
-
-/// Ctrl-C: saves a checkpoint at this step and the rows so far beside it
-/// (with `--out`), and gives the error that says how to go on.
-fn stop(world: &World, outcome: &Outcome, rows: Option<Rows>, run: &Course) -> anyhow::Error {
-    let step = world.step_count();
-    let Some(out) = run.out else {
-        return Interrupted(format!("stopped at step {step}; nothing saved (no --out)")).into();
-    };
-    let saved = (|| -> Result<PathBuf> {
-        let opened;
-        let c = match &run.checkpoints {
-            Some(c) => c,
-            None => {
-                opened = Checkpoints::open(out, None, run.agents_every, run.start)?;
-                &opened
-            }
-        };
-        let mut rows = rows.map(|r| r.relocate(&c.rows_dir())).transpose()?;
-        c.save(world, outcome, rows.as_mut())
-    })();
-    match saved {
-        Ok(path) => {
-            let events = run
-                .events_file
-                .map_or(String::new(), |f| format!(" --events {}", f.display()));
-            Interrupted(format!(
-                "stopped at step {step}; saved {}; go on with:\n  marsim run --resume {} --out {}{events}",
-                path.display(),
-                path.display(),
-                out.display()
-            ))
-            .into()
-        }
-        Err(e) => e.context(format!(
-            "stopped at step {step}, but saving a checkpoint failed"
-        )),
-    }
-}
-
-fn write_agents(w: &mut impl Write, world: &World) -> std::io::Result<()> {
-    let a = world.agents();
-    let step = world.step_count();
-    for i in 0..a.len() {
-        let p = a.pos[i];
-        let parent = a.parent[i].map_or(String::new(), |p| p.to_string());
-        writeln!(
-            w,
-            "{step},{i},{},{},{},{},{},{},{},{parent}",
-            p.x, p.y, a.heading[i], a.energy[i], a.g_fp[i], a.g_col[i], a.fitness[i]
-        )?;
-    }
-    Ok(())
 }

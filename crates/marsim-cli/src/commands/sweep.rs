@@ -26,7 +26,7 @@ use crate::experiment::{Experiment, RunSpec};
 use crate::output::{AtomicFile, csv_field};
 use crate::summary::{Outcome, outcome_columns};
 
-pub const MANIFEST: &str = "manifest.json";
+use crate::owners::MANIFEST;
 
 #[derive(Serialize, Deserialize)]
 struct Manifest {
@@ -244,7 +244,7 @@ fn open_dir(
             out.display()
         )));
     }
-    fs::create_dir_all(out.join("runs")).map_err(|e| crate::output::unwritable(out, &e))?;
+    fs::create_dir_all(out.join("runs")).map_err(|e| crate::error::unwritable(out, &e))?;
     let m = Manifest {
         marsim_version: env!("CARGO_PKG_VERSION").into(),
         git_commit: option_env!("MARSIM_GIT_COMMIT").map(String::from),

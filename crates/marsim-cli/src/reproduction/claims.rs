@@ -84,8 +84,10 @@ impl Claim {
     }
 }
 
-/// The claims of section 4.2 tested on the measures of conditions #1–#3.
-pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
+/// The outcome claims of section 4.2 tested on the measures of conditions
+/// #1–#3 (the mechanism claims are [`super::mechanisms::claims`]; both, in
+/// the report's order, are [`super::claims`]).
+pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
     let [m1, m2, m3] = m;
     let w = m1.windows;
     let (early, soon, mid, steps) = (w.early, w.soon, w.mid, w.steps);
@@ -380,9 +382,7 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
             },
         ),
     ]
-    .into_iter()
-    .chain(super::mechanisms::claims(m))
-    .collect()
+    .into()
 }
 
 #[cfg(test)]

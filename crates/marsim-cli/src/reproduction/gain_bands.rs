@@ -8,8 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::Condition;
-use super::plots::{FONT, draw_band, err};
 use super::stats::{Band, band};
+use super::style::{FONT, draw_band, err};
 use super::trace::GAINS_EVERY;
 
 /// G_fp's colour (orange) and G_col's (purple).

@@ -10,14 +10,15 @@ mod mechanisms;
 mod plots;
 mod report;
 mod stats;
+mod style;
 mod trace;
 
-pub use claims::{Claim, claims};
+pub use claims::Claim;
 pub use measures::{Measures, measures};
-pub(crate) use plots::{FONT, err as plot_error, font};
 pub use plots::{FieldSnapshot, write_plots};
 pub use report::{RunInfo, report};
 pub use stats::band;
+pub(crate) use style::{FONT, err as plot_error, font};
 pub use trace::Trace;
 
 /// One run of one condition, as the reproduction keeps it.
@@ -37,4 +38,12 @@ pub struct Condition {
     pub runs: Vec<RunData>,
     /// The field after the last step of the first seed.
     pub snapshot: FieldSnapshot,
+}
+
+/// Every claim of the report: the outcome claims of section 4.2, then the
+/// mechanism claims, tested on the measures of conditions #1–#3.
+pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
+    let mut all = claims::outcome_claims(m);
+    all.extend(mechanisms::claims(m));
+    all
 }

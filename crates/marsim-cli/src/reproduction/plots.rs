@@ -5,16 +5,16 @@
 
 use std::path::Path;
 
-use anyhow::{Result, anyhow};
+use anyhow::Result;
 use marsim_core::World;
 use marsim_core::geometry::Vec2;
 use plotters::coord::Shift;
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use rayon::prelude::*;
 
 use super::Condition;
 use super::stats::{Band, band};
+use super::style::{COLOURS, FONT, draw_band, err, font};
 
 /// What a field snapshot draws: walls (searched or not), agents, food.
 #[derive(Clone, Debug, Default)]
@@ -51,22 +51,8 @@ impl FieldSnapshot {
     }
 }
 
-/// The condition colours: #1 blue, #2 green, #3 red.
-pub(crate) const COLOURS: [RGBColor; 3] = [
-    RGBColor(31, 119, 180),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-];
 /// The paper's colours for walls: pink while unsearched, black once searched.
 const PINK: RGBColor = RGBColor(255, 105, 180);
-pub(crate) const FONT: &str = "sans-serif";
-
-/// Registers the font the figures use (Hack, shipped inside the binary).
-pub(crate) fn font() -> Result<()> {
-    plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::HACK_REGULAR)
-        .map_err(|_| anyhow!("the built-in plot font did not load"))
-}
-
 /// Writes the `map_rate`, `fitness`, `g_fp`, `field` and `gains` figures,
 /// each as PNG and SVG.
 pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
@@ -142,10 +128,6 @@ where
         None if figure == 3 => fields_plot(root, conds),
         None => super::gain_bands::gains_plot(root, conds),
     }
-}
-
-pub(crate) fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("drawing a plot: {e:?}")
 }
 
 type Getter = fn(&super::RunData) -> &Vec<f64>;
@@ -231,40 +213,6 @@ where
         .draw()
         .map_err(err)?;
     root.present().map_err(err)
-}
-
-/// The x-y chart of a band figure.
-pub(crate) type BandChart<'a, DB> =
-    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-/// One band on `chart`: its interquartile range filled, its median drawn
-/// over it in `colour`, and `label` in the legend.
-pub(crate) fn draw_band<DB: DrawingBackend>(
-    chart: &mut BandChart<'_, DB>,
-    b: &[(f64, Band)],
-    colour: RGBColor,
-    label: String,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    let mut outline: Vec<(f64, f64)> = b.iter().map(|p| (p.0, p.1.q75)).collect();
-    outline.extend(b.iter().rev().map(|p| (p.0, p.1.q25)));
-    chart
-        .draw_series(std::iter::once(Polygon::new(
-            outline,
-            colour.mix(0.18).filled(),
-        )))
-        .map_err(err)?;
-    chart
-        .draw_series(LineSeries::new(
-            b.iter().map(|p| (p.0, p.1.median)),
-            colour.stroke_width(2),
-        ))
-        .map_err(err)?
-        .label(label)
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
-    Ok(())
 }
 
 fn fields_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, conds: &[Condition]) -> Result<()>

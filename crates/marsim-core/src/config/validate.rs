@@ -6,6 +6,8 @@
 
 use super::{Config, ConfigError};
 
+mod fuzzy;
+
 /// The largest inputs accepted, chosen so that one run fits in a few GiB.
 pub mod limits {
     /// Largest field side, in field units.
@@ -314,68 +316,6 @@ impl Config {
             }
         }
         positive("map.sp_distance_scale", m.sp_distance_scale, GAIN)?;
-        Ok(())
-    }
-
-    fn validate_fuzzy(&self) -> Result<(), ConfigError> {
-        let c = &self.collision;
-        let increasing =
-            |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]) && v.iter().all(|x| x.is_finite());
-        count(
-            "collision.distance_peaks",
-            c.distance_peaks.len(),
-            1,
-            limits::FUZZY_TERMS,
-        )?;
-        if !increasing(&c.distance_peaks) || c.distance_peaks[0] < 0.0 {
-            return Err(ConfigError::invalid(
-                "collision.distance_peaks",
-                format!("{:?}", c.distance_peaks),
-                "finite, non-negative and strictly increasing",
-            ));
-        }
-        count(
-            "collision.direction_peaks_deg",
-            c.direction_peaks_deg.len(),
-            1,
-            limits::FUZZY_TERMS,
-        )?;
-        let d = &c.direction_peaks_deg;
-        if !increasing(d) || d[0] <= -180.0 || d[d.len() - 1] > 180.0 {
-            return Err(ConfigError::invalid(
-                "collision.direction_peaks_deg",
-                format!("{d:?}"),
-                "strictly increasing degrees in (−180, 180]",
-            ));
-        }
-        let shape = format!("{} rows of {} numbers", c.distance_peaks.len(), d.len());
-        if c.rules.len() != c.distance_peaks.len() {
-            return Err(ConfigError::invalid(
-                "collision.rules",
-                format!("{} rows", c.rules.len()),
-                shape,
-            ));
-        }
-        for (i, row) in c.rules.iter().enumerate() {
-            let key = format!("collision.rules[{i}]");
-            if row.len() != d.len() {
-                return Err(ConfigError::invalid(
-                    key,
-                    format!("{} numbers", row.len()),
-                    shape,
-                ));
-            }
-            for (j, v) in row.iter().enumerate() {
-                num(
-                    &format!("collision.rules[{i}][{j}]"),
-                    *v,
-                    -180.0,
-                    false,
-                    180.0,
-                    false,
-                )?;
-            }
-        }
         Ok(())
     }
 }

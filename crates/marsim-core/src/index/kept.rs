@@ -21,7 +21,7 @@
 //!
 //! Other candidates leaving only make d₂ larger. The owners of the
 //! candidates check both before a kept answer is used; see
-//! [`crate::model::food::Food::nearest_kept`] and
+//! [`Food::nearest_kept`](crate::model::food::Food::nearest_kept) and
 //! [`crate::model::map::SearchMap::search_target_kept`]. In debug builds each kept
 //! answer is compared with a fresh search.
 //!
@@ -33,7 +33,7 @@
 use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::geometry::Vec2;
 use crate::index::best_areas::BestAreas;
-use crate::model::food::FoodId;
+use crate::model::food::{Food, FoodId};
 use crate::model::map::SearchMap;
 
 /// Relative slack for rounding. A computed distance is within a few ulps
@@ -81,7 +81,7 @@ impl Lease {
     }
 }
 
-/// A kept food point: [`crate::model::food::Food::nearest_kept`]'s answer.
+/// A kept food point: [`Food::nearest_kept`](crate::model::food::Food::nearest_kept)'s answer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KeptFood {
     /// The food point excluded (the last visited) when it was found.
@@ -114,6 +114,56 @@ pub struct Kept {
     pub food: Option<KeptFood>,
     /// The best area.
     pub area: Option<KeptArea>,
+}
+
+impl Food {
+    /// [`Food::nearest_except`], kept in `kept` from step to step while it
+    /// provably holds (see [`crate::index::kept`]).
+    pub fn nearest_kept(
+        &self,
+        p: Vec2,
+        except: Option<FoodId>,
+        kept: &mut Option<KeptFood>,
+    ) -> Option<usize> {
+        if let Some(k) = kept.as_mut().filter(|k| self.still_holds(k, p, except)) {
+            k.generation = self.placements().0;
+            debug_assert_eq!(Some(k.index), self.nearest_except(p, except));
+            return Some(k.index);
+        }
+        let (i, d1) = self.nearest_other(p, except, u32::MAX)?;
+        let d2 = self
+            .nearest_other(p, except, i)
+            .map_or(f64::INFINITY, |(_, d)| d);
+        let id = self.point(i as usize)?.id;
+        *kept = Lease::new(p, d1, d2).map(|lease| KeptFood {
+            except,
+            index: i as usize,
+            id,
+            generation: self.placements().0,
+            lease,
+        });
+        Some(i as usize)
+    }
+
+    /// Whether `k` is still the answer for an agent at `p`: the same point
+    /// excluded, the agent within the lease, the point still there with
+    /// energy, and no point placed since within the lease's guard.
+    fn still_holds(&self, k: &KeptFood, p: Vec2, except: Option<FoodId>) -> bool {
+        let (generation, appeared) = self.placements();
+        let placed_since = match generation.wrapping_sub(k.generation) {
+            0 => &[][..],
+            1 => appeared,
+            _ => return false,
+        };
+        let Some(f) = self.point(k.index) else {
+            return false;
+        };
+        k.except == except
+            && f.id == k.id
+            && f.energy > 0.0
+            && k.lease.holds(p)
+            && placed_since.iter().all(|&q| k.lease.survives(q))
+    }
 }
 
 impl SearchMap {

@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::geometry::Vec2;
 use crate::index::spatial::Grid;
-use crate::model::motion::Stride;
+use crate::model::motion::order::Stride;
 
 /// How far apart (step-start positions) two agents' moves may touch: the
 /// look-around of a move's end, `2·radius + speed`, plus the move, `speed`,
@@ -265,7 +265,7 @@ impl MoveGroups {
         self.starts.extend([0, n as u32]);
         self.members.clear();
         self.members
-            .extend(crate::model::motion::move_order(first, n).map(|i| i as u32));
+            .extend(crate::model::motion::order::move_order(first, n).map(|i| i as u32));
         self.slot.clear();
         self.slot.resize(n, 0);
         for (s, &i) in self.members.iter().enumerate() {

@@ -7,7 +7,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::FoodConfig;
 use crate::geometry::Vec2;
-use crate::index::kept::{KeptFood, Lease};
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
 
@@ -98,55 +97,25 @@ impl Food {
             .map(|(i, _)| i as usize)
     }
 
-    /// [`Food::nearest_except`], kept in `kept` from step to step while it
-    /// provably holds (see [`crate::index::kept`]).
-    pub(crate) fn nearest_kept(
-        &self,
-        p: Vec2,
-        except: Option<FoodId>,
-        kept: &mut Option<KeptFood>,
-    ) -> Option<usize> {
-        if let Some(k) = kept.as_mut().filter(|k| self.still_holds(k, p, except)) {
-            k.generation = self.generation;
-            debug_assert_eq!(Some(k.index), self.nearest_except(p, except));
-            return Some(k.index);
-        }
-        let (i, d1) = self.nearest_other(p, except, u32::MAX)?;
-        let d2 = self
-            .nearest_other(p, except, i)
-            .map_or(f64::INFINITY, |(_, d)| d);
-        *kept = Lease::new(p, d1, d2).map(|lease| KeptFood {
-            except,
-            index: i as usize,
-            id: self.points[i as usize].id,
-            generation: self.generation,
-            lease,
-        });
-        Some(i as usize)
+    /// How many respawns so far, and where the latest placed new points:
+    /// what a kept answer ([`crate::index::kept`]) checks it against.
+    pub(crate) fn placements(&self) -> (u64, &[Vec2]) {
+        (self.generation, &self.appeared)
     }
 
-    /// Whether `k` is still the answer for an agent at `p`: the same point
-    /// excluded, the agent within the lease, the point still there with
-    /// energy, and no point placed since within the lease's guard.
-    fn still_holds(&self, k: &KeptFood, p: Vec2, except: Option<FoodId>) -> bool {
-        let placed_since = match self.generation.wrapping_sub(k.generation) {
-            0 => &[][..],
-            1 => &self.appeared[..],
-            _ => return false,
-        };
-        let Some(f) = self.points.get(k.index) else {
-            return false;
-        };
-        k.except == except
-            && f.id == k.id
-            && f.energy > 0.0
-            && k.lease.holds(p)
-            && placed_since.iter().all(|&q| k.lease.survives(q))
+    /// The point at index `i`.
+    pub(crate) fn point(&self, i: usize) -> Option<&FoodPoint> {
+        self.points.get(i)
     }
 
     /// The nearest food point to `p` other than the one with id `except` and
     /// index `skip`, holding energy: its index and distance.
-    fn nearest_other(&self, p: Vec2, except: Option<FoodId>, skip: u32) -> Option<(u32, f64)> {
+    pub(crate) fn nearest_other(
+        &self,
+        p: Vec2,
+        except: Option<FoodId>,
+        skip: u32,
+    ) -> Option<(u32, f64)> {
         self.grid.nearest(
             p,
             None,

@@ -20,6 +20,9 @@ use crate::geometry::{Vec2, unit};
 use crate::index::move_groups::{MoveGroups, Near};
 use crate::model::arena::Arena;
 
+pub(crate) mod order;
+pub use order::{Stride, move_order};
+
 /// How many moves a step blocked, by cause.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Blocked {
@@ -27,23 +30,6 @@ pub struct Blocked {
     pub wall: u32,
     /// Moves stopped by another agent.
     pub agent: u32,
-}
-
-/// The body parameters of a move.
-#[derive(Clone, Copy, Debug)]
-pub struct Stride {
-    /// Distance per step.
-    pub speed: f64,
-    /// Body radius.
-    pub radius: f64,
-    /// What a blocked move does.
-    pub on_block: OnBlock,
-}
-
-/// The order in which moves (and food visits) are applied: agents
-/// `first, first + 1, …, n − 1, 0, …, first − 1`.
-pub fn move_order(first: usize, n: usize) -> impl Iterator<Item = usize> {
-    (first..n).chain(0..first.min(n))
 }
 
 /// What stopped a move, and the unit normal pointing away from it.
