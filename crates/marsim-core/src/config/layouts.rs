@@ -9,6 +9,8 @@
 //! `field.scale` multiplies every length the layout owns, so a field can
 //! grow against fixed sonars, speeds and radii. The two commute.
 
+use std::sync::OnceLock;
+
 use serde::Deserialize;
 
 use super::{Config, ConfigError, FieldConfig, Obstacle, Rect, parse_toml};
@@ -93,6 +95,7 @@ fn names() -> String {
 
 /// What a layout owns: the field (its scale set) and the food's positions
 /// and respawn region.
+#[derive(Clone)]
 pub(super) struct Geometry {
     pub field: FieldConfig,
     pub food_positions: Vec<[f64; 2]>,
@@ -101,12 +104,27 @@ pub(super) struct Geometry {
 
 /// The geometry of layout `name` at scale `scale`.
 fn geometry(name: &str, scale: f64) -> Result<Geometry, ConfigError> {
-    let layout = LAYOUTS
+    let i = LAYOUTS
         .iter()
-        .find(|l| l.name == name)
+        .position(|l| l.name == name)
         .ok_or_else(|| ConfigError::invalid("field.layout", name, names()))?;
+    let mut g = PARSED[i].get_or_init(|| parse(&LAYOUTS[i])).clone()?;
+    g.scale(scale, 1.0);
+    g.field.scale = scale;
+    Ok(g)
+}
+
+/// Each built-in layout's geometry at scale 1, parsed once a process: every
+/// `Config::default()` (which each `--set`, partial file and preset builds)
+/// takes the default layout's, and parsing its TOML again cost about 2 M
+/// instructions each time.
+static PARSED: [OnceLock<Result<Geometry, ConfigError>>; LAYOUTS.len()] =
+    [const { OnceLock::new() }; LAYOUTS.len()];
+
+/// Layout `layout`'s data file as geometry at scale 1.
+fn parse(layout: &Layout) -> Result<Geometry, ConfigError> {
     let d: Data = parse_toml(layout.text)?;
-    let mut g = Geometry {
+    Ok(Geometry {
         field: FieldConfig {
             width: d.field.width,
             height: d.field.height,
@@ -117,10 +135,7 @@ fn geometry(name: &str, scale: f64) -> Result<Geometry, ConfigError> {
         },
         food_positions: d.food.positions,
         respawn_region: d.food.respawn_region,
-    };
-    g.scale(scale, 1.0);
-    g.field.scale = scale;
-    Ok(g)
+    })
 }
 
 impl Geometry {
