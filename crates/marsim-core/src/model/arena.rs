@@ -18,6 +18,10 @@ pub enum Boundary {
     Obstacle(u32),
 }
 
+/// How far beyond a segment's box [`Arena::blocking_wall`] still tests it:
+/// far above the rounding of any coordinate a field may have.
+const BOX_MARGIN: f64 = 1e-6;
+
 /// The static geometry of the field.
 #[derive(Clone, Debug)]
 pub struct Arena {
@@ -28,6 +32,8 @@ pub struct Arena {
     /// Per cell, the obstacles whose bounding box meets it.
     obstacle_index: Grid,
     segments: Vec<Segment>,
+    /// Each segment's bounding box (low and high corners).
+    segment_boxes: Vec<(Vec2, Vec2)>,
     owners: Vec<Boundary>,
     index: Grid,
     /// Per cell, the segments filed in it and its eight neighbours, each
@@ -74,6 +80,10 @@ impl Arena {
                 block_any[c / 64] |= 1 << (c % 64);
             }
         }
+        let segment_boxes = segments
+            .iter()
+            .map(|s| (s.a.min(s.b), s.a.max(s.b)))
+            .collect();
         Self {
             width: w,
             height: h,
@@ -81,6 +91,7 @@ impl Arena {
             obstacle_boxes,
             obstacle_index,
             segments,
+            segment_boxes,
             owners,
             index,
             block_starts,
@@ -182,7 +193,23 @@ impl Arena {
         // From a free start, a path shorter than 2·clearance whose end is
         // clear cannot have crossed a wall: only longer paths need the test.
         let long = (to - from).length_squared() >= 4.0 * clearance * clearance;
+        // Four compares against a segment's box rule out both tests: the end
+        // can come within `clearance` of a segment only inside its box grown
+        // by that much, and the path can meet it only where their boxes do
+        // (each box widened by a margin far above rounding, so that no
+        // segment either test would keep is skipped).
+        let grow = Vec2::splat(clearance + BOX_MARGIN);
+        let (end_lo, end_hi) = (to - grow, to + grow);
+        let m = Vec2::splat(BOX_MARGIN);
+        let (path_lo, path_hi) = (from.min(to) - m, from.max(to) + m);
+        let meets = |(lo, hi): (Vec2, Vec2), a: Vec2, b: Vec2| {
+            lo.x <= b.x && hi.x >= a.x && lo.y <= b.y && hi.y >= a.y
+        };
         near.iter()
+            .filter(|&&i| {
+                let bx = self.segment_boxes[i as usize];
+                meets(bx, end_lo, end_hi) || (long && meets(bx, path_lo, path_hi))
+            })
             .map(|&i| self.segments[i as usize])
             .filter(|s| {
                 (to - s.closest_point(to)).length_squared() < clearance * clearance
@@ -235,6 +262,35 @@ pub(crate) fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The boxes only skip walls that neither test keeps: the blocking
+        /// wall is the one the plain filter over every listed wall finds.
+        #[test]
+        fn the_box_filter_finds_the_plain_blocking_wall(
+            from in (0.0f64..100.0, 0.0f64..100.0),
+            step in (-3.0f64..3.0, -3.0f64..3.0),
+            clearance in 0.2f64..2.0,
+        ) {
+            let cfg = crate::config::pre_calibration();
+            let arena = Arena::new(&cfg.field, 10.0);
+            let (from, to) = (Vec2::new(from.0, from.1), Vec2::new(from.0 + step.0, from.1 + step.1));
+            let all: Vec<u32> = (0..arena.segments().len() as u32).collect();
+            let path = Segment::new(from, to);
+            let long = (to - from).length_squared() >= 4.0 * clearance * clearance;
+            let plain = all
+                .iter()
+                .map(|&i| arena.segments()[i as usize])
+                .filter(|s| {
+                    (to - s.closest_point(to)).length_squared() < clearance * clearance
+                        || (long && s.intersects(&path))
+                })
+                .min_by(|a, b| a.distance_to(from).total_cmp(&b.distance_to(from)));
+            let got = arena.blocking_wall(from, to, clearance, &all);
+            prop_assert_eq!(got.map(|s| (s.a, s.b)), plain.map(|s| (s.a, s.b)));
+        }
+    }
 
     #[test]
     fn free_space_respects_walls_and_obstacles() {

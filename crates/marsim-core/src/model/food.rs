@@ -36,6 +36,29 @@ pub struct Food {
     appeared: Vec<Vec2>,
 }
 
+/// Up to this many food points, the nearest is found by a scan of all of
+/// them: the grid's ring search would visit more empty cells than points.
+/// Both give the same answer ([`scan_nearest`]).
+const SCAN_UP_TO: usize = 32;
+
+/// The nearest of items `0..n` by `dist2` (a squared distance, or `None`
+/// for no candidate): its index and distance, a tie going to the lower
+/// index, as [`Grid::nearest`] answers. Distances are compared after the
+/// square root, as there, so that equal roots of unequal squares tie alike.
+fn scan_nearest(n: usize, dist2: impl Fn(u32) -> Option<f64>) -> Option<(u32, f64)> {
+    let mut best: Option<(u32, f64)> = None;
+    for i in 0..n as u32 {
+        let Some(d) = dist2(i).map(f64::sqrt) else {
+            continue;
+        };
+        // In index order, a later item wins only when strictly nearer.
+        if best.is_none_or(|(_, bd)| d < bd) {
+            best = Some((i, d));
+        }
+    }
+    best
+}
+
 /// Attempts at finding a free place before giving up.
 const PLACE_ATTEMPTS: usize = 10_000;
 
@@ -116,16 +139,16 @@ impl Food {
         except: Option<FoodId>,
         skip: u32,
     ) -> Option<(u32, f64)> {
-        self.grid.nearest(
-            p,
-            None,
-            |_| true,
-            |i| {
-                let f = &self.points[i as usize];
-                (i != skip && Some(f.id) != except && f.energy > 0.0)
-                    .then(|| (f.pos - p).length_squared())
-            },
-        )
+        let candidate = |i: u32| {
+            let f = &self.points[i as usize];
+            (i != skip && Some(f.id) != except && f.energy > 0.0)
+                .then(|| (f.pos - p).length_squared())
+        };
+        if self.points.len() <= SCAN_UP_TO {
+            scan_nearest(self.points.len(), candidate)
+        } else {
+            self.grid.nearest(p, None, |_| true, candidate)
+        }
     }
 
     /// The nearest food point within `reach` of `p` that still holds energy
@@ -212,7 +235,28 @@ pub(crate) fn random_free_place(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
     use rand::SeedableRng;
+
+    proptest! {
+        /// The scan finds what the grid finds, ties and exclusions alike.
+        #[test]
+        fn a_scan_is_the_grids_nearest(
+            pts in prop::collection::vec((0u8..40, 0u8..40, any::<bool>()), 1..60),
+            at in (0.0f64..40.0, 0.0f64..40.0),
+            skip in 0u32..60,
+        ) {
+            // Whole coordinates, so that ties are common.
+            let pos: Vec<Vec2> = pts.iter().map(|&(x, y, _)| Vec2::new(x as f64, y as f64)).collect();
+            let mut grid = Grid::new(40.0, 40.0, 5.0);
+            grid.rebuild_points(&pos);
+            let p = Vec2::new(at.0, at.1);
+            let d2 = |i: u32| {
+                (i != skip && pts[i as usize].2).then(|| (pos[i as usize] - p).length_squared())
+            };
+            prop_assert_eq!(scan_nearest(pos.len(), d2), grid.nearest(p, None, |_| true, d2));
+        }
+    }
 
     #[test]
     fn nearest_skips_the_last_visited_and_respawn_gives_new_ids() {

@@ -43,6 +43,7 @@ pub(super) fn simulate(
     } else {
         "stopping after this step (nothing is saved without --out)"
     });
+    let shown = !bar.is_hidden();
     let start = Instant::now();
     for _ in from..steps {
         for ch in changes.due(world.step_count()) {
@@ -58,7 +59,11 @@ pub(super) fn simulate(
         {
             c.save(world, &outcome, rows.as_mut())?;
         }
-        bar.inc(1);
+        // A hidden bar (no terminal) is not ticked: a tick cost about 750
+        // instructions a step, more than a small world's agent-step.
+        if shown {
+            bar.inc(1);
+        }
         if interrupt::requested() && world.step_count() < steps {
             bar.finish_and_clear();
             return Err(stop(world, &outcome, rows, &run));
