@@ -4,6 +4,8 @@ machine:
 
     python benchmarks/env_speed.py            # VecEnv 64 x 20 at 1 and 2 threads, parallel_env
     python benchmarks/env_speed.py --vmas     # and VMAS's discovery, if `vmas` is installed
+    python benchmarks/env_speed.py --episode  # whole 3000-step episodes, random and paper policy,
+                                              # against one world's World.step(3000)
 
 Each figure is the median of --repeats timings of --steps steps after a
 warm-up; VecEnv's thread counts run in fresh processes (RAYON_NUM_THREADS).
@@ -38,8 +40,37 @@ print(json.dumps(rates))
 """
 
 
-def vecenv(threads: int, worlds: int, steps: int, repeats: int) -> float:
-    code = VEC.format(worlds=worlds, steps=steps, repeats=repeats)
+EPISODE = """
+import json, time
+import numpy as np
+import marsim
+from marsim import env
+worlds, policy, steps = {worlds}, {policy!r}, {steps}
+v = env.VecEnv(worlds, seed=1, max_steps=steps)
+v.reset()
+rng = np.random.default_rng(0)
+acts = [rng.uniform(v.action_low, v.action_high, (worlds, v.agents, 4)) for _ in range(8)]
+t = time.perf_counter()
+for i in range(steps):
+    v.step(v.paper_gains() if policy == "paper" else acts[i % 8])
+vec = worlds * v.agents * steps / (time.perf_counter() - t)
+one = marsim.World(preset="2", seed=1)
+t = time.perf_counter()
+one.step(steps)
+print(json.dumps({{"vec": vec, "one": 20 * steps / (time.perf_counter() - t)}}))
+"""
+
+
+def episode(threads: int, worlds: int, policy: str, steps: int = 3000) -> dict:
+    """A whole episode of `worlds` worlds under `policy` ("random" or
+    "paper": each agent's own learnt gains, so the dynamics are a plain
+    run's), and one world's `World.step(steps)` in the same process."""
+    return child(EPISODE.format(worlds=worlds, policy=policy, steps=steps), threads)
+
+
+def child(code: str, threads: int):
+    """What `code`, run in a fresh Python on `threads` rayon threads, prints
+    as JSON."""
     p = subprocess.run(
         [sys.executable, "-c", code],
         capture_output=True,
@@ -47,7 +78,11 @@ def vecenv(threads: int, worlds: int, steps: int, repeats: int) -> float:
         env={**os.environ, "RAYON_NUM_THREADS": str(threads)},
         check=True,
     )
-    return statistics.median(json.loads(p.stdout))
+    return json.loads(p.stdout)
+
+
+def vecenv(threads: int, worlds: int, steps: int, repeats: int) -> float:
+    return statistics.median(child(VEC.format(worlds=worlds, steps=steps, repeats=repeats), threads))
 
 
 def parallel(steps: int, repeats: int) -> float:
@@ -93,7 +128,19 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--vmas", action="store_true", help="also VMAS's discovery scenario (needs vmas and torch)")
     ap.add_argument("--vmas-worlds", type=int, default=1024, help="VMAS's batch beside --worlds (its best is 1k-4k)")
+    ap.add_argument("--episode", action="store_true", help="whole episodes, random and paper policy, beside one world")
     a = ap.parse_args()
+    if a.episode:
+        for threads in (1, 2):
+            for policy in ("random", "paper"):
+                runs = [episode(threads, a.worlds, policy) for _ in range(a.repeats)]
+                vec = statistics.median(r["vec"] for r in runs)
+                one = statistics.median(r["one"] for r in runs)
+                print(
+                    f"{a.worlds} worlds, {policy:6s} policy, {threads} thread(s): VecEnv {vec / 1e6:.3f} M agent-steps/s "
+                    f"over 3000 steps; one World.step(3000) {one / 1e6:.3f} M; cost per agent-step {one / vec:.2f}x one world's"
+                )
+        return
     rows = []
     for threads in (1, 2):
         r = vecenv(threads, a.worlds, a.steps, a.repeats)

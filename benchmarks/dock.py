@@ -1,0 +1,153 @@
+"""Docking two versions of marsim (issue 33): a change that moves the golden
+digests for speed is accepted only if its runs are statistically
+indistinguishable from the version before it.
+
+The rule, fixed before any result is read:
+- both versions run `marsim reproduce --seeds 30 --steps 3000` (presets 1–3,
+  the same derived seeds);
+- for every measure of `summary.csv` (each run's outcome) and every
+  condition, a two-sided Mann–Whitney U test of the 30 runs against the 30;
+- Holm's correction over all those tests at a family-wise α = 0.01;
+- the versions dock when no test rejects after the correction **and** every
+  claim's verdict in `summary.json` is the same.
+
+    python3 benchmarks/dock.py OLD_MARSIM NEW_MARSIM [--seeds 30] [--out docs/docking.md]
+
+OLD_MARSIM and NEW_MARSIM are `marsim` binaries (build the old one from its
+commit in a worktree). The table it writes names each measure's medians,
+U's p-value and the Holm threshold. Exit status 0 when they dock, 1 when
+not. With equal binaries every p-value is 1 (a check of the script).
+"""
+
+import argparse
+import csv
+import json
+import math
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ALPHA = 0.01
+# Columns that are not measures of the model's outcome.
+NOT_MEASURES = {"condition", "seed", "digest"}
+
+
+def reproduce(marsim: str, seeds: int, steps: int, out: Path) -> None:
+    subprocess.run(
+        [marsim, "reproduce", "--seeds", str(seeds), "--steps", str(steps), "--quiet", "--out", str(out)],
+        check=True,
+    )
+
+
+def runs(out: Path) -> dict:
+    """(condition, measure) -> list of values; a milestone never reached
+    (an empty cell) counts as beyond the run's end."""
+    rows = list(csv.DictReader((out / "summary.csv").open()))
+    table: dict = {}
+    for r in rows:
+        for k, v in r.items():
+            if k in NOT_MEASURES:
+                continue
+            table.setdefault((r["condition"], k), []).append(float(v) if v != "" else math.inf)
+    return table
+
+
+def mann_whitney_p(x: list, y: list) -> float:
+    """Two-sided p of the Mann–Whitney U test, by scipy when it is there,
+    else by the normal approximation with the tie correction (the same for
+    samples of 30)."""
+    if sorted(x) == sorted(y):
+        return 1.0
+    try:
+        from scipy.stats import mannwhitneyu
+
+        return float(mannwhitneyu(x, y, alternative="two-sided").pvalue)
+    except ImportError:
+        pass
+    n1, n2 = len(x), len(y)
+    pooled = sorted((v, g) for g, s in ((0, x), (1, y)) for v in s)
+    ranks = [0.0] * len(pooled)
+    ties = 0.0
+    i = 0
+    while i < len(pooled):
+        j = i
+        while j + 1 < len(pooled) and pooled[j + 1][0] == pooled[i][0]:
+            j += 1
+        for k in range(i, j + 1):
+            ranks[k] = (i + j) / 2 + 1
+        t = j - i + 1
+        ties += t**3 - t
+        i = j + 1
+    r1 = sum(r for r, (_, g) in zip(ranks, pooled) if g == 0)
+    u = r1 - n1 * (n1 + 1) / 2
+    n = n1 + n2
+    var = n1 * n2 / 12 * ((n + 1) - ties / (n * (n - 1)))
+    if var <= 0:
+        return 1.0
+    z = (abs(u - n1 * n2 / 2) - 0.5) / math.sqrt(var)
+    return math.erfc(max(z, 0.0) / math.sqrt(2))
+
+
+def median(v: list) -> float:
+    s = sorted(v)
+    n = len(s)
+    return s[n // 2] if n % 2 else (s[n // 2 - 1] + s[n // 2]) / 2
+
+
+def verdicts(out: Path) -> dict:
+    return {c["id"]: c["holds"] for c in json.loads((out / "summary.json").read_text())["claims"]}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("old")
+    ap.add_argument("new")
+    ap.add_argument("--seeds", type=int, default=30)
+    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--out", type=Path, help="write the table here (markdown)")
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as t:
+        old, new = Path(t) / "old", Path(t) / "new"
+        reproduce(a.old, a.seeds, a.steps, old)
+        reproduce(a.new, a.seeds, a.steps, new)
+        x, y = runs(old), runs(new)
+        v_old, v_new = verdicts(old), verdicts(new)
+    tests = sorted(
+        ((k, mann_whitney_p(x[k], y[k])) for k in x if k in y),
+        key=lambda kp: kp[1],
+    )
+    m = len(tests)
+    rejected = set()
+    for i, (k, p) in enumerate(tests):
+        if p <= ALPHA / (m - i):
+            rejected.add(k)
+        else:
+            break
+    changed = sorted(c for c in v_old if v_old[c] != v_new.get(c))
+    docks = not rejected and not changed
+    lines = [
+        f"Docking `{a.old}` against `{a.new}`: {a.seeds} seeds × presets 1–3 × {a.steps} steps,",
+        f"two-sided Mann–Whitney U per measure and condition, Holm over {m} tests at α = {ALPHA}.",
+        "",
+        "| condition | measure | median old | median new | p | rejected |",
+        "|---|---|---:|---:|---:|---|",
+    ]
+    for k, p in sorted(tests):
+        lines.append(
+            f"| #{k[0]} | {k[1]} | {median(x[k]):.4g} | {median(y[k]):.4g} | {p:.3g} | {'**yes**' if k in rejected else 'no'} |"
+        )
+    lines += [
+        "",
+        f"Claims whose verdict changed: {', '.join(changed) if changed else 'none'}.",
+        f"**{'Docks' if docks else 'Does not dock'}**: {len(rejected)} of {m} tests rejected after Holm.",
+    ]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if a.out:
+        a.out.write_text(text)
+    return 0 if docks else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
