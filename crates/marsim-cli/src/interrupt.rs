@@ -99,3 +99,13 @@ fn remove_all(temps: &[PathBuf]) {
         }
     }
 }
+
+/// The program as it was invoked (`marsim`, `./target/release/marsim`), for
+/// the command a stopped run prints: the user can paste it back.
+pub fn program() -> String {
+    std::env::args_os()
+        .next()
+        .map(|a| a.to_string_lossy().into_owned())
+        .filter(|a| !a.is_empty())
+        .unwrap_or_else(|| "marsim".into())
+}

@@ -273,7 +273,9 @@ fn ctrl_c_saves_a_checkpoint_and_the_rows_and_says_how_to_go_on() {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(o.status.code(), Some(130), "{err}");
     let go_on = err.lines().last().unwrap().trim();
-    assert!(go_on.starts_with("marsim run --resume "), "{err}");
+    // The command as it was invoked, to paste back.
+    let invoked = format!("{} run --resume ", env!("CARGO_BIN_EXE_marsim"));
+    assert!(go_on.starts_with(&invoked), "{err}");
     assert!(!err.contains("error"), "{err}");
     assert!(hidden(t.path()).is_empty(), "{:?}", hidden(t.path()));
     let at = checkpoints(&stopped);

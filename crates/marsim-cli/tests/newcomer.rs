@@ -314,3 +314,31 @@ fn the_licence_files_exist_as_cargo_toml_says() {
     let apache = fs::read_to_string(root.join("LICENSE-APACHE")).unwrap();
     assert!(apache.contains("Apache License") && apache.contains("Version 2.0"));
 }
+
+/// The README's words a newcomer copies (issue 35, friction 4): the layout
+/// it calls the default is the one `marsim presets` marks so, the binary is
+/// put on PATH before it is used bare, and the RL snippet names only what
+/// it defines.
+#[test]
+fn the_readme_says_what_the_code_does() {
+    let readme =
+        fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let flat = readme.split_whitespace().collect::<Vec<_>>().join(" ");
+    let presets = String::from_utf8(marsim(&["presets"]).stdout).unwrap();
+    let default = presets
+        .lines()
+        .find(|l| l.contains("(the default"))
+        .and_then(|l| l.split_whitespace().next())
+        .unwrap();
+    assert!(
+        flat.contains(&format!("(`{default}`, the default")),
+        "README must name `{default}` as the default layout"
+    );
+    let install = flat.find("cargo install --path crates/marsim-cli").unwrap();
+    let commands = flat.find("marsim run [--preset NAME").unwrap();
+    assert!(install < commands, "PATH before the bare commands");
+    assert!(
+        !readme.contains("actions_array"),
+        "the RL snippet's actions are defined"
+    );
+}

@@ -446,7 +446,10 @@ fn ctrl_c_stops_a_sweep_and_says_how_to_finish_it() {
     assert!(err.contains("runs done; finish with:"), "{err}");
     let finish = err.lines().last().unwrap().trim();
     assert!(
-        finish.starts_with("marsim sweep --experiment ") && finish.ends_with(" --resume"),
+        finish.starts_with(&format!(
+            "{} sweep --experiment ",
+            env!("CARGO_BIN_EXE_marsim")
+        )) && finish.ends_with(" --resume"),
         "{err}"
     );
     assert!(

@@ -241,3 +241,26 @@ def test_a_vecenv_removes_as_separate_envs_and_pickles():
     for a in actions[151:]:
         v2.step(a)
     assert [v2.digest(k, aligned=False) for k in range(2)] == [v.digest(k, aligned=False) for k in range(2)]
+
+
+def test_the_envs_say_what_to_do_first():
+    # Issue 35, friction 3: step before reset() says so (it said "the
+    # episode is over").
+    e = env.parallel_env(max_steps=10)
+    with pytest.raises(marsim.ConfigError, match="has not been reset"):
+        e.step({})
+    e.reset(seed=1)
+    for _ in range(10):
+        e.step(e.paper_gains())
+    with pytest.raises(marsim.ConfigError, match="episode is over"):
+        e.step({})
+
+
+def test_sb3_vec_env_without_stable_baselines3_says_how_to_install_it():
+    try:
+        import stable_baselines3  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="pip install stable-baselines3"):
+            env.sb3_vec_env(2)
+    else:
+        pytest.skip("Stable-Baselines3 is installed here: its absence cannot be shown")

@@ -317,3 +317,21 @@ def test_a_refused_dict_sweep_leaves_no_file_and_names_none(tmp_path):
     assert ".experiment.toml" not in str(e.value), str(e.value)
     assert "the experiment dict" in str(e.value), str(e.value)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_python_words_for_python_arguments(tmp_path):
+    # Issue 35, friction 8: a whole-number argument given as text is refused
+    # as the other types are; an error about a `set` key says `set`, not
+    # --set; a refused experiment dict is named once.
+    for bad in ("10", 1.5, True):
+        with pytest.raises(marsim.ConfigError, match=r"invalid value for `steps`: .* \(allowed: a whole number"):
+            marsim.run(steps=bad)
+    with pytest.raises(marsim.ConfigError, match=r"agents_every"):
+        marsim.run(steps=10, agents_every="5")
+    with pytest.raises(marsim.ConfigError) as e:
+        marsim.World(set={"learning.elow": 0.3})
+    assert "in `set` learning.elow=0.3" in str(e.value) and "--set" not in str(e.value), str(e.value)
+    with pytest.raises(marsim.ConfigError) as e:
+        marsim.sweep({"preset": "2", "step": 10}, out=tmp_path / "s")
+    msg = str(e.value)
+    assert "in the experiment dict" in msg and "in experiment the experiment dict" not in msg, msg

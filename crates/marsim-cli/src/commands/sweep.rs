@@ -106,8 +106,9 @@ fn stopped(e: anyhow::Error, a: &SweepArgs, s: &Sweep, out: &Path) -> anyhow::Er
     }
     let done = s.runs.len() - s.todo().len();
     crate::error::Interrupted(format!(
-        "stopped with {done} of {} runs done; finish with:\n  marsim sweep --experiment {} --out {} --resume",
+        "stopped with {done} of {} runs done; finish with:\n  {} sweep --experiment {} --out {} --resume",
         s.runs.len(),
+        crate::interrupt::program(),
         a.experiment.display(),
         out.display()
     ))

@@ -167,7 +167,11 @@ def _resolve(
         preset = str(preset)
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         raise ConfigError(f"invalid value for `seed`: {seed!r} (allowed: a whole number, 0 or more)")
-    return _core.resolve(preset, _config_text(config), _sets(set), seed)
+    try:
+        return _core.resolve(preset, _config_text(config), _sets(set), seed)
+    except ConfigError as e:
+        # The command line's words for a --set are `set`'s here.
+        raise ConfigError(str(e).replace("in --set ", "in `set` ", 1)) from None
 
 
 def config(
@@ -337,6 +341,9 @@ def run(
     Ctrl-C stops the run after its step and raises ``KeyboardInterrupt``;
     with ``out`` it first saves a checkpoint and the rows there, and the
     message gives the call that goes on."""
+    for name, v in (("steps", steps), ("agents_every", agents_every), ("checkpoint_every", checkpoint_every)):
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int)):
+            raise ConfigError(f"invalid value for `{name}`: {v!r} (allowed: a whole number, or None)")
     tmp = tempfile.mkdtemp(prefix="marsim-")
     try:
         target = Path(out) if out is not None else Path(tmp) / "run"
@@ -459,7 +466,7 @@ def sweep(
     out = Path(out).resolve()
     path, before = _experiment_file(experiment, out)
     names = {"resume": "resume=True", "experiment": "experiment"}
-    files = {str(path): "the experiment dict"} if isinstance(experiment, Mapping) else {}
+    files = {f"experiment {path}": "the experiment dict", str(path): "the experiment dict"} if isinstance(experiment, Mapping) else {}
     try:
         if client is None:
             argv = ["sweep", "--quiet", "--experiment", str(path), "--out", str(out)]

@@ -194,6 +194,8 @@ class MarsimParallelEnv(ParallelEnv):
         return dict(zip(agents, block.copy() if isinstance(rows, slice) else block))
 
     def step(self, actions: Mapping[str, Any]):
+        if not self._started:
+            raise ConfigError("invalid call of `step`: the env has not been reset (allowed: after reset())")
         if not self.agents:
             raise ConfigError("invalid call of `step`: the episode is over (allowed: after reset())")
         w, k = self._w, self._act_space.shape[0]
@@ -410,7 +412,13 @@ def sb3_vec_env(num_worlds: int, **kwargs: Any):
     """A :class:`GymVectorEnv` as a Stable-Baselines3 ``VecEnv`` (one shared
     policy over every agent of ``num_worlds`` worlds), for SB3's PPO and
     the like. Needs ``stable-baselines3`` (not a dependency of marsim)."""
-    from stable_baselines3.common.vec_env.base_vec_env import VecEnv as _Base
+    try:
+        from stable_baselines3.common.vec_env.base_vec_env import VecEnv as _Base
+    except ImportError as e:
+        raise ImportError(
+            "sb3_vec_env needs Stable-Baselines3, which marsim does not install: "
+            "pip install stable-baselines3 (it brings PyTorch)"
+        ) from e
 
     class _SB3(_Base):
         def __init__(self) -> None:

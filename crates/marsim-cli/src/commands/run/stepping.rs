@@ -136,8 +136,9 @@ fn stop(world: &World, outcome: &Outcome, rows: Option<Rows>, run: &Course) -> a
                 .events_file
                 .map_or(String::new(), |f| format!(" --events {}", f.display()));
             Interrupted(format!(
-                "stopped at step {step}; saved {}; go on with:\n  marsim run --resume {} --out {}{events}",
+                "stopped at step {step}; saved {}; go on with:\n  {} run --resume {} --out {}{events}",
                 path.display(),
+                interrupt::program(),
                 path.display(),
                 out.display()
             ))
