@@ -1,9 +1,10 @@
 """marsim quickstart: run Table 1's condition #2 and plot its map rate.
 
-    python examples/quickstart.py [--steps 3000] [--out map_rate.png]
+    python examples/quickstart.py [--steps 3000] [--out runs/quickstart/map_rate.png]
 """
 
 import argparse
+from pathlib import Path
 
 import matplotlib
 
@@ -16,7 +17,8 @@ import marsim
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=3000)
-    ap.add_argument("--out", default="map_rate.png")
+    # Under runs/ (as marsim run's examples write), not beside the sources.
+    ap.add_argument("--out", default="runs/quickstart/map_rate.png")
     args = ap.parse_args()
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
@@ -30,6 +32,7 @@ def main() -> None:
     ax.set_ylim(0, 1)
     ax.legend(title="initial condition")
     fig.tight_layout()
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.out, dpi=100)
     print(f"wrote {args.out}")
 

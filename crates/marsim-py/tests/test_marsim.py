@@ -235,6 +235,13 @@ def test_examples_run(tmp_path):
     png = tmp_path / "map_rate.png"
     subprocess.run([sys.executable, str(ex / "quickstart.py"), "--steps", "300", "--out", str(png)], check=True)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # Without --out the figure goes under runs/ of where it runs, not into
+    # the directory itself (issue 35, friction 10).
+    fresh = tmp_path / "fresh"
+    fresh.mkdir()
+    subprocess.run([sys.executable, str(ex / "quickstart.py"), "--steps", "50"], check=True, cwd=fresh)
+    assert (fresh / "runs" / "quickstart" / "map_rate.png").is_file()
+    assert not (fresh / "map_rate.png").exists()
     subprocess.run([sys.executable, str(ex / "sweep_dask.py"), "--out", str(tmp_path / "sw")], check=True)
     assert (tmp_path / "sw" / "summary.csv").is_file()
     shutil.rmtree(tmp_path / "sw")
