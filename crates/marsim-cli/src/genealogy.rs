@@ -9,6 +9,7 @@ use marsim_core::model::evolution::Death;
 use marsim_core::record::lineage::Lineages;
 
 use crate::error::input;
+use crate::owners::{Contents, Writer, contents};
 
 /// A recorded run's genealogy.
 pub struct Genealogy {
@@ -30,6 +31,19 @@ fn bad(what: &Path, why: impl std::fmt::Display) -> anyhow::Error {
 
 /// Reads the deaths of the run in `dir` (its `summary.json` and `events.csv`).
 pub fn read(dir: &Path) -> Result<Genealogy> {
+    // Another command's output is named as such (a report's summary.json
+    // has no `agents`, which said little).
+    if let Ok(Contents::Output(w)) = contents(dir)
+        && w != Writer::Run
+    {
+        return Err(bad(
+            dir,
+            format!(
+                "the output of `{}`, not of `marsim run` (allowed: the output of `marsim run --out DIR`)",
+                w.command()
+            ),
+        ));
+    }
     let summary = dir.join("summary.json");
     let text = std::fs::read_to_string(&summary).map_err(|e| {
         bad(

@@ -241,6 +241,8 @@ fn gui_without_a_display_says_so_in_one_line() {
         err.contains("no display found") && err.contains("marsim run"),
         "{err}"
     );
+    // A server's way to a screenshot (issue 35, friction 9).
+    assert!(err.contains("xvfb-run -a marsim gui --screenshot"), "{err}");
     assert!(!err.contains(".cargo"), "{err}");
 }
 
@@ -340,5 +342,55 @@ fn the_readme_says_what_the_code_does() {
     assert!(
         !readme.contains("actions_array"),
         "the RL snippet's actions are defined"
+    );
+}
+
+/// Smaller messages (issue 35, friction 9): a bad `[grid]` key names the
+/// experiment file; an empty `--set` value is shown as one; `marsim
+/// lineage` on a report says it is not a run's output.
+#[test]
+fn small_messages_say_where_and_what() {
+    let t = tempfile::tempdir().unwrap();
+    let exp = t.path().join("bad.toml");
+    fs::write(
+        &exp,
+        "steps = 5\nseeds = [1]\n[grid]\n\"learning.elow\" = [0.1, 0.2]\n",
+    )
+    .unwrap();
+    let out = t.path().join("s");
+    let o = marsim(&[
+        "sweep",
+        "--experiment",
+        exp.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("in experiment {}", exp.display())),
+        "{err}"
+    );
+    assert!(
+        err.contains("in [grid] learning.elow: unknown key"),
+        "{err}"
+    );
+    let o = marsim(&["run", "--steps", "5", "--set", "learning.e_low="]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("invalid value for `learning.e_low`: \"\" (empty) (allowed"),
+        "{}",
+        stderr(&o)
+    );
+    let report = t.path().join("report");
+    fs::create_dir(&report).unwrap();
+    fs::write(report.join("report.md"), "# a report").unwrap();
+    fs::write(report.join("summary.json"), "{}").unwrap();
+    let o = marsim(&["lineage", report.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("the output of `marsim reproduce`, not of `marsim run`"),
+        "{}",
+        stderr(&o)
     );
 }

@@ -28,7 +28,7 @@ pub enum GuiError {
     #[error(transparent)]
     Config(#[from] marsim_core::ConfigError),
     #[error(
-        "no display found: set DISPLAY (or WAYLAND_DISPLAY) to open the window, or run headless with `marsim run`"
+        "no display found: set DISPLAY (or WAYLAND_DISPLAY) to open the window; on a server, a screenshot works under a virtual display: `xvfb-run -a marsim gui --screenshot FILE.png`; or run headless with `marsim run`"
     )]
     NoDisplay,
     #[error("the window could not open: {0}")]

@@ -131,7 +131,7 @@ impl Sweep {
     /// that it holds this very sweep when resuming (as `--resume`).
     pub fn open(experiment: &Path, out: &Path, resume: bool) -> Result<Self> {
         let exp = Experiment::load(experiment)?;
-        let runs = exp.runs()?;
+        let runs = runs_of(&exp, experiment)?;
         let manifest = open_dir(out, experiment, &exp, &runs, resume)?;
         if resume {
             // Said at once, for a sweep whose runs and finish happen
@@ -150,7 +150,7 @@ impl Sweep {
     /// The sweep in `out`, already opened, for running some of its runs.
     pub fn join(experiment: &Path, out: &Path) -> Result<Self> {
         let exp = Experiment::load(experiment)?;
-        let runs = exp.runs()?;
+        let runs = runs_of(&exp, experiment)?;
         Ok(Self {
             exp,
             runs,
@@ -183,6 +183,13 @@ impl Sweep {
         }
         Ok(())
     }
+}
+
+/// The experiment's runs, an error naming the file it came from (a bad
+/// `[grid]` or `[set]` key is found only here).
+fn runs_of(exp: &Experiment, file: &Path) -> Result<Vec<RunSpec>> {
+    exp.runs()
+        .with_context(|| format!("in experiment {}", file.display()))
 }
 
 /// Creates the output directory, or checks that it holds this very sweep

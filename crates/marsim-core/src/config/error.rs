@@ -55,7 +55,10 @@ impl ConfigError {
     ) -> Self {
         Self::Invalid {
             key: key.into(),
-            value: value.to_string(),
+            // An empty value is shown as one (`--set learning.e_low=`).
+            value: Some(value.to_string())
+                .filter(|v| !v.trim().is_empty())
+                .unwrap_or_else(|| "\"\" (empty)".into()),
             allowed: allowed.into(),
         }
     }
