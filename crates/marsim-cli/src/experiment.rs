@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use marsim_core::config::preset;
-use marsim_core::rng::derive_seed;
+use marsim_core::model::rng::derive_seed;
 use marsim_core::{Config, ConfigError};
 use serde::Deserialize;
 

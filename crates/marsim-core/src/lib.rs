@@ -22,13 +22,9 @@
 #![warn(missing_docs)]
 
 pub mod config;
-#[path = "model/geometry.rs"]
-pub mod geometry;
 pub mod index;
 pub mod model;
 pub mod record;
-#[path = "model/rng.rs"]
-pub mod rng;
 pub mod world;
 
 pub use config::{Config, ConfigError};

@@ -17,6 +17,7 @@ use crate::model::food::Food;
 use crate::model::map::SearchMap;
 use crate::model::motion::{Blocked, MoveScratch, Stride, apply_moves};
 use crate::model::perception::{Perception, Snapshot};
+use crate::model::rng::{ModelRng, run_rng};
 use crate::model::sonar::Sonars;
 use crate::model::tiling::Tiling;
 use crate::record::checkpoint::{
@@ -24,7 +25,6 @@ use crate::record::checkpoint::{
 };
 use crate::record::outcome::Outcome;
 use crate::record::stats::StepStats;
-use crate::rng::{ModelRng, run_rng};
 
 mod control;
 mod life;

@@ -137,9 +137,7 @@ fn defines(code: &str, item: &str) -> bool {
 }
 
 /// The core's top-level modules, as a cited path starts.
-const ROOTS: [&str; 7] = [
-    "model", "index", "record", "config", "world", "geometry", "rng",
-];
+const ROOTS: [&str; 5] = ["model", "index", "record", "config", "world"];
 
 #[test]
 fn every_function_cited_exists_where_its_path_says() {

@@ -270,12 +270,12 @@ impl EditView {
                 Some(Handle::Food(k)) => self.editor.delete_food(k),
                 _ => {
                     let inside = self.editor.draft.obstacles.iter().position(|ob| {
-                        let poly: Vec<marsim_core::geometry::Vec2> = ob
+                        let poly: Vec<marsim_core::model::geometry::Vec2> = ob
                             .iter()
-                            .map(|v| marsim_core::geometry::Vec2::new(v[0], v[1]))
+                            .map(|v| marsim_core::model::geometry::Vec2::new(v[0], v[1]))
                             .collect();
-                        marsim_core::geometry::point_in_polygon(
-                            marsim_core::geometry::Vec2::new(p[0], p[1]),
+                        marsim_core::model::geometry::point_in_polygon(
+                            marsim_core::model::geometry::Vec2::new(p[0], p[1]),
                             &poly,
                         )
                     });

@@ -8,7 +8,7 @@ use std::collections::VecDeque;
 
 use eframe::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec2};
 use marsim_core::World;
-use marsim_core::geometry::Vec2 as V;
+use marsim_core::model::geometry::Vec2 as V;
 
 use crate::batch::{Batch, runs};
 
@@ -310,7 +310,7 @@ impl FieldView {
         let cfg = w.config();
         let offsets = marsim_core::model::sonar::sonar_offsets(cfg.sonar.spacing_deg);
         for (k, o) in offsets.iter().enumerate() {
-            let dir = marsim_core::geometry::unit(heading + o.angle);
+            let dir = marsim_core::model::geometry::unit(heading + o.angle);
             let from = pos + dir * cfg.agents.radius;
             let to = from + dir * p.scan.dist[k];
             let hit = p.scan.dist[k] < cfg.sonar.range;

@@ -9,11 +9,11 @@ use std::time::Duration;
 use web_time::Instant;
 
 use marsim_core::config::preset;
+use marsim_core::model::rng::derive_seed;
 use marsim_core::record::checkpoint::{CheckpointError, decode};
 use marsim_core::record::lineage::Lineages;
 use marsim_core::record::live::{Change, Changes, is_live};
 use marsim_core::record::outcome::Outcome;
-use marsim_core::rng::derive_seed;
 use marsim_core::{Config, ConfigError, StepStats, World};
 
 use crate::replay::Replay;
@@ -57,7 +57,7 @@ pub struct Session {
     pub changes: Changes,
     /// Where each agent was, and its heading, when it sensed in the last
     /// step (the sonar readings are measured from there).
-    pub sensed_from: Vec<(marsim_core::geometry::Vec2, f64)>,
+    pub sensed_from: Vec<(marsim_core::model::geometry::Vec2, f64)>,
     pub state: RunState,
     pub speed: Speed,
     /// The run's totals and milestones, as `marsim run` reports them.

@@ -290,8 +290,9 @@ impl World {
     fn agents<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let a = self.world.agents();
         let d = PyDict::new(py);
-        let col =
-            |f: fn(&marsim_core::geometry::Vec2) -> f64| a.pos.iter().map(f).collect::<Vec<_>>();
+        let col = |f: fn(&marsim_core::model::geometry::Vec2) -> f64| {
+            a.pos.iter().map(f).collect::<Vec<_>>()
+        };
         d.set_item("x", col(|p| p.x).into_pyarray(py))?;
         d.set_item("y", col(|p| p.y).into_pyarray(py))?;
         for (k, v) in [

@@ -8,7 +8,7 @@ use anyhow::Result;
 use indicatif::ProgressBar;
 use marsim_core::Config;
 use marsim_core::config::preset;
-use marsim_core::rng::derive_seed;
+use marsim_core::model::rng::derive_seed;
 use rayon::prelude::*;
 
 use crate::args::ReproduceArgs;

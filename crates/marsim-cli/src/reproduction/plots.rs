@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use marsim_core::World;
-use marsim_core::geometry::Vec2;
+use marsim_core::model::geometry::Vec2;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use rayon::prelude::*;

@@ -112,7 +112,7 @@ impl Trace {
             .filter(|(_, q)| {
                 (lo - **q)
                     .max(**q - hi)
-                    .max(marsim_core::geometry::Vec2::ZERO)
+                    .max(marsim_core::model::geometry::Vec2::ZERO)
                     .length()
                     <= reach
             })

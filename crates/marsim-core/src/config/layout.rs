@@ -4,7 +4,7 @@
 
 use super::validate::{count, limits};
 use super::{Config, ConfigError, Rect};
-use crate::geometry::{
+use crate::model::geometry::{
     Segment, Vec2, point_in_polygon, polygon_area, polygon_edges, polygon_self_intersects,
 };
 

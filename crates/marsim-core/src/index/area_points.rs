@@ -10,9 +10,9 @@
 //! points' order, and [`AreaPoints::nearest`] breaks ties by point id, so
 //! its answer depends on the set alone.
 
-use crate::geometry::{Segment, Vec2};
 use crate::index::tree::PointTree;
 use crate::index::wall_runs::WallRuns;
+use crate::model::geometry::{Segment, Vec2};
 
 /// Up to this many unsearched points, an area's list is scanned; beyond,
 /// its tree is searched (measured on preset 2 tiled 20 × 20: a scan of 60 to

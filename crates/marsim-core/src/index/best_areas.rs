@@ -11,8 +11,8 @@
 //! from all of them still looks at a few cells. Not a mechanism of the
 //! paper: the answer is that of a scan of the whole list, to the bit.
 
-use crate::geometry::Vec2;
 use crate::index::spatial::Grid;
+use crate::model::geometry::Vec2;
 
 /// The lattice's mark for an area that is not among the best.
 const NOT_BEST: u32 = u32::MAX;

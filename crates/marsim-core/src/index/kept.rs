@@ -31,9 +31,9 @@
 //! d₂ − d₁ is small), and finding d₂ cost what the kept steps saved.
 
 use crate::config::{MapConfig, SpArea, SpTarget};
-use crate::geometry::Vec2;
 use crate::index::best_areas::BestAreas;
 use crate::model::food::{Food, FoodId};
+use crate::model::geometry::Vec2;
 use crate::model::map::SearchMap;
 
 /// Relative slack for rounding. A computed distance is within a few ulps

@@ -15,8 +15,8 @@
 
 use rayon::prelude::*;
 
-use crate::geometry::Vec2;
 use crate::index::spatial::Grid;
+use crate::model::geometry::Vec2;
 use crate::model::motion::order::Stride;
 
 /// How far apart (step-start positions) two agents' moves may touch: the

@@ -5,7 +5,7 @@
 //! `items`), so a neighbourhood query touches a few cells, never all items.
 //! Not a mechanism of the paper: it is what lets the paper's model scale.
 
-use crate::geometry::{Segment, Vec2};
+use crate::model::geometry::{Segment, Vec2};
 
 mod bands;
 

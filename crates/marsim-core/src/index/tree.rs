@@ -11,7 +11,7 @@
 //! mechanism of the paper: the answer is that of a scan of the live points
 //! by `(q − p).length()`, to the bit, ties (to the lower id) included.
 
-use crate::geometry::Vec2;
+use crate::model::geometry::Vec2;
 
 /// Most points of a leaf.
 const LEAF: usize = 8;

@@ -19,7 +19,7 @@
 //! above [`SPACING`] times the field's squared size, many orders of
 //! magnitude above that error, and for points within that field.
 
-use crate::geometry::{Segment, Vec2};
+use crate::model::geometry::{Segment, Vec2};
 
 /// Least squared spacing, relative to the squared extent of the points,
 /// for which the runs are used.

@@ -9,11 +9,11 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{Config, ConfigError};
-use crate::geometry::{Vec2, unit, wrap_angle};
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
 use crate::model::evolution::History;
 use crate::model::food::{FoodId, random_free_place};
+use crate::model::geometry::{Vec2, unit, wrap_angle};
 use crate::model::tiling::Tiling;
 
 /// The state of every agent, structure-of-arrays.

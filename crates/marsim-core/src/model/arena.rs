@@ -6,8 +6,8 @@
 //! the field, outside every obstacle, and at least r from every wall.
 
 use crate::config::{FieldConfig, Rect};
-use crate::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
 use crate::index::spatial::Grid;
+use crate::model::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
 
 /// Which boundary a wall segment belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

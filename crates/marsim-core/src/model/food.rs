@@ -6,9 +6,9 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::config::FoodConfig;
-use crate::geometry::Vec2;
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
+use crate::model::geometry::Vec2;
 
 /// Identity of a food point; a respawned point gets a new one.
 pub type FoodId = u64;

@@ -9,11 +9,11 @@
 //! map creation rate is searched / total over the whole map.
 
 use crate::config::{MapConfig, SpArea, SpTarget};
-use crate::geometry::Vec2;
 use crate::index::area_points::AreaPoints;
 use crate::index::best_areas::BestAreas;
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
+use crate::model::geometry::Vec2;
 
 /// The shared map of searched wall points.
 #[derive(Clone, Debug)]

@@ -4,6 +4,8 @@
 //!
 //! | Figure 4's box, or the paper's part | file |
 //! |---|---|
+//! | plane geometry of the field: angles, rays, segments, polygons | [`geometry`] |
+//! | the run's one seeded random stream, and each run's seed | [`rng`] |
 //! | the agents' state (section 3.1) | [`agents`] |
 //! | the field: outer walls and polygonal obstacles (section 4.1) | [`arena`], [`tiling`] |
 //! | sense: the eight front sonars (section 3.2) | [`sonar`] |
@@ -26,10 +28,12 @@ pub mod collision;
 pub mod energy;
 pub mod evolution;
 pub mod food;
+pub mod geometry;
 pub mod learning;
 pub mod map;
 pub(crate) mod motion;
 pub mod perception;
+pub mod rng;
 pub(crate) mod sighting;
 pub mod sonar;
 pub mod steering;

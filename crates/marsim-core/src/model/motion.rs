@@ -16,9 +16,9 @@
 use rayon::prelude::*;
 
 use crate::config::OnBlock;
-use crate::geometry::{Vec2, unit};
 use crate::index::move_groups::{MoveGroups, Near};
 use crate::model::arena::Arena;
+use crate::model::geometry::{Vec2, unit};
 
 pub(crate) mod order;
 pub use order::{Stride, move_order};

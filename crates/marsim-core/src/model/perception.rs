@@ -6,13 +6,13 @@
 //! cannot bias the result, and the agents can be processed in parallel.
 
 use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
-use crate::geometry::{Vec2, angles_of, turn_from};
 use crate::index::best_areas::BestAreas;
 use crate::index::kept::Kept;
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
 use crate::model::collision::{Inference, RuleBase};
 use crate::model::food::{Food, FoodId};
+use crate::model::geometry::{Vec2, angles_of, turn_from};
 use crate::model::map::SearchMap;
 use crate::model::sighting::{Beams, sighted_points};
 use crate::model::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};

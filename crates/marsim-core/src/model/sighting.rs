@@ -8,7 +8,7 @@
 //! is marked; half the sonar spacing (7.5°) tiles the whole ±60° fan. Only
 //! walls hide points; agents do not (the map holds only walls).
 
-use crate::geometry::{Segment, Vec2};
+use crate::model::geometry::{Segment, Vec2};
 use crate::model::map::SearchMap;
 use crate::model::sonar::{SONARS, Sonars};
 

@@ -8,7 +8,7 @@
 //! Each sonar is a ray from the body's centre; its reading is the distance
 //! from the body's surface to the first wall or agent on the ray.
 
-use crate::geometry::{Segment, Vec2, unit};
+use crate::model::geometry::{Segment, Vec2, unit};
 
 /// Number of sonars (the paper's eight; eq (1) is written for them).
 pub const SONARS: usize = 8;
@@ -243,7 +243,7 @@ pub fn scan(
 }
 
 /// [`scan`] over prepared candidates, into `out`: the same ray–segment and ray–circle
-/// tests as [`Segment::ray_hit`] and [`crate::geometry::ray_circle`], laid
+/// tests as [`Segment::ray_hit`] and [`crate::model::geometry::ray_circle`], laid
 /// out candidate by candidate over the eight rays, without branches, so that
 /// the compiler can keep the rays in vector registers.
 pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out: &mut Scan) {
@@ -314,7 +314,7 @@ pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out:
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::ray_circle;
+    use crate::model::geometry::ray_circle;
     use proptest::prelude::*;
 
     /// The scan written plainly: every ray against every candidate with

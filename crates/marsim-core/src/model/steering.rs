@@ -4,7 +4,7 @@
 //! relative to the heading θ₀ unless said otherwise.
 
 use crate::config::SpAngle;
-use crate::geometry::{Vec2, relative_angle, wrap_angle};
+use crate::model::geometry::{Vec2, relative_angle, wrap_angle};
 
 /// Eq (1), the steering angle for avoiding the nearest wall, in radians:
 ///
@@ -27,7 +27,7 @@ pub fn wall_avoidance_angle(el_min: usize, dist: f64, s_lim: f64, r: f64) -> f64
 /// ΔS_fp, the steering angle toward the food point at `target`: "easily
 /// obtained by the vector for facing to the absolute position of the nearest
 /// food point". Radians in (−π, π]. (Deciding takes it with the other
-/// angles at once, [`crate::geometry::angles_of`], to the same bits.)
+/// angles at once, [`crate::model::geometry::angles_of`], to the same bits.)
 pub fn food_point_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
     relative_angle(heading, target - pos)
 }

@@ -15,7 +15,7 @@
 //! so the paper's field is built exactly as without tiling.
 
 use crate::config::{Config, FieldConfig, FoodConfig, MapConfig, Obstacle, Rect};
-use crate::geometry::Vec2;
+use crate::model::geometry::Vec2;
 
 /// How one tile's layout is repeated over the field.
 #[derive(Clone, Copy, Debug, PartialEq)]

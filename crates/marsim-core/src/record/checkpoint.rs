@@ -25,8 +25,8 @@ use sha2::{Digest, Sha256};
 use crate::config::{Config, ConfigError};
 use crate::model::agents::Agents;
 use crate::model::food::{FoodId, FoodPoint};
+use crate::model::rng::ModelRng;
 use crate::record::outcome::Outcome;
-use crate::rng::ModelRng;
 
 /// The file's first bytes.
 pub const MAGIC: [u8; 8] = *b"MARSIMCK";
@@ -326,7 +326,7 @@ mod tests {
     #[test]
     fn the_rng_resumes_where_it_stopped() {
         use rand::RngCore;
-        let mut a = crate::rng::run_rng(9, 4);
+        let mut a = crate::model::rng::run_rng(9, 4);
         for _ in 0..77 {
             a.next_u32();
         }

@@ -6,8 +6,8 @@
 //! positions and change nothing. O(n) through a uniform grid, no all-pairs
 //! loop.
 
-use crate::geometry::Vec2;
 use crate::index::spatial::Grid;
+use crate::model::geometry::Vec2;
 
 /// The grouping of a population at one moment.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

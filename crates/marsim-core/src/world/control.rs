@@ -7,7 +7,7 @@
 //! would set ([`World::paper_gains`]) walks the paper's trajectory to the
 //! bit.
 
-use crate::geometry::{Vec2, wrap_angle};
+use crate::model::geometry::{Vec2, wrap_angle};
 use crate::model::sonar::SONARS;
 use crate::model::steering::{Gains, steering_angle};
 use crate::record::checkpoint::CheckpointError;

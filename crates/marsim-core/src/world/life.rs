@@ -11,7 +11,6 @@ use rayon::prelude::*;
 
 use super::World;
 use crate::config::{Config, Restart, SpReward};
-use crate::geometry::Vec2;
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
 use crate::model::energy::{
@@ -20,11 +19,12 @@ use crate::model::energy::{
 };
 use crate::model::evolution::{Death, select_parent};
 use crate::model::food::random_free_place;
+use crate::model::geometry::Vec2;
 use crate::model::learning::{ColLearning, FpLearning, collision_gain, food_point_gain};
 use crate::model::map::SearchMap;
 use crate::model::motion::move_order;
+use crate::model::rng::ModelRng;
 use crate::model::tiling::Tiling;
-use crate::rng::ModelRng;
 
 /// Agents per parallel work item in these phases.
 const CHUNK: usize = 1024;

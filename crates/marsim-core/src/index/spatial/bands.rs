@@ -12,7 +12,7 @@
 use rayon::prelude::*;
 
 use super::Grid;
-use crate::geometry::Vec2;
+use crate::model::geometry::Vec2;
 
 /// Points whose cells one task works out.
 const CHUNK: usize = 4096;
