@@ -28,6 +28,11 @@ import sys
 import tempfile
 from pathlib import Path
 
+try:
+    from scipy.stats import mannwhitneyu
+except ImportError:
+    sys.exit("dock.py needs SciPy: pip install scipy")
+
 ALPHA = 0.01
 # Columns that are not measures of the model's outcome.
 NOT_MEASURES = {"condition", "seed", "digest"}
@@ -54,39 +59,11 @@ def runs(out: Path) -> dict:
 
 
 def mann_whitney_p(x: list, y: list) -> float:
-    """Two-sided p of the Mann–Whitney U test, by scipy when it is there,
-    else by the normal approximation with the tie correction (the same for
-    samples of 30)."""
+    """Two-sided p of SciPy's Mann–Whitney U test (1 for equal samples,
+    where SciPy's statistic is undefined for all-tied data)."""
     if sorted(x) == sorted(y):
         return 1.0
-    try:
-        from scipy.stats import mannwhitneyu
-
-        return float(mannwhitneyu(x, y, alternative="two-sided").pvalue)
-    except ImportError:
-        pass
-    n1, n2 = len(x), len(y)
-    pooled = sorted((v, g) for g, s in ((0, x), (1, y)) for v in s)
-    ranks = [0.0] * len(pooled)
-    ties = 0.0
-    i = 0
-    while i < len(pooled):
-        j = i
-        while j + 1 < len(pooled) and pooled[j + 1][0] == pooled[i][0]:
-            j += 1
-        for k in range(i, j + 1):
-            ranks[k] = (i + j) / 2 + 1
-        t = j - i + 1
-        ties += t**3 - t
-        i = j + 1
-    r1 = sum(r for r, (_, g) in zip(ranks, pooled) if g == 0)
-    u = r1 - n1 * (n1 + 1) / 2
-    n = n1 + n2
-    var = n1 * n2 / 12 * ((n + 1) - ties / (n * (n - 1)))
-    if var <= 0:
-        return 1.0
-    z = (abs(u - n1 * n2 / 2) - 0.5) / math.sqrt(var)
-    return math.erfc(max(z, 0.0) / math.sqrt(2))
+    return float(mannwhitneyu(x, y, alternative="two-sided").pvalue)
 
 
 def median(v: list) -> float:
