@@ -19,6 +19,13 @@ if ! command -v valgrind >/dev/null 2>&1; then
   echo "instructions.sh: valgrind is not installed (apt-get install valgrind)" >&2
   exit 2
 fi
+# The hot kernels run in AVX2's lanes where the CPU has them
+# (crates/marsim-core/src/index/wide.rs), and the committed figure is
+# counted so: on a CPU without AVX2 the count is higher, and not comparable.
+if ! grep -qw avx2 /proc/cpuinfo 2>/dev/null; then
+  echo "instructions.sh: skipped: this CPU has no AVX2, and benchmarks/instructions.txt is counted with it" >&2
+  exit 0
+fi
 count=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null \
   "$BIN" run --preset 2 --threads 1 --quiet 2>&1 >/dev/null |
   sed -n 's/.*Collected : \([0-9]*\).*/\1/p')

@@ -12,6 +12,7 @@
 //! | [`move_groups`] | the move in index order (Figure 4's "move"), in parallel where moves cannot meet |
 //! | [`atan`] | `atan2`, bit for bit libm's, several at once |
 //! | [`awake`] | when rayon's workers run (never what they compute) |
+//! | [`wide`] | which vector lanes the hot kernels run in (never what they compute) |
 
 pub(crate) mod area_points;
 pub(crate) mod atan;
@@ -22,3 +23,4 @@ pub(crate) mod move_groups;
 pub(crate) mod spatial;
 pub(crate) mod tree;
 pub(crate) mod wall_runs;
+pub(crate) mod wide;

@@ -68,14 +68,21 @@ pub struct Sonars {
     pub offsets: [Offset; SONARS],
     /// Detection range S_lim beyond the body's surface, field units.
     pub range: f64,
+    /// The offsets' `(cos, sin)`, lane by lane: the rays of a body facing +x.
+    pub(crate) fan: Rays,
 }
 
 impl Sonars {
     /// Sonars `spacing_deg` apart with range `range`.
     pub fn new(spacing_deg: f64, range: f64) -> Self {
+        let offsets = sonar_offsets(spacing_deg);
         Self {
-            offsets: sonar_offsets(spacing_deg),
+            offsets,
             range,
+            fan: Rays {
+                dx: offsets.map(|o| o.cos_sin.x),
+                dy: offsets.map(|o| o.cos_sin.y),
+            },
         }
     }
 }
@@ -153,7 +160,8 @@ pub(crate) struct Targets {
 }
 
 /// Prepares the candidate walls and agents (id, centre) for [`scan_prepared`],
-/// dropping agents that no ray of the fan can meet.
+/// dropping those that lie wholly beyond an edge of the fan (the range is
+/// the scan's to test: a wall test in lanes costs less than a distance).
 pub(crate) fn prepare(
     body: Body,
     sonars: &Sonars,
@@ -165,7 +173,6 @@ pub(crate) fn prepare(
 ) {
     let (wall_out, agent_out) = (&mut out.walls, &mut out.agents);
     let offsets = &sonars.offsets;
-    let reach = sonars.range + body.radius;
     // The rays span a fan from sonar 7 (right) to sonar 0 (left). When it is
     // at most a half-turn wide it is convex, so a segment with both ends
     // beyond one edge of the fan, or a disc wholly beyond an edge by more
@@ -186,7 +193,7 @@ pub(crate) fn prepare(
     wall_out.clear();
     for &id in walls {
         let s = &segments[id as usize];
-        if in_fan(s) && s.distance_to(body.pos) <= reach {
+        if in_fan(s) {
             let (w, e) = (s.a - body.pos, s.b - s.a);
             wall_out.push(WallTarget {
                 id,
@@ -245,7 +252,7 @@ pub fn scan(
 /// [`scan`] over prepared candidates, into `out`: the same ray–segment and ray–circle
 /// tests as [`Segment::ray_hit`] and [`crate::model::geometry::ray_circle`], laid
 /// out candidate by candidate over the eight rays, without branches, so that
-/// the compiler can keep the rays in vector registers.
+/// the rays run in vector lanes (four where the CPU has AVX2, see [`cast`]).
 pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out: &mut Scan) {
     let range = sonars.range;
     out.dist = [range; SONARS];
@@ -254,60 +261,160 @@ pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out:
     if targets.walls.is_empty() && targets.agents.is_empty() {
         return;
     }
-    let forward = targets.forward;
-    let mut dx = [0.0; SONARS];
-    let mut dy = [0.0; SONARS];
-    for (k, off) in sonars.offsets.iter().enumerate() {
-        let d = rotate(forward, off.cos_sin);
-        dx[k] = d.x;
-        dy[k] = d.y;
-    }
-    let mut best = [range + body.radius; SONARS];
-    // 0: nothing, 1: wall, 2: agent; `id` and `t` say which and where.
-    let mut kind = [0u8; SONARS];
-    let mut id = [0u32; SONARS];
-    let mut at_t = [0.0; SONARS];
-    for wt in &targets.walls {
-        for k in 0..SONARS {
-            // s = (w × e)/(dir × e), t = (w × dir)/(dir × e); a parallel ray
-            // divides by zero, and the comparisons below reject ±∞ and NaN.
-            let denom = dx[k] * wt.e.y - dy[k] * wt.e.x;
-            let s = wt.w_cross_e / denom;
-            let t = (wt.w.x * dy[k] - wt.w.y * dx[k]) / denom;
-            let hit = s >= 0.0 && s < best[k] && (0.0..=1.0).contains(&t);
-            best[k] = if hit { s } else { best[k] };
-            kind[k] = if hit { 1 } else { kind[k] };
-            id[k] = if hit { wt.id } else { id[k] };
-            at_t[k] = if hit { t } else { at_t[k] };
-        }
-    }
-    for a in &targets.agents {
-        for k in 0..SONARS {
-            // `m` runs from the centre to the origin: b > 0 points away.
-            let b = a.m.x * dx[k] + a.m.y * dy[k];
-            let disc = b * b - a.c;
-            let s = if a.c <= 0.0 {
-                0.0
-            } else {
-                -b - disc.max(0.0).sqrt()
-            };
-            let meets = a.c <= 0.0 || (b <= 0.0 && disc >= 0.0);
-            let hit = meets && s < best[k];
-            best[k] = if hit { s } else { best[k] };
-            kind[k] = if hit { 2 } else { kind[k] };
-            id[k] = if hit { a.id } else { id[k] };
-        }
-    }
+    let hits = cast(&sonars.fan, range + body.radius, targets);
     for k in 0..SONARS {
-        out.echo[k] = match kind[k] {
-            1 => Echo::Wall {
-                segment: id[k],
-                t: at_t[k],
-            },
-            2 => Echo::Agent(id[k]),
-            _ => continue,
+        let tag = hits.tag[k];
+        if tag < 0.0 {
+            continue;
+        }
+        out.echo[k] = if tag >= AGENT_TAG {
+            Echo::Agent((tag - AGENT_TAG) as u32)
+        } else {
+            Echo::Wall {
+                segment: tag as u32,
+                t: hits.t[k],
+            }
         };
-        out.dist[k] = (best[k] - body.radius).max(0.0);
+        out.dist[k] = (hits.best[k] - body.radius).max(0.0);
+    }
+}
+
+/// The eight rays' directions, lane by lane.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Rays {
+    dx: [f64; SONARS],
+    dy: [f64; SONARS],
+}
+
+/// What each ray met first: its distance from the centre, a tag (−1:
+/// nothing; a wall's id; an agent's id + [`AGENT_TAG`]) and, for a wall,
+/// where along it. All lanes are `f64`, so that one mask selects all three.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Hits {
+    best: [f64; SONARS],
+    tag: [f64; SONARS],
+    t: [f64; SONARS],
+}
+
+/// Added to an agent's id in [`Hits::tag`]: 2³², above every `u32` id, and
+/// every sum exact in an `f64`.
+const AGENT_TAG: f64 = 4_294_967_296.0;
+
+/// The rays of the `fan` turned to the targets' heading against the
+/// candidates, up to `reach` from the centre: AVX2's
+/// four lanes where the CPU has them, else one ([`crate::index::wide`]).
+/// One body serves both, and its operations (no fused multiply–add) give
+/// the same IEEE bits in any lane width, and so the browser's build the
+/// native bits.
+fn cast(fan: &Rays, reach: f64, targets: &Targets) -> Hits {
+    crate::index::wide::arch().dispatch(Cast {
+        fan,
+        reach,
+        targets,
+    })
+}
+
+/// The kernel's arguments, for [`pulp::Arch::dispatch`].
+struct Cast<'a> {
+    fan: &'a Rays,
+    reach: f64,
+    targets: &'a Targets,
+}
+
+impl pulp::WithSimd for Cast<'_> {
+    type Output = Hits;
+
+    /// Candidate by candidate, the eight rays in lanes, without branches:
+    /// the same ray–segment and ray–circle tests, operation for operation,
+    /// as [`Segment::ray_hit`] and [`crate::model::geometry::ray_circle`].
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Hits {
+        let mut h = Hits {
+            best: [self.reach; SONARS],
+            tag: [-1.0; SONARS],
+            t: [0.0; SONARS],
+        };
+        // Each ray turned by the heading, as `rotate` turns it.
+        let mut rays = Rays::default();
+        let ((cos, odd), (sin, _)) = (S::as_simd_f64s(&self.fan.dx), S::as_simd_f64s(&self.fan.dy));
+        // Every lane width pulp offers divides eight.
+        debug_assert!(odd.is_empty());
+        let (fx, fy) = (
+            simd.splat_f64s(self.targets.forward.x),
+            simd.splat_f64s(self.targets.forward.y),
+        );
+        {
+            let (dx, _) = S::as_mut_simd_f64s(&mut rays.dx);
+            for (d, (c, s)) in dx.iter_mut().zip(cos.iter().zip(sin)) {
+                *d = simd.sub_f64s(simd.mul_f64s(fx, *c), simd.mul_f64s(fy, *s));
+            }
+            let (dy, _) = S::as_mut_simd_f64s(&mut rays.dy);
+            for (d, (c, s)) in dy.iter_mut().zip(cos.iter().zip(sin)) {
+                *d = simd.add_f64s(simd.mul_f64s(fx, *s), simd.mul_f64s(fy, *c));
+            }
+        }
+        let ((dx, _), (dy, _)) = (S::as_simd_f64s(&rays.dx), S::as_simd_f64s(&rays.dy));
+        let (best, _) = S::as_mut_simd_f64s(&mut h.best);
+        let (tag, _) = S::as_mut_simd_f64s(&mut h.tag);
+        let (at_t, _) = S::as_mut_simd_f64s(&mut h.t);
+        let (zero, one) = (simd.splat_f64s(0.0), simd.splat_f64s(1.0));
+        for wt in &self.targets.walls {
+            let (ex, ey) = (simd.splat_f64s(wt.e.x), simd.splat_f64s(wt.e.y));
+            let (wx, wy) = (simd.splat_f64s(wt.w.x), simd.splat_f64s(wt.w.y));
+            let (wce, id) = (
+                simd.splat_f64s(wt.w_cross_e),
+                simd.splat_f64s(f64::from(wt.id)),
+            );
+            for c in 0..dx.len() {
+                // s = (w × e)/(dir × e), t = (w × dir)/(dir × e); a parallel
+                // ray divides by zero, and the comparisons reject ±∞ and NaN.
+                let denom = simd.sub_f64s(simd.mul_f64s(dx[c], ey), simd.mul_f64s(dy[c], ex));
+                let s = simd.div_f64s(wce, denom);
+                let cross = simd.sub_f64s(simd.mul_f64s(wx, dy[c]), simd.mul_f64s(wy, dx[c]));
+                let t = simd.div_f64s(cross, denom);
+                let ahead = simd.and_m64s(
+                    simd.greater_than_or_equal_f64s(s, zero),
+                    simd.less_than_f64s(s, best[c]),
+                );
+                let on = simd.and_m64s(
+                    simd.less_than_or_equal_f64s(zero, t),
+                    simd.less_than_or_equal_f64s(t, one),
+                );
+                let hit = simd.and_m64s(ahead, on);
+                best[c] = simd.select_f64s(hit, s, best[c]);
+                tag[c] = simd.select_f64s(hit, id, tag[c]);
+                at_t[c] = simd.select_f64s(hit, t, at_t[c]);
+            }
+        }
+        for a in &self.targets.agents {
+            let id = simd.splat_f64s(f64::from(a.id) + AGENT_TAG);
+            let (mx, my, cc) = (
+                simd.splat_f64s(a.m.x),
+                simd.splat_f64s(a.m.y),
+                simd.splat_f64s(a.c),
+            );
+            for c in 0..dx.len() {
+                let (s, hit) = if a.c <= 0.0 {
+                    // The ray starts inside the disc.
+                    (zero, simd.less_than_f64s(zero, best[c]))
+                } else {
+                    // `m` runs from the centre to the origin: b > 0 points away.
+                    let b = simd.add_f64s(simd.mul_f64s(mx, dx[c]), simd.mul_f64s(my, dy[c]));
+                    let disc = simd.sub_f64s(simd.mul_f64s(b, b), cc);
+                    let meets = simd.and_m64s(
+                        simd.less_than_or_equal_f64s(b, zero),
+                        simd.greater_than_or_equal_f64s(disc, zero),
+                    );
+                    // Where it misses, the root of max(disc, 0) is unused.
+                    let root = simd.sqrt_f64s(simd.max_f64s(disc, zero));
+                    let s = simd.sub_f64s(simd.neg_f64s(b), root);
+                    (s, simd.and_m64s(meets, simd.less_than_f64s(s, best[c])))
+                };
+                best[c] = simd.select_f64s(hit, s, best[c]);
+                tag[c] = simd.select_f64s(hit, id, tag[c]);
+            }
+        }
+        h
     }
 }
 
@@ -384,6 +491,27 @@ mod tests {
             let fast = scan(body, &sonars, &segs, &ids, &others, 1.0);
             let slow = naive_scan(body, &sonars, &segs, &others, 1.0);
             prop_assert_eq!(fast, slow);
+        }
+
+        /// The widest kernel this CPU has gives the baseline's bits.
+        #[test]
+        fn wide_kernel_equals_baseline(
+            heading in -3.2f64..3.2,
+            walls in prop::collection::vec(((-12.0f64..12.0, -12.0f64..12.0), (-12.0f64..12.0, -12.0f64..12.0)), 0..8),
+            agents in prop::collection::vec((-11.0f64..11.0, -11.0f64..11.0), 0..8),
+        ) {
+            let segs: Vec<Segment> = walls.iter().map(|&((ax, ay), (bx, by))| Segment::new(Vec2::new(ax, ay), Vec2::new(bx, by))).collect();
+            let ids: Vec<u32> = (0..segs.len() as u32).collect();
+            let others: Vec<(u32, Vec2)> = agents.iter().enumerate().map(|(j, &(x, y))| (j as u32, Vec2::new(x, y))).collect();
+            let body = Body::new(Vec2::ZERO, heading, 1.0);
+            let sonars = Sonars::new(15.0, 10.0);
+            let mut targets = Targets::default();
+            prepare(body, &sonars, &segs, &ids, &others, 1.0, &mut targets);
+            let run = |arch: pulp::Arch| arch.dispatch(Cast { fan: &sonars.fan, reach: 11.0, targets: &targets });
+            let (plain, wide) = (run(pulp::Arch::Scalar), run(pulp::Arch::new()));
+            prop_assert_eq!(plain.best.map(f64::to_bits), wide.best.map(f64::to_bits));
+            prop_assert_eq!(plain.tag.map(f64::to_bits), wide.tag.map(f64::to_bits));
+            prop_assert_eq!(plain.t.map(f64::to_bits), wide.t.map(f64::to_bits));
         }
     }
 
