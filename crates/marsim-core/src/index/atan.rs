@@ -21,9 +21,10 @@
 //! Each product by 1 or 0, each sum with 0, and the division by 1 is exact,
 //! so the reduced argument has musl's bits, and the rest follows. Rare
 //! arguments (zeros, infinities, NaN, extreme ratios, and |x| below 2⁻²⁷ or
-//! from 2⁶⁶) take musl's own code. [`atan2_lanes`] runs several with no
-//! branch between them, so that their chains overlap. A test compares them
-//! with musl's on millions of arguments.
+//! from 2⁶⁶) take musl's own code. [`atan2_lanes`] runs up to four in
+//! vector lanes ([`crate::index::wide`]), where masks on the interval's
+//! edges select the coefficients in place of the table. Tests compare both
+//! with musl's on millions of arguments, in every lane width.
 
 // The constants are musl's, digit for digit, so that they can be checked
 // against its source.
@@ -129,15 +130,28 @@ fn place(z: f64, y: f64, x: f64) -> f64 {
 /// `libm::atan2(y, x)`, to the bit.
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    atan2_lanes([y], [x])[0]
+    let t = (y / x).abs();
+    if ordinary(y, x, t) {
+        place(atan_core(t), y, x)
+    } else {
+        libm::atan2(y, x)
+    }
 }
 
-/// `libm::atan2(y[k], x[k])` for every lane `k`, to the bit, the lanes'
-/// operations side by side.
+/// The most lanes [`atan2_lanes`] takes at once.
+pub const LANES: usize = 4;
+
+/// `libm::atan2(y[k], x[k])` for every lane `k` (at most [`LANES`]), to
+/// the bit, the lanes' operations side by side in vector lanes
+/// ([`crate::index::wide`]); the rare arguments take musl's own code.
 #[inline]
 pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
-    let t: [f64; N] = std::array::from_fn(|k| (y[k] / x[k]).abs());
-    let z: [f64; N] = std::array::from_fn(|k| atan_core(t[k]));
+    const { assert!(N <= LANES) };
+    // Unused lanes take an ordinary stand-in.
+    let (mut ys, mut xs) = ([1.0; LANES], [2.0; LANES]);
+    ys[..N].copy_from_slice(&y);
+    xs[..N].copy_from_slice(&x);
+    let [t, z] = crate::index::wide::arch().dispatch(AtanLanes { y: ys, x: xs });
     std::array::from_fn(|k| {
         if ordinary(y[k], x[k], t[k]) {
             place(z[k], y[k], x[k])
@@ -145,6 +159,88 @@ pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
             libm::atan2(y[k], x[k])
         }
     })
+}
+
+/// The value of `row` for each lane's interval, from the nested masks
+/// `t ≥ edge` of the four edges (the lanes' `REDUCE`, `ATANHI` or `ATANLO`).
+#[inline(always)]
+fn pick<S: pulp::Simd>(simd: S, m: [S::m64s; 4], row: [f64; 5]) -> S::f64s {
+    let k = |v: f64| simd.splat_f64s(v);
+    let low = simd.select_f64s(m[0], k(row[1]), k(row[0]));
+    let mid = simd.select_f64s(m[1], k(row[2]), low);
+    let high = simd.select_f64s(m[2], k(row[3]), mid);
+    simd.select_f64s(m[3], k(row[4]), high)
+}
+
+/// `c[0] + w·(c[1] + w·(… + w·c[N−1]))`, from the innermost term out, as
+/// [`atan_core`] writes its two sums.
+#[inline(always)]
+fn horner<S: pulp::Simd, const N: usize>(simd: S, w: S::f64s, c: [f64; N]) -> S::f64s {
+    let mut acc = simd.splat_f64s(c[N - 1]);
+    for &c in c[..N - 1].iter().rev() {
+        acc = simd.add_f64s(simd.splat_f64s(c), simd.mul_f64s(w, acc));
+    }
+    acc
+}
+
+/// [`atan2_lanes`]' arguments, for [`pulp::Arch::dispatch`].
+struct AtanLanes {
+    y: [f64; LANES],
+    x: [f64; LANES],
+}
+
+impl pulp::WithSimd for AtanLanes {
+    /// Each lane's `t = |y/x|` and `atan_core(t)`.
+    type Output = [[f64; LANES]; 2];
+
+    /// [`atan_core`] in lanes: the interval's masks select the reduction's
+    /// coefficients and atan's high and low parts in place of the table
+    /// look-ups (the thresholds on the high word are thresholds on the
+    /// non-negative value), and every formula is the same, operation for
+    /// operation. A lane whose `t` is not ordinary computes nonsense that
+    /// [`atan2_lanes`] throws away.
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> [[f64; LANES]; 2] {
+        let mut out = [[0.0; LANES]; 2];
+        let [t_out, z_out] = &mut out;
+        let ((ys, odd), (xs, _)) = (S::as_simd_f64s(&self.y), S::as_simd_f64s(&self.x));
+        // Every lane width pulp offers divides four.
+        debug_assert!(odd.is_empty());
+        let (ts, _) = S::as_mut_simd_f64s(t_out);
+        let (zs, _) = S::as_mut_simd_f64s(z_out);
+        for ((t_out, z_out), (&y, &x)) in ts.iter_mut().zip(zs.iter_mut()).zip(ys.iter().zip(xs)) {
+            let t = simd.abs_f64s(simd.div_f64s(y, x));
+            let edge = |high: u64| simd.splat_f64s(f64::from_bits(high << 32));
+            let m = [
+                simd.greater_than_or_equal_f64s(t, edge(0x3fdc_0000)),
+                simd.greater_than_or_equal_f64s(t, edge(0x3fe6_0000)),
+                simd.greater_than_or_equal_f64s(t, edge(0x3ff3_0000)),
+                simd.greater_than_or_equal_f64s(t, edge(0x4003_8000)),
+            ];
+            // REDUCE's columns: a = c and b = d in every interval.
+            let a = pick(simd, m, [1.0, 2.0, 1.0, 1.0, 0.0]);
+            let b = pick(simd, m, [0.0, 1.0, 1.0, 1.5, 1.0]);
+            let num = simd.sub_f64s(simd.mul_f64s(a, t), b);
+            let x = simd.div_f64s(num, simd.add_f64s(a, simd.mul_f64s(b, t)));
+            let z = simd.mul_f64s(x, x);
+            let w = simd.mul_f64s(z, z);
+            let s1 = simd.mul_f64s(
+                z,
+                horner(simd, w, [AT[0], AT[2], AT[4], AT[6], AT[8], AT[10]]),
+            );
+            let s2 = simd.mul_f64s(w, horner(simd, w, [AT[1], AT[3], AT[5], AT[7], AT[9]]));
+            let tail = simd.sub_f64s(
+                simd.sub_f64s(
+                    simd.mul_f64s(x, simd.add_f64s(s1, s2)),
+                    pick(simd, m, ATANLO),
+                ),
+                x,
+            );
+            *t_out = t;
+            *z_out = simd.sub_f64s(pick(simd, m, ATANHI), tail);
+        }
+        out
+    }
 }
 
 #[cfg(test)]
@@ -244,14 +340,30 @@ mod tests {
                 }
             };
             let args: [(f64, f64); 4] = std::array::from_fn(|_| arg());
+            // The widest lanes this CPU has, and the baseline's one.
+            for arch in [pulp::Arch::new(), pulp::Arch::Scalar] {
+                let ys = args.map(|a| a.0);
+                let [t, z] = arch.dispatch(AtanLanes {
+                    y: ys,
+                    x: args.map(|a| a.1),
+                });
+                for (k, &(y, x)) in args.iter().enumerate() {
+                    let got = if ordinary(y, x, t[k]) {
+                        place(z[k], y, x)
+                    } else {
+                        libm::atan2(y, x)
+                    };
+                    let want = libm::atan2(y, x);
+                    assert!(
+                        got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                        "lane {k}: atan2({y:e}, {x:e}) = {got:e}, libm {want:e}"
+                    );
+                }
+            }
             let got = atan2_lanes(args.map(|a| a.0), args.map(|a| a.1));
             for (k, &(y, x)) in args.iter().enumerate() {
                 let want = libm::atan2(y, x);
-                assert!(
-                    got[k].to_bits() == want.to_bits() || (got[k].is_nan() && want.is_nan()),
-                    "lane {k}: atan2({y:e}, {x:e}) = {:e}, libm {want:e}",
-                    got[k]
-                );
+                assert!(got[k].to_bits() == want.to_bits() || (got[k].is_nan() && want.is_nan()));
             }
         }
     }
