@@ -229,6 +229,31 @@ mod tests {
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
 
+    /// [`unit`]'s `sincos` gives `cos` and `sin` to the bit (musl computes
+    /// both from one reduction and the same kernels), so an agent's kept
+    /// facing serves wherever the model needs `(cos θ, sin θ)`.
+    #[test]
+    fn unit_is_cos_and_sin_to_the_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let special = [
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            FRAC_PI_2,
+            1e-30,
+            1e300,
+            f64::MIN_POSITIVE,
+        ];
+        let random = (0..1_000_000).map(|_| rng.random_range(-10.0..10.0));
+        for t in special.into_iter().chain(random) {
+            let u = unit(t);
+            assert_eq!(u.x.to_bits(), libm::cos(t).to_bits(), "cos {t:e}");
+            assert_eq!(u.y.to_bits(), libm::sin(t).to_bits(), "sin {t:e}");
+        }
+    }
+
     #[test]
     fn wrap_angle_keeps_half_open_interval() {
         assert_eq!(wrap_angle(PI), PI);

@@ -260,7 +260,7 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
     let to_food = food_target.map(|k| s.food.points()[k].pos - p);
     let speed = cfg.agents.speed;
     let sp_sum =
-        sp_target.and_then(|t| map_search_sum(p, heading, speed, t, cfg.steering.sp_angle));
+        sp_target.and_then(|t| map_search_sum(p, s.facing[i], speed, t, cfg.steering.sp_angle));
     // Two lanes when no agent is near (about half the time).
     let [to_food, sp_sum, to_nearest] = match closest {
         Some((_, q, _)) => angles_of([to_food, sp_sum, Some(q - p)]),

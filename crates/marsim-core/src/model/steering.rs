@@ -4,7 +4,7 @@
 //! relative to the heading θ₀ unless said otherwise.
 
 use crate::config::SpAngle;
-use crate::model::geometry::{Vec2, relative_angle, wrap_angle};
+use crate::model::geometry::{Vec2, relative_angle, unit, wrap_angle};
 
 /// Eq (1), the steering angle for avoiding the nearest wall, in radians:
 ///
@@ -48,16 +48,17 @@ pub fn food_point_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
 /// one step away. Zero at the target itself, and for a vector sum of zero
 /// (the target exactly one step behind).
 pub fn map_search_angle(pos: Vec2, heading: f64, speed: f64, target: Vec2, mode: SpAngle) -> f64 {
-    map_search_sum(pos, heading, speed, target, mode)
+    map_search_sum(pos, unit(heading), speed, target, mode)
         .map_or(0.0, |v| map_search_turn(relative_angle(heading, v), mode))
 }
 
 /// The vector of [`map_search_angle`]'s sum, read as `mode` says (`None`
 /// for no turn): the displacement to the target, or for `vector_sum` the
-/// displacement plus the step.
+/// displacement plus the step; `facing` is the heading θ₀'s `(cos θ₀, sin
+/// θ₀)` ([`unit`]).
 pub fn map_search_sum(
     pos: Vec2,
-    heading: f64,
+    facing: Vec2,
     speed: f64,
     target: Vec2,
     mode: SpAngle,
@@ -69,7 +70,7 @@ pub fn map_search_sum(
     match mode {
         SpAngle::UnitSum | SpAngle::Full => Some(to),
         SpAngle::VectorSum => {
-            let sum = to + Vec2::new(libm::cos(heading), libm::sin(heading)) * speed;
+            let sum = to + facing * speed;
             (sum != Vec2::ZERO).then_some(sum)
         }
     }
