@@ -38,12 +38,14 @@ pub fn food_point_angle(pos: Vec2, heading: f64, target: Vec2) -> f64 {
 /// θ₀ to the target, `mode` reads the sum as:
 ///
 /// ```text
-/// unit_sum:   ΔS_sp = ∠( (target − pos)/|target − pos| + (cos θ₀, sin θ₀) ) − θ₀ = α / 2
+/// unit_sum:   ΔS_sp = α / 2
 /// vector_sum: ΔS_sp = ∠( (target − pos) + v ) − θ₀,   v = speed · (cos θ₀, sin θ₀)
 /// full:       ΔS_sp = α
 /// ```
 ///
-/// The sum of two unit vectors bisects them; with the displacement's own
+/// The sum of two unit vectors bisects them: ∠(û + (cos θ₀, sin θ₀)) − θ₀ =
+/// α/2 for α < π; at α = π that sum is zero, and α/2 = π/2 is the rule
+/// there (MODEL.md, section 7.6). With the displacement's own
 /// length, the sum tends to α when the target is far and to α/2 when it is
 /// one step away. Zero at the target itself, and for a vector sum of zero
 /// (the target exactly one step behind).
