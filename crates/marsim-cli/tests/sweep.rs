@@ -265,11 +265,20 @@ fn reproduce_writes_the_report_plots_and_tables() {
     let png = fs::read(out.join("map_rate.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     let report = fs::read_to_string(out.join("report.md")).unwrap();
-    // A verdict cell reads "yes" or "**no**"; the "Other reading" cell
+    // A verdict cell reads "yes" or "**no**" (or "**no** (tie)") and its
+    // support in brackets, a share in [0, 1]; the "Other reading" cell
     // names the second reading before its verdict, so it is not one.
     let verdicts = |l: &str| {
         l.split('|')
-            .filter(|c| matches!(c.trim(), "yes" | "**no**" | "**no** (tie)"))
+            .filter(|c| {
+                let c = c.trim();
+                let Some((verdict, rest)) = c.rsplit_once(" (") else {
+                    return false;
+                };
+                let support = rest.strip_suffix(')').and_then(|x| x.parse::<f64>().ok());
+                matches!(verdict, "yes" | "**no**" | "**no** (tie)")
+                    && support.is_some_and(|x| (0.0..=1.0).contains(&x))
+            })
             .count()
     };
     let rows: Vec<&str> = report.lines().filter(|l| verdicts(l) > 0).collect();
@@ -294,6 +303,16 @@ fn reproduce_writes_the_report_plots_and_tables() {
             .unwrap_or_else(|| panic!("a link to {name}"));
         assert!(out.join(link).is_file(), "{link} from {}", out.display());
     }
+    // Each claim's support in summary.json is a share in [0, 1], and the
+    // firm count is among those that hold.
+    let v: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("summary.json")).unwrap()).unwrap();
+    for c in v["claims"].as_array().unwrap() {
+        let s = c["support"].as_f64().expect("every claim has a support");
+        assert!((0.0..=1.0).contains(&s), "{c}");
+    }
+    assert!(v["claims_holding_firmly"].as_u64() <= v["claims_holding"].as_u64());
+    assert_eq!(v["bootstrap_resamples"], 1000);
     let bands = fs::read_to_string(out.join("bands.csv")).unwrap();
     assert_eq!(bands.lines().count(), 1 + 3 * 100);
     let summary = fs::read_to_string(out.join("summary.csv")).unwrap();

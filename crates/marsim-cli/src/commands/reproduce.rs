@@ -18,8 +18,8 @@ use crate::load::{apply_sets, split_set};
 use crate::output::{Staging, print_stdout};
 use crate::owners::Writer;
 use crate::reproduction::{
-    Claim, Condition, FieldSnapshot, Measures, RunData, RunInfo, Trace, band, claims, measures,
-    report, write_plots,
+    Claim, Condition, FieldSnapshot, Measures, RESAMPLES, RunData, RunInfo, Trace, band, claims,
+    measures, report, support, write_plots,
 };
 use crate::summary::outcome_columns;
 
@@ -63,11 +63,15 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         || rayon::join(|| measures(&conds[1]), || measures(&conds[2])),
     );
     let m: [Measures; 3] = [m0, m1, m2];
-    let claims = claims(&m);
+    let mut claims = claims(&m);
     let Some(staging) = staging else {
-        // --score: the verdicts alone.
+        // --score: the verdicts alone, without the bootstrap (an optimizer
+        // reads the verdicts and margins of the seeds it ran).
         return print_stdout(&format!("{}\n", score_json(a, &claims, wall)?));
     };
+    for (c, s) in claims.iter_mut().zip(support(&conds, a.master_seed)) {
+        c.support = Some(s);
+    }
     let command = command_line(a);
     let (model_md, calibration) = links(&a.out);
     let info = RunInfo {
@@ -96,7 +100,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
             serde_json::json!({"id": c.id, "about": c.about, "paper": c.paper, "test": c.test,
                                "measured": c.measured, "holds": c.holds,
                                "margin": c.margin, "primary": c.is_primary(),
-                               "reading_of": c.reading_of})
+                               "reading_of": c.reading_of, "support": c.support})
         })
         .collect();
     let json = serde_json::json!({
@@ -105,6 +109,8 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed,
         "wall_time_s": wall,
         "claims_holding": holding(&claims),
+        "claims_holding_firmly": claims.iter().filter(|c| c.is_primary() && c.holds_firmly()).count(),
+        "bootstrap_resamples": RESAMPLES,
         "primary_claims": claims.iter().filter(|c| c.is_primary()).count(),
         "claims": verdicts,
     });
@@ -201,6 +207,7 @@ fn simulate(
             outcome: r.outcome,
             agents: cfg.agents.count,
             digest: r.digest,
+            derived: Default::default(),
         };
         Ok((*c, data, snap))
     })?;

@@ -34,6 +34,9 @@ pub struct Claim {
     /// For a second reading of the paper's words, the id of the claim read
     /// as primary (the one the headline counts); `None` for a primary.
     pub reading_of: Option<&'static str>,
+    /// The share of the seeds' bootstrap resamples in which it holds
+    /// ([`super::support`]); `None` until measured.
+    pub support: Option<f64>,
 }
 
 impl Claim {
@@ -56,6 +59,7 @@ impl Claim {
             holds,
             margin,
             reading_of: None,
+            support: None,
         }
     }
 
@@ -68,6 +72,19 @@ impl Claim {
             (false, true) => "**no** (tie)",
             (false, false) => "**no**",
         }
+    }
+
+    /// [`Claim::verdict`] with the support, if measured: "yes (0.97)".
+    pub fn verdict_with_support(&self) -> String {
+        match self.support {
+            Some(s) => format!("{} ({s:.2})", self.verdict()),
+            None => self.verdict().to_string(),
+        }
+    }
+
+    /// Holds, with a support of at least [`super::FIRM`].
+    pub fn holds_firmly(&self) -> bool {
+        self.holds && self.support.is_some_and(|s| s >= super::FIRM)
     }
 
     /// Counted in the headline: not a second reading of another claim.

@@ -101,6 +101,7 @@ mod tests {
             outcome: Default::default(),
             agents,
             digest: String::new(),
+            derived: Default::default(),
         }
     }
 

@@ -134,8 +134,8 @@ fn at(xs: &[f64], step: u64) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-fn over(runs: &[RunData], f: impl Fn(&RunData) -> f64) -> Band {
-    band(&runs.iter().map(f).collect::<Vec<_>>())
+fn over(runs: &[&RunData], f: impl Fn(&RunData) -> f64) -> Band {
+    band(&runs.iter().map(|r| f(r)).collect::<Vec<_>>())
 }
 
 fn mean(xs: &[f64]) -> f64 {
@@ -165,9 +165,59 @@ fn smoothed_min(xs: &[f64]) -> (f64, f64) {
     best
 }
 
+/// What a run's measures read of its whole series or its lineages,
+/// computed once a run ([`RunData::derived`]): the bootstrap of
+/// `support.rs` reads each run a thousand times.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Derived {
+    stall: f64,
+    /// [`smoothed_min`] of the mean G_fp: its step and value.
+    g_fp_min: (f64, f64),
+    /// The mean G_fp over the last tenth of the run.
+    g_fp_last: f64,
+    fitness_run: f64,
+    fitness_late: f64,
+    g_fp_late: f64,
+    finders_soon: f64,
+    lineages_final: f64,
+    copies_per_lineage: f64,
+    largest_lineage: f64,
+}
+
+impl Derived {
+    /// The derived values of run `r`, whose steps are its series' length.
+    pub fn of(r: &RunData) -> Self {
+        let t = &r.trace;
+        let w = Windows::of((t.map_rate.len() as u64).max(1));
+        let (f, g) = (&t.mean_fitness, &t.mean_g_fp);
+        let second_half = |xs: &[f64]| mean(&xs[(w.mid as usize).min(xs.len())..]);
+        let l = &t.lineages;
+        let founders = l.sizes().len().max(1) as f64;
+        let copies = l.copies().iter().filter(|c| c.parent.is_some()).count();
+        let top = l.sizes().iter().copied().max().unwrap_or(0);
+        Self {
+            stall: longest_stall(&t.map_rate) as f64,
+            g_fp_min: smoothed_min(g),
+            g_fp_last: mean(&g[g.len() - (g.len() / 10).max(1).min(g.len())..]),
+            fitness_run: mean(f),
+            fitness_late: second_half(f),
+            g_fp_late: second_half(g),
+            finders_soon: effective_number(&t.found_soon),
+            lineages_final: l.surviving() as f64,
+            copies_per_lineage: copies as f64 / founders,
+            largest_lineage: f64::from(top) / founders,
+        }
+    }
+}
+
 /// The measures of one condition.
 pub fn measures(c: &Condition) -> Measures {
-    let runs = &c.runs;
+    measures_of(&c.runs.iter().collect::<Vec<_>>())
+}
+
+/// The measures of the runs `runs` (a condition's, or a resample of them,
+/// a run as often as it was drawn).
+pub fn measures_of(runs: &[&RunData]) -> Measures {
     let steps = runs.first().map_or(0, |r| r.trace.map_rate.len()) as u64;
     let w = Windows::of(steps.max(1));
     let never = |s: Option<u64>| s.map_or(f64::INFINITY, |s| s as f64);
@@ -188,11 +238,8 @@ pub fn measures(c: &Condition) -> Measures {
             .filter(|r| r.outcome.first_step_reaching.map_rate_0_9.is_some())
             .count(),
         fitness_final: over(runs, |r| at(&r.trace.mean_fitness, steps)),
-        fitness_run: over(runs, |r| mean(&r.trace.mean_fitness)),
-        fitness_late: over(runs, |r| {
-            let f = &r.trace.mean_fitness;
-            mean(&f[(w.mid as usize).min(f.len())..])
-        }),
+        fitness_run: over(runs, |r| r.derived().fitness_run),
+        fitness_late: over(runs, |r| r.derived().fitness_late),
         deaths_per_agent: over(runs, |r| {
             r.outcome.totals.deaths as f64 / r.agents.max(1) as f64
         }),
@@ -201,40 +248,28 @@ pub fn measures(c: &Condition) -> Measures {
             at(&r.trace.mean_g_fp, w.early) - r.trace.initial_g_fp
         }),
         food_early: over(runs, |r| r.trace.food_early),
-        g_fp_min_step: over(runs, |r| smoothed_min(&r.trace.mean_g_fp).0),
+        g_fp_min_step: over(runs, |r| r.derived().g_fp_min.0),
         g_fp_rise: over(runs, |r| {
-            let g = &r.trace.mean_g_fp;
-            let last = &g[g.len() - (g.len() / 10).max(1).min(g.len())..];
-            mean(last) - smoothed_min(g).1
+            let d = r.derived();
+            d.g_fp_last - d.g_fp_min.1
         }),
         start_first: over(runs, |r| {
             r.trace.near_start_early - at(&r.trace.map_rate, w.early)
         }),
         near_start_t90: over(runs, |r| never(r.trace.near_start_t90)),
-        finders_soon: over(runs, |r| effective_number(&r.trace.found_soon)),
+        finders_soon: over(runs, |r| r.derived().finders_soon),
         largest_late: over(runs, |r| r.trace.largest_late),
         nearest_late: over(runs, |r| r.trace.nearest_late),
         wall_late: over(runs, |r| r.trace.wall_late),
-        lineages_final: over(runs, |r| r.trace.lineages.surviving() as f64),
+        lineages_final: over(runs, |r| r.derived().lineages_final),
         deaths_late_per_agent: over(runs, |r| {
             r.trace.deaths_late as f64 / r.agents.max(1) as f64
         }),
-        g_fp_late: over(runs, |r| {
-            let g = &r.trace.mean_g_fp;
-            mean(&g[(w.mid as usize).min(g.len())..])
-        }),
-        stall: over(runs, |r| longest_stall(&r.trace.map_rate) as f64),
+        g_fp_late: over(runs, |r| r.derived().g_fp_late),
+        stall: over(runs, |r| r.derived().stall),
         unsearched_share_final: over(runs, |r| 1.0 - at(&r.trace.map_rate, steps)),
-        copies_per_lineage: over(runs, |r| {
-            let l = &r.trace.lineages;
-            let copies = l.copies().iter().filter(|c| c.parent.is_some()).count();
-            copies as f64 / l.sizes().len().max(1) as f64
-        }),
-        largest_lineage: over(runs, |r| {
-            let l = &r.trace.lineages;
-            let top = l.sizes().iter().copied().max().unwrap_or(0);
-            f64::from(top) / l.sizes().len().max(1) as f64
-        }),
+        copies_per_lineage: over(runs, |r| r.derived().copies_per_lineage),
+        largest_lineage: over(runs, |r| r.derived().largest_lineage),
         fp_bound: [0, 1]
             .map(|h| over(runs, |r| share(r.trace.fp_bound[h], r.trace.agent_steps[h]))),
         col_bound: [0, 1].map(|h| {

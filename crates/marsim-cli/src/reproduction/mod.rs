@@ -11,6 +11,7 @@ mod plots;
 mod report;
 mod stats;
 mod style;
+mod support;
 mod trace;
 
 pub use claims::Claim;
@@ -19,6 +20,7 @@ pub use plots::{FieldSnapshot, write_plots};
 pub use report::{RunInfo, report};
 pub use stats::band;
 pub(crate) use style::{FONT, err as plot_error, font};
+pub use support::{FIRM, RESAMPLES, support};
 pub use trace::Trace;
 
 /// One run of one condition, as the reproduction keeps it.
@@ -29,6 +31,15 @@ pub struct RunData {
     pub outcome: crate::summary::Outcome,
     pub agents: usize,
     pub digest: String,
+    /// What its measures derive from the whole run, once.
+    pub derived: std::sync::OnceLock<measures::Derived>,
+}
+
+impl RunData {
+    /// [`measures::Derived::of`] this run, computed on first use.
+    pub fn derived(&self) -> &measures::Derived {
+        self.derived.get_or_init(|| measures::Derived::of(self))
+    }
 }
 
 /// All runs of one initial condition.

@@ -5,6 +5,7 @@ use std::fmt::Write;
 
 use super::claims::Claim;
 use super::measures::Measures;
+use super::support::{FIRM, RESAMPLES};
 
 /// One cell of the measures table, for one condition.
 type Cell = fn(&Measures) -> String;
@@ -69,20 +70,25 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
     }
     let primaries = claims.iter().filter(|c| c.is_primary());
     let held = primaries.clone().filter(|c| c.holds).count();
+    let firm = primaries.clone().filter(|c| c.holds_firmly()).count();
     let _ = writeln!(
         s,
-        "## The paper's claims beside our measurements\n\n**{held} of {} claims hold.** Two \
-         sentences have a second reading in the text; the headline counts the reading argued \
-         primary (MODEL.md, section \"Reproduction\"), and its row shows the other's verdict, \
-         whose full row follows the table.\n",
-        primaries.clone().count()
+        "## The paper's claims beside our measurements\n\n**{held} of {} claims hold; {firm} \
+         of them with support ≥ {FIRM}.** A verdict's support, in brackets, is the share of \
+         {RESAMPLES} bootstrap resamples of the {} seeds (the same draw for the three \
+         conditions) in which the claim holds: `yes (0.97)` is firm, `no (0.31)` a near miss \
+         (MODEL.md, section \"Reproduction and calibration\"). Two sentences have a second \
+         reading in the text; the headline counts the reading argued primary, and its row \
+         shows the other's verdict, whose full row follows the table.\n",
+        primaries.clone().count(),
+        info.seeds
     );
     let _ = writeln!(
         s,
         "| | The paper says | Our test | Measured | Holds | Other reading |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|");
-    let verdict = Claim::verdict;
+    let verdict = Claim::verdict_with_support;
     for c in primaries {
         let other = claims
             .iter()
