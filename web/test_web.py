@@ -85,11 +85,11 @@ def page_status(url: str) -> dict:
     return attrs
 
 
-def native_digest(preset: str, seed: int, steps: int) -> str:
+def native_digest(preset: str, seed: int, steps: int, world: str = "default") -> str:
     need(Path(MARSIM).is_file(), f"no marsim binary at {MARSIM}: cargo build -p marsim-cli")
     with tempfile.TemporaryDirectory() as out:
-        subprocess.run([MARSIM, "run", "--preset", preset, "--seed", str(seed), "--steps", str(steps),
-                        "--quiet", "--out", out], check=True, capture_output=True)
+        subprocess.run([MARSIM, "run", "--preset", preset, "--world", world, "--seed", str(seed),
+                        "--steps", str(steps), "--quiet", "--out", out], check=True, capture_output=True)
         return json.loads((Path(out) / "summary.json").read_text())["digest"]
 
 
@@ -125,6 +125,11 @@ def check_picture(png: Path) -> dict:
 
 def test_the_page_at_step_500_shows_the_native_digest(server):
     check_status(page_status(f"{server}/index.html?{RUN}"), native_digest("2", 1, 500))
+
+
+def test_the_printed_world_in_the_query_is_the_native_printed_world(server):
+    query = "preset=1&world=printed&seed=1&run_to=500&fastest=1"
+    check_status(page_status(f"{server}/index.html?{query}"), native_digest("1", 1, 500, "printed"))
 
 
 def test_the_screenshot_shows_walls_of_both_colours_and_agents(server, tmp_path):

@@ -46,6 +46,11 @@ pub struct Source {
     /// A preset: 1, 2, 3 (or individual, balanced, cooperative). Default 2.
     #[arg(long, value_name = "NAME", conflicts_with = "config")]
     pub preset: Option<String>,
+    /// The world the preset goes on: default, printed (every reading as
+    /// the printed equations and Table 1 give it), issue9_calibration or
+    /// pre_calibration. Default: default.
+    #[arg(long, value_name = "NAME", conflicts_with = "config")]
+    pub world: Option<String>,
     /// A TOML configuration file, or - for standard input.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
@@ -88,6 +93,7 @@ const SWEEP_LONG_HELP: &str = "\
 The experiment file (TOML):
 
   preset = \"2\"              # the base: a preset, or config = \"base.toml\"
+  world = \"printed\"         # the world the preset goes on (default: default)
                               # (a path relative to the experiment file)
   steps = 3000                # steps per run
   record_every = 10           # one timeseries row per run every 10 steps
@@ -195,6 +201,10 @@ pub struct ReproduceArgs {
     /// Master seed; run k's seed is derived from (master seed, k).
     #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true, value_parser = whole::<u64>(0, SEED))]
     pub master_seed: u64,
+    /// The world the three presets go on: default, printed,
+    /// issue9_calibration or pre_calibration.
+    #[arg(long, value_name = "NAME", default_value = "default")]
+    pub world: String,
     /// Override one key in all three conditions (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,

@@ -4,6 +4,7 @@
 //!
 //! ```toml
 //! preset = "2"              # or: config = "base.toml" (beside this file)
+//! world = "printed"         # the preset's base (default: default; see --world)
 //! steps = 3000
 //! record_every = 10
 //! replicates = 30           # seeds derived from (master_seed, replicate)
@@ -24,7 +25,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use marsim_core::config::preset;
 use marsim_core::model::rng::derive_seed;
 use marsim_core::{Config, ConfigError};
 use serde::Deserialize;
@@ -46,6 +46,7 @@ const MAX_FILE_BYTES: u64 = 1 << 20;
 #[serde(deny_unknown_fields)]
 struct File {
     preset: Option<String>,
+    world: Option<String>,
     config: Option<PathBuf>,
     steps: Option<u64>,
     #[serde(default = "one")]
@@ -85,6 +86,8 @@ pub struct Experiment {
     pub text: String,
     /// The base configuration, before `[set]`.
     base: Config,
+    /// The world a `[grid]` preset goes on (`None`: the default world).
+    world: Option<String>,
     /// The fixed overrides of `[set]`, in sorted key order.
     sets: Vec<(String, toml::Value)>,
     /// Steps per run.
@@ -134,13 +137,19 @@ impl Experiment {
                     "invalid experiment: `preset` and `config` both given (allowed: one of them)",
                 ));
             }
+            (_, Some(_)) if f.world.is_some() => {
+                return Err(input(
+                    "invalid experiment: `world` and `config` both given (allowed: `world` with a preset, or a `config` file)",
+                ));
+            }
             (_, Some(p)) => {
                 let path = dir.join(p);
                 let t = crate::load::read_text(&path, "config", crate::load::MAX_CONFIG_BYTES)?;
                 Config::from_toml(&t).with_context(|| format!("in config {}", path.display()))?
             }
-            (Some(name), None) => preset(name)?,
-            (None, None) => preset("2")?,
+            (name, None) => {
+                crate::load::on_world(name.as_deref().unwrap_or("2"), f.world.as_deref())?
+            }
         };
         if let Some(s) = f.steps
             && !(1..=marsim_core::config::limits::STEPS).contains(&s)
@@ -181,6 +190,7 @@ impl Experiment {
         let exp = Self {
             text: text.to_string(),
             base,
+            world: f.world.clone(),
             sets,
             steps,
             axes,

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use marsim_core::Config;
-use marsim_core::config::preset;
+use marsim_core::config::preset_on;
 
 use crate::args::Source;
 use crate::error::input;
@@ -21,11 +21,16 @@ pub fn resolve(src: &Source) -> Result<Config> {
             let text = read_config(path)?;
             Config::from_toml(&text).with_context(|| format!("in config {}", path.display()))?
         }
-        (Some(name), None) => preset(name)?,
-        (None, None) => preset("2")?,
+        (name, None) => on_world(name.as_deref().unwrap_or("2"), src.world.as_deref())?,
     };
     apply_sets(&mut cfg, &src.set)?;
     Ok(cfg)
+}
+
+/// Preset `name` on the world `world` (`None`: the default world).
+pub fn on_world(name: &str, world: Option<&str>) -> Result<Config> {
+    let base = marsim_core::config::world(world.unwrap_or("default"))?;
+    Ok(preset_on(name, base)?)
 }
 
 /// Applies `--set KEY=VALUE` overrides in order, but `field.layout` and

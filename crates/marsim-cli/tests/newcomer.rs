@@ -9,7 +9,7 @@ use std::process::{Command, Stdio};
 
 mod common;
 
-use common::marsim;
+use common::{marsim, sweep_file};
 
 fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -351,20 +351,11 @@ fn the_readme_says_what_the_code_does() {
 #[test]
 fn small_messages_say_where_and_what() {
     let t = tempfile::tempdir().unwrap();
-    let exp = t.path().join("bad.toml");
-    fs::write(
-        &exp,
+    let (o, _) = sweep_file(
+        t.path(),
         "steps = 5\nseeds = [1]\n[grid]\n\"learning.elow\" = [0.1, 0.2]\n",
-    )
-    .unwrap();
-    let out = t.path().join("s");
-    let o = marsim(&[
-        "sweep",
-        "--experiment",
-        exp.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    );
+    let exp = t.path().join("e.toml");
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(

@@ -221,6 +221,23 @@ const GOLDEN_PRE_CALIBRATION: [(&str, &str); 3] = [
     ),
 ];
 
+/// The same on the printed world (`config::printed`, issue 34): every
+/// reading in its printed form, pinned when that world was named.
+const GOLDEN_PRINTED: [(&str, &str); 3] = [
+    (
+        "1",
+        "9bb298f00acaceaa9b7f50d99b856d6c7d084106036ec8aab1d0d92734d1e2c1",
+    ),
+    (
+        "2",
+        "c1cc69da05fb7c0938dcb8b4e45a332068e10604430b9030a034e506bf4ecd40",
+    ),
+    (
+        "3",
+        "6af025c2a937bbe640727368c2c17129d2e4febfb7d2db9dbdc1982b0acd6329",
+    ),
+];
+
 /// Preset `name` of Table 1 on `base`, seed 1, 300 steps.
 fn preset_on(base: Config, name: &str) -> Config {
     let p = marsim_core::config::find_preset(name).expect("presets 1, 2 and 3 exist");
@@ -240,6 +257,9 @@ fn golden_digests() {
         }),
         (GOLDEN_PRE_CALIBRATION, |n| {
             preset_on(marsim_core::config::pre_calibration(), n)
+        }),
+        (GOLDEN_PRINTED, |n| {
+            preset_on(marsim_core::config::printed(), n)
         }),
     ] {
         for (name, want) in pins {

@@ -1,9 +1,10 @@
 //! What a web page's URL query opens: `?preset=2&seed=1&run_to=500` is
-//! the run `marsim run --preset 2 --seed 1 --steps 500` makes, so a link
+//! the run `marsim run --preset 2 --seed 1 --steps 500` makes (and
+//! `&world=printed` the one of `--world printed`), so a link
 //! in a paper, or a test, opens exactly that run. The browser splits and
 //! decodes the query; this checks and applies it, on any target.
 
-use marsim_core::config::preset;
+use marsim_core::config::preset_on;
 use marsim_core::{Config, ConfigError};
 
 /// The run a query asks for.
@@ -12,6 +13,8 @@ pub struct PageRun {
     pub cfg: Config,
     /// The preset's name ("" for none given: preset 2).
     pub preset: String,
+    /// The named world the preset went on ("default" for none given).
+    pub world: String,
     /// Run at once, to this step (`run.steps`), then stop there.
     pub run_to: Option<u64>,
     /// Step as fast as the frame budget allows, rather than one a frame.
@@ -19,8 +22,7 @@ pub struct PageRun {
 }
 
 /// The keys a query takes besides dotted configuration keys.
-const KEYS: &str =
-    "preset, seed, run_to, agents, fastest, or a dotted configuration key such as field.tiles";
+const KEYS: &str = "preset, world, seed, run_to, agents, fastest, or a dotted configuration key such as field.tiles";
 
 fn invalid(key: &str, value: &str, allowed: &str) -> ConfigError {
     ConfigError::Invalid {
@@ -48,15 +50,17 @@ pub fn page_run(pairs: &[(String, String)]) -> Result<PageRun, ConfigError> {
         .rev()
         .find(|(k, _)| k == "preset")
         .map_or("", |(_, v)| v.as_str());
-    let mut cfg = if name.is_empty() {
-        preset("2")?
-    } else {
-        preset(name)?
-    };
+    let world = pairs
+        .iter()
+        .rev()
+        .find(|(k, _)| k == "world")
+        .map_or("default", |(_, v)| v.as_str());
+    let base = marsim_core::config::world(world)?;
+    let mut cfg = preset_on(if name.is_empty() { "2" } else { name }, base)?;
     let (mut run_to, mut fastest) = (None, false);
     for (k, v) in pairs {
         match k.as_str() {
-            "preset" => {}
+            "preset" | "world" => {}
             "seed" => cfg.run.seed = whole("seed", v, 0, i64::MAX as u64)?,
             "agents" => cfg.agents.count = whole("agents", v, 1, 1_000_000)? as usize,
             "run_to" => run_to = Some(whole("run_to", v, 1, 100_000_000)?),
@@ -78,6 +82,7 @@ pub fn page_run(pairs: &[(String, String)]) -> Result<PageRun, ConfigError> {
     Ok(PageRun {
         cfg,
         preset: name.to_string(),
+        world: world.to_string(),
         run_to,
         fastest,
     })
@@ -86,6 +91,7 @@ pub fn page_run(pairs: &[(String, String)]) -> Result<PageRun, ConfigError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use marsim_core::config::preset;
 
     fn q(s: &str) -> Vec<(String, String)> {
         s.split('&')
@@ -116,9 +122,19 @@ mod tests {
     }
 
     #[test]
+    fn a_world_in_the_query_is_the_cli_world() {
+        let r = page_run(&q("world=printed&preset=1&seed=4")).unwrap();
+        let mut cli = marsim_core::config::preset_on("1", marsim_core::config::printed()).unwrap();
+        cli.run.seed = 4;
+        assert_eq!((r.cfg, r.world.as_str()), (cli, "printed"));
+        assert_eq!(page_run(&q("preset=1")).unwrap().world, "default");
+    }
+
+    #[test]
     fn a_bad_query_names_the_key_and_value() {
         for (query, key) in [
             ("preset=9", "preset"),
+            ("world=printd", "world"),
             ("seed=-1", "seed"),
             ("run_to=0", "run_to"),
             ("agents=x", "agents"),

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use web_time::Instant;
 
-use marsim_core::config::preset;
+use marsim_core::config::preset_on;
 use marsim_core::model::rng::derive_seed;
 use marsim_core::record::checkpoint::{CheckpointError, decode};
 use marsim_core::record::lineage::Lineages;
@@ -46,6 +46,8 @@ pub const FRAME_BUDGET: Duration = Duration::from_millis(14);
 pub struct Session {
     /// The preset the configuration came from ("" for a file).
     pub preset: String,
+    /// The named world the presets go on (`marsim_core::config::WORLDS`).
+    pub world_name: String,
     /// The configuration the next Restart uses (restart-only edits land here).
     pub pending: Config,
     world: World,
@@ -86,6 +88,7 @@ impl Session {
         let n = world.agents().len();
         Self {
             preset: preset.to_string(),
+            world_name: "default".to_string(),
             pending: world.config().clone(),
             world,
             history: Vec::new(),
@@ -309,9 +312,9 @@ impl Session {
         Ok(bytes)
     }
 
-    /// Loads preset `name` with the seed `seed`.
+    /// Loads preset `name` on the session's world with the seed `seed`.
     pub fn load_preset(&mut self, name: &str, seed: u64) -> Result<(), ConfigError> {
-        let mut cfg = preset(name)?;
+        let mut cfg = preset_on(name, marsim_core::config::world(&self.world_name)?)?;
         cfg.run.seed = seed;
         cfg.run.steps = self.pending.run.steps;
         self.load(cfg, name)

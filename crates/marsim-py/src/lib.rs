@@ -19,7 +19,7 @@ use marsim_cli::commands::sweep::Sweep;
 use marsim_cli::error::Interrupted;
 use marsim_cli::interrupt;
 use marsim_cli::load::apply_sets;
-use marsim_core::config::{PRESETS, preset};
+use marsim_core::config::{PRESETS, WORLDS, preset_on, world};
 use marsim_core::index::awake;
 use marsim_core::record::checkpoint::{CheckpointError, decode};
 use marsim_core::record::outcome::Outcome;
@@ -51,6 +51,12 @@ fn config_err(e: marsim_core::ConfigError) -> PyErr {
     ConfigError::new_err(e.to_string())
 }
 
+/// The named worlds' names, in order (`default` first).
+#[pyfunction]
+fn worlds() -> Vec<String> {
+    WORLDS.iter().map(|w| w.name.to_string()).collect()
+}
+
 /// The presets' names, in order.
 #[pyfunction]
 fn presets() -> Vec<String> {
@@ -58,19 +64,23 @@ fn presets() -> Vec<String> {
 }
 
 /// The validated configuration as TOML: `toml` (a whole configuration) or
-/// else `preset`, then `sets` (key, value) in order as `--set` applies them,
-/// then `seed`.
+/// else `preset` on the world `world` (default: `default`), then `sets`
+/// (key, value) in order as `--set` applies them, then `seed`.
 #[pyfunction]
-#[pyo3(signature = (preset_name=None, toml_text=None, sets=Vec::new(), seed=None))]
+#[pyo3(signature = (preset_name=None, toml_text=None, sets=Vec::new(), seed=None, world_name=None))]
 fn resolve(
     preset_name: Option<String>,
     toml_text: Option<String>,
     sets: Vec<(String, String)>,
     seed: Option<u64>,
+    world_name: Option<String>,
 ) -> PyResult<String> {
     let mut cfg = match toml_text {
         Some(t) => Config::from_toml(&t).map_err(config_err)?,
-        None => preset(preset_name.as_deref().unwrap_or("2")).map_err(config_err)?,
+        None => {
+            let base = world(world_name.as_deref().unwrap_or("default")).map_err(config_err)?;
+            preset_on(preset_name.as_deref().unwrap_or("2"), base).map_err(config_err)?
+        }
     };
     let kv: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
     apply_sets(&mut cfg, &kv).map_err(to_py)?;
@@ -378,6 +388,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<env::VecWorld>()?;
     m.add("OBSERVATION", marsim_core::OBSERVATION)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(worlds, m)?)?;
     m.add_function(wrap_pyfunction!(resolve, m)?)?;
     m.add_function(wrap_pyfunction!(config_json, m)?)?;
     m.add_function(wrap_pyfunction!(cli, m)?)?;

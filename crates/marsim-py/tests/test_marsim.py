@@ -43,6 +43,21 @@ def test_digest_after_500_steps_equals_marsim_run():
         assert marsim.run(preset=preset, seed=seed, steps=500).digest == want
 
 
+def test_the_printed_world_is_the_cli_world():
+    assert marsim.worlds() == ["default", "printed", "issue9_calibration", "pre_calibration"]
+    want = cli_digest("--world", "printed", "--preset", "1", "--seed", "3", "--steps", "200")
+    w = marsim.World(preset="1", seed=3, world="printed")
+    w.step(200)
+    assert w.digest() == want
+    assert marsim.run(preset="1", seed=3, steps=200, world="printed").digest == want
+    assert marsim.config(world="printed")["learning"]["fp_rule"] == "two_band"
+    assert want != cli_digest("--preset", "1", "--seed", "3", "--steps", "200")
+    with pytest.raises(marsim.ConfigError, match="`world`: printd"):
+        marsim.World(world="printd")
+    with pytest.raises(marsim.ConfigError, match="`world`"):
+        marsim.World(world="printed", config={"run": {"seed": 1}})
+
+
 def test_a_big_swarm_steps_as_marsim_run_does():
     # 600 agents: both step the swarm on the pool with its workers kept
     # awake (from 512 agents), in batches of steps or one at a time. Six

@@ -3,7 +3,7 @@
 //! (`marsim_gui::MarsimApp`: field, graphs, sliders, inspector, editor,
 //! Run info), on eframe's web backend; `web/build.sh` builds it into
 //! `web/dist/`. The page's URL query picks the run
-//! (`?preset=2&seed=1&run_to=500`, see `marsim_gui::page_run`), and the
+//! (`?preset=2&world=printed&seed=1&run_to=500`, see `marsim_gui::page_run`), and the
 //! page writes the step and the state's digest into the document (the
 //! title and `#marsim-status`), so that a script can compare them with
 //! `marsim run`'s.
@@ -83,6 +83,7 @@ mod web {
         let run = page_run(&query()?).map_err(|e| format!("in the URL query: {e}"))?;
         let mut app = MarsimApp::new(run.cfg, &run.preset, Autopilot::default())
             .map_err(|e| e.to_string())?;
+        app.session.world_name = run.world;
         app.set_fastest(run.fastest);
         if run.run_to.is_some() {
             app.session.start();

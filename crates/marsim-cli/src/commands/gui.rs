@@ -89,7 +89,9 @@ fn open(cfg: marsim_core::Config, preset: &str, a: &GuiArgs) -> Result<()> {
         edit: a.edit,
         size: Some(a.size),
     };
-    let r = marsim_gui::run(cfg, preset, autopilot).map_err(|e| match e {
+    let mut session = marsim_gui::Session::new(cfg, preset)?;
+    session.world_name = a.source.world.clone().unwrap_or_else(|| "default".into());
+    let r = marsim_gui::run_session(session, autopilot).map_err(|e| match e {
         // The user can mend this one: exit 2, one line.
         marsim_gui::GuiError::NoDisplay => input(e.to_string()),
         e => e.into(),

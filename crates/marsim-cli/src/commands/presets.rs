@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use anyhow::Result;
-use marsim_core::config::{LAYOUTS, PRESETS};
+use marsim_core::config::{LAYOUTS, PRESETS, WORLDS};
 
 use crate::output::print_stdout;
 
@@ -22,6 +22,10 @@ pub fn presets() -> Result<()> {
     s.push_str(
         "\nEvery other value is shared; print one in full with `marsim config --preset NAME`.\n",
     );
+    s.push_str("\nWorlds, the base a preset goes on (--world NAME; default: default):\n");
+    for w in WORLDS {
+        writeln!(s, "  {:<18} {}", w.name, w.summary)?;
+    }
     s.push_str("\nLayouts (--set field.layout=NAME; field.scale=K multiplies one):\n");
     for l in LAYOUTS {
         writeln!(s, "  {:<18} {}", l.name, l.summary)?;

@@ -7,7 +7,6 @@ use std::time::Instant;
 use anyhow::Result;
 use indicatif::ProgressBar;
 use marsim_core::Config;
-use marsim_core::config::preset;
 use marsim_core::model::rng::derive_seed;
 use rayon::prelude::*;
 
@@ -43,7 +42,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
             a.steps
         )));
     }
-    let jobs = jobs(a.seeds, a.steps, a.master_seed, &a.set)?;
+    let jobs = jobs(a.seeds, a.steps, a.master_seed, &a.world, &a.set)?;
     threads(a.threads)?;
     // The output directory is made before the runs, so that one that
     // cannot be written is refused before any work.
@@ -79,6 +78,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         seeds: a.seeds,
         steps: a.steps,
         master_seed: a.master_seed,
+        world: &a.world,
         sets: &a.set,
         wall_time_s: wall,
         threads: rayon::current_num_threads(),
@@ -106,7 +106,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     let json = serde_json::json!({
         "marsim_version": env!("CARGO_PKG_VERSION"),
         "command": command,
-        "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed,
+        "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed, "world": a.world,
         "wall_time_s": wall,
         "claims_holding": holding(&claims),
         "claims_holding_firmly": claims.iter().filter(|c| c.is_primary() && c.holds_firmly()).count(),
@@ -148,7 +148,7 @@ fn score_json(a: &ReproduceArgs, claims: &[Claim], wall: f64) -> Result<String> 
         })
         .collect();
     Ok(serde_json::to_string(&serde_json::json!({
-        "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed, "set": a.set,
+        "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed, "world": a.world, "set": a.set,
         "claims_holding": holding(claims),
         "claims": list,
         "wall_time_s": wall,
@@ -233,6 +233,7 @@ fn jobs(
     seeds: usize,
     steps: u64,
     master_seed: u64,
+    world: &str,
     sets: &[String],
 ) -> Result<Vec<(usize, Config)>> {
     let mut jobs = Vec::with_capacity(3 * seeds);
@@ -244,7 +245,7 @@ fn jobs(
         }
     }
     for (c, name) in CONDITIONS.iter().enumerate() {
-        let mut base = preset(name)?;
+        let mut base = crate::load::on_world(name, Some(world))?;
         apply_sets(&mut base, sets)?;
         base.run.steps = steps;
         for k in 0..seeds {
@@ -262,6 +263,9 @@ fn command_line(a: &ReproduceArgs) -> String {
         "marsim reproduce --seeds {} --steps {} --master-seed {}",
         a.seeds, a.steps, a.master_seed
     );
+    if a.world != "default" {
+        let _ = write!(s, " --world {}", a.world);
+    }
     for kv in &a.set {
         let _ = write!(s, " --set {kv}");
     }
@@ -344,7 +348,7 @@ mod tests {
     /// model change that breaks them fails here.
     #[test]
     fn the_reproduced_ordering_of_the_conditions_holds() {
-        let jobs = jobs(10, 3000, 1, &[]).unwrap();
+        let jobs = jobs(10, 3000, 1, "default", &[]).unwrap();
         let conds = simulate(&jobs, 1, &ProgressBar::hidden()).unwrap();
         let m = [
             measures(&conds[0]),

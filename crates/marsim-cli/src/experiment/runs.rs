@@ -3,7 +3,6 @@
 //! configuration built as `marsim run` would build it and validated.
 
 use anyhow::{Context, Result};
-use marsim_core::config::preset;
 
 use super::{Experiment, PRESET, RunSpec, apply_keys};
 
@@ -32,7 +31,8 @@ impl Experiment {
                 .map(|(a, &i)| (a.key.as_str(), &a.values[i]))
                 .collect();
             let mut cfg = match picked.iter().find(|(k, _)| *k == PRESET) {
-                Some((_, v)) => preset(&csv_value(v)).context("in [grid] preset")?,
+                Some((_, v)) => crate::load::on_world(&csv_value(v), self.world.as_deref())
+                    .context("in [grid] preset")?,
                 None => self.base.clone(),
             };
             // [set] before [grid], but the keys that replace or rescale the

@@ -16,6 +16,8 @@ pub struct RunInfo<'a> {
     pub seeds: usize,
     pub steps: u64,
     pub master_seed: u64,
+    /// The world the presets went on (`--world`).
+    pub world: &'a str,
     pub sets: &'a [String],
     pub wall_time_s: f64,
     pub threads: usize,
@@ -61,6 +63,18 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
          `median [q25–q75]`.\n",
         info.model_md, info.calibration, info.master_seed, info.seeds
     );
+    if info.world != "default" {
+        let summary = marsim_core::config::WORLDS
+            .iter()
+            .find(|w| w.name == info.world)
+            .map_or("", |w| w.summary);
+        let _ = writeln!(
+            s,
+            "**The presets went on the world `{}`** ({summary}; MODEL.md, \"Readings added since \
+             the paper\"), not on the defaults.\n",
+            info.world
+        );
+    }
     if !info.sets.is_empty() {
         let _ = writeln!(
             s,

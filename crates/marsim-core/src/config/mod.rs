@@ -12,10 +12,14 @@ mod presets;
 mod schema;
 mod text;
 mod validate;
+mod worlds;
 
 pub use error::ConfigError;
 pub use layouts::{LAYOUTS, Layout};
-pub use presets::{PRESETS, Preset, find_preset, issue9_calibration, pre_calibration, preset};
+pub use presets::{
+    PRESETS, Preset, find_preset, issue9_calibration, pre_calibration, preset, preset_on,
+};
 pub use schema::*;
 pub use text::parse_toml;
 pub use validate::limits;
+pub use worlds::{NamedWorld, WORLDS, printed, world, world_names};

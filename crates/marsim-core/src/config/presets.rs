@@ -166,8 +166,14 @@ pub fn find_preset(name: &str) -> Option<&'static Preset> {
 
 /// The configuration of the preset called `name` (see [`find_preset`]).
 pub fn preset(name: &str) -> Result<Config, ConfigError> {
+    preset_on(name, Config::default())
+}
+
+/// The preset called `name` on top of `base` (a world of
+/// [`super::WORLDS`], say).
+pub fn preset_on(name: &str, base: Config) -> Result<Config, ConfigError> {
     find_preset(name)
-        .map(Preset::config)
+        .map(|p| p.on(base))
         .ok_or_else(|| ConfigError::Invalid {
             key: "preset".into(),
             value: name.into(),

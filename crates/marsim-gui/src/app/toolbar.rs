@@ -106,6 +106,30 @@ impl MarsimApp {
                     }
                 }
             });
+        let mut world = None;
+        egui::ComboBox::from_label("world")
+            .width(120.0)
+            .selected_text(self.session.world_name.as_str())
+            .show_ui(ui, |ui| {
+                for w in marsim_core::config::WORLDS {
+                    let on = self.session.world_name == w.name;
+                    if ui
+                        .selectable_label(on, w.name)
+                        .on_hover_text(w.summary)
+                        .clicked()
+                    {
+                        world = Some(w.name);
+                    }
+                }
+            });
+        if let Some(w) = world {
+            // A new world reloads the preset on it (preset 2 after a file).
+            self.session.world_name = w.to_string();
+            if chosen.is_none() {
+                let p = marsim_core::config::find_preset(&self.session.preset);
+                chosen = Some(p.map_or("2", |p| p.name));
+            }
+        }
         ui.label("seed");
         ui.add(egui::TextEdit::singleline(&mut self.seed_text).desired_width(70.0));
         let load = ui.button("Load").clicked();

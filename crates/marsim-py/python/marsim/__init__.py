@@ -36,6 +36,7 @@ __all__ = [
     "RunResult",
     "SweepResult",
     "presets",
+    "worlds",
     "config",
     "run",
     "sweep",
@@ -46,6 +47,13 @@ __version__: str = _core.VERSION
 
 PathLike = Union[str, "os.PathLike[str]"]
 Config = Union[Mapping[str, Any], PathLike, None]
+
+
+def worlds() -> List[str]:
+    """The named worlds a preset goes on (``world=``): ``"default"`` (today's
+    defaults), ``"printed"`` (every reading as the printed equations and
+    Table 1 give it), ``"issue9_calibration"`` and ``"pre_calibration"``."""
+    return list(_core.worlds())
 
 
 def presets() -> List[str]:
@@ -160,15 +168,20 @@ def _resolve(
     config: Config,
     seed: Optional[int],
     set: Optional[Mapping[str, Any]],
+    world: Optional[str] = None,
 ) -> str:
-    """The validated configuration as TOML: ``config`` or else ``preset``,
-    then ``set``, then ``seed``."""
+    """The validated configuration as TOML: ``config`` or else ``preset`` on
+    ``world``, then ``set``, then ``seed``."""
     if preset is not None and not isinstance(preset, str):
         preset = str(preset)
+    if world is not None and not isinstance(world, str):
+        raise ConfigError(f"invalid value for `world`: {world!r} (allowed: {', '.join(worlds())})")
+    if world is not None and config is not None:
+        raise ConfigError("invalid value for `world`: given with `config` (allowed: `world` with a preset, or a `config`)")
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         raise ConfigError(f"invalid value for `seed`: {seed!r} (allowed: a whole number, 0 or more)")
     try:
-        return _core.resolve(preset, _config_text(config), _sets(set), seed)
+        return _core.resolve(preset, _config_text(config), _sets(set), seed, world)
     except ConfigError as e:
         # The command line's words for a --set are `set`'s here.
         raise ConfigError(str(e).replace("in --set ", "in `set` ", 1)) from None
@@ -178,19 +191,22 @@ def config(
     preset: Optional[str] = "2",
     set: Optional[Mapping[str, Any]] = None,
     config: Config = None,
+    world: Optional[str] = None,
 ) -> Dict[str, Any]:
     """The full, validated configuration as a nested dict, with the keys of
-    ``marsim config`` (a preset, or ``config``, then ``set`` applied); an
+    ``marsim config`` (a preset on ``world``, or ``config``, then ``set``
+    applied); an
     optional key left unset (``food.respawn_region``) is ``None``. The dict
     can be edited and given back as ``config=``."""
-    return json.loads(_core.config_json(_resolve(preset, config, None, set)))
+    return json.loads(_core.config_json(_resolve(preset, config, None, set, world)))
 
 
 class World:
     """One world of the model, stepped from Python.
 
     ``config`` is a dict (the keys of :func:`config`) or a path to a TOML
-    file; without it ``preset`` is used. ``set`` maps dotted keys to values,
+    file; without it ``preset`` is used, on the named world ``world``
+    (:func:`worlds`; ``None``: the defaults). ``set`` maps dotted keys to values,
     as ``--set`` does, and ``seed`` overrides ``run.seed`` (``None`` keeps
     the configuration's). The same configuration and seed give the same
     digest as ``marsim run`` after the same steps.
@@ -202,8 +218,9 @@ class World:
         config: Config = None,
         seed: Optional[int] = 1,
         set: Optional[Mapping[str, Any]] = None,
+        world: Optional[str] = None,
     ) -> None:
-        self._world = _core.World(_resolve(preset, config, seed, set))
+        self._world = _core.World(_resolve(preset, config, seed, set, world))
 
     def step(self, n: int = 1) -> Optional[Dict[str, float]]:
         """Runs ``n`` steps, without the GIL, and returns the last step's
@@ -321,8 +338,12 @@ def run(
     out: Optional[PathLike] = None,
     checkpoint_every: Optional[int] = None,
     resume: Optional[PathLike] = None,
+    world: Optional[str] = None,
 ) -> RunResult:
     """One headless run through ``marsim run``'s own code.
+
+    ``world`` names the world the preset goes on (:func:`worlds`; ``None``:
+    the defaults).
 
     ``steps`` overrides ``run.steps`` (``None`` keeps the configuration's),
     ``agents_every`` writes the agents' rows every N steps (0: none;
@@ -349,7 +370,7 @@ def run(
         target = Path(out) if out is not None else Path(tmp) / "run"
         if resume is None:
             cfg = Path(tmp) / "config.toml"
-            cfg.write_text(_resolve(preset, config, seed, set), encoding="utf-8")
+            cfg.write_text(_resolve(preset, config, seed, set, world), encoding="utf-8")
             source = ["--config", str(cfg)]
         else:
             source = ["--resume", os.fspath(resume)]
