@@ -66,7 +66,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
     let Some(staging) = staging else {
         // --score: the verdicts alone, without the bootstrap (an optimizer
         // reads the verdicts and margins of the seeds it ran).
-        return print_stdout(&format!("{}\n", score_json(a, &claims, wall)?));
+        return print_stdout(&format!("{}\n", score_json(a, &claims, &m, wall)?));
     };
     for (c, s) in claims.iter_mut().zip(support(&conds, a.master_seed)) {
         c.support = Some(s);
@@ -113,6 +113,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         "bootstrap_resamples": RESAMPLES,
         "primary_claims": claims.iter().filter(|c| c.is_primary()).count(),
         "claims": verdicts,
+        "health": health_json(&m),
     });
     staging.write(
         "summary.json",
@@ -138,8 +139,22 @@ fn holding(claims: &[Claim]) -> usize {
     claims.iter().filter(|c| c.is_primary() && c.holds).count()
 }
 
+/// The model's health per condition ("1", "2", "3"), medians over seeds:
+/// deaths per agent, and the shares of agent-steps with G_fp and with
+/// G_col at a bound in each half (the report's "Model health").
+fn health_json(m: &[Measures; 3]) -> serde_json::Value {
+    let per = |m: &Measures| {
+        serde_json::json!({
+            "deaths_per_agent": m.deaths_per_agent.median,
+            "fp_bound": m.fp_bound.map(|b| b.median),
+            "col_bound": m.col_bound.map(|b| b.median),
+        })
+    };
+    serde_json::json!({"1": per(&m[0]), "2": per(&m[1]), "3": per(&m[2])})
+}
+
 /// The verdicts alone, for `--score`: each claim's id, verdict and margin.
-fn score_json(a: &ReproduceArgs, claims: &[Claim], wall: f64) -> Result<String> {
+fn score_json(a: &ReproduceArgs, claims: &[Claim], m: &[Measures; 3], wall: f64) -> Result<String> {
     let list: Vec<serde_json::Value> = claims
         .iter()
         .map(|c| {
@@ -151,6 +166,7 @@ fn score_json(a: &ReproduceArgs, claims: &[Claim], wall: f64) -> Result<String> 
         "seeds": a.seeds, "steps": a.steps, "master_seed": a.master_seed, "world": a.world, "set": a.set,
         "claims_holding": holding(claims),
         "claims": list,
+        "health": health_json(m),
         "wall_time_s": wall,
     }))?)
 }
