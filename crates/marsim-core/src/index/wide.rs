@@ -1,6 +1,6 @@
 //! Which vector lanes the hot kernels run in: AVX2's four `f64` lanes where
-//! the CPU has them, else the baseline's two (SSE2 on x86-64; the browser's
-//! wasm build runs the baseline). Not a rule of the paper, and never what a
+//! the CPU has them, else one lane at a time (pulp's scalar path, which the
+//! browser's wasm build runs too). Not a rule of the paper, and never what a
 //! kernel computes: a kernel is one `#[inline(always)]` body dispatched by
 //! [`pulp`], with plain adds, multiplies, divisions, square roots and
 //! comparisons (Rust never fuses them into a multiply–add), so it gives the
