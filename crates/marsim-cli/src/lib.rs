@@ -16,6 +16,7 @@ pub mod lineage_plot;
 pub mod load;
 pub mod output;
 pub mod owners;
+pub mod render;
 pub mod reproduction;
 pub mod rows;
 pub mod summary;

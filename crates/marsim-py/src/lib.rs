@@ -317,6 +317,28 @@ impl World {
         Ok(d)
     }
 
+    /// The field now as an RGB picture `width` pixels wide: a uint8 array
+    /// of shape (height, width, 3) (`marsim_cli::render`).
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        width: u32,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
+        let p = marsim_cli::render::render(&self.world, width).map_err(to_py)?;
+        let shape = [p.height as usize, p.width as usize, 3];
+        numpy::ndarray::Array3::from_shape_vec(shape, p.rgb)
+            .map(|a| a.into_pyarray(py))
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// The same picture as PNG bytes.
+    fn png<'py>(&self, py: Python<'py>, width: u32) -> PyResult<Bound<'py, PyBytes>> {
+        let p = marsim_cli::render::render(&self.world, width).map_err(to_py)?;
+        let bytes =
+            marsim_cli::render::png(&p).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
     /// The map's search points: x, y and whether each is searched.
     fn map_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = self.world.map();

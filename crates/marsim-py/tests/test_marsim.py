@@ -58,6 +58,25 @@ def test_the_printed_world_is_the_cli_world():
         marsim.World(world="printed", config={"run": {"seed": 1}})
 
 
+def test_a_world_renders_its_field_without_a_display(tmp_path):
+    w = marsim.World(preset="2", seed=1)
+    img = w.render(width=400)
+    assert img.shape == (400, 400, 3) and img.dtype == np.uint8
+    px = img.reshape(-1, 3)
+    pink = int((px == [255, 105, 180]).all(axis=1).sum())
+    green = int((px == [30, 170, 60]).all(axis=1).sum())  # agents at E_max
+    assert pink > 1000 and green > 100, (pink, green)
+    w.step(400)
+    later = w.render(width=400).reshape(-1, 3)
+    black = int((later == [0, 0, 0]).all(axis=1).sum())
+    assert black > int((px == [0, 0, 0]).all(axis=1).sum()) + 300
+    assert w._repr_png_()[:8] == b"\x89PNG\r\n\x1a\n"
+    out = w.to_png(tmp_path / "field.png", width=300)
+    assert out.read_bytes()[:4] == b"\x89PNG" and not list(tmp_path.glob(".*tmp*"))
+    with pytest.raises(marsim.ConfigError, match="`width`: 3"):
+        w.render(width=3)
+
+
 def test_a_big_swarm_steps_as_marsim_run_does():
     # 600 agents: both step the swarm on the pool with its workers kept
     # awake (from 512 agents), in batches of steps or one at a time. Six

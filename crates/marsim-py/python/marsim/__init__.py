@@ -201,6 +201,12 @@ def config(
     return json.loads(_core.config_json(_resolve(preset, config, None, set, world)))
 
 
+def _whole(name: str, v: Any, lo: int, hi: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise ConfigError(f"invalid value for `{name}`: {v!r} (allowed: a whole number from {lo} to {hi})")
+    return v
+
+
 class World:
     """One world of the model, stepped from Python.
 
@@ -245,6 +251,27 @@ class World:
         """The agents as numpy arrays of one length: ``x, y, heading,
         energy, g_fp, g_col, fitness`` (copies; the world is not shared)."""
         return self._world.agents()
+
+    def render(self, width: int = 800) -> "np.ndarray":
+        """The field now as the window draws it, ``width`` pixels wide: a
+        uint8 array of shape (height, width, 3). Walls pink (unsearched) or
+        black (searched), food orange, agents as triangles along their
+        heading, red (no energy) to green (E_max). No display is needed."""
+        return self._world.render(_whole("width", width, 8, 8192))
+
+    def to_png(self, path: PathLike, width: int = 800) -> Path:
+        """Writes :meth:`render`'s picture to ``path`` as a PNG (through a
+        temporary file, so a stopped write leaves no half file)."""
+        data = self._world.png(_whole("width", width, 8, 8192))
+        target = Path(path)
+        tmp = target.with_name(f".{target.name}.tmp{os.getpid()}")
+        tmp.write_bytes(data)
+        os.replace(tmp, target)
+        return target
+
+    def _repr_png_(self) -> bytes:
+        """A notebook cell ending in a world shows its field."""
+        return self._world.png(600)
 
     def map_points(self) -> Dict[str, Any]:
         """The map's search points along the walls: ``x, y`` and the bool

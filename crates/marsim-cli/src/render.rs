@@ -1,0 +1,188 @@
+//! The field as a picture, headless (issue 35): what the window draws, with
+//! no display or GPU, through plotters' bitmap backend. Walls in stretches
+//! pink (unsearched) or black (searched) by their search points, obstacles
+//! light grey, food points orange with an area that shrinks with their
+//! energy, and each agent a triangle pointing along its heading, coloured
+//! by self-energy from red (none) to green (E_max): the window's palette
+//! (`marsim_gui::field`). Python's `World.render` and `_repr_png_` draw with
+//! it.
+
+use anyhow::Result;
+use marsim_core::World;
+use marsim_core::model::geometry::Vec2;
+use plotters::prelude::*;
+
+/// Unsearched wall, as the window draws it.
+pub const PINK: RGBColor = RGBColor(255, 105, 180);
+/// Food points.
+pub const FOOD: RGBColor = RGBColor(255, 165, 0);
+/// Obstacles' fill.
+pub const OBSTACLE: RGBColor = RGBColor(235, 235, 235);
+
+/// An RGB picture, row after row from the top, 3 bytes a pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Picture {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+}
+
+/// The colour of an agent with self-energy `energy` of `e_max` (the window's
+/// `energy_colour`).
+pub fn energy_colour(energy: f64, e_max: f64) -> RGBColor {
+    let t = (energy / e_max).clamp(0.0, 1.0);
+    RGBColor(
+        (220.0 * (1.0 - t) + 30.0 * t) as u8,
+        (40.0 * (1.0 - t) + 170.0 * t) as u8,
+        60,
+    )
+}
+
+/// Largest side of a picture, in pixels.
+pub const MAX_SIDE: u32 = 8192;
+
+/// `w` now, `width` pixels wide (8 to [`MAX_SIDE`]), as tall as the
+/// field's proportions make it.
+pub fn render(w: &World, width: u32) -> Result<Picture> {
+    if !(8..=MAX_SIDE).contains(&width) {
+        return Err(crate::error::input(format!(
+            "invalid value for `width`: {width} (allowed: a whole number from 8 to {MAX_SIDE})"
+        )));
+    }
+    let (fw, fh) = (w.arena().width(), w.arena().height());
+    let scale = f64::from(width) / fw;
+    let height = ((fh * scale).round() as u32).clamp(8, MAX_SIDE);
+    let mut rgb = vec![255u8; width as usize * height as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
+        let px = |p: Vec2| {
+            (
+                (p.x * scale).round() as i32,
+                ((fh - p.y) * scale).round() as i32,
+            )
+        };
+        draw(&root, w, scale, px).map_err(crate::reproduction::plot_error)?;
+        root.present().map_err(crate::reproduction::plot_error)?;
+    }
+    Ok(Picture { width, height, rgb })
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    w: &World,
+    scale: f64,
+    px: impl Fn(Vec2) -> (i32, i32),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for o in w.arena().obstacles() {
+        let ring: Vec<(i32, i32)> = o.iter().map(|&p| px(p)).collect();
+        root.draw(&Polygon::new(ring, OBSTACLE.filled()))?;
+    }
+    let map = w.map();
+    let searched = map.searched();
+    let stroke = (0.35 * scale).clamp(1.5, 4.0).round() as u32;
+    for (s, seg) in w.arena().segments().iter().enumerate() {
+        let range = map.segment_points(s as u32);
+        let n = range.len().max(1) as f64;
+        let at = |k: usize| px(seg.a + (seg.b - seg.a) * (k as f64 / n));
+        let mut start = 0;
+        for run in searched[range].chunk_by(|a, b| a == b) {
+            let col = if run[0] { BLACK } else { PINK };
+            let end = start + run.len();
+            root.draw(&PathElement::new(
+                vec![at(start), at(end)],
+                col.stroke_width(stroke),
+            ))?;
+            start = end;
+        }
+    }
+    let full = w.config().food.energy.max(1e-9);
+    for f in w.food().points() {
+        let r = (w.config().food.radius * (f.energy / full).clamp(0.05, 1.0).sqrt()).max(0.3);
+        root.draw(&Circle::new(
+            px(f.pos),
+            ((r * scale).round() as i32).max(2),
+            FOOD.filled(),
+        ))?;
+    }
+    let a = w.agents();
+    let (e_max, radius) = (w.config().energy.e_max, w.config().agents.radius);
+    let size = (radius * scale).max(3.0);
+    for i in 0..a.len() {
+        let (c, f) = (a.pos[i], a.facing[i]);
+        let side = Vec2::new(-f.y, f.x);
+        let corner = |along: f64, across: f64| px(c + (f * along + side * across) * (size / scale));
+        let tri = vec![corner(1.6, 0.0), corner(-1.0, 1.0), corner(-1.0, -1.0)];
+        root.draw(&Polygon::new(
+            tri.clone(),
+            energy_colour(a.energy[i], e_max).filled(),
+        ))?;
+        let mut ring = tri.clone();
+        ring.push(tri[0]);
+        root.draw(&PathElement::new(ring, BLACK.stroke_width(1)))?;
+    }
+    Ok(())
+}
+
+/// `p` as PNG bytes.
+pub fn png(p: &Picture) -> Result<Vec<u8>> {
+    let img = image::RgbImage::from_raw(p.width, p.height, p.rgb.clone()).ok_or_else(|| {
+        anyhow::anyhow!(
+            "a picture of {}×{} with {} bytes",
+            p.width,
+            p.height,
+            p.rgb.len()
+        )
+    })?;
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png)?;
+    Ok(out.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pixels of exactly `c`.
+    fn count(p: &Picture, c: RGBColor) -> usize {
+        p.rgb
+            .chunks_exact(3)
+            .filter(|x| x[0] == c.0 && x[1] == c.1 && x[2] == c.2)
+            .count()
+    }
+
+    #[test]
+    fn a_fresh_field_shows_pink_walls_food_and_agents_in_the_palette() {
+        let mut w = World::new(marsim_core::config::preset("2").unwrap()).unwrap();
+        let p = render(&w, 600).unwrap();
+        // 110 × 110: a square picture.
+        assert_eq!((p.width, p.height, p.rgb.len()), (600, 600, 600 * 600 * 3));
+        assert!(count(&p, PINK) > 2000, "pink walls: {}", count(&p, PINK));
+        assert!(count(&p, FOOD) > 50, "food: {}", count(&p, FOOD));
+        // Agents start at E_max: green.
+        let full = energy_colour(200.0, 200.0);
+        assert!(count(&p, full) > 20 * 20, "agents: {}", count(&p, full));
+        assert!(
+            count(&p, BLACK) < count(&p, PINK),
+            "hardly a wall searched yet"
+        );
+        for _ in 0..400 {
+            w.step();
+        }
+        let later = render(&w, 600).unwrap();
+        assert!(
+            count(&later, BLACK) > count(&p, BLACK) + 500,
+            "searched walls turn black"
+        );
+        assert_eq!(&png(&later).unwrap()[1..4], b"PNG");
+    }
+
+    #[test]
+    fn a_bad_width_is_refused_by_name() {
+        let w = World::new(marsim_core::config::preset("2").unwrap()).unwrap();
+        let e = render(&w, 3).unwrap_err().to_string();
+        assert!(
+            e.contains("`width`: 3 (allowed: a whole number from 8 to 8192)"),
+            "{e}"
+        );
+    }
+}
