@@ -290,6 +290,21 @@ impl VecWorld {
         Ok(self.world(i)?.digest())
     }
 
+    /// World `i`'s field as an RGB picture `width` pixels wide, uint8
+    /// (height, width, 3) (`marsim_cli::render`).
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        i: usize,
+        width: u32,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
+        let p = marsim_cli::render::render(self.world(i)?, width)
+            .map_err(|e| PyValueError::new_err(format!("{e:#}")))?;
+        numpy::ndarray::Array3::from_shape_vec([p.height as usize, p.width as usize, 3], p.rgb)
+            .map(|a| numpy::IntoPyArray::into_pyarray(a, py))
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
     /// World `i` as checkpoint bytes (for pickling an env).
     fn checkpoint<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyBytes>> {
         let bytes = self

@@ -26,6 +26,22 @@ def test_pettingzoo_api_and_seed_tests_pass():
     parallel_seed_test(lambda: env.parallel_env(set=LOSSY, max_steps=50), num_cycles=50)
 
 
+def test_rgb_array_renders_the_field_as_the_world_draws_it():
+    e = env.parallel_env(seed=3, render_mode="rgb_array")
+    assert "rgb_array" in e.metadata["render_modes"] and e.metadata["render_fps"] > 0
+    e.reset(seed=3)
+    for _ in range(20):
+        e.step({a: e.action_space(a).sample() for a in e.agents})
+    frame = e.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+    assert frame.shape[1] == e.render_width
+    pink = int((frame.reshape(-1, 3) == [255, 105, 180]).all(axis=1).sum())
+    assert pink > 1000, pink
+    assert env.parallel_env(seed=3).render() is None
+    with pytest.raises(marsim.ConfigError, match="`render_mode`: 'human'"):
+        env.parallel_env(render_mode="human")
+
+
 def test_the_paper_learning_as_policy_is_the_paper_world_to_the_bit():
     e = env.parallel_env(preset="3", set=LOSSY, max_steps=300, evolution=True)
     e.reset(seed=5)

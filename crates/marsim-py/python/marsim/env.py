@@ -148,19 +148,30 @@ def parallel_env(
     max_steps: int = 3000,
     evolution: bool = False,
     on_death: str = "respawn",
+    render_mode: Optional[str] = None,
 ) -> "MarsimParallelEnv":
     """One world as a PettingZoo ``ParallelEnv`` (see the module's text).
     Any configuration :class:`marsim.World` takes works: presets, files,
-    ``set``, tiled fields and layouts."""
-    return MarsimParallelEnv(preset, config, seed, set, control, reward, max_steps, evolution, on_death)
+    ``set``, tiled fields and layouts. ``render_mode="rgb_array"`` makes
+    ``render()`` return the field as :meth:`marsim.World.render` draws it
+    (for ``gymnasium.wrappers.RecordVideo`` or imageio)."""
+    return MarsimParallelEnv(preset, config, seed, set, control, reward, max_steps, evolution, on_death,
+                             render_mode)
 
 
 class MarsimParallelEnv(ParallelEnv):
     """A PettingZoo ``ParallelEnv`` over one marsim world."""
 
-    metadata = {"name": "marsim_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "marsim_v0", "render_modes": ["rgb_array"], "render_fps": 30,
+                "is_parallelizable": True}
 
-    def __init__(self, preset, config, seed, set, control, reward, max_steps, evolution, on_death):
+    #: The width of a rendered frame, in pixels.
+    render_width = 600
+
+    def __init__(self, preset, config, seed, set, control, reward, max_steps, evolution, on_death,
+                 render_mode=None):
+        if render_mode not in (None, "rgb_array"):
+            raise ConfigError(f'invalid value for `render_mode`: {render_mode!r} (allowed: None or "rgb_array")')
         self._w = _Worlds(1, preset, config, seed, set, control, reward, max_steps, evolution, on_death)
         self._seed = seed
         self._started = False
@@ -170,7 +181,7 @@ class MarsimParallelEnv(ParallelEnv):
         self.observation_names = OBSERVATION_NAMES
         self._obs_space = spaces.Box(-1.0, 1.0, (_core.OBSERVATION,), np.float32)
         self._act_space = spaces.Box(self._w.low, self._w.high, (len(self._w.high),), np.float64)
-        self.render_mode = None
+        self.render_mode = render_mode
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self._obs_space
@@ -260,7 +271,11 @@ class MarsimParallelEnv(ParallelEnv):
         return self._w.core.step_count(0)
 
     def render(self):
-        return None
+        """The field now, uint8 (height, width, 3), under
+        ``render_mode="rgb_array"``; ``None`` without a render mode."""
+        if self.render_mode is None:
+            return None
+        return self._w.core.render(0, self.render_width)
 
     def close(self):
         pass
