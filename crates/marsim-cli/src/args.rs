@@ -241,6 +241,19 @@ pub struct ReplayArgs {
     /// The window's size in points, WIDTHxHEIGHT (e.g. 1280x800).
     #[arg(long, value_name = "WxH", default_value = "1400x900", value_parser = window_size)]
     pub size: [f32; 2],
+    /// Write the run as a video instead of opening the window, no display
+    /// needed: FILE.gif, or FILE.mp4 through an `ffmpeg` on PATH.
+    #[arg(long, value_name = "FILE")]
+    pub video: Option<PathBuf>,
+    /// With --video: a frame every N steps.
+    #[arg(long, value_name = "N", default_value_t = 10, allow_negative_numbers = true, value_parser = whole::<u64>(1, STEPS))]
+    pub every: u64,
+    /// With --video: frames per second.
+    #[arg(long, value_name = "N", default_value_t = 20, allow_negative_numbers = true, value_parser = whole::<u32>(1, 100))]
+    pub fps: u32,
+    /// With --video: the frame's width in pixels (its height follows the field).
+    #[arg(long, value_name = "PIXELS", default_value_t = 480, allow_negative_numbers = true, value_parser = whole::<u32>(8, 8192))]
+    pub width: u32,
 }
 
 #[derive(Debug, Args)]

@@ -8,6 +8,7 @@ pub mod replay;
 mod reproduce;
 pub(crate) mod run;
 pub mod sweep;
+mod video;
 
 use anyhow::Result;
 

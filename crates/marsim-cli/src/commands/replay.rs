@@ -100,7 +100,10 @@ pub fn course(dir: &Path) -> Result<Course> {
 
 pub fn replay(a: &ReplayArgs) -> Result<()> {
     let c = course(&a.dir)?;
-    open(c, a)
+    match &a.video {
+        Some(path) => super::video::video(c, a, path),
+        None => open(c, a),
+    }
 }
 
 /// `marsim replay`: the window on `course`, its timeline recorded first

@@ -1,0 +1,62 @@
+//! `marsim replay DIR --video FILE.gif` (issue 35, part 4): a recorded run
+//! as an animated GIF with no display, a frame every `--every` steps.
+
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use image::AnimationDecoder;
+use image::codecs::gif::GifDecoder;
+
+mod common;
+
+use common::marsim;
+
+#[test]
+fn a_run_replays_to_a_gif_of_its_steps() {
+    let t = tempfile::tempdir().unwrap();
+    let run = t.path().join("run");
+    let o = marsim(&[
+        "run",
+        "--steps",
+        "60",
+        "--out",
+        run.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success());
+    let gif = t.path().join("run.gif");
+    let o = marsim(&[
+        "replay",
+        run.to_str().unwrap(),
+        "--video",
+        gif.to_str().unwrap(),
+        "--every",
+        "20",
+        "--width",
+        "200",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("4 frames, steps 0 to 60 every 20"));
+    let file = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
+    let frames = GifDecoder::new(file)
+        .unwrap()
+        .into_frames()
+        .collect_frames()
+        .unwrap();
+    // Steps 0, 20, 40 and 60, each 200 pixels wide, the field square.
+    assert_eq!(frames.len(), 4);
+    let (first, last) = (frames[0].buffer(), frames[3].buffer());
+    assert_eq!(first.dimensions(), (200, 200));
+    assert_ne!(first.as_raw(), last.as_raw(), "the agents moved");
+    // No hidden temporary file is left beside it.
+    let left: Vec<_> = std::fs::read_dir(t.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+    let bad = marsim(&["replay", run.to_str().unwrap(), "--video", "x.avi"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&bad.stderr)
+            .contains("`--video`: x.avi (allowed: a file ending in .gif")
+    );
+}
