@@ -40,6 +40,13 @@ pub fn pooled(c: &Condition, gain: fn(&super::RunData) -> &Vec<f32>) -> Vec<(f64
         .collect()
 }
 
+/// The top of a gains panel whose bands reach `max`: room above them for
+/// the two-line legend in the upper right, which then covers no data (it
+/// lay over #2's bands in the middle).
+fn headroom(max: f64) -> f64 {
+    max * 1.3
+}
+
 /// One panel per condition, each with G_fp's and G_col's bands.
 pub fn gains_plot<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -54,7 +61,7 @@ where
         let fp = pooled(c, |r| &r.trace.g_fp_samples);
         let col = pooled(c, |r| &r.trace.g_col_samples);
         let steps = fp.last().map_or(1.0, |p| p.0);
-        let top = fp.iter().chain(&col).map(|p| p.1.q75).fold(1.0, f64::max) * 1.05;
+        let top = headroom(fp.iter().chain(&col).map(|p| p.1.q75).fold(1.0, f64::max));
         let mut chart = ChartBuilder::on(area)
             .caption(
                 format!("#{}: G_fp and G_col across agents and seeds", c.name),
@@ -77,7 +84,7 @@ where
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::MiddleRight)
+            .position(SeriesLabelPosition::UpperRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font((FONT, 12))
@@ -103,6 +110,12 @@ mod tests {
             digest: String::new(),
             derived: Default::default(),
         }
+    }
+
+    #[test]
+    fn the_legend_sits_above_the_bands() {
+        // The legend's two lines take under a fifth of a 480-pixel panel.
+        assert!(10.0 / headroom(10.0) <= 0.8);
     }
 
     #[test]

@@ -135,6 +135,22 @@ type Getter = fn(&super::RunData) -> &Vec<f64>;
 /// A series figure: file name, title, y label and the quantity plotted.
 type Series = (&'static str, &'static str, &'static str, Getter);
 
+/// The y axis of a series figure whose bands span `lo..hi`, and where its
+/// legend goes. A rate (data within [0, 1]) keeps its axis at [0, 1] and
+/// its legend low on the right, below the curves, which rise toward their
+/// end; anything else gets headroom above the data for the legend, so that
+/// it covers no curve or band.
+fn y_range(lo: f64, hi: f64) -> (f64, f64, SeriesLabelPosition) {
+    if !(lo.is_finite() && hi > lo) {
+        return (0.0, 1.0, SeriesLabelPosition::UpperRight);
+    }
+    if lo >= 0.0 && hi <= 1.0 {
+        return (0.0, 1.0, SeriesLabelPosition::LowerRight);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + 6.0 * pad, SeriesLabelPosition::UpperRight)
+}
+
 fn series_plot<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     conds: &[Condition],
@@ -177,14 +193,7 @@ where
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| {
             (lo.min(b.1.q25), hi.max(b.1.q75))
         });
-    let (lo, hi) = if lo.is_finite() && hi > lo {
-        // Headroom above the data for the legend, so that it covers no
-        // curve or band.
-        let pad = 0.05 * (hi - lo);
-        (lo - pad, hi + 6.0 * pad)
-    } else {
-        (0.0, 1.0)
-    };
+    let (lo, hi, corner) = y_range(lo, hi);
     let mut chart = ChartBuilder::on(root)
         .caption(title, (FONT, 22))
         .margin(12)
@@ -206,7 +215,7 @@ where
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(corner)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font((FONT, 15))
@@ -281,4 +290,20 @@ where
             .map_err(err)?;
     }
     root.present().map_err(err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rate_keeps_its_axis_at_zero_to_one_and_others_get_headroom() {
+        // issue 35: map_rate.png's axis ran to 1.3 for a rate in [0, 1].
+        let (lo, hi, corner) = y_range(0.0, 0.98);
+        assert_eq!((lo, hi), (0.0, 1.0));
+        assert!(matches!(corner, SeriesLabelPosition::LowerRight));
+        let (lo, hi, corner) = y_range(100.0, 200.0);
+        assert_eq!((lo, hi), (95.0, 230.0));
+        assert!(matches!(corner, SeriesLabelPosition::UpperRight));
+    }
 }
