@@ -90,6 +90,16 @@ fn the_screenshot_shows_the_field_walls_food_and_agents() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("fps"), "{err}");
+    // The message names what the image shows (issue 35, friction 7): the
+    // frame asked for, and the step then, not the step the window closed at.
+    let step: u64 = err
+        .split("step ")
+        .nth(1)
+        .and_then(|r| r.split(',').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("a step in {err}"));
+    assert!(err.contains(", frame 40 ("), "{err}");
+    assert!(step <= 40, "one step a frame: {err}");
     let img = image::open(&shot).unwrap().to_rgba8();
     assert!(
         img.width() >= 800 && img.height() >= 600,

@@ -63,6 +63,9 @@ pub struct MarsimApp {
     fps: f32,
     last_frame: Option<Instant>,
     shot_path: Option<PathBuf>,
+    /// The frame and step at which the autopilot asked for its screenshot:
+    /// what the image shows.
+    pub shot: Option<(u32, u64)>,
     /// Set when the autopilot has saved its screenshot.
     pub done: bool,
     /// The steps the timeline's x axis showed in the last frame.
@@ -109,6 +112,7 @@ impl MarsimApp {
             fps: 0.0,
             last_frame: None,
             shot_path: None,
+            shot: None,
             done: false,
             timeline_x: [0.0, 0.0],
             failure: None,
@@ -295,6 +299,7 @@ impl MarsimApp {
             && self.frames == self.autopilot.frames.max(1)
         {
             self.shot_path = Some(path.clone());
+            self.shot = Some((self.frames, self.session.step_count()));
             ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::UserData::default()));
         }
         let images: Vec<_> = ctx.input(|i| {

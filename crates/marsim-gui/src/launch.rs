@@ -16,6 +16,9 @@ pub struct Report {
     pub mean_fps: f64,
     pub steps: u64,
     pub agents: usize,
+    /// The frame and the step the autopilot's screenshot shows (its image
+    /// arrives frames later, while the run goes on).
+    pub shot: Option<(u32, u64)>,
     /// Whether the autopilot's screenshot was written.
     pub saved: bool,
     /// Why it was not.
@@ -139,6 +142,7 @@ impl eframe::App for Reporting {
             r.mean_fps = self.app.mean_fps();
             r.steps = self.app.session.step_count();
             r.agents = self.app.session.world().agents().len();
+            r.shot = self.app.shot;
             r.saved = self.app.done;
             r.failure = self.app.failure.clone();
         }

@@ -97,12 +97,11 @@ fn open(cfg: marsim_core::Config, preset: &str, a: &GuiArgs) -> Result<()> {
         e => e.into(),
     })?;
     if let Some(p) = &a.screenshot {
+        let (frame, step) = r.shot.unwrap_or((r.frames, r.steps));
         eprintln!(
-            "marsim: wrote {}: {} frames at {:.1} fps (mean), {} steps, {} agents",
+            "marsim: wrote {}: step {step}, frame {frame} ({:.1} fps mean), {} agents",
             p.display(),
-            r.frames,
             r.mean_fps,
-            r.steps,
             r.agents
         );
     }

@@ -145,7 +145,8 @@ fn open_replay(c: Course, a: &ReplayArgs) -> Result<()> {
         e => e.into(),
     })?;
     if let Some(p) = &a.screenshot {
-        eprintln!("marsim: wrote {} at step {}", p.display(), r.steps);
+        let step = r.shot.map_or(r.steps, |(_, s)| s);
+        eprintln!("marsim: wrote {} at step {step}", p.display());
     }
     Ok(())
 }
