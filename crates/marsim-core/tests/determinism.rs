@@ -173,15 +173,15 @@ fn thread_count_does_not_change_in(cfg: Config, steps: u64) {
 const GOLDEN: [(&str, &str); 3] = [
     (
         "1",
-        "4a6591a13afaf1341053531f7e0353cbee89c603aa306c110b98464b3722b25c",
+        "36d6fe479e6d925da01d7ccee2a3876630bb346e69a3c8e296474c19cce7f26e",
     ),
     (
         "2",
-        "2974eda039e5e22f92eed4f47fc6c040db61bab59b50c8f04e630478a785f6a2",
+        "d3b61b85982628c84e3d032db78bf8e0a14baaff451554ba1b4fee3dcbcbd392",
     ),
     (
         "3",
-        "0b8d6b99792fc186363f733fbe17e71a598e59356fa5ea6c40927d0e999f6dc8",
+        "cada6f417ae087f498aa1a68fbb8576c5d97c6e952ba783fb251141cea4a4441",
     ),
 ];
 

@@ -228,9 +228,11 @@ impl Default for EvolutionConfig {
     fn default() -> Self {
         Self {
             select: Selection::Energy,
-            restart: Restart::StartRegion,
+            // Printed forms since issue 34's backward elimination (neither
+            // departure paid for itself on the test sets).
+            restart: Restart::InPlace,
             fitness_window: 10,
-            fitness_weights: FitnessWeights::Uniform,
+            fitness_weights: FitnessWeights::Linear,
         }
     }
 }
