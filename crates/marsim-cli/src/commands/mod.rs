@@ -23,7 +23,10 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Sweep(a) => sweep::sweep(&a),
         Command::Reproduce(a) => reproduce::reproduce(&a),
         Command::Gui(a) => gui::gui(&a),
-        Command::Replay(a) => replay::replay(&a),
+        Command::Replay(a) => match &a.video {
+            Some(path) => video::video(replay::course(&a.dir)?, &a, path),
+            None => replay::replay(&a),
+        },
         Command::Lineage(a) => lineage::lineage(&a),
     }
 }

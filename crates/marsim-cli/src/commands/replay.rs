@@ -98,12 +98,11 @@ pub fn course(dir: &Path) -> Result<Course> {
     })
 }
 
+/// `marsim replay DIR`: the window on the run (`--video` is
+/// [`super::video`]'s).
 pub fn replay(a: &ReplayArgs) -> Result<()> {
     let c = course(&a.dir)?;
-    match &a.video {
-        Some(path) => super::video::video(c, a, path),
-        None => open(c, a),
-    }
+    open(c, a)
 }
 
 /// `marsim replay`: the window on `course`, its timeline recorded first
