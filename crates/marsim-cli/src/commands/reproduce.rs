@@ -341,9 +341,12 @@ mod tests {
     use super::*;
 
     /// The claims the committed reproduction (30 seeds × 3000 steps, master
-    /// seed 1) meets, second readings included: all of them also hold on
-    /// the test's 10 seeds. Its two mechanism claims among them, so a
-    /// change that idles evolution or learning fails here.
+    /// seed 1) meets with a bootstrap support of at least 0.9, second
+    /// readings included: those also hold on the test's 10 seeds. Its two
+    /// mechanism claims among them, so a change that idles evolution or
+    /// learning fails here. (`2-by-mid`, `2-best` and the conclusion hold
+    /// there on 66–71 % of the resamples only, too few for a third of the
+    /// seeds.)
     const HELD: &[&str] = &[
         "1-plateau-stall",
         "1-plateau",
@@ -351,11 +354,9 @@ mod tests {
         "1-survives",
         "1-dumpling",
         "2-cooperative",
-        "2-by-mid",
-        "2-best",
         "3-fast-start",
         "3-walls-crowd",
-        "3-left-10pct",
+        "3-low-fitness",
         "evolution-acts",
         "1-high-gfp",
     ];
