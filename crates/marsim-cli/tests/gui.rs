@@ -54,7 +54,7 @@ fn gui_edit_screenshots_the_editor_without_a_click() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         // Paused in the editor: no step was run.
         let err = String::from_utf8_lossy(&o.stderr).into_owned();
-        assert_eq!(err.contains(" 0 steps"), shot == &edit, "{err}");
+        assert_eq!(err.contains(": step 0, "), shot == &edit, "{err}");
     }
     let (a, b) = (
         image::open(&edit).unwrap().to_rgba8(),
