@@ -90,6 +90,7 @@ impl MarsimApp {
 
     fn setup(&mut self, ui: &mut egui::Ui) {
         let mut chosen = None;
+        let mut world = None;
         egui::ComboBox::from_label("preset")
             .width(90.0)
             .selected_text(self.preset_text())
@@ -105,12 +106,10 @@ impl MarsimApp {
                         chosen = Some(p.name);
                     }
                 }
-            });
-        let mut world = None;
-        egui::ComboBox::from_label("world")
-            .width(120.0)
-            .selected_text(self.session.world_name.as_str())
-            .show_ui(ui, |ui| {
+                // The world the presets go on, in the same box so that the
+                // toolbar keeps one row.
+                ui.separator();
+                ui.label("on the world");
                 for w in marsim_core::config::WORLDS {
                     let on = self.session.world_name == w.name;
                     if ui
