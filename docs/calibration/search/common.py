@@ -10,13 +10,16 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 MARSIM = os.environ.get("MARSIM", os.path.join(ROOT, "target", "release", "marsim"))
 
 
-def score(sets, seeds, master_seed, steps=3000, world="default"):
+def score(sets, seeds, master_seed, steps=3000, world="default", threads=None):
     """The claims of `marsim reproduce` on `seeds` seeds derived from
     `master_seed`, with `sets` applied to all three presets on the named
     `world`. Returns the parsed JSON, or None when marsim refuses the
-    configuration."""
+    configuration. `threads` caps marsim's worker threads (the same bits
+    for any number)."""
     cmd = [MARSIM, "reproduce", "--score", "--seeds", str(seeds), "--steps", str(steps),
            "--master-seed", str(master_seed), "--world", world]
+    if threads is not None:
+        cmd += ["--threads", str(threads)]
     for s in sets:
         cmd += ["--set", s]
     r = subprocess.run(cmd, capture_output=True, text=True)
