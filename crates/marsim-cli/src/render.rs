@@ -4,8 +4,9 @@
 //! light grey, food points orange with an area that shrinks with their
 //! energy, and each agent a triangle pointing along its heading, coloured
 //! by self-energy from red (none) to green (E_max): the window's palette
-//! (`marsim_gui::field`). Python's `World.render` and `_repr_png_` draw with
-//! it.
+//! (`marsim_gui::field`). Python's `World.render` and `_repr_png_`, the RL
+//! env's frames, `replay --video` and the reproduction report's
+//! `field.png` draw with it.
 
 use anyhow::Result;
 use marsim_core::World;
@@ -41,6 +42,79 @@ pub fn energy_colour(energy: f64, e_max: f64) -> RGBColor {
 /// Largest side of a picture, in pixels.
 pub const MAX_SIDE: u32 = 8192;
 
+/// What a picture of the field shows, read off a world: the plain data the
+/// drawing needs, so that a field kept for later (the report's snapshots)
+/// draws with the same code as a live one.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    /// The field's size, in field units.
+    pub width: f64,
+    pub height: f64,
+    /// The step the scene was read at.
+    pub step: u64,
+    /// The map's rate then (the share of searched points).
+    pub map_rate: f64,
+    pub obstacles: Vec<Vec<Vec2>>,
+    /// Stretches of wall, from a search point's run to the next: ends, and
+    /// whether they are searched.
+    pub walls: Vec<(Vec2, Vec2, bool)>,
+    /// Food points: centre and radius (the area shrinks with the energy left).
+    pub food: Vec<(Vec2, f64)>,
+    /// Agents: centre, facing (a unit vector) and colour by self-energy.
+    pub agents: Vec<(Vec2, Vec2, RGBColor)>,
+    /// The agents' radius, in field units.
+    pub agent_radius: f64,
+}
+
+impl Scene {
+    /// What `w` shows now.
+    pub fn of(w: &World) -> Self {
+        let map = w.map();
+        let searched = map.searched();
+        let mut walls = Vec::new();
+        for (s, seg) in w.arena().segments().iter().enumerate() {
+            let range = map.segment_points(s as u32);
+            let n = range.len().max(1) as f64;
+            let at = |k: usize| seg.a + (seg.b - seg.a) * (k as f64 / n);
+            let mut start = 0;
+            for run in searched[range].chunk_by(|a, b| a == b) {
+                let end = start + run.len();
+                walls.push((at(start), at(end), run[0]));
+                start = end;
+            }
+        }
+        let cfg = w.config();
+        let full = cfg.food.energy.max(1e-9);
+        let food = w
+            .food()
+            .points()
+            .iter()
+            .map(|f| {
+                let r = cfg.food.radius * (f.energy / full).clamp(0.05, 1.0).sqrt();
+                (f.pos, r.max(0.3))
+            })
+            .collect();
+        let a = w.agents();
+        let agents = (0..a.len())
+            .map(|i| {
+                let colour = energy_colour(a.energy[i], cfg.energy.e_max);
+                (a.pos[i], a.facing[i], colour)
+            })
+            .collect();
+        Self {
+            width: w.arena().width(),
+            height: w.arena().height(),
+            step: w.step_count(),
+            map_rate: map.rate(),
+            obstacles: w.arena().obstacles().to_vec(),
+            walls,
+            food,
+            agents,
+            agent_radius: cfg.agents.radius,
+        }
+    }
+}
+
 /// `w` now, `width` pixels wide (8 to [`MAX_SIDE`]), as tall as the
 /// field's proportions make it.
 pub fn render(w: &World, width: u32) -> Result<Picture> {
@@ -49,76 +123,58 @@ pub fn render(w: &World, width: u32) -> Result<Picture> {
             "invalid value for `width`: {width} (allowed: a whole number from 8 to {MAX_SIDE})"
         )));
     }
-    let (fw, fh) = (w.arena().width(), w.arena().height());
-    let scale = f64::from(width) / fw;
-    let height = ((fh * scale).round() as u32).clamp(8, MAX_SIDE);
+    let scene = Scene::of(w);
+    let scale = f64::from(width) / scene.width;
+    let height = ((scene.height * scale).round() as u32).clamp(8, MAX_SIDE);
     let mut rgb = vec![255u8; width as usize * height as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
-        let px = |p: Vec2| {
-            (
-                (p.x * scale).round() as i32,
-                ((fh - p.y) * scale).round() as i32,
-            )
-        };
-        draw(&root, w, scale, px).map_err(crate::reproduction::plot_error)?;
+        draw(&root, &scene, scale, scale).map_err(crate::reproduction::plot_error)?;
         root.present().map_err(crate::reproduction::plot_error)?;
     }
     Ok(Picture { width, height, rgb })
 }
 
-fn draw<DB: DrawingBackend>(
-    root: &DrawingArea<DB, plotters::coord::Shift>,
-    w: &World,
-    scale: f64,
-    px: impl Fn(Vec2) -> (i32, i32),
+/// Draws `scene` on `area`, the field's origin at the area's lower left
+/// corner, `sx` and `sy` pixels a field unit across and up.
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    scene: &Scene,
+    sx: f64,
+    sy: f64,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    for o in w.arena().obstacles() {
+    let px = |p: Vec2| {
+        (
+            (p.x * sx).round() as i32,
+            ((scene.height - p.y) * sy).round() as i32,
+        )
+    };
+    let scale = sx.min(sy);
+    for o in &scene.obstacles {
         let ring: Vec<(i32, i32)> = o.iter().map(|&p| px(p)).collect();
-        root.draw(&Polygon::new(ring, OBSTACLE.filled()))?;
+        area.draw(&Polygon::new(ring, OBSTACLE.filled()))?;
     }
-    let map = w.map();
-    let searched = map.searched();
     let stroke = (0.35 * scale).clamp(1.5, 4.0).round() as u32;
-    for (s, seg) in w.arena().segments().iter().enumerate() {
-        let range = map.segment_points(s as u32);
-        let n = range.len().max(1) as f64;
-        let at = |k: usize| px(seg.a + (seg.b - seg.a) * (k as f64 / n));
-        let mut start = 0;
-        for run in searched[range].chunk_by(|a, b| a == b) {
-            let col = if run[0] { BLACK } else { PINK };
-            let end = start + run.len();
-            root.draw(&PathElement::new(
-                vec![at(start), at(end)],
-                col.stroke_width(stroke),
-            ))?;
-            start = end;
-        }
-    }
-    let full = w.config().food.energy.max(1e-9);
-    for f in w.food().points() {
-        let r = (w.config().food.radius * (f.energy / full).clamp(0.05, 1.0).sqrt()).max(0.3);
-        root.draw(&Circle::new(
-            px(f.pos),
-            ((r * scale).round() as i32).max(2),
-            FOOD.filled(),
+    for &(a, b, searched) in &scene.walls {
+        let col = if searched { BLACK } else { PINK };
+        area.draw(&PathElement::new(
+            vec![px(a), px(b)],
+            col.stroke_width(stroke),
         ))?;
     }
-    let a = w.agents();
-    let (e_max, radius) = (w.config().energy.e_max, w.config().agents.radius);
-    let size = (radius * scale).max(3.0);
-    for i in 0..a.len() {
-        let (c, f) = (a.pos[i], a.facing[i]);
+    for &(c, r) in &scene.food {
+        let r = ((r * scale).round() as i32).max(2);
+        area.draw(&Circle::new(px(c), r, FOOD.filled()))?;
+    }
+    let size = (scene.agent_radius * scale).max(3.0);
+    for &(c, f, colour) in &scene.agents {
         let side = Vec2::new(-f.y, f.x);
         let corner = |along: f64, across: f64| px(c + (f * along + side * across) * (size / scale));
         let tri = vec![corner(1.6, 0.0), corner(-1.0, 1.0), corner(-1.0, -1.0)];
-        root.draw(&Polygon::new(
-            tri.clone(),
-            energy_colour(a.energy[i], e_max).filled(),
-        ))?;
+        area.draw(&Polygon::new(tri.clone(), colour.filled()))?;
         let mut ring = tri.clone();
         ring.push(tri[0]);
-        root.draw(&PathElement::new(ring, BLACK.stroke_width(1)))?;
+        area.draw(&PathElement::new(ring, BLACK.stroke_width(1)))?;
     }
     Ok(())
 }

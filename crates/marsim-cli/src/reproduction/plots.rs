@@ -7,7 +7,6 @@ use std::path::Path;
 
 use anyhow::Result;
 use marsim_core::World;
-use marsim_core::model::geometry::Vec2;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -15,44 +14,24 @@ use rayon::prelude::*;
 use super::Condition;
 use super::stats::{Band, band};
 use super::style::{COLOURS, FONT, draw_band, err, font};
+use crate::render::{self, Scene};
 
-/// What a field snapshot draws: walls (searched or not), agents, food.
+/// The field kept for the snapshot figure: what the headless renderer
+/// (`crate::render`, the window's palette) draws of it.
 #[derive(Clone, Debug, Default)]
 pub struct FieldSnapshot {
-    pub width: f64,
-    pub height: f64,
-    pub obstacles: Vec<Vec<(f64, f64)>>,
-    pub points: Vec<(f64, f64)>,
-    pub searched: Vec<bool>,
-    pub agents: Vec<(f64, f64)>,
-    pub food: Vec<(f64, f64)>,
-    pub step: u64,
+    pub scene: Scene,
 }
 
 impl FieldSnapshot {
     /// The state of `w` now.
     pub fn of(w: &World) -> Self {
-        let xy = |p: &Vec2| (p.x, p.y);
         Self {
-            width: w.arena().width(),
-            height: w.arena().height(),
-            obstacles: w
-                .arena()
-                .obstacles()
-                .iter()
-                .map(|o| o.iter().map(xy).collect())
-                .collect(),
-            points: w.map().points().iter().map(xy).collect(),
-            searched: w.map().searched().to_vec(),
-            agents: w.agents().pos.iter().map(xy).collect(),
-            food: w.food().points().iter().map(|f| xy(&f.pos)).collect(),
-            step: w.step_count(),
+            scene: Scene::of(w),
         }
     }
 }
 
-/// The paper's colours for walls: pink while unsearched, black once searched.
-const PINK: RGBColor = RGBColor(255, 105, 180);
 /// Writes the `map_rate`, `fitness`, `g_fp`, `field` and `gains` figures,
 /// each as PNG and SVG.
 pub fn write_plots(dir: &Path, conds: &[Condition]) -> Result<()> {
@@ -230,22 +209,21 @@ where
 {
     root.fill(&WHITE).map_err(err)?;
     let panels = root.split_evenly((1, conds.len().max(1)));
-    for (i, (area, c)) in panels.iter().zip(conds).enumerate() {
-        let f = &c.snapshot;
-        let searched = f.searched.iter().filter(|s| **s).count();
+    for (area, c) in panels.iter().zip(conds) {
+        let f = &c.snapshot.scene;
         let caption = format!(
             "#{} seed {}: step {}, map {:.2}",
             c.name,
             c.runs.first().map_or(0, |r| r.seed),
             f.step,
-            searched as f64 / f.points.len().max(1) as f64
+            f.map_rate
         );
         let mut chart = ChartBuilder::on(area)
             .caption(caption, (FONT, 17))
             .margin(10)
             .x_label_area_size(25)
             .y_label_area_size(35)
-            .build_cartesian_2d(0.0..f.width, 0.0..f.height)
+            .build_cartesian_2d(0.0..f.width.max(1e-9), 0.0..f.height.max(1e-9))
             .map_err(err)?;
         chart
             .configure_mesh()
@@ -255,39 +233,13 @@ where
             .label_style((FONT, 12))
             .draw()
             .map_err(err)?;
-        for o in &f.obstacles {
-            let mut ring = o.clone();
-            ring.extend(o.first().copied());
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    o.clone(),
-                    RGBColor(235, 235, 235).filled(),
-                )))
-                .map_err(err)?;
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    ring,
-                    RGBColor(200, 200, 200),
-                )))
-                .map_err(err)?;
-        }
-        chart
-            .draw_series(f.points.iter().zip(&f.searched).map(|(&p, &s)| {
-                let col = if s { BLACK } else { PINK };
-                Circle::new(p, 2, col.filled())
-            }))
-            .map_err(err)?;
-        chart
-            .draw_series(
-                f.food
-                    .iter()
-                    .map(|&p| Circle::new(p, 6, RGBColor(255, 165, 0).filled())),
-            )
-            .map_err(err)?;
-        let col = COLOURS[i % COLOURS.len()];
-        chart
-            .draw_series(f.agents.iter().map(|&p| Circle::new(p, 4, col.filled())))
-            .map_err(err)?;
+        let field = chart.plotting_area().strip_coord_spec();
+        let (w, h) = field.dim_in_pixel();
+        let (sx, sy) = (
+            f64::from(w) / f.width.max(1e-9),
+            f64::from(h) / f.height.max(1e-9),
+        );
+        render::draw(&field, f, sx, sy).map_err(err)?;
     }
     root.present().map_err(err)
 }
@@ -295,6 +247,40 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::{FOOD, PINK, energy_colour};
+
+    #[test]
+    fn the_field_figure_draws_each_condition_with_the_renderers_palette() {
+        // issue 35: field.png shares the headless renderer (the window's
+        // palette): pink walls, orange food, agents coloured by energy.
+        font().unwrap();
+        let conds: Vec<Condition> = ["1", "2"]
+            .iter()
+            .map(|&n| {
+                let w = World::new(marsim_core::config::preset(n).unwrap()).unwrap();
+                Condition {
+                    name: n.to_string(),
+                    runs: Vec::new(),
+                    snapshot: FieldSnapshot::of(&w),
+                }
+            })
+            .collect();
+        let (w, h) = (1200u32, 560u32);
+        let mut rgb = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            fields_plot(&root, &conds).unwrap();
+        }
+        let count = |c: RGBColor| {
+            rgb.chunks_exact(3)
+                .filter(|x| (x[0], x[1], x[2]) == (c.0, c.1, c.2))
+                .count()
+        };
+        assert!(count(PINK) > 2 * 1000, "pink walls: {}", count(PINK));
+        assert!(count(FOOD) > 2 * 20, "food: {}", count(FOOD));
+        let full = energy_colour(200.0, 200.0);
+        assert!(count(full) > 2 * 100, "agents at E_max: {}", count(full));
+    }
 
     #[test]
     fn a_rate_keeps_its_axis_at_zero_to_one_and_others_get_headroom() {
