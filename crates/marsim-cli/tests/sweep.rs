@@ -288,6 +288,17 @@ fn reproduce_writes_the_report_plots_and_tables() {
         "one verdict per claim: 16 primary, 2 second readings"
     );
     assert!(rows.iter().all(|l| verdicts(l) == 1), "{rows:#?}");
+    // issue 35: each claim's margin, with its unit, beside the verdict
+    // ("+0.30 × 10 fitness").
+    let margin = |l: &str| {
+        l.split('|').any(|c| {
+            let c = c.trim();
+            c.split_once(" × ").is_some_and(|(m, unit)| {
+                m.replace('−', "-").parse::<f64>().is_ok() && !unit.is_empty()
+            })
+        })
+    };
+    assert!(rows.iter().all(|l| margin(l)), "{rows:#?}");
     assert!(report.contains("## Model health"));
     assert!(
         report.contains("`1-plateau`: "),

@@ -99,7 +99,8 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<()> {
         .map(|c| {
             serde_json::json!({"id": c.id, "about": c.about, "paper": c.paper, "test": c.test,
                                "measured": c.measured, "holds": c.holds,
-                               "margin": c.margin, "primary": c.is_primary(),
+                               "margin": c.margin, "margin_unit": c.units.get(c.part),
+                               "primary": c.is_primary(),
                                "reading_of": c.reading_of, "support": c.support})
         })
         .collect();

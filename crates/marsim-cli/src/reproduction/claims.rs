@@ -11,7 +11,7 @@
 //! units of a typical difference, ≥ 0 where the claim holds. Optimizers
 //! climb it between whole claims; the verdict is `holds` alone.
 
-use super::margins::{all, capped, gap, highest, lowest, within};
+use super::margins::{all, capped, gap, highest, lowest, unit, within};
 use super::measures::{Measures, STALL_BAND, STALL_WIDTH};
 use super::stats::Band;
 
@@ -31,6 +31,10 @@ pub struct Claim {
     pub holds: bool,
     /// Signed distance to the threshold in typical units; ≥ 0 when it holds.
     pub margin: f64,
+    /// The part of the test that sets the margin (its least part).
+    pub part: usize,
+    /// Each part's unit of margin, e.g. "10 fitness" ([`Claim::units`]).
+    pub units: Vec<String>,
     /// For a second reading of the paper's words, the id of the claim read
     /// as primary (the one the headline counts); `None` for a primary.
     pub reading_of: Option<&'static str>,
@@ -39,17 +43,34 @@ pub struct Claim {
     pub support: Option<f64>,
 }
 
+/// A verdict, its margin, and the part of the test that sets the margin.
+pub struct Held(pub bool, pub f64, pub usize);
+
+impl From<(bool, f64)> for Held {
+    fn from((holds, margin): (bool, f64)) -> Self {
+        Self(holds, margin, 0)
+    }
+}
+
+impl From<(bool, f64, usize)> for Held {
+    fn from((holds, margin, part): (bool, f64, usize)) -> Self {
+        Self(holds, margin, part)
+    }
+}
+
 impl Claim {
     /// A primary claim: its id, whom it is about, the paper's words, the
-    /// test in words, the numbers read, and (verdict, margin).
+    /// test in words, the numbers read, and (verdict, margin), with the
+    /// index of the part that sets the margin where the test has parts.
     pub(super) fn new(
         id: &'static str,
         about: &'static str,
         paper: &'static str,
         test: String,
         measured: String,
-        (holds, margin): (bool, f64),
+        held: impl Into<Held>,
     ) -> Self {
+        let Held(holds, margin, part) = held.into();
         Self {
             id,
             about,
@@ -58,8 +79,30 @@ impl Claim {
             measured,
             holds,
             margin,
+            part,
+            units: Vec::new(),
             reading_of: None,
             support: None,
+        }
+    }
+
+    /// This claim with each part's unit of margin, in the order of its
+    /// parts (one for a test of one part).
+    pub(super) fn units<const N: usize>(self, units: [String; N]) -> Self {
+        Self {
+            units: units.into(),
+            ..self
+        }
+    }
+
+    /// The margin as the report prints it, in the unit of the part that
+    /// sets it: "−0.02 × 10 fitness" (a tenth of a typical difference of
+    /// fitness short of its threshold).
+    pub fn margin_text(&self) -> String {
+        let m = format!("{:+.2}", self.margin).replace('-', "−");
+        match self.units.get(self.part).or(self.units.last()) {
+            Some(u) => format!("{m} × {u}"),
+            None => m,
         }
     }
 
@@ -116,10 +159,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
     let fit = med(|m| m.fitness_late);
     let deaths = med(|m| m.deaths_per_agent);
     let largest = med(|m| m.largest_late);
-    let claim = Claim::new;
     let u3 = m3.unsearched_final.median;
     [
-        claim(
+        Claim::new(
             "1-plateau-stall",
             "#1",
             "\"Map creation rate almost continued 0.5 since a certain time\", with the conclusion's \"final map creation rate is relatively high\" (a stall, not the end).",
@@ -132,8 +174,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 m1.stall.median >= (steps / 10) as f64,
                 gap(m1.stall.median, (steps / 10) as f64, tenth),
             ),
-        ),
-        claim(
+        )
+        .units([unit(tenth, "steps")]),
+        Claim::new(
             "1-plateau",
             "#1",
             "\"Map creation rate almost continued 0.5 since a certain time.\"",
@@ -155,24 +198,27 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 ),
             ]),
         )
+        .units([unit(0.125, "map rate"), unit(0.05, "map rate")])
         .second_reading_of("1-plateau-stall"),
-        claim(
+        Claim::new(
             "1-slow",
             "#1",
             "\"The environmental map was created slowly.\"",
             "#1 reaches map rate 0.9 later than #2 (median first step)".into(),
             format!("step to 0.9: {}", three(|m| m.t90)),
             (t90[0] > t90[1], gap(t90[0], t90[1], tenth)),
-        ),
-        claim(
+        )
+        .units([unit(tenth, "steps")]),
+        Claim::new(
             "1-survives",
             "#1",
             "\"It is easy to survive because of high food point gains.\"",
             "#1 has the fewest deaths per agent of the three".into(),
             format!("deaths per agent: {}", three(|m| m.deaths_per_agent)),
             lowest(deaths, 0, 0.5),
-        ),
-        claim(
+        )
+        .units([unit(0.5, "deaths per agent")]),
+        Claim::new(
             "1-early-food",
             "#1",
             "\"Each agent does not almost move toward the food point because the food point gain decreases by the energy obtained by map creation.\"",
@@ -194,8 +240,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                     gap(0.5, m1.food_early.median, 0.5),
                 ),
             ]),
-        ),
-        claim(
+        )
+        .units([unit(0.5, "G_fp"), unit(0.5, "food visits per agent")]),
+        Claim::new(
             "1-gfp-rise",
             "#1",
             "\"When each agent finished to create maps near the initial position, the food point gain begins to increase.\"",
@@ -232,8 +279,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                     gap(m1.g_fp_rise.median, 0.5, 0.5),
                 ),
             ]),
-        ),
-        claim(
+        )
+        .units([unit(0.1, "share of the start walls"), unit(tenth, "steps"), unit(tenth, "steps"), unit(0.5, "G_fp")]),
+        Claim::new(
             "1-dumpling",
             "#1",
             "\"Agents formed a dumpling group and map creation behavior was not stable.\"",
@@ -250,8 +298,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 (largest[0] >= 0.25, gap(largest[0], 0.25, 0.1)),
                 (largest[0] > largest[1], gap(largest[0], largest[1], 0.05)),
             ]),
-        ),
-        claim(
+        )
+        .units([unit(0.1, "share of the agents"), unit(0.05, "share of the agents")]),
+        Claim::new(
             "2-cooperative",
             "#2",
             "\"Soon began to search the non-search area. Then we observed map creation behaviors by several agents cooperatively.\"",
@@ -273,8 +322,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                     gap(m2.finders_soon.median, m1.finders_soon.median, 1.0),
                 ),
             ]),
-        ),
-        claim(
+        )
+        .units([unit(0.05, "map rate"), unit(1.0, "effective finders")]),
+        Claim::new(
             "2-by-mid",
             "#2",
             "\"The map is almost perfectly created in about 1500 generations.\"",
@@ -284,8 +334,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 m2.map_mid.median >= 0.95,
                 gap(m2.map_mid.median, 0.95, 0.05),
             ),
-        ),
-        claim(
+        )
+        .units([unit(0.05, "map rate")]),
+        Claim::new(
             "2-best",
             "#2",
             "\"The map creation rate and its changing speed are stably high.\"",
@@ -296,8 +347,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 three(|m| m.t90)
             ),
             all(&[highest(fin, 1, 0.02), lowest(t90, 1, 0.5 * tenth)]),
-        ),
-        claim(
+        )
+        .units([unit(0.02, "map rate"), unit(0.5 * tenth, "steps")]),
+        Claim::new(
             "3-fast-start",
             "#3",
             "\"Immediately after starting simulation, the changing speed of map creation rate was a little high.\"",
@@ -307,8 +359,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 m3.map_early.median > m1.map_early.median,
                 gap(m3.map_early.median, m1.map_early.median, 0.05),
             ),
-        ),
-        claim(
+        )
+        .units([unit(0.05, "map rate")]),
+        Claim::new(
             "3-walls-crowd",
             "#3",
             "\"Agents which can not avoid obstacles wandered about to the non-search area on the opposite side of the wall and the behavior which the other agents are gathering toward the same place was observed.\"",
@@ -327,10 +380,12 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 (
                     m3.wall_late.median > m2.wall_late.median || largest[2] > largest[1],
                     walls.max(crowd),
+                    usize::from(crowd > walls),
                 )
             },
-        ),
-        claim(
+        )
+        .units([unit(0.01, "wall blocks per agent-step"), unit(0.05, "share of the agents")]),
+        Claim::new(
             "3-left-10pct",
             "#3",
             "\"Non-search areas were remained about 10 after over 3000 generations\", read as about 10 % of the wall (the count depends on our map spacing; the share does not).",
@@ -347,8 +402,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                     (fin[2] < fin[1], gap(fin[1], fin[2], 0.01)),
                 ])
             },
-        ),
-        claim(
+        )
+        .units(["0.05 or 0.10 (below or above the band) unsearched share".into(), unit(0.01, "map rate")]),
+        Claim::new(
             "3-left-10",
             "#3",
             "\"Non-search areas were remained about 10 after over 3000 generations.\"",
@@ -363,8 +419,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 (fin[2] < fin[1], gap(fin[1], fin[2], 0.01)),
             ]),
         )
+        .units(["5 or 10 (below or above the band) unsearched points".into(), unit(0.01, "map rate")])
         .second_reading_of("3-left-10pct"),
-        claim(
+        Claim::new(
             "3-low-fitness",
             "#3",
             "\"Fitness values of all agents becomes very low.\"",
@@ -378,8 +435,9 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                 three(|m| m.fitness_late)
             ),
             lowest(fit, 2, 10.0),
-        ),
-        claim(
+        )
+        .units([unit(10.0, "fitness")]),
+        Claim::new(
             "conclusion",
             "conclusion",
             "\"Setting the balanced parameters of both cooperative and individual behaviors\" (#2) gives the best cooperative behaviour.",
@@ -397,7 +455,8 @@ pub fn outcome_claims(m: &[Measures; 3]) -> Vec<Claim> {
                     (fit[1] >= others, gap(fit[1], others, 10.0)),
                 ])
             },
-        ),
+        )
+        .units([unit(0.02, "map rate"), unit(10.0, "fitness")]),
     ]
     .into()
 }
@@ -414,5 +473,23 @@ mod tests {
         assert_eq!(c(lowest([1.0, 1.0, 3.0], 0, 1.0)).verdict(), "**no** (tie)");
         assert_eq!(c(lowest([2.0, 1.0, 3.0], 0, 1.0)).verdict(), "**no**");
         assert_eq!(c(lowest([0.0, 1.0, 3.0], 0, 1.0)).verdict(), "yes");
+    }
+
+    #[test]
+    fn a_margin_is_printed_in_the_unit_of_the_part_that_sets_it() {
+        // issue 35: "#2 106; #3 106" then "no" hid how close 3-low-fitness was.
+        let c = |held: (bool, f64, usize)| {
+            Claim::new("x", "#3", "", String::new(), String::new(), held)
+                .units([unit(0.02, "map rate"), unit(10.0, "fitness")])
+        };
+        let fit = [133.0, 105.8, 106.0];
+        let low = all(&[(true, 0.5), lowest(fit, 2, 10.0)]);
+        assert_eq!(c(low).margin_text(), "−0.02 × 10 fitness");
+        assert_eq!(
+            c(all(&[(true, 0.25), (true, 3.0)])).margin_text(),
+            "+0.25 × 0.02 map rate"
+        );
+        let bare = Claim::new("y", "#1", "", String::new(), String::new(), (true, 1.5));
+        assert_eq!(bare.margin_text(), "+1.50");
     }
 }

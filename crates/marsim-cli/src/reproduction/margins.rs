@@ -41,12 +41,27 @@ pub fn within(x: f64, (lo, hi): (f64, f64), (lo_unit, hi_unit): (f64, f64)) -> (
     )
 }
 
-/// Both parts must hold: the verdict is their "and", the margin their least.
-pub fn all(parts: &[(bool, f64)]) -> (bool, f64) {
-    (
-        parts.iter().all(|p| p.0),
-        parts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
-    )
+/// Both parts must hold: the verdict is their "and", the margin their
+/// least, and the index of the part that sets it (the first, on a tie), so
+/// that the report can give the margin in that part's unit.
+pub fn all(parts: &[(bool, f64)]) -> (bool, f64, usize) {
+    let (part, margin) =
+        parts
+            .iter()
+            .map(|p| p.1)
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |best, (i, m)| {
+                    if m < best.1 { (i, m) } else { best }
+                },
+            );
+    (parts.iter().all(|p| p.0), margin, part)
+}
+
+/// A margin's unit as the report names it: "0.05 map rate".
+pub fn unit(size: f64, what: &str) -> String {
+    format!("{size} {what}")
 }
 
 /// A step that may be "never" (∞), capped at twice the run for margins.
@@ -63,12 +78,18 @@ mod tests {
         assert_eq!(lowest([1.0, 2.0, 3.0], 0, 1.0), (true, 1.0));
         assert_eq!(lowest([2.0, 2.0, 3.0], 0, 1.0), (false, 0.0));
         assert_eq!(highest([1.0, 4.0, 3.0], 1, 0.5), (true, 2.0));
-        assert_eq!(all(&[(true, 2.0), (false, -1.0)]), (false, -1.0));
+        assert_eq!(all(&[(true, 2.0), (false, -1.0)]), (false, -1.0, 1));
+        assert_eq!(
+            all(&[(true, 0.5), (true, 0.5), (true, 2.0)]),
+            (true, 0.5, 0)
+        );
+        assert_eq!(unit(0.05, "map rate"), "0.05 map rate");
+        assert_eq!(unit(300.0, "steps"), "300 steps");
         let inf = f64::INFINITY;
         assert_eq!(gap(inf, inf, 1.0), 0.0);
         assert_eq!(capped(inf, 3000), 6000.0);
         assert_eq!(gap(f64::NAN, 1.0, 1.0), -1e3, "unmeasured is the worst");
-        assert_eq!(all(&[(false, gap(f64::NAN, 0.0, 1.0))]), (false, -1e3));
+        assert_eq!(all(&[(false, gap(f64::NAN, 0.0, 1.0))]), (false, -1e3, 0));
         // 8 in [5, 20]: 3 above the low end (units of 5), 12 below the high (of 10).
         assert_eq!(within(8.0, (5.0, 20.0), (5.0, 10.0)), (true, 0.6));
         assert_eq!(within(30.0, (5.0, 20.0), (5.0, 10.0)), (false, -1.0));

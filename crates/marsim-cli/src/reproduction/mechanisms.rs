@@ -21,7 +21,7 @@
 //!   of the three conditions (medians over seeds).
 
 use super::claims::Claim;
-use super::margins::{all, gap, highest};
+use super::margins::{all, gap, highest, unit};
 use super::measures::Measures;
 
 /// Deaths per agent over the run that #2 and #3 must reach: 2 per 20.
@@ -71,7 +71,8 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
                 ),
                 (d[0] < d[2], gap(d[2], d[0], DEATHS_PER_AGENT)),
             ]),
-        ),
+        )
+        .units([unit(DEATHS_PER_AGENT, "deaths per agent"), unit(DEATHS_PER_AGENT, "deaths per agent"), unit(LATE_DEATHS_PER_AGENT, "deaths per agent in the second half"), unit(LATE_DEATHS_PER_AGENT, "deaths per agent in the second half"), unit(DEATHS_PER_AGENT, "deaths per agent")]),
         Claim::new(
             "1-high-gfp",
             "#1",
@@ -86,6 +87,7 @@ pub fn claims(m: &[Measures; 3]) -> Vec<Claim> {
                 three(|m| m.g_fp_late.to_string())
             ),
             highest(g_fp, 0, 0.5),
-        ),
+        )
+        .units([unit(0.5, "G_fp")]),
     ]
 }

@@ -91,7 +91,9 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
          of them with support ≥ {FIRM}.** A verdict's support, in brackets, is the share of \
          {RESAMPLES} bootstrap resamples of the {} seeds (the same draw for the three \
          conditions) in which the claim holds: `yes (0.97)` is firm, `no (0.31)` a near miss \
-         (MODEL.md, section \"Reproduction and calibration\"). Two sentences have a second \
+         (MODEL.md, section \"Reproduction and calibration\"). A margin is the signed \
+         distance to the test's threshold (≥ 0 where the claim holds), in the unit of the part \
+         of the test that sets it: `−0.02 × 10 fitness` is a fifth of a fitness point short. Two sentences have a second \
          reading in the text; the headline counts the reading argued primary, and its row \
          shows the other's verdict, whose full row follows the table.\n",
         primaries.clone().count(),
@@ -99,9 +101,9 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
     );
     let _ = writeln!(
         s,
-        "| | The paper says | Our test | Measured | Holds | Other reading |"
+        "| | The paper says | Our test | Measured | Holds | Margin | Other reading |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     let verdict = Claim::verdict_with_support;
     for c in primaries {
         let other = claims
@@ -110,30 +112,32 @@ pub fn report(info: &RunInfo, m: &[Measures; 3], claims: &[Claim]) -> String {
             .map_or(String::new(), |o| format!("`{}`: {}", o.id, verdict(o)));
         let _ = writeln!(
             s,
-            "| {} `{}` | {} | {} | {} | {} | {other} |",
+            "| {} `{}` | {} | {} | {} | {} | {} | {other} |",
             c.about,
             c.id,
             c.paper,
             c.test,
             c.measured,
-            verdict(c)
+            verdict(c),
+            c.margin_text()
         );
     }
     let _ = writeln!(
         s,
-        "\n### Second readings (not counted)\n\n| | Reading of | The paper says | Our test | Measured | Holds |\n|---|---|---|---|---|---|"
+        "\n### Second readings (not counted)\n\n| | Reading of | The paper says | Our test | Measured | Holds | Margin |\n|---|---|---|---|---|---|---|"
     );
     for c in claims.iter().filter(|c| !c.is_primary()) {
         let _ = writeln!(
             s,
-            "| {} `{}` | `{}` | {} | {} | {} | {} |",
+            "| {} `{}` | `{}` | {} | {} | {} | {} | {} |",
             c.about,
             c.id,
             c.reading_of.unwrap_or_default(),
             c.paper,
             c.test,
             c.measured,
-            verdict(c)
+            verdict(c),
+            c.margin_text()
         );
     }
     health(&mut s, m);
