@@ -81,14 +81,22 @@ def main():
     with open(os.path.join(HERE, "results", "morris.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     M = np.array([[mu[o][k] for o in outputs] for k in names])
-    fig, ax = plt.subplots(figsize=(12, 6))
+    heatmap(M, names, outputs, "μ* (margin units per input range)",
+            "Sensitivity of each claim's margin to the open constants (Morris μ*)",
+            os.path.join(HERE, "results", "morris.png"))
+
+
+def heatmap(M, rows, cols, label, title, path, size=(12, 6), dpi=110):
+    """μ* (rows: constants, columns: outputs) as a coloured grid."""
+    fig, ax = plt.subplots(figsize=size)
     im = ax.imshow(M, cmap="viridis", aspect="auto")
-    ax.set_xticks(range(len(outputs)), outputs, rotation=60, ha="right")
-    ax.set_yticks(range(len(names)), names)
-    fig.colorbar(im, ax=ax, label="μ* (margin units per input range)")
-    ax.set_title("Sensitivity of each claim's margin to the open constants (Morris μ*)")
+    ax.set_xticks(range(len(cols)), cols, rotation=60, ha="right")
+    ax.set_yticks(range(len(rows)), rows)
+    fig.colorbar(im, ax=ax, label=label)
+    ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(os.path.join(HERE, "results", "morris.png"), dpi=110)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
 
 
 if __name__ == "__main__":

@@ -53,6 +53,7 @@ from SALib.sample import morris as morris_sample  # noqa: E402
 from SALib.sample import sobol as sobol_sample  # noqa: E402
 
 from common import HERE, objective_value, score  # noqa: E402
+from morris import heatmap  # noqa: E402
 from space import CONSTANTS, to_sets  # noqa: E402
 from study import TRAIN_MASTER_SEED, TRAIN_SEEDS  # noqa: E402
 
@@ -215,15 +216,9 @@ def figures(m, s):
     outs = m["outputs"]
     names = m["ranked"]
     M = np.array([[m["effects"][o][k]["mu_star"] for o in outs] for k in names])
-    fig, ax = plt.subplots(figsize=(13, 6))
-    im = ax.imshow(M, cmap="viridis", aspect="auto")
-    ax.set_xticks(range(len(outs)), outs, rotation=60, ha="right")
-    ax.set_yticks(range(len(names)), names)
-    fig.colorbar(im, ax=ax, label="μ* (clipped margin per input range)")
-    ax.set_title("Today's world: Morris μ* of each open constant on each claim's margin")
-    fig.tight_layout()
-    fig.savefig(os.path.join(RESULTS, "sensitivity_morris.png"), dpi=100)
-    plt.close(fig)
+    heatmap(M, names, outs, "μ* (clipped margin per input range)",
+            "Today's world: Morris μ* of each open constant on each claim's margin",
+            os.path.join(RESULTS, "sensitivity_morris.png"), size=(13, 6), dpi=100)
     if s is None:
         return
     fig, ax = plt.subplots(figsize=(13, 5))
