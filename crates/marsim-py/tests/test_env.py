@@ -42,6 +42,60 @@ def test_rgb_array_renders_the_field_as_the_world_draws_it():
         env.parallel_env(render_mode="human")
 
 
+def test_pettingzoos_render_test_passes_on_the_aec_form():
+    # render_test is written for AEC envs and opens one with "human" first,
+    # only to read its metadata; marsim has no window mode, so that one is
+    # made without a render mode (render() is then None, as "human" wants).
+    from pettingzoo.test import render_test
+    from pettingzoo.utils.conversions import parallel_to_aec
+
+    def make(render_mode=None):
+        mode = None if render_mode == "human" else render_mode
+        return parallel_to_aec(env.parallel_env(max_steps=30, seed=2, render_mode=mode))
+
+    render_test(make)
+
+
+def test_a_vecenv_has_gymnasium_vector_faces_and_renders_each_world():
+    v = env.VecEnv(3, seed=4, max_steps=20)
+    n, k, obs = v.agents, len(v.action_high), len(env.OBSERVATION_NAMES)
+    assert v.single_observation_space.shape == (obs,) and v.single_action_space.shape == (k,)
+    assert v.observation_space.shape == (3, n, obs) and v.action_space.shape == (3, n, k)
+    first = v.reset()
+    assert v.observation_space.contains(first)
+    v.step(v.action_space.sample())
+    frames = [v.render(i, width=200) for i in range(3)]
+    assert all(f.shape[1] == 200 and f.dtype == np.uint8 for f in frames)
+    pink = [int((f.reshape(-1, 3) == [255, 105, 180]).all(axis=1).sum()) for f in frames]
+    assert min(pink) > 200, pink
+    assert not np.array_equal(frames[0], frames[1]), "world k is its own world"
+    for bad in (3, -1, True, "0"):
+        with pytest.raises(marsim.ConfigError, match="`k`"):
+            v.render(bad)
+    v.close()
+    v.close()  # closing twice is harmless
+
+
+def test_the_gymnasium_adapter_is_a_gymnasium_vector_env_and_renders():
+    import gymnasium
+
+    g = env.GymVectorEnv(2, max_steps=10, seed=1, render_mode="rgb_array")
+    assert isinstance(g, gymnasium.vector.VectorEnv)
+    assert g.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP
+    g.reset(seed=1)
+    frames = g.render()
+    assert len(frames) == 2 and all(f.ndim == 3 and f.dtype == np.uint8 for f in frames)
+    assert env.GymVectorEnv(1, max_steps=10).render() is None
+    with pytest.raises(marsim.ConfigError, match="`render_mode`: 'human'"):
+        env.GymVectorEnv(1, render_mode="human")
+    # Gymnasium's own wrappers take it.
+    w = gymnasium.wrappers.vector.RecordEpisodeStatistics(g)
+    w.reset(seed=1)
+    w.step(g.action_space.sample())
+    g.close()
+    assert g.closed
+
+
 def test_the_paper_learning_as_policy_is_the_paper_world_to_the_bit():
     e = env.parallel_env(preset="3", set=LOSSY, max_steps=300, evolution=True)
     e.reset(seed=5)
@@ -159,6 +213,30 @@ def test_the_marl_example_smoke_run_writes_its_table(tmp_path):
     assert len(rows) == 4 and rows[2].startswith("| trained") and rows[3].startswith("| paper")
     res = json.loads((tmp_path / "results.json").read_text())
     assert [r["seed"] for r in res["paper"]] == [1001, 1002]
+    # --combine gathers runs (here the same one twice) into one table.
+    both = tmp_path / "both"
+    p = subprocess.run([sys.executable, str(ex), "--combine", str(tmp_path), str(tmp_path), "--out", str(both)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    rows = (both / "table.md").read_text().splitlines()
+    assert len(rows) == 4 and "energy reward" in rows[2] and rows[3].startswith("| paper")
+
+
+def test_an_episode_of_the_paper_policy_records_as_a_gif(tmp_path):
+    iio = pytest.importorskip("imageio.v3", reason="imageio missing: pip install imageio")
+    ex = Path(__file__).resolve().parents[3] / "examples" / "record_episode.py"
+    gif, still = tmp_path / "ep.gif", tmp_path / "last.png"
+    p = subprocess.run([sys.executable, str(ex), "--steps", "60", "--every", "20", "--width", "160",
+                        "--out", str(gif), "--still", str(still)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    frames = iio.imread(gif, index=None)
+    assert frames.shape[0] == 4 and frames.shape[2] == 160, frames.shape  # steps 0, 20, 40, 60
+    last = iio.imread(still)
+    assert last.shape == frames.shape[1:3] + (3,)
+    pink = int((last.reshape(-1, 3) == [255, 105, 180]).all(axis=1).sum())
+    assert pink > 50, pink
+    p = subprocess.run([sys.executable, str(ex), "--out", str(tmp_path / "ep.avi")], capture_output=True, text=True)
+    assert p.returncode != 0 and "allowed: a .gif or .mp4" in p.stderr
 
 
 def test_a_pickled_env_goes_on_to_the_same_bits():

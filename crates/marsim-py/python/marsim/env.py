@@ -43,11 +43,12 @@ from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
-from . import _core, _resolve
+from . import _core, _resolve, _whole
 from ._core import ConfigError
 
 try:
     from gymnasium import spaces
+    from gymnasium.vector import AutoresetMode, VectorEnv
     from pettingzoo import ParallelEnv
 except ImportError as e:  # pragma: no cover - the [rl] extra
     raise ImportError(
@@ -292,7 +293,14 @@ class VecEnv:
     is then in ``infos["final_observation"][k]``. With
     ``on_death="remove"`` the dead terminate: their rows read zeros and
     their actions are ignored until their world, once every agent is gone
-    (or at ``max_steps``), resets itself."""
+    (or at ``max_steps``), resets itself.
+
+    Its spaces are named as Gymnasium's vector envs name them:
+    ``single_observation_space`` and ``single_action_space`` are one
+    agent's, ``observation_space`` and ``action_space`` the whole batch's
+    (``[num_envs, agents, ...]``). ``render(k)`` draws world ``k``."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(
         self,
@@ -314,6 +322,14 @@ class VecEnv:
         self.agents = self._w.agents
         self.observation_names = OBSERVATION_NAMES
         self.action_low, self.action_high = self._w.low, self._w.high
+        k, n = len(self.action_high), self.agents
+        self.single_observation_space = spaces.Box(-1.0, 1.0, (_core.OBSERVATION,), np.float32)
+        self.single_action_space = spaces.Box(self.action_low, self.action_high, (k,), np.float64)
+        self.observation_space = spaces.Box(-1.0, 1.0, (num_envs, n, _core.OBSERVATION), np.float32)
+        self.action_space = spaces.Box(
+            np.tile(self.action_low, (num_envs, n, 1)), np.tile(self.action_high, (num_envs, n, 1)),
+            (num_envs, n, k), np.float64,
+        )
         self._term = np.zeros((num_envs, self.agents), bool)
         self._trunc = np.zeros((num_envs, self.agents), bool)
 
@@ -369,18 +385,39 @@ class VecEnv:
     def step_count(self, k: int) -> int:
         return self._w.core.step_count(k)
 
+    def render(self, k: int, width: int = MarsimParallelEnv.render_width) -> np.ndarray:
+        """World ``k``'s field now, uint8 (height, width, 3), as
+        :meth:`marsim.World.render` draws it."""
+        return self._w.core.render(_index("k", k, self.num_envs), _whole("width", width, 8, 8192))
 
-class GymVectorEnv:
+    def close(self) -> None:
+        """Nothing to free (the worlds go with the env); here for the
+        vector-env protocol."""
+
+
+def _index(name: str, k: Any, n: int) -> int:
+    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < n:
+        raise ConfigError(f"invalid value for `{name}`: {k!r} (allowed: a world's index, 0 to {n - 1})")
+    return int(k)
+
+
+class GymVectorEnv(VectorEnv):
     """A :class:`VecEnv` as a Gymnasium-style vector env with parameter
     sharing: every agent of every world is one sub-env of the batch
     (``num_envs = worlds × agents``), so one policy acts for all. ``reset``
     and ``step`` follow ``gymnasium.vector.VectorEnv``: ``(obs, infos)``
     and ``(obs, rewards, terminations, truncations, infos)`` with a leading
-    batch axis; a world that ends resets itself."""
+    batch axis; a world that ends resets itself. It subclasses
+    ``gymnasium.vector.VectorEnv``, so Gymnasium's vector wrappers take it;
+    ``render()`` (with ``render_mode="rgb_array"``) gives one frame per
+    world, not per sub-env, since the sub-envs of a world share its field."""
 
-    metadata = {"autoreset_mode": "same-step"}
+    metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, num_worlds: int, **kwargs: Any) -> None:
+    def __init__(self, num_worlds: int, render_mode: Optional[str] = None, **kwargs: Any) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ConfigError(f'invalid value for `render_mode`: {render_mode!r} (allowed: None or "rgb_array")')
+        self.render_mode = render_mode
         if kwargs.get("on_death", "respawn") != "respawn":
             raise ConfigError(
                 f"invalid value for `on_death`: {kwargs['on_death']!r} (allowed: \"respawn\"; a batch of "
@@ -419,8 +456,12 @@ class GymVectorEnv:
             out,
         )
 
-    def close(self) -> None:
-        pass
+    def render(self) -> Optional[Tuple[np.ndarray, ...]]:
+        """Each world's field, under ``render_mode="rgb_array"``; ``None``
+        without a render mode."""
+        if self.render_mode is None:
+            return None
+        return tuple(self.vec.render(k) for k in range(self.vec.num_envs))
 
 
 def sb3_vec_env(num_worlds: int, **kwargs: Any):
