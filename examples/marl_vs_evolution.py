@@ -12,6 +12,13 @@ fitness at the end.
     pip install './crates/marsim-py[rl]' stable-baselines3   # PyTorch: several GB
     python examples/marl_vs_evolution.py --minutes 15 --out docs/marl
 
+``--reward team_map`` trains on the group's shared reward (the wall points
+the group found this step), ``--reward mixed`` on their sum with equal
+weights (energy 1, team_map 1). The trained policy is saved as
+``policy.zip`` in ``--out``; ``examples/record_episode.py`` records it.
+``--combine DIR ...`` gathers the results.json of several runs (one per
+reward) into one table and figure in ``--out``.
+
 ``--smoke`` (what CI runs, about a minute, no PyTorch) trains a linear
 numpy policy by random search for a few iterations instead, and evaluates
 on 2 seeds for 300 steps: it checks the pipeline, not the result.
@@ -31,6 +38,7 @@ from marsim import env
 PRESET = "2"
 TRAIN_SEED = 1
 HELD_OUT = list(range(1001, 1031))  # never trained on
+REWARDS = {"energy": "energy", "team_map": "team_map", "mixed": {"energy": 1.0, "team_map": 1.0}}
 
 
 def evaluate(policy, seeds, steps):
@@ -72,11 +80,12 @@ def paper(seeds, steps):
     return out
 
 
-def train_ppo(minutes, worlds):
+def train_ppo(minutes, worlds, reward, out):
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
 
-    venv = env.sb3_vec_env(worlds, preset=PRESET, seed=TRAIN_SEED, max_steps=3000, evolution=True)
+    venv = env.sb3_vec_env(worlds, preset=PRESET, seed=TRAIN_SEED, max_steps=3000, evolution=True,
+                           reward=REWARDS[reward])
 
     class Budget(BaseCallback):
         def __init__(self):
@@ -91,7 +100,9 @@ def train_ppo(minutes, worlds):
     start = time.time()
     model.learn(total_timesteps=10**9, callback=Budget())
     info = {"library": "stable-baselines3 PPO", "minutes": (time.time() - start) / 60,
-            "agent_steps": int(model.num_timesteps), "worlds": worlds}
+            "agent_steps": int(model.num_timesteps), "worlds": worlds, "reward": REWARDS[reward]}
+    out.mkdir(parents=True, exist_ok=True)
+    model.save(out / "policy.zip")
     return (lambda o: model.predict(o, deterministic=True)[0]), info
 
 
@@ -130,20 +141,15 @@ def table(rows_by_name):
     return "\n".join(lines)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--minutes", type=float, default=15.0, help="PPO's training budget")
-    ap.add_argument("--worlds", type=int, default=16, help="worlds trained on at once")
-    ap.add_argument("--out", default="runs/marl")
-    ap.add_argument("--smoke", action="store_true", help="numpy policy, 2 seeds, 300 steps (CI)")
-    a = ap.parse_args()
-    steps, seeds = (300, HELD_OUT[:2]) if a.smoke else (3000, HELD_OUT)
-    policy, info = train_smoke(3, 100) if a.smoke else train_ppo(a.minutes, a.worlds)
-    results = {"trained": evaluate(policy, seeds, steps), "paper": paper(seeds, steps)}
-    out = Path(a.out)
+def reward_name(info):
+    r = info.get("reward", "energy")
+    return r if isinstance(r, str) else " + ".join(f"{w:g} {k}" for k, w in r.items())
+
+
+def write(out, rows_by_name):
+    """table.md and comparison.png of ``rows_by_name`` (name -> per-seed rows)."""
     out.mkdir(parents=True, exist_ok=True)
-    (out / "results.json").write_text(json.dumps({"training": info, "steps": steps, **results}, indent=1))
-    text = table({f"trained ({info['library']})": results["trained"], "paper: eqs (8)-(10)": results["paper"]})
+    text = table(rows_by_name)
     (out / "table.md").write_text(text + "\n")
     print(text)
     try:
@@ -151,16 +157,52 @@ def main():
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-
-        fig, axes = plt.subplots(1, 4, figsize=(13, 3.2))
-        for ax, k in zip(axes, ["map_1500", "map_3000", "deaths_per_agent", "mean_fitness"]):
-            ax.boxplot([[r[k] for r in results[n]] for n in results])
-            ax.set_xticks([1, 2], ["trained", "paper"])
-            ax.set_title(k)
-        fig.tight_layout()
-        fig.savefig(out / "comparison.png", dpi=110)
     except ImportError:
-        pass
+        return
+    names = list(rows_by_name)
+    fig, axes = plt.subplots(1, 4, figsize=(3.4 * 4, 3.4))
+    for ax, k in zip(axes, ["map_1500", "map_3000", "deaths_per_agent", "mean_fitness"]):
+        ax.boxplot([[r[k] for r in rows_by_name[n]] for n in names])
+        ax.set_xticks(range(1, len(names) + 1), [n.split(" (")[0].replace("trained, ", "") for n in names],
+                      rotation=20, fontsize=8)
+        ax.set_title(k)
+    fig.tight_layout()
+    fig.savefig(out / "comparison.png", dpi=110)
+    plt.close(fig)
+
+
+def combine(dirs, out):
+    """One table of several runs' results.json: each trained policy, then
+    the paper's learning once (the same seeds and world in every run)."""
+    rows, paper_rows = {}, None
+    for d in dirs:
+        r = json.loads((Path(d) / "results.json").read_text())
+        rows[f"trained, {reward_name(r['training'])} reward ({r['training']['library']})"] = r["trained"]
+        if paper_rows is not None and paper_rows != r["paper"]:
+            raise SystemExit(f"{d}: its paper rows differ from the first run's: not the same seeds")
+        paper_rows = r["paper"]
+    rows["paper: eqs (8)-(10)"] = paper_rows
+    write(Path(out), rows)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--minutes", type=float, default=15.0, help="PPO's training budget")
+    ap.add_argument("--worlds", type=int, default=16, help="worlds trained on at once")
+    ap.add_argument("--reward", choices=sorted(REWARDS), default="energy", help="what PPO is trained on")
+    ap.add_argument("--out", default="runs/marl")
+    ap.add_argument("--smoke", action="store_true", help="numpy policy, 2 seeds, 300 steps (CI)")
+    ap.add_argument("--combine", nargs="+", metavar="DIR", help="gather these runs' results into --out")
+    a = ap.parse_args()
+    out = Path(a.out)
+    if a.combine:
+        return combine(a.combine, out)
+    steps, seeds = (300, HELD_OUT[:2]) if a.smoke else (3000, HELD_OUT)
+    policy, info = train_smoke(3, 100) if a.smoke else train_ppo(a.minutes, a.worlds, a.reward, out)
+    results = {"trained": evaluate(policy, seeds, steps), "paper": paper(seeds, steps)}
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "results.json").write_text(json.dumps({"training": info, "steps": steps, **results}, indent=1))
+    write(out, {f"trained ({info['library']})": results["trained"], "paper: eqs (8)-(10)": results["paper"]})
 
 
 if __name__ == "__main__":
