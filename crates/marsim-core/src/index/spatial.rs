@@ -114,7 +114,11 @@ impl Grid {
     /// memory are proportional to the cells crossed, not to the segment's
     /// bounding box.
     pub fn rebuild_segments(&mut self, segments: &[Segment]) {
-        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); self.nx * self.ny];
+        // (cell, segment) for every cell a segment passes, in segment order;
+        // then a stable counting sort by cell, so each cell lists its
+        // segments in increasing order. No list per cell: a big field's fine
+        // grid has millions of cells and few walls.
+        let mut filed: Vec<(u32, u32)> = Vec::new();
         let eps = 1e-7 * self.cell;
         for (i, sg) in segments.iter().enumerate() {
             let (lo, hi) = (sg.a.min(sg.b), sg.a.max(sg.b));
@@ -135,11 +139,25 @@ impl Grid {
                 let (x0, _) = self.cell_of(Vec2::new(xa - eps, 0.0));
                 let (x1, _) = self.cell_of(Vec2::new(xb + eps, 0.0));
                 for cx in x0..=x1 {
-                    lists[cy * self.nx + cx].push(i as u32);
+                    filed.push(((cy * self.nx + cx) as u32, i as u32));
                 }
             }
         }
-        self.fill_from(&lists);
+        self.starts.iter_mut().for_each(|s| *s = 0);
+        for &(c, _) in &filed {
+            self.starts[c as usize + 1] += 1;
+        }
+        for c in 0..self.nx * self.ny {
+            self.starts[c + 1] += self.starts[c];
+        }
+        let mut next = self.starts.clone();
+        self.items.clear();
+        self.items.resize(filed.len(), 0);
+        for &(c, i) in &filed {
+            let at = &mut next[c as usize];
+            self.items[*at as usize] = i;
+            *at += 1;
+        }
     }
 
     /// Files box `i` (its corners `lo`, `hi`) in every cell it overlaps.
