@@ -132,9 +132,22 @@ def test_run_tables_are_the_cli_files(tmp_path):
     for name, frame in [("timeseries", r.timeseries), ("agents", r.agents), ("events", r.events)]:
         want = pl.read_csv(out / f"{name}.csv", infer_schema_length=None)
         assert frame.columns == want.columns, name
-        assert frame.equals(want), name
+        assert frame.equals(want.cast(frame.schema)), name
     assert r.summary["digest"] == json.loads((out / "summary.json").read_text())["digest"]
     assert r.timeseries.to_pandas().shape == (120, len(marsim.STEP_COLUMNS))
+
+
+def test_empty_tables_have_their_real_column_types():
+    # issue 35, friction 8: an empty `events` (no death in 5 steps) and
+    # `agents` (none recorded before step 50) read as text columns.
+    r = marsim.run(preset="2", seed=1, steps=5)
+    assert r.events.height == 0 and r.agents.height == 0
+    assert r.events.schema["step"] == pl.Int64 and r.events.schema["event"] == pl.String
+    assert r.events.schema["g_fp"] == pl.Float64 and r.agents.schema["energy"] == pl.Float64
+    assert r.agents.schema["parent"] == pl.Int64 and r.timeseries.schema["deaths"] == pl.Int64
+    # A gain at its bound (10) stays a float column, not an integer one.
+    lossy = marsim.run(preset="2", seed=1, steps=300, set={"energy.loss_per_step": 1.5})
+    assert lossy.events.height > 0 and lossy.events.schema["g_fp"] == pl.Float64
 
 
 def test_set_live_changes_the_run_as_events_do(tmp_path):

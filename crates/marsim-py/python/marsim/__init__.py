@@ -325,12 +325,34 @@ class World:
         return f"<marsim.World step={self.step_count} digest={self.digest()[:12]}…>"
 
 
+# The columns of the run's tables whose type the data alone could get
+# wrong: an empty table would read as text, and a column of floats whose
+# values happen to be whole (a gain at its bound, 10) as integers. Columns
+# not named here (a sweep's parameters, digests) are inferred.
+_WHOLE = ["step", "deaths", "collisions", "blocked_wall", "blocked_agent", "in_danger", "food_visits",
+          "new_points", "unsearched_points", "agent", "parent"]
+_TEXT = ["event"]
+_FLOATS = ["map_rate", "mean_energy", "mean_fitness", "min_fitness", "max_fitness", "mean_g_fp", "mean_g_col",
+           "x", "y", "heading", "energy", "g_fp", "g_col", "fitness", "parent_fitness"]
+
+
+_AGENT_COLUMNS = ["step", "agent", "x", "y", "heading", "energy", "g_fp", "g_col", "fitness", "parent"]
+
+
+def _types(columns):
+    import polars as pl
+
+    kinds = [(_WHOLE, pl.Int64), (_TEXT, pl.String), (_FLOATS, pl.Float64)]
+    return {c: t for c in columns for names, t in kinds if c in names}
+
+
 def _read_csv(path: Path):
     import polars as pl
 
-    # The whole file decides each column's type: an empty `parent` early
-    # on must not make a later number a parse error.
-    return pl.read_csv(path, infer_schema_length=None)
+    # The whole file decides the other columns' types: an empty `parent`
+    # early on must not make a later number a parse error.
+    header = path.read_text(encoding="utf-8").split("\n", 1)[0].split(",")
+    return pl.read_csv(path, schema_overrides=_types(header), infer_schema_length=None)
 
 
 @dataclass
@@ -423,7 +445,7 @@ def run(
         agents_csv = target / "agents.csv"
         return RunResult(
             timeseries=_read_csv(target / "timeseries.csv"),
-            agents=_read_csv(agents_csv) if agents_csv.is_file() else pl.DataFrame(),
+            agents=_read_csv(agents_csv) if agents_csv.is_file() else pl.DataFrame(schema=_types(_AGENT_COLUMNS)),
             events=_read_csv(target / "events.csv"),
             summary=json.loads((target / "summary.json").read_text(encoding="utf-8")),
             out=target if out is not None else None,
