@@ -70,16 +70,21 @@ pub fn threads(n: Option<usize>) -> Result<()> {
 
 /// A bar counting runs, drawn only on a terminal.
 pub fn run_bar(total: usize, done: usize) -> ProgressBar {
-    let bar = ProgressBar::new(total as u64).with_style(
-        ProgressStyle::with_template(
-            "{spinner} {pos}/{len} runs [{bar:30}] {elapsed_precise} elapsed, ETA {eta}",
-        )
-        .map(|s| s.progress_chars("=> "))
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = counting_bar(total as u64, "runs");
     bar.set_position(done as u64);
     bar.reset_eta();
     bar
+}
+
+/// A bar counting `total` of `what` (runs, steps), drawn only on a terminal.
+pub fn counting_bar(total: u64, what: &str) -> ProgressBar {
+    ProgressBar::new(total).with_style(
+        ProgressStyle::with_template(&format!(
+            "{{spinner}} {{pos}}/{{len}} {what} [{{bar:30}}] {{elapsed_precise}} elapsed, ETA {{eta}}"
+        ))
+        .map(|s| s.progress_chars("=> "))
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    )
 }
 
 /// `f` over every job in parallel, results in job order; stops at the

@@ -59,6 +59,9 @@ pub fn video(course: Course, a: &ReplayArgs, path: &Path) -> Result<()> {
     } = course;
     let end = world.config().run.steps;
     let mut frames = vec![render(&world, a.width)?];
+    // On a terminal, a bar over the steps: a long run takes a while.
+    let bar = crate::batch::counting_bar(end, "steps");
+    bar.set_position(world.step_count());
     while world.step_count() < end {
         for ch in changes.due(world.step_count()) {
             world.set_live(&ch.key, &ch.new)?;
@@ -68,10 +71,15 @@ pub fn video(course: Course, a: &ReplayArgs, path: &Path) -> Result<()> {
         if t % a.every == 0 || t == end {
             frames.push(render(&world, a.width)?);
         }
+        if t % 64 == 0 {
+            bar.set_position(t);
+        }
         if crate::interrupt::requested() {
+            bar.finish_and_clear();
             return Err(input("stopped: nothing written"));
         }
     }
+    bar.finish_and_clear();
     if world.digest() != digest {
         eprintln!(
             "marsim: warning: {} does not replay to its recorded digest (made by another marsim version, or edited?); the video shows the course as this marsim runs it",
