@@ -43,14 +43,13 @@ fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
     Grid::new(arena.width(), arena.height(), cell)
 }
 
-/// The field of `cfg`: its tiling and walls. The walls a move can meet are
-/// filed in cells a third of the sensing's (or the move's reach, if that is
-/// more): a 3 × 3 block of them holds a ninth of the walls to test.
+/// The field of `cfg`: its tiling and walls.
 fn layout(cfg: &Config) -> (Tiling, Arena) {
     let tiling = Tiling::new(cfg);
-    let cell = cfg.sonar.range + cfg.agents.radius;
-    let reach = cfg.agents.speed + cfg.agents.radius;
-    let arena = Arena::with_move_cell(&tiling.field(&cfg.field), cell, (cell / 3.0).max(reach));
+    let arena = Arena::new(
+        &tiling.field(&cfg.field),
+        cfg.sonar.range + cfg.agents.radius,
+    );
     (tiling, arena)
 }
 

@@ -35,67 +35,19 @@ pub struct Arena {
     /// Each segment's bounding box (low and high corners).
     segment_boxes: Vec<(Vec2, Vec2)>,
     owners: Vec<Boundary>,
-    /// The walls around each cell, in the sensing's cells.
-    blocks: Blocks,
-    /// The same in the move's finer cells.
-    move_blocks: Blocks,
-}
-
-/// For every cell of a grid, the segments filed in it and its eight
-/// neighbours, each once, in increasing order: a cell's 3 × 3 block holds
-/// every segment within a cell's width of any point in the cell.
-#[derive(Clone, Debug)]
-struct Blocks {
-    grid: Grid,
-    /// CSR: the block of cell `c` is `items[starts[c]..starts[c + 1]]`.
-    starts: Vec<u32>,
-    items: Vec<u32>,
-    /// A bit per cell: whether its block holds any segment (small enough to
-    /// stay in cache, unlike `starts` on a big field).
-    any: Vec<u64>,
-}
-
-impl Blocks {
-    fn new(segments: &[Segment], width: f64, height: f64, cell: f64) -> Self {
-        let mut grid = Grid::new(width, height, cell);
-        grid.rebuild_segments(segments);
-        let (starts, items) = neighbourhoods(&grid);
-        let mut any = vec![0u64; starts.len().div_ceil(64)];
-        for (c, w) in starts.windows(2).enumerate() {
-            if w[1] > w[0] {
-                any[c / 64] |= 1 << (c % 64);
-            }
-        }
-        Self {
-            grid,
-            starts,
-            items,
-            any,
-        }
-    }
-
-    /// The block of the cell holding `p`.
-    #[inline]
-    fn around(&self, p: Vec2) -> &[u32] {
-        let (cx, cy) = self.grid.cell_of(p);
-        let c = cy * self.grid.columns() + cx;
-        if self.any[c / 64] & (1 << (c % 64)) == 0 {
-            return &[];
-        }
-        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
-    }
+    index: Grid,
+    /// Per cell, the segments filed in it and its eight neighbours, each
+    /// once (CSR: `block_starts`, `block_items`).
+    block_starts: Vec<u32>,
+    block_items: Vec<u32>,
+    /// A bit per cell: whether its 3 × 3 neighbourhood holds any segment
+    /// (small enough to stay in cache, unlike `block_starts` on a big field).
+    block_any: Vec<u64>,
 }
 
 impl Arena {
     /// The field of `cfg`, its walls indexed in cells of about `cell` units.
     pub fn new(cfg: &FieldConfig, cell: f64) -> Self {
-        Self::with_move_cell(cfg, cell, cell)
-    }
-
-    /// [`Arena::new`], with the walls a move can meet indexed apart in
-    /// cells of about `move_cell` units: the finer, the fewer walls a move
-    /// tests ([`Arena::walls_around`]).
-    pub fn with_move_cell(cfg: &FieldConfig, cell: f64, move_cell: f64) -> Self {
         let (w, h) = (cfg.width, cfg.height);
         let corners = [
             Vec2::ZERO,
@@ -119,8 +71,15 @@ impl Arena {
         let obstacle_boxes: Vec<_> = obstacles.iter().map(|p| bounding_box(p)).collect();
         let mut obstacle_index = Grid::new(w, h, cell);
         obstacle_index.rebuild_boxes(&obstacle_boxes);
-        let blocks = Blocks::new(&segments, w, h, cell);
-        let move_blocks = Blocks::new(&segments, w, h, move_cell);
+        let mut index = Grid::new(w, h, cell);
+        index.rebuild_segments(&segments);
+        let (block_starts, block_items) = neighbourhoods(&index);
+        let mut block_any = vec![0u64; block_starts.len().div_ceil(64)];
+        for (c, w) in block_starts.windows(2).enumerate() {
+            if w[1] > w[0] {
+                block_any[c / 64] |= 1 << (c % 64);
+            }
+        }
         let segment_boxes = segments
             .iter()
             .map(|s| (s.a.min(s.b), s.a.max(s.b)))
@@ -134,8 +93,10 @@ impl Arena {
             segments,
             segment_boxes,
             owners,
-            blocks,
-            move_blocks,
+            index,
+            block_starts,
+            block_items,
+            block_any,
         }
     }
 
@@ -168,23 +129,26 @@ impl Arena {
     /// `p`, each once, in increasing order.
     pub(crate) fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
-        self.blocks.grid.for_each_near(p, r, |i| out.push(i));
+        self.index.for_each_near(p, r, |i| out.push(i));
         // Cells list a long segment several times; short lists are the rule.
         out.sort_unstable();
         out.dedup();
     }
 
-    /// The segments that may come within `r` of `p`, each once, in
-    /// increasing order, without copying: those of the 3 × 3 cells around
-    /// `p`, of the move's finer grid where `r` fits its cells. `None` if `r`
-    /// exceeds a sensing cell, when [`Arena::segments_near`] must be used.
+    /// The segments that may come within `r` of `p`, each once, without
+    /// copying: those of the 3 × 3 cells around `p`. `None` if `r` exceeds a
+    /// cell, when [`Arena::segments_near`] must be used.
     #[inline]
     pub(crate) fn walls_around(&self, p: Vec2, r: f64) -> Option<&[u32]> {
-        if r <= self.move_blocks.grid.cell_size() {
-            Some(self.move_blocks.around(p))
-        } else {
-            (r <= self.blocks.grid.cell_size()).then(|| self.blocks.around(p))
+        if r > self.index.cell_size() {
+            return None;
         }
+        let (cx, cy) = self.index.cell_of(p);
+        let c = cy * self.index.columns() + cx;
+        if self.block_any[c / 64] & (1 << (c % 64)) == 0 {
+            return Some(&[]);
+        }
+        Some(&self.block_items[self.block_starts[c] as usize..self.block_starts[c + 1] as usize])
     }
 
     /// Whether a body of radius `clearance` centred on `p` lies inside the
@@ -372,41 +336,6 @@ mod tests {
             empty += block.is_empty() as usize;
         }
         assert!(empty > 0, "some points are far from every wall");
-    }
-
-    #[test]
-    fn the_moves_finer_blocks_hold_every_wall_a_move_can_meet_and_fewer_others() {
-        // Sensing files walls in cells of 10, the move in cells of 3.5: a
-        // move's reach of up to 3.5 reads the finer block, in the same
-        // increasing order, so the move's wall is the same one.
-        let cfg = crate::config::pre_calibration();
-        let (coarse, fine) = (
-            Arena::new(&cfg.field, 10.0),
-            Arena::with_move_cell(&cfg.field, 10.0, 3.5),
-        );
-        let (mut near, mut fewer) = (Vec::new(), 0usize);
-        for k in 0..10_000 {
-            let p = Vec2::new((k % 100) as f64 * 1.1 + 0.31, (k / 100) as f64 * 1.1 + 0.57);
-            let small = fine.walls_around(p, 3.0).expect("3 fits a move cell");
-            let big = coarse.walls_around(p, 3.0).expect("3 fits a cell");
-            fine.segments_near(p, 3.0, &mut near);
-            let within = |i: &&u32| fine.segments()[**i as usize].distance_to(p) <= 3.0;
-            assert!(
-                near.iter().filter(within).all(|i| small.contains(i)),
-                "{p:?}"
-            );
-            assert!(small.is_sorted() && small.iter().all(|i| big.contains(i)));
-            fewer += big.len() - small.len();
-            let to = p + Vec2::new(1.2, -0.7);
-            let (a, b) = (
-                fine.blocking_wall(p, to, 1.0, small),
-                coarse.blocking_wall(p, to, 1.0, big),
-            );
-            assert_eq!(a.map(|s| (s.a, s.b)), b.map(|s| (s.a, s.b)), "{p:?}");
-            // Sensing's reach still reads the cells of 10.
-            assert_eq!(fine.walls_around(p, 9.0), coarse.walls_around(p, 9.0));
-        }
-        assert!(fewer > 10_000, "the finer blocks test fewer walls: {fewer}");
     }
 
     #[test]
