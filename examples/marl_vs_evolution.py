@@ -163,12 +163,17 @@ def write(out, rows_by_name):
     fig, axes = plt.subplots(1, 4, figsize=(3.4 * 4, 3.4))
     for ax, k in zip(axes, ["map_1500", "map_3000", "deaths_per_agent", "mean_fitness"]):
         ax.boxplot([[r[k] for r in rows_by_name[n]] for n in names])
-        ax.set_xticks(range(1, len(names) + 1), [n.split(" (")[0].replace("trained, ", "") for n in names],
-                      rotation=20, fontsize=8)
+        ax.set_xticks(range(1, len(names) + 1), [_label(n) for n in names], fontsize=8)
         ax.set_title(k)
     fig.tight_layout()
     fig.savefig(out / "comparison.png", dpi=110)
     plt.close(fig)
+
+
+def _label(name):
+    """A table row's name, short enough for a box plot's axis."""
+    short = name.split(" (")[0].replace("trained, ", "").replace(" reward", "")
+    return short.replace(" + ", " +\n").replace(": ", ":\n")
 
 
 def combine(dirs, out):
