@@ -254,6 +254,17 @@ pub struct ReplayArgs {
     /// With --video: the frame's width in pixels (its height follows the field).
     #[arg(long, value_name = "PIXELS", default_value_t = 480, allow_negative_numbers = true, value_parser = whole::<u32>(8, 8192))]
     pub width: u32,
+    /// With --video: colour the agents by self-energy (the window's
+    /// colours) or by founding lineage (eq (10)'s copies).
+    #[arg(long, value_enum, value_name = "BY", default_value = "energy")]
+    pub colour: AgentColour,
+}
+
+/// What `replay --video` colours the agents by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum AgentColour {
+    Energy,
+    Lineage,
 }
 
 #[derive(Debug, Args)]

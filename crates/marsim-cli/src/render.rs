@@ -11,6 +11,7 @@
 use anyhow::Result;
 use marsim_core::World;
 use marsim_core::model::geometry::Vec2;
+use marsim_core::record::lineage::Lineages;
 use plotters::prelude::*;
 
 /// Unsearched wall, as the window draws it.
@@ -66,9 +67,46 @@ pub struct Scene {
     pub agent_radius: f64,
 }
 
+/// How the agents are coloured.
+#[derive(Clone, Copy, Debug)]
+pub enum Colouring<'a> {
+    /// By self-energy, red (none) to green (E_max): the window's colours.
+    Energy,
+    /// By founding lineage (eq (10)'s copies followed back to a first
+    /// agent), one colour of [`LINEAGE_COLOURS`] per founder.
+    Lineage(&'a Lineages),
+}
+
+/// The lineages' colours, by founder index (round the list): twelve hues
+/// apart from the walls' pink and black and the food's orange.
+pub const LINEAGE_COLOURS: [RGBColor; 12] = [
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+    RGBColor(188, 189, 34),
+    RGBColor(127, 127, 127),
+    RGBColor(214, 39, 40),
+    RGBColor(0, 90, 50),
+    RGBColor(90, 60, 150),
+    RGBColor(0, 70, 140),
+    RGBColor(160, 110, 30),
+];
+
+/// The colour of lineage `founder`.
+pub fn lineage_colour(founder: u32) -> RGBColor {
+    LINEAGE_COLOURS[founder as usize % LINEAGE_COLOURS.len()]
+}
+
 impl Scene {
-    /// What `w` shows now.
+    /// What `w` shows now, agents coloured by self-energy.
     pub fn of(w: &World) -> Self {
+        Self::coloured(w, Colouring::Energy)
+    }
+
+    /// What `w` shows now, agents coloured by `colouring`.
+    pub fn coloured(w: &World, colouring: Colouring) -> Self {
         let map = w.map();
         let searched = map.searched();
         let mut walls = Vec::new();
@@ -97,7 +135,10 @@ impl Scene {
         let a = w.agents();
         let agents = (0..a.len())
             .map(|i| {
-                let colour = energy_colour(a.energy[i], cfg.energy.e_max);
+                let colour = match colouring {
+                    Colouring::Lineage(l) if i < l.sizes().len() => lineage_colour(l.lineage_of(i)),
+                    _ => energy_colour(a.energy[i], cfg.energy.e_max),
+                };
                 (a.pos[i], a.facing[i], colour)
             })
             .collect();
@@ -118,12 +159,17 @@ impl Scene {
 /// `w` now, `width` pixels wide (8 to [`MAX_SIDE`]), as tall as the
 /// field's proportions make it.
 pub fn render(w: &World, width: u32) -> Result<Picture> {
+    render_coloured(w, width, Colouring::Energy)
+}
+
+/// [`render`], the agents coloured by `colouring`.
+pub fn render_coloured(w: &World, width: u32, colouring: Colouring) -> Result<Picture> {
     if !(8..=MAX_SIDE).contains(&width) {
         return Err(crate::error::input(format!(
             "invalid value for `width`: {width} (allowed: a whole number from 8 to {MAX_SIDE})"
         )));
     }
-    let scene = Scene::of(w);
+    let scene = Scene::coloured(w, colouring);
     let scale = f64::from(width) / scene.width;
     let height = ((scene.height * scale).round() as u32).clamp(8, MAX_SIDE);
     let mut rgb = vec![255u8; width as usize * height as usize * 3];
@@ -230,6 +276,40 @@ mod tests {
             "searched walls turn black"
         );
         assert_eq!(&png(&later).unwrap()[1..4], b"PNG");
+    }
+
+    #[test]
+    fn agents_coloured_by_lineage_take_their_founders_colour() {
+        let mut cfg = marsim_core::config::preset("2").unwrap();
+        cfg.energy.loss_per_step = 1.5; // deaths, so eq (10) copies
+        let mut w = World::new(cfg).unwrap();
+        let mut lineages = Lineages::new(w.agents().len());
+        for _ in 0..400 {
+            w.step();
+            lineages.record(w.deaths());
+        }
+        let scene = Scene::coloured(&w, Colouring::Lineage(&lineages));
+        for (i, &(_, _, c)) in scene.agents.iter().enumerate() {
+            assert_eq!(c, lineage_colour(lineages.lineage_of(i)), "agent {i}");
+        }
+        let left = lineages.sizes().iter().filter(|&&n| n > 0).count();
+        assert!(
+            left < w.agents().len(),
+            "some lineages died out: {left} left"
+        );
+        let p = render_coloured(&w, 300, Colouring::Lineage(&lineages)).unwrap();
+        let founder = (0..w.agents().len())
+            .max_by_key(|&k| lineages.sizes()[k])
+            .unwrap();
+        assert!(
+            count(&p, lineage_colour(founder as u32)) > 20,
+            "the largest lineage shows"
+        );
+        assert_eq!(
+            count(&p, energy_colour(200.0, 200.0)),
+            0,
+            "no energy colours"
+        );
     }
 
     #[test]

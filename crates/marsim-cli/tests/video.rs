@@ -60,3 +60,66 @@ fn a_run_replays_to_a_gif_of_its_steps() {
             .contains("`--video`: x.avi (allowed: a file ending in .gif")
     );
 }
+
+#[test]
+fn agents_can_be_coloured_by_lineage() {
+    // A lossy run (deaths, so eq (10)'s copies), exported both ways: the
+    // same frames but for the agents' colours. (render.rs's test checks the
+    // colours themselves; a GIF's palette moves them a little.)
+    let t = tempfile::tempdir().unwrap();
+    let run = t.path().join("run");
+    let o = marsim(&[
+        "run",
+        "--steps",
+        "400",
+        "--set",
+        "energy.loss_per_step=1.5",
+        "--out",
+        run.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success());
+    let export = |colour: &str| {
+        let gif = t.path().join(format!("{colour}.gif"));
+        let o = marsim(&[
+            "replay",
+            run.to_str().unwrap(),
+            "--video",
+            gif.to_str().unwrap(),
+            "--every",
+            "200",
+            "--width",
+            "300",
+            "--colour",
+            colour,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let file = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
+        GifDecoder::new(file)
+            .unwrap()
+            .into_frames()
+            .collect_frames()
+            .unwrap()
+    };
+    let (energy, lineage) = (export("energy"), export("lineage"));
+    assert_eq!((energy.len(), lineage.len()), (3, 3));
+    for k in 0..3 {
+        let (a, b) = (energy[k].buffer(), lineage[k].buffer());
+        let differ = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+        // Only agents' pixels differ: some, but a small share of the field.
+        assert!(
+            differ > 50 && differ < a.len() / 20,
+            "frame {k}: {differ} pixels differ"
+        );
+    }
+    let bad = marsim(&[
+        "replay",
+        run.to_str().unwrap(),
+        "--video",
+        "x.gif",
+        "--colour",
+        "kin",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("energy, lineage"));
+}

@@ -16,10 +16,12 @@ use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame, RgbaImage};
 
 use super::replay::Course;
+use crate::args::AgentColour;
 use crate::args::ReplayArgs;
 use crate::error::input;
 use crate::output::AtomicFile;
-use crate::render::{Picture, render};
+use crate::render::{Colouring, Picture, render_coloured};
+use marsim_core::record::lineage::Lineages;
 
 /// The video formats, by the file's extension.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,7 +60,16 @@ pub fn video(course: Course, a: &ReplayArgs, path: &Path) -> Result<()> {
         ..
     } = course;
     let end = world.config().run.steps;
-    let mut frames = vec![render(&world, a.width)?];
+    // Lineages from the run's first step: a replay starts there.
+    let mut lineages = Lineages::new(world.agents().len());
+    let frame = |world: &marsim_core::World, lineages: &Lineages| {
+        let colouring = match a.colour {
+            AgentColour::Energy => Colouring::Energy,
+            AgentColour::Lineage => Colouring::Lineage(lineages),
+        };
+        render_coloured(world, a.width, colouring)
+    };
+    let mut frames = vec![frame(&world, &lineages)?];
     // On a terminal, a bar over the steps: a long run takes a while.
     let bar = crate::batch::counting_bar(end, "steps");
     bar.set_position(world.step_count());
@@ -67,9 +78,10 @@ pub fn video(course: Course, a: &ReplayArgs, path: &Path) -> Result<()> {
             world.set_live(&ch.key, &ch.new)?;
         }
         world.step();
+        lineages.record(world.deaths());
         let t = world.step_count();
         if t % a.every == 0 || t == end {
-            frames.push(render(&world, a.width)?);
+            frames.push(frame(&world, &lineages)?);
         }
         if t % 64 == 0 {
             bar.set_position(t);
