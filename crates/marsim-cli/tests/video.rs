@@ -10,19 +10,38 @@ mod common;
 
 use common::marsim;
 
-#[test]
-fn a_run_replays_to_a_gif_of_its_steps() {
-    let t = tempfile::tempdir().unwrap();
-    let run = t.path().join("run");
-    let o = marsim(&[
+/// `marsim run` of `steps` steps with `sets` into `dir`/run, recorded.
+fn recorded(dir: &std::path::Path, steps: &str, sets: &[&str]) -> std::path::PathBuf {
+    let run = dir.join("run");
+    let mut args = vec![
         "run",
         "--steps",
-        "60",
+        steps,
         "--out",
         run.to_str().unwrap(),
         "--quiet",
-    ]);
-    assert!(o.status.success());
+    ];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    assert!(marsim(&args).status.success());
+    run
+}
+
+/// The frames of the GIF at `path`.
+fn frames_of(path: &std::path::Path) -> Vec<image::Frame> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    GifDecoder::new(file)
+        .unwrap()
+        .into_frames()
+        .collect_frames()
+        .unwrap()
+}
+
+#[test]
+fn a_run_replays_to_a_gif_of_its_steps() {
+    let t = tempfile::tempdir().unwrap();
+    let run = recorded(t.path(), "60", &[]);
     let gif = t.path().join("run.gif");
     let o = marsim(&[
         "replay",
@@ -36,12 +55,7 @@ fn a_run_replays_to_a_gif_of_its_steps() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("4 frames, steps 0 to 60 every 20"));
-    let file = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
-    let frames = GifDecoder::new(file)
-        .unwrap()
-        .into_frames()
-        .collect_frames()
-        .unwrap();
+    let frames = frames_of(&gif);
     // Steps 0, 20, 40 and 60, each 200 pixels wide, the field square.
     assert_eq!(frames.len(), 4);
     let (first, last) = (frames[0].buffer(), frames[3].buffer());
@@ -67,18 +81,7 @@ fn agents_can_be_coloured_by_lineage() {
     // same frames but for the agents' colours. (render.rs's test checks the
     // colours themselves; a GIF's palette moves them a little.)
     let t = tempfile::tempdir().unwrap();
-    let run = t.path().join("run");
-    let o = marsim(&[
-        "run",
-        "--steps",
-        "400",
-        "--set",
-        "energy.loss_per_step=1.5",
-        "--out",
-        run.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success());
+    let run = recorded(t.path(), "400", &["energy.loss_per_step=1.5"]);
     let export = |colour: &str| {
         let gif = t.path().join(format!("{colour}.gif"));
         let o = marsim(&[
@@ -94,12 +97,7 @@ fn agents_can_be_coloured_by_lineage() {
             colour,
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let file = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
-        GifDecoder::new(file)
-            .unwrap()
-            .into_frames()
-            .collect_frames()
-            .unwrap()
+        frames_of(&gif)
     };
     let (energy, lineage) = (export("energy"), export("lineage"));
     assert_eq!((energy.len(), lineage.len()), (3, 3));
