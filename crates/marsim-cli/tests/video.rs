@@ -28,6 +28,18 @@ fn recorded(dir: &std::path::Path, steps: &str, sets: &[&str]) -> std::path::Pat
     run
 }
 
+/// `marsim replay RUN --video GIF` with `extra` flags.
+fn export(run: &std::path::Path, gif: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "replay",
+        run.to_str().unwrap(),
+        "--video",
+        gif.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    marsim(&args)
+}
+
 /// The frames of the GIF at `path`.
 fn frames_of(path: &std::path::Path) -> Vec<image::Frame> {
     let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
@@ -43,16 +55,7 @@ fn a_run_replays_to_a_gif_of_its_steps() {
     let t = tempfile::tempdir().unwrap();
     let run = recorded(t.path(), "60", &[]);
     let gif = t.path().join("run.gif");
-    let o = marsim(&[
-        "replay",
-        run.to_str().unwrap(),
-        "--video",
-        gif.to_str().unwrap(),
-        "--every",
-        "20",
-        "--width",
-        "200",
-    ]);
+    let o = export(&run, &gif, &["--every", "20", "--width", "200"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("4 frames, steps 0 to 60 every 20"));
     let frames = frames_of(&gif);
@@ -82,24 +85,17 @@ fn agents_can_be_coloured_by_lineage() {
     // colours themselves; a GIF's palette moves them a little.)
     let t = tempfile::tempdir().unwrap();
     let run = recorded(t.path(), "400", &["energy.loss_per_step=1.5"]);
-    let export = |colour: &str| {
+    let coloured = |colour: &str| {
         let gif = t.path().join(format!("{colour}.gif"));
-        let o = marsim(&[
-            "replay",
-            run.to_str().unwrap(),
-            "--video",
-            gif.to_str().unwrap(),
-            "--every",
-            "200",
-            "--width",
-            "300",
-            "--colour",
-            colour,
-        ]);
+        let o = export(
+            &run,
+            &gif,
+            &["--every", "200", "--width", "300", "--colour", colour],
+        );
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         frames_of(&gif)
     };
-    let (energy, lineage) = (export("energy"), export("lineage"));
+    let (energy, lineage) = (coloured("energy"), coloured("lineage"));
     assert_eq!((energy.len(), lineage.len()), (3, 3));
     for k in 0..3 {
         let (a, b) = (energy[k].buffer(), lineage[k].buffer());
