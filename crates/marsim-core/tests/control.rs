@@ -64,6 +64,7 @@ fn an_observation_reads_as_documented() {
     assert!(obs.iter().all(|x| x.is_finite()), "every entry written");
     let e_max = w.config().energy.e_max;
     let max = w.gain_max();
+    let (mut foods, mut neighbours) = (0, 0);
     for (i, o) in obs.chunks(OBSERVATION).enumerate() {
         assert!(
             o[..8].iter().all(|&d| (0.0..=1.0).contains(&d)),
@@ -77,10 +78,43 @@ fn an_observation_reads_as_documented() {
             );
             assert!((0.0..=1.0).contains(&o[k + 2]));
         }
+        // The bearings, read from the kept facing without an angle, are the
+        // angle's sine and cosine: the food point's, and the nearest agent's
+        // as perception measured it (D_r's bearing).
+        let p = &w.perceptions()[i];
+        let (pos, heading) = (w.agents().pos[i], w.agents().heading[i]);
+        if let Some(k) = p.food_target {
+            let d = w.food().points()[k].pos - pos;
+            let b = d.y.atan2(d.x) - heading;
+            assert!(
+                (f64::from(o[8]) - b.sin()).abs() < 1e-6,
+                "food sin, agent {i}"
+            );
+            assert!(
+                (f64::from(o[9]) - b.cos()).abs() < 1e-6,
+                "food cos, agent {i}"
+            );
+            foods += 1;
+        }
+        if let Some(nb) = p.nearest.as_ref() {
+            assert!(
+                (f64::from(o[14]) - nb.bearing.sin()).abs() < 1e-6,
+                "agent {i}"
+            );
+            assert!(
+                (f64::from(o[15]) - nb.bearing.cos()).abs() < 1e-6,
+                "agent {i}"
+            );
+            neighbours += 1;
+        }
         assert_eq!(o[17], (w.agents().energy[i] / e_max) as f32);
         assert_eq!(o[18], (w.agents().g_fp[i] / max[0]) as f32);
         assert_eq!(o[21], (w.config().steering.g_wall / max[3]) as f32);
     }
+    assert!(
+        foods > 0 && neighbours > 0,
+        "{foods} food bearings, {neighbours} neighbours"
+    );
 }
 
 #[test]

@@ -444,16 +444,23 @@ impl VecWorld {
             Mode::Gains => (vec![0.0; 4], self.action_max()),
             Mode::Steer => (vec![-std::f64::consts::PI], self.action_max()),
         };
-        for (j, &v) in acts.iter().enumerate() {
-            let (w, i, e) = (j / (a * k), (j / k) % a, j % k);
-            let ids = &self.slots[w].ids;
-            let ignored = ids.len() < a && ids.binary_search(&i).is_err();
-            let fine = v.is_finite() && lo[e] <= v && v <= hi[e];
-            if !(ignored || fine) {
-                return Err(PyValueError::new_err(format!(
-                    "invalid action for agent_{i} (world {w}), entry {e}: {v} (allowed: a finite number from {} to {})",
-                    lo[e], hi[e]
-                )));
+        // World by world, agent by agent, entry by entry; whether a bad
+        // entry is a removed agent's (ignored) is asked only of a bad one.
+        for (w, world) in acts.chunks_exact(a * k).enumerate() {
+            for (i, row) in world.chunks_exact(k).enumerate() {
+                for (e, &v) in row.iter().enumerate() {
+                    if v.is_finite() && lo[e] <= v && v <= hi[e] {
+                        continue;
+                    }
+                    let ids = &self.slots[w].ids;
+                    if ids.len() < a && ids.binary_search(&i).is_err() {
+                        continue;
+                    }
+                    return Err(PyValueError::new_err(format!(
+                        "invalid action for agent_{i} (world {w}), entry {e}: {v} (allowed: a finite number from {} to {})",
+                        lo[e], hi[e]
+                    )));
+                }
             }
         }
         let rewards = rewards

@@ -263,18 +263,22 @@ impl World {
         };
         for (i, o) in out.chunks_exact_mut(OBSERVATION).take(n).enumerate() {
             let p = &self.sensing.perceptions[i];
-            let (pos, heading) = (self.agents.pos[i], self.agents.heading[i]);
+            let (pos, facing) = (self.agents.pos[i], self.agents.facing[i]);
             for (o, d) in o.iter_mut().zip(&p.scan.dist) {
                 *o = (d / range).clamp(0.0, 1.0) as f32;
             }
+            // The bearing's sine and cosine from the kept facing (cos θ,
+            // sin θ): facing × d and facing · d over |d|, with no angle in
+            // between (at d = 0, the bearing of atan2(0, 0) − θ = −θ).
             let towards = |q: Vec2, scale: f64| {
                 let d = q - pos;
-                let b = wrap_angle(d.y.atan2(d.x) - heading);
-                [
-                    b.sin() as f32,
-                    b.cos() as f32,
-                    (d.length() / scale).min(1.0) as f32,
-                ]
+                let len = d.length();
+                let (sin, cos) = if len > 0.0 {
+                    (facing.perp_dot(d) / len, facing.dot(d) / len)
+                } else {
+                    (-facing.y, facing.x)
+                };
+                [sin as f32, cos as f32, (len / scale).min(1.0) as f32]
             };
             let none = [0.0, 0.0, 1.0];
             let food = p
@@ -282,11 +286,8 @@ impl World {
                 .map_or(none, |k| towards(self.food.points()[k].pos, diagonal));
             let target = p.sp_target.map_or(none, |q| towards(q, diagonal));
             let agent = p.nearest.as_ref().map_or(none, |nb| {
-                [
-                    nb.bearing.sin() as f32,
-                    nb.bearing.cos() as f32,
-                    (nb.distance / near).min(1.0) as f32,
-                ]
+                let [sin, cos, _] = towards(self.agents.pos[nb.id as usize], near);
+                [sin, cos, (nb.distance / near).min(1.0) as f32]
             });
             o[SONARS..SONARS + 3].copy_from_slice(&food);
             o[SONARS + 3..SONARS + 6].copy_from_slice(&target);
