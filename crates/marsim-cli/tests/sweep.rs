@@ -321,6 +321,12 @@ fn reproduce_writes_the_report_plots_and_tables() {
     for c in v["claims"].as_array().unwrap() {
         let s = c["support"].as_f64().expect("every claim has a support");
         assert!((0.0..=1.0).contains(&s), "{c}");
+        // The part that sets the margin has a unit of its own (a claim's
+        // units list as many as its test has parts).
+        assert!(
+            c["margin_unit"].as_str().is_some_and(|u| !u.is_empty()),
+            "{c}"
+        );
     }
     assert!(v["claims_holding_firmly"].as_u64() <= v["claims_holding"].as_u64());
     assert_eq!(v["bootstrap_resamples"], 1000);

@@ -16,8 +16,7 @@ use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame, RgbaImage};
 
 use super::replay::Course;
-use crate::args::AgentColour;
-use crate::args::ReplayArgs;
+use crate::args::{AgentColour, ReplayArgs};
 use crate::error::input;
 use crate::output::AtomicFile;
 use crate::render::{Colouring, Picture, render_coloured};

@@ -96,8 +96,8 @@ impl Claim {
     }
 
     /// The margin as the report prints it, in the unit of the part that
-    /// sets it: "−0.02 × 10 fitness" (a tenth of a typical difference of
-    /// fitness short of its threshold).
+    /// sets it: "−0.02 × 10 fitness" is 0.02 of a unit of 10 fitness, a
+    /// fifth of a fitness point, short of its threshold.
     pub fn margin_text(&self) -> String {
         let m = format!("{:+.2}", self.margin).replace('-', "−");
         match self.units.get(self.part).or(self.units.last()) {

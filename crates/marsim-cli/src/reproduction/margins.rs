@@ -45,18 +45,13 @@ pub fn within(x: f64, (lo, hi): (f64, f64), (lo_unit, hi_unit): (f64, f64)) -> (
 /// least, and the index of the part that sets it (the first, on a tie), so
 /// that the report can give the margin in that part's unit.
 pub fn all(parts: &[(bool, f64)]) -> (bool, f64, usize) {
-    let (part, margin) =
-        parts
-            .iter()
-            .map(|p| p.1)
-            .enumerate()
-            .fold(
-                (0, f64::INFINITY),
-                |best, (i, m)| {
-                    if m < best.1 { (i, m) } else { best }
-                },
-            );
-    (parts.iter().all(|p| p.0), margin, part)
+    let mut least = (0, f64::INFINITY);
+    for (i, &(_, m)) in parts.iter().enumerate() {
+        if m < least.1 {
+            least = (i, m);
+        }
+    }
+    (parts.iter().all(|p| p.0), least.1, least.0)
 }
 
 /// A margin's unit as the report names it: "0.05 map rate".

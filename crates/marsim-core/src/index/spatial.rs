@@ -116,8 +116,8 @@ impl Grid {
     pub fn rebuild_segments(&mut self, segments: &[Segment]) {
         // (cell, segment) for every cell a segment passes, in segment order;
         // then a stable counting sort by cell, so each cell lists its
-        // segments in increasing order. No list per cell: a big field's fine
-        // grid has millions of cells and few walls.
+        // segments in increasing order. No list per cell: a big tiled field
+        // has millions of cells, most of them without a wall.
         let mut filed: Vec<(u32, u32)> = Vec::new();
         let eps = 1e-7 * self.cell;
         for (i, sg) in segments.iter().enumerate() {

@@ -49,6 +49,7 @@ from ._core import ConfigError
 try:
     from gymnasium import spaces
     from gymnasium.vector import AutoresetMode, VectorEnv
+    from gymnasium.vector.utils import batch_space
     from pettingzoo import ParallelEnv
 except ImportError as e:  # pragma: no cover - the [rl] extra
     raise ImportError(
@@ -171,8 +172,7 @@ class MarsimParallelEnv(ParallelEnv):
 
     def __init__(self, preset, config, seed, set, control, reward, max_steps, evolution, on_death,
                  render_mode=None):
-        if render_mode not in (None, "rgb_array"):
-            raise ConfigError(f'invalid value for `render_mode`: {render_mode!r} (allowed: None or "rgb_array")')
+        _check_render_mode(render_mode)
         self._w = _Worlds(1, preset, config, seed, set, control, reward, max_steps, evolution, on_death)
         self._seed = seed
         self._started = False
@@ -325,11 +325,9 @@ class VecEnv:
         k, n = len(self.action_high), self.agents
         self.single_observation_space = spaces.Box(-1.0, 1.0, (_core.OBSERVATION,), np.float32)
         self.single_action_space = spaces.Box(self.action_low, self.action_high, (k,), np.float64)
-        self.observation_space = spaces.Box(-1.0, 1.0, (num_envs, n, _core.OBSERVATION), np.float32)
-        self.action_space = spaces.Box(
-            np.tile(self.action_low, (num_envs, n, 1)), np.tile(self.action_high, (num_envs, n, 1)),
-            (num_envs, n, k), np.float64,
-        )
+        # [num_envs, agents, ...]: a batch of worlds of a batch of agents.
+        self.observation_space = batch_space(batch_space(self.single_observation_space, n), num_envs)
+        self.action_space = batch_space(batch_space(self.single_action_space, n), num_envs)
         self._term = np.zeros((num_envs, self.agents), bool)
         self._trunc = np.zeros((num_envs, self.agents), bool)
 
@@ -395,6 +393,11 @@ class VecEnv:
         vector-env protocol."""
 
 
+def _check_render_mode(mode: Any) -> None:
+    if mode not in (None, "rgb_array"):
+        raise ConfigError(f'invalid value for `render_mode`: {mode!r} (allowed: None or "rgb_array")')
+
+
 def _index(name: str, k: Any, n: int) -> int:
     if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < n:
         raise ConfigError(f"invalid value for `{name}`: {k!r} (allowed: a world's index, 0 to {n - 1})")
@@ -415,8 +418,7 @@ class GymVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP, "render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, num_worlds: int, render_mode: Optional[str] = None, **kwargs: Any) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise ConfigError(f'invalid value for `render_mode`: {render_mode!r} (allowed: None or "rgb_array")')
+        _check_render_mode(render_mode)
         self.render_mode = render_mode
         if kwargs.get("on_death", "respawn") != "respawn":
             raise ConfigError(
@@ -425,14 +427,10 @@ class GymVectorEnv(VectorEnv):
             )
         self.vec = VecEnv(num_worlds, **kwargs)
         self.num_envs = num_worlds * self.vec.agents
-        k = len(self.vec.action_high)
-        self.single_observation_space = spaces.Box(-1.0, 1.0, (_core.OBSERVATION,), np.float32)
-        self.single_action_space = spaces.Box(self.vec.action_low, self.vec.action_high, (k,), np.float64)
-        self.observation_space = spaces.Box(-1.0, 1.0, (self.num_envs, _core.OBSERVATION), np.float32)
-        self.action_space = spaces.Box(
-            np.tile(self.vec.action_low, (self.num_envs, 1)), np.tile(self.vec.action_high, (self.num_envs, 1)),
-            (self.num_envs, k), np.float64,
-        )
+        self.single_observation_space = self.vec.single_observation_space
+        self.single_action_space = self.vec.single_action_space
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
 
     def reset(self, seed: Optional[int] = None, options: Optional[dict] = None):
         obs = self.vec.reset(seed)
