@@ -73,10 +73,17 @@ impl Grid {
     pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
         // Clamped to 0..=max first (a NaN to 0), then truncated toward
         // zero (floor for x ≥ 0). A grid has fewer than 2³¹ cells a side, and
-        // the cast to i32 is the cheaper one.
-        let cx = (p.x * self.inv_cell).max(0.0).min(self.max_x) as i32 as usize;
-        let cy = (p.y * self.inv_cell).max(0.0).min(self.max_y) as i32 as usize;
-        (cx, cy)
+        // the cast to i32 is the cheaper one. The clamp is written as two
+        // compares, which compile to one `maxsd` and one `minsd`, where
+        // `f64::max` and `min` also order NaNs (the same results here).
+        let clamp = |v: f64, max: f64| {
+            let v = if v > 0.0 { v } else { 0.0 };
+            (if v < max { v } else { max }) as i32 as usize
+        };
+        (
+            clamp(p.x * self.inv_cell, self.max_x),
+            clamp(p.y * self.inv_cell, self.max_y),
+        )
     }
 
     /// Files point `i` in the cell of `points[i]` (counting sort, O(n + cells)),

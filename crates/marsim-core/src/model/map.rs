@@ -135,7 +135,10 @@ impl SearchMap {
     pub(crate) fn point_at(&self, segment: u32, t: f64) -> u32 {
         let r = self.segment_points(segment);
         let n = r.len();
-        let k = ((t * n as f64) as usize).min(n - 1);
+        // Through u32, whose conversions are single instructions where
+        // usize's are not: a segment has far fewer than 2³² points, and
+        // t ≥ 0 (a NaN would give 0 either way).
+        let k = ((t * f64::from(n as u32)) as u32 as usize).min(n - 1);
         (r.start + k) as u32
     }
 
