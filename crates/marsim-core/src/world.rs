@@ -11,12 +11,12 @@ use crate::index::move_groups::{Near, Sensed};
 use crate::index::spatial::Grid;
 use crate::model::agents::Agents;
 use crate::model::arena::Arena;
-use crate::model::collision::RuleBase;
+use crate::model::collision::{Inference, RuleBase};
 use crate::model::evolution::Death;
 use crate::model::food::Food;
 use crate::model::map::SearchMap;
 use crate::model::motion::{Blocked, MoveScratch, Stride, apply_moves};
-use crate::model::perception::{Perception, Snapshot};
+use crate::model::perception::{Perception, Snapshot, fuzzy};
 use crate::model::rng::{ModelRng, run_rng};
 use crate::model::sonar::Sonars;
 use crate::model::tiling::Tiling;
@@ -345,6 +345,21 @@ impl World {
     /// the first).
     pub fn perceptions(&self) -> &[Perception] {
         &self.sensing.perceptions
+    }
+
+    /// How many search points each agent's sonars marked in the last step
+    /// (none before the first).
+    pub fn new_points(&self) -> &[u32] {
+        &self.sensing.new_points
+    }
+
+    /// The fuzzy inference behind agent `i`'s ΔS_col in the last step
+    /// (which of Figure 3's rules fired, and how strongly): the one sensing
+    /// made, from the nearest agent it perceived. `None` before the first
+    /// step or past the last agent.
+    pub fn fuzzy(&self, i: usize) -> Option<Inference> {
+        let p = self.sensing.perceptions.get(i)?;
+        Some(fuzzy(&self.rules, &self.cfg, p.nearest))
     }
 
     /// Deaths of the last step.

@@ -51,10 +51,7 @@ pub fn describe(s: &Session, i: usize) -> Vec<String> {
         deg(p.angles.sp),
         deg(p.theta)
     ));
-    let fired: Vec<String> = p
-        .fuzzy
-        .fired
-        .iter()
+    let fired: Vec<String> = (w.fuzzy(i).unwrap_or_default().fired.iter())
         .filter(|f| f.2 > 0.0)
         .map(|(d, dir, strength)| {
             format!("distance term {d} × direction term {dir}: {strength:.2}")

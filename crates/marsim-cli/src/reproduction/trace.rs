@@ -149,8 +149,8 @@ impl Trace {
             self.food_early += f64::from(s.food_visits) / n;
         }
         if s.step <= w.soon {
-            for (count, p) in self.found_soon.iter_mut().zip(world.perceptions()) {
-                *count += p.new_points().count() as u64;
+            for (count, &n) in self.found_soon.iter_mut().zip(world.new_points()) {
+                *count += u64::from(n);
             }
         }
         let near = self.near_start_share(world);

@@ -39,7 +39,7 @@ pub enum Near<'a> {
 /// Agents per [`Listed`] chunk: sensing's work item.
 pub const LIST_CHUNK: usize = 256;
 
-/// The close lists ([`crate::model::perception::Perception::close`]) of a chunk of
+/// The close lists ([`crate::model::perception::Scratch::close`]) of a chunk of
 /// [`LIST_CHUNK`] agents, one after another, as sensing copies them for the
 /// move to read in sequence (a big swarm's perceptions do not stay in cache).
 #[derive(Clone, Debug, Default)]
@@ -87,7 +87,7 @@ impl Listed {
 /// step's start.
 #[derive(Clone, Copy, Debug)]
 pub struct Sensed<'a> {
-    /// Each agent's others ([`crate::model::perception::Perception::close`]), in
+    /// Each agent's others ([`crate::model::perception::Scratch::close`]), in
     /// chunks of [`LIST_CHUNK`] agents.
     pub lists: &'a [Listed],
     /// The pairs of those lists, each once as [`lower_pairs`] gives them, in
@@ -322,7 +322,6 @@ const HIGH: u32 = 1 << 31;
 mod tests {
     use super::*;
     use crate::config::OnBlock;
-    use crate::model::perception::Perception;
 
     #[test]
     fn listed_chunks_give_every_agent_its_own_list() {
@@ -367,19 +366,15 @@ mod tests {
         // Moves start at agent 2: order 2, 3, 0, 1.
         g.build(2, &pos, Near::Grid(&grid), stride);
         // Sensing's lists of the others within reach give the same groups.
-        let sensed = |close: Vec<u32>| Perception {
-            close,
-            ..Perception::default()
-        };
-        let lists = [vec![1], vec![0, 2], vec![1], vec![]].map(sensed);
+        let lists = [vec![1], vec![0, 2], vec![1], vec![]];
         let pairs = [lists
             .iter()
             .enumerate()
-            .flat_map(|(i, p)| lower_pairs(i, &p.close))
+            .flat_map(|(i, close)| lower_pairs(i, close))
             .collect()];
         assert_eq!(pairs[0], vec![(1, 0), (2, 1)]);
         let mut listed = MoveGroups::default();
-        let chunks = Listed::chunks_of(&lists.map(|p| p.close));
+        let chunks = Listed::chunks_of(&lists);
         let near = Near::Sensed(Sensed {
             lists: &chunks,
             pairs: &pairs,

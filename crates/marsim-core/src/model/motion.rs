@@ -247,7 +247,6 @@ mod tests {
     use crate::config::Config;
     use crate::index::move_groups::{Listed, Sensed, lower_pairs};
     use crate::index::spatial::Grid;
-    use crate::model::perception::Perception;
     use std::f64::consts::{FRAC_PI_2, PI};
 
     fn setup(pos: &[Vec2]) -> (Arena, Grid) {
@@ -394,22 +393,21 @@ mod tests {
             // Sensing's lists of the others within reach, in place of the
             // grid, give the same moves.
             let r2 = crate::index::move_groups::reach(s).powi(2);
-            let sensed: Vec<Perception> = start
+            let sensed: Vec<Vec<u32>> = start
                 .iter()
                 .enumerate()
-                .map(|(i, &p)| Perception {
-                    close: (0..n as u32)
+                .map(|(i, &p)| {
+                    (0..n as u32)
                         .filter(|&j| j as usize != i && (start[j as usize] - p).length_squared() < r2)
-                        .collect(),
-                    ..Perception::default()
+                        .collect()
                 })
                 .collect();
             let pairs: Vec<(u32, u32)> = sensed
                 .iter()
                 .enumerate()
-                .flat_map(|(i, p)| lower_pairs(i, &p.close))
+                .flat_map(|(i, close)| lower_pairs(i, close))
                 .collect();
-            let chunks = Listed::chunks_of(&sensed.iter().map(|p| p.close.clone()).collect::<Vec<_>>());
+            let chunks = Listed::chunks_of(&sensed);
             let mut listed = start.clone();
             let b = apply_moves(
                 first, &mut listed, &mut heading, &mut facing, &theta, &arena,

@@ -44,28 +44,16 @@ pub struct Perception {
     pub food_distance: f64,
     /// The Search Point steered to.
     pub sp_target: Option<Vec2>,
-    /// The four steering angles.
+    /// The four steering angles (ΔS_col's fuzzy inference:
+    /// [`crate::World::fuzzy`]).
     pub angles: Angles,
-    /// The fuzzy inference behind ΔS_col.
-    pub fuzzy: Inference,
     /// The chosen heading θ, eq (2).
     pub theta: f64,
-    /// Search points the echoes landed on this step that were unsearched
-    /// at the snapshot, each once; `u32::MAX` fills the unused slots.
-    pub new_points: [u32; SONARS],
-    /// With `sonar.marks = "beam"`: the unsearched points in the beams, in
-    /// range and in sight (empty, and unallocated, otherwise).
-    pub sighted: Vec<u32>,
-    /// The other agents whose centres lay within
-    /// [`crate::index::move_groups::reach`] (those this agent's move may meet), in
-    /// a fixed order, when sensing reaches that far (see
-    /// [`Snapshot::close_reach`]); empty otherwise.
-    pub close: Vec<u32>,
 }
 
 /// The little of a [`Perception`] that the phases after the move read,
 /// kept apart in a short record so that those passes over all the agents
-/// read memory in sequence (a perception is nearly half a kilobyte).
+/// read memory in sequence (a perception is about 300 bytes).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct Brief {
     /// [`Perception::food_distance`].
@@ -81,17 +69,6 @@ impl Brief {
             food_distance: p.food_distance,
             nearest: p.nearest.map(|n| n.distance),
         }
-    }
-}
-
-impl Perception {
-    /// The newly sensed points.
-    pub fn new_points(&self) -> impl Iterator<Item = u32> + '_ {
-        self.new_points
-            .iter()
-            .copied()
-            .filter(|&p| p != u32::MAX)
-            .chain(self.sighted.iter().copied())
     }
 }
 
@@ -125,7 +102,7 @@ pub struct Snapshot<'a> {
     pub best_areas: &'a BestAreas,
     /// Sonar angles from the heading.
     pub sonars: &'a Sonars,
-    /// The radius of [`Perception::close`], if sensing's neighbourhood
+    /// The radius of [`Scratch::close`], if sensing's neighbourhood
     /// covers it (`None`: the lists stay empty).
     pub close_reach: Option<f64>,
 }
@@ -137,33 +114,56 @@ pub(crate) struct Scratch {
     agents: Vec<(u32, Vec2)>,
     targets: Targets,
     sighted: Vec<u32>,
+    close: Vec<u32>,
+}
+
+impl Scratch {
+    /// The other agents whose centres lay within
+    /// [`crate::index::move_groups::reach`] of the agent last perceived
+    /// (those its move may meet), in a fixed order, when sensing reaches
+    /// that far (see [`Snapshot::close_reach`]); empty otherwise.
+    pub fn close(&self) -> &[u32] {
+        &self.close
+    }
 }
 
 /// Sense, then decide, for agent `i` (Figure 4's first two boxes), into
-/// `out` (written in place: a `Perception` is large, and its `sighted` list
-/// keeps its allocation from step to step). `kept` holds the agent's
-/// nearest answers of the step before (see [`crate::index::kept`]).
+/// `out` (written in place); what the phases after read at once goes
+/// beside it, not into it (a perception is rewritten every step, and at
+/// many worlds or agents its writes miss the cache): the search points its
+/// sonars mark are appended to `marks`, each once, and its close agents are
+/// left in [`Scratch::close`]. `kept` holds the agent's nearest answers of
+/// the step before (see [`crate::index::kept`]).
 pub(crate) fn perceive(
     s: &Snapshot,
     i: usize,
     scratch: &mut Scratch,
     kept: &mut Kept,
     out: &mut Perception,
+    marks: &mut Vec<u32>,
 ) {
-    out.close.clear();
     let closest = sense(s, i, scratch, out);
     decide(s, i, closest, kept, out);
-    out.sighted.clear();
-    out.sighted.extend_from_slice(&scratch.sighted);
+    match s.cfg.sonar.marks {
+        // The unsearched points the echoes land on.
+        SonarMarks::Echo => {
+            let limit = s.cfg.sonar.mark_fraction * s.cfg.sonar.range;
+            let new = new_points(&out.scan, s.map, limit);
+            marks.extend(new.into_iter().filter(|&p| p != u32::MAX));
+        }
+        // The unsearched points in the beams, in range and in sight.
+        SonarMarks::Beam => marks.extend_from_slice(&scratch.sighted),
+    }
 }
 
 /// The nearest other agent as sensed: its id, centre and squared distance.
 type Closest = Option<(u32, Vec2, f64)>;
 
-/// Sense, from the snapshot: the eight sonars and the close agents, into
-/// `out`; the nearest other agent, returned.
+/// Sense, from the snapshot: the eight sonars into `out`, the close agents
+/// into `scratch.close`; the nearest other agent, returned.
 fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) -> Closest {
-    let close = &mut out.close;
+    let close = &mut scratch.close;
+    close.clear();
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let r = cfg.agents.radius;
@@ -247,7 +247,7 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
 }
 
 /// Decide, from what `out` sensed: the four steering angles, then θ by
-/// eq (2), into `out` (all but `sighted`).
+/// eq (2), into `out`.
 fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut Perception) {
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
@@ -278,12 +278,7 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
         distance: d2.sqrt(),
         bearing: turn_from(heading, a),
     });
-    let fuzzy = nearest
-        .map(|n| {
-            s.rules
-                .infer(n.distance / cfg.collision.danger_radius, n.bearing)
-        })
-        .unwrap_or_default();
+    let fuzzy = fuzzy(s.rules, cfg, nearest);
     let wall = match cfg.steering.wall_sense {
         WallSense::Walls => sc.nearest(|e| matches!(e, Echo::Wall { .. })),
         WallSense::Objects => sc.nearest(|e| !matches!(e, Echo::Nothing)),
@@ -311,12 +306,16 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
         food_target.map_or(f64::INFINITY, |k| (s.food.points()[k].pos - p).length());
     out.sp_target = sp_target;
     out.angles = angles;
-    out.fuzzy = fuzzy;
     out.theta = theta;
-    out.new_points = match cfg.sonar.marks {
-        SonarMarks::Echo => new_points(&out.scan, s.map, cfg.sonar.mark_fraction * range),
-        SonarMarks::Beam => [u32::MAX; SONARS],
-    };
+}
+
+/// The fuzzy inference behind ΔS_col (Figure 3's rules) for the nearest
+/// agent `nearest` as perceived, D_r in units of D_c: nothing fires
+/// without one.
+pub(crate) fn fuzzy(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) -> Inference {
+    nearest
+        .map(|n| rules.infer(n.distance / cfg.collision.danger_radius, n.bearing))
+        .unwrap_or_default()
 }
 
 /// The unsearched points the scan's wall echoes within `limit` of the body
@@ -337,4 +336,20 @@ fn new_points(sc: &Scan, map: &SearchMap, limit: f64) -> [u32; SONARS] {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every step rewrites every agent's perception, and at many worlds or
+    /// agents those writes miss the cache (issue 33: 64 worlds of 20 agents
+    /// missed it 21 % fewer times once the lists went beside it), so a
+    /// field added here should be one the phases after sensing cannot do
+    /// without: they read the rest from the hand-offs beside it.
+    #[test]
+    fn a_perception_stays_small() {
+        let size = std::mem::size_of::<Perception>();
+        assert!(size <= 320, "a perception takes {size} bytes");
+    }
 }

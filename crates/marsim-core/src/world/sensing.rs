@@ -138,12 +138,12 @@ impl WorkItem<'_> {
         self.marks.clear();
         for (k, out) in self.perceptions.iter_mut().enumerate() {
             let i = self.first + k;
-            perceive(snap, i, self.scratch, &mut self.kept[k], out);
-            self.close_pairs.extend(lower_pairs(i, &out.close));
-            self.close_list.push(&out.close);
             let before = self.marks.len();
-            self.marks.extend(out.new_points());
+            perceive(snap, i, self.scratch, &mut self.kept[k], out, self.marks);
             self.new_points[k] = (self.marks.len() - before) as u32;
+            let close = self.scratch.close();
+            self.close_pairs.extend(lower_pairs(i, close));
+            self.close_list.push(close);
             self.theta[k] = out.theta;
             self.briefs[k] = Brief::of(out);
         }
