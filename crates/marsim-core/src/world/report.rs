@@ -102,8 +102,11 @@ impl Totals {
             t.fitness += f;
             t.g_fp += g_fp;
             t.g_col += g_col;
-            t.min_fitness = t.min_fitness.min(f);
-            t.max_fitness = t.max_fitness.max(f);
+            // Compares, not f64::min and max, which may give either zero
+            // of a tie between +0 and -0 (and did differ between two
+            // builds): the first of equals stays, on every target.
+            t.min_fitness = if f < t.min_fitness { f } else { t.min_fitness };
+            t.max_fitness = if f > t.max_fitness { f } else { t.max_fitness };
             t.in_danger += u32::from(danger);
         }
         t
@@ -142,8 +145,9 @@ mod tests {
             prop_assert_eq!(t.fitness.to_bits(), sum(&f));
             prop_assert_eq!(t.g_fp.to_bits(), sum(&gf));
             prop_assert_eq!(t.g_col.to_bits(), sum(&gc));
-            let min = f.iter().copied().fold(f64::INFINITY, f64::min);
-            let max = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            // The first of equal values (as +0 and -0 are): see Totals::of.
+            let min = f.iter().copied().fold(f64::INFINITY, |m, x| if x < m { x } else { m });
+            let max = f.iter().copied().fold(f64::NEG_INFINITY, |m, x| if x > m { x } else { m });
             prop_assert_eq!(t.min_fitness.to_bits(), min.to_bits());
             prop_assert_eq!(t.max_fitness.to_bits(), max.to_bits());
             prop_assert_eq!(t.in_danger as usize, danger.iter().filter(|&&d| d).count());
