@@ -15,7 +15,7 @@ use crate::model::food::{Food, FoodId};
 use crate::model::geometry::{Vec2, angles_of, turn_from};
 use crate::model::map::SearchMap;
 use crate::model::sighting::{Beams, sighted_points};
-use crate::model::sonar::{Body, Echo, SONARS, Scan, Sonars, Targets, prepare, scan_prepared};
+use crate::model::sonar::{Body, Echo, Scan, Sonars, Targets, prepare, scan_prepared};
 use crate::model::steering::{
     Angles, Gains, map_search_sum, map_search_turn, steering_angle, wall_avoidance_angle,
 };
@@ -148,8 +148,7 @@ pub(crate) fn perceive(
         // The unsearched points the echoes land on.
         SonarMarks::Echo => {
             let limit = s.cfg.sonar.mark_fraction * s.cfg.sonar.range;
-            let new = new_points(&out.scan, s.map, limit);
-            marks.extend(new.into_iter().filter(|&p| p != u32::MAX));
+            new_points(&out.scan, s.map, limit, marks);
         }
         // The unsearched points in the beams, in range and in sight.
         SonarMarks::Beam => marks.extend_from_slice(&scratch.sighted),
@@ -318,24 +317,22 @@ pub(crate) fn fuzzy(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) 
         .unwrap_or_default()
 }
 
-/// The unsearched points the scan's wall echoes within `limit` of the body
-/// land on, each once.
-fn new_points(sc: &Scan, map: &SearchMap, limit: f64) -> [u32; SONARS] {
-    let mut out = [u32::MAX; SONARS];
-    let mut n = 0;
+/// Appends to `marks` the unsearched points the scan's wall echoes within
+/// `limit` of the body land on, each once, in the sonars' order.
+fn new_points(sc: &Scan, map: &SearchMap, limit: f64, marks: &mut Vec<u32>) {
+    let before = marks.len();
+    let searched = map.searched();
     for (e, &d) in sc.echo.iter().zip(&sc.dist) {
         if d > limit {
             continue;
         }
         if let Echo::Wall { segment, t } = *e {
             let k = map.point_at(segment, t);
-            if !map.searched()[k as usize] && !out[..n].contains(&k) {
-                out[n] = k;
-                n += 1;
+            if !searched[k as usize] && !marks[before..].contains(&k) {
+                marks.push(k);
             }
         }
     }
-    out
 }
 
 #[cfg(test)]
