@@ -289,3 +289,29 @@ fn a_single_agent_maps() {
 // The ordering of the three presets (section 4.2) is a calibration claim,
 // not a rule of the model: it is tested with the reproduction, after the
 // constants the paper leaves open are calibrated.
+
+/// The window's inspector asks `World::fuzzy` for the rules that fired: it
+/// recomputes them from the perceived nearest agent, and its angle is the
+/// ΔS_col the agent steered by, to the bit; rules fire only with an agent
+/// within the perception range.
+#[test]
+fn the_fuzzy_record_is_the_inference_the_agent_steered_by() {
+    let mut w = world(preset("2").expect("preset 2 exists"));
+    assert_eq!(w.fuzzy(0), None, "no inference before the first step");
+    let (mut fired, mut idle) = (0, 0);
+    for _ in 0..200 {
+        w.step();
+        for (i, p) in w.perceptions().iter().enumerate() {
+            let f = w.fuzzy(i).expect("every agent has perceived");
+            assert_eq!(f.angle.to_bits(), p.angles.col.to_bits(), "agent {i}");
+            let any = f.fired.iter().any(|r| r.2 > 0.0);
+            assert_eq!(any, p.nearest.is_some(), "agent {i}");
+            if any { fired += 1 } else { idle += 1 }
+        }
+    }
+    assert_eq!(w.fuzzy(w.agents().len()), None);
+    assert!(
+        fired > 0 && idle > 0,
+        "{fired} with rules fired, {idle} without"
+    );
+}
