@@ -255,27 +255,32 @@ pub fn scan(
 /// the rays run in vector lanes (four where the CPU has AVX2, see [`cast`]).
 pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out: &mut Scan) {
     let range = sonars.range;
-    out.dist = [range; SONARS];
-    out.echo = [Echo::Nothing; SONARS];
     // Most agents of a sparse swarm have nothing in range.
     if targets.walls.is_empty() && targets.agents.is_empty() {
+        out.dist = [range; SONARS];
+        out.echo = [Echo::Nothing; SONARS];
         return;
     }
     let hits = cast(&sonars.fan, range + body.radius, targets);
+    // Each ray's reading written once.
     for k in 0..SONARS {
         let tag = hits.tag[k];
-        if tag < 0.0 {
-            continue;
-        }
-        out.echo[k] = if tag >= AGENT_TAG {
-            Echo::Agent((tag - AGENT_TAG) as u32)
+        (out.echo[k], out.dist[k]) = if tag < 0.0 {
+            (Echo::Nothing, range)
+        } else if tag >= AGENT_TAG {
+            let d = (hits.best[k] - body.radius).max(0.0);
+            (Echo::Agent((tag - AGENT_TAG) as u32), d)
         } else {
-            Echo::Wall {
-                segment: tag as u32,
-                t: hits.t[k],
-            }
+            let d = (hits.best[k] - body.radius).max(0.0);
+            let t = hits.t[k];
+            (
+                Echo::Wall {
+                    segment: tag as u32,
+                    t,
+                },
+                d,
+            )
         };
-        out.dist[k] = (hits.best[k] - body.radius).max(0.0);
     }
 }
 
