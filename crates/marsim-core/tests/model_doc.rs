@@ -180,7 +180,7 @@ fn every_function_cited_exists_where_its_path_says() {
         let item = parts[parts.len() - 1];
         let lower = parts[0].chars().all(|c| c.is_lowercase() || c == '_');
         if !lower {
-            // A type's item (`World::step`, `Perception::close`): defined,
+            // A type's item (`World::step`, `Perception::theta`): defined,
             // or a field, somewhere in the core.
             let field =
                 all.contains(&format!("pub {item}:")) || all.contains(&format!(" {item}: "));
