@@ -5,6 +5,7 @@
 //! `items`), so a neighbourhood query touches a few cells, never all items.
 //! Not a mechanism of the paper: it is what lets the paper's model scale.
 
+use crate::index::wide::trunc_index;
 use crate::model::geometry::{Segment, Vec2};
 
 mod bands;
@@ -72,13 +73,13 @@ impl Grid {
     #[inline]
     pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
         // Clamped to 0..=max first (a NaN to 0), then truncated toward
-        // zero (floor for x ≥ 0). A grid has fewer than 2³¹ cells a side, and
-        // the cast to i32 is the cheaper one. The clamp is written as two
-        // compares, which compile to one `maxsd` and one `minsd`, where
-        // `f64::max` and `min` also order NaNs (the same results here).
+        // zero (floor for x ≥ 0). A grid has fewer than 2³¹ cells a side, so
+        // the clamped value needs no saturating cast. The clamp is written
+        // as two compares, which compile to one `maxsd` and one `minsd`,
+        // where `f64::max` and `min` also order NaNs (the same results here).
         let clamp = |v: f64, max: f64| {
             let v = if v > 0.0 { v } else { 0.0 };
-            (if v < max { v } else { max }) as i32 as usize
+            trunc_index(if v < max { v } else { max })
         };
         (
             clamp(p.x * self.inv_cell, self.max_x),

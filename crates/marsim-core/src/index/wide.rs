@@ -30,6 +30,22 @@ pub(crate) fn force_baseline(on: bool) {
     BASELINE.store(on, Ordering::Relaxed);
 }
 
+/// `v` truncated toward zero, for a `v` the caller has clamped to
+/// `[0, 2³¹)` (so no NaN): there Rust's saturating `as` and the processor's
+/// bare conversion agree to the bit. On x86-64 the bare one is SSE2's
+/// `cvttsd2si`, one instruction where `as` adds six for a NaN and the
+/// bounds (issue 33: a grid's `cell_of` pays it twice a query); elsewhere,
+/// as in the browser's wasm build, it is `as`.
+#[inline(always)]
+pub(crate) fn trunc_index(v: f64) -> usize {
+    debug_assert!((0.0..2_147_483_648.0).contains(&v), "{v}");
+    #[cfg(target_arch = "x86_64")]
+    if let Some(sse2) = pulp::core_arch::x86::Sse2::try_new() {
+        return sse2._mm_cvttsd_si32(sse2._mm_set_sd(v)) as u32 as usize;
+    }
+    v as u32 as usize
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -55,5 +71,19 @@ mod tests {
             w.digest()
         };
         assert_eq!(run(true), run(false));
+    }
+
+    /// The bare conversion truncates as `as` does over the clamped range:
+    /// at zero, just below and at whole numbers, and at the top.
+    #[test]
+    fn the_bare_truncation_is_the_cast() {
+        let top = 2_147_483_647.0_f64;
+        let mut cases = vec![0.0, -0.0, f64::MIN_POSITIVE, 0.5, 1.0, top, top - 0.5];
+        for k in [1.0_f64, 2.0, 3.0, 1e3, 65_536.0, 1e9] {
+            cases.extend([k, k.next_down(), k.next_up(), k + 0.5]);
+        }
+        for v in cases {
+            assert_eq!(trunc_index(v), v as u32 as usize, "{v}");
+        }
     }
 }

@@ -12,6 +12,7 @@ use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::index::area_points::AreaPoints;
 use crate::index::best_areas::BestAreas;
 use crate::index::spatial::Grid;
+use crate::index::wide::trunc_index;
 use crate::model::arena::Arena;
 use crate::model::geometry::Vec2;
 
@@ -135,10 +136,12 @@ impl SearchMap {
     pub(crate) fn point_at(&self, segment: u32, t: f64) -> u32 {
         let r = self.segment_points(segment);
         let n = r.len();
-        // Through u32, whose conversions are single instructions where
-        // usize's are not: a segment has far fewer than 2³² points, and
-        // t ≥ 0 (a NaN would give 0 either way).
-        let k = ((t * f64::from(n as u32)) as u32 as usize).min(n - 1);
+        // Clamped to [0, n] (a NaN to 0, as the cast would), then truncated
+        // by the bare conversion: a segment has far fewer than 2³¹ points.
+        let x = t * f64::from(n as u32);
+        let x = if x > 0.0 { x } else { 0.0 };
+        let max = f64::from(n as u32);
+        let k = trunc_index(if x < max { x } else { max }).min(n - 1);
         (r.start + k) as u32
     }
 
