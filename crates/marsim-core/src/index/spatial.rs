@@ -30,6 +30,9 @@ pub struct Grid {
     item_pos: Vec<Vec2>,
     /// With [`Grid::rebuild_points`], each point's cell (a reused buffer).
     item_cell: Vec<u32>,
+    /// Whether the grid holds points (not segments or boxes), filed in the
+    /// cells `item_cell` lists.
+    points_filed: bool,
 }
 
 impl Grid {
@@ -51,6 +54,7 @@ impl Grid {
             items: Vec::new(),
             item_pos: Vec::new(),
             item_cell: Vec::new(),
+            points_filed: false,
         }
     }
 
@@ -89,16 +93,32 @@ impl Grid {
 
     /// Files point `i` in the cell of `points[i]` (counting sort, O(n + cells)),
     /// ids ascending within a cell. Reuses its buffers: no allocation once
-    /// the grid has held as many points.
+    /// the grid has held as many points. When every point lies in the cell
+    /// it was filed in before (most steps of a small swarm: an agent crosses
+    /// a cell in tens of steps), the cells' lists stand and only the
+    /// positions are copied: the same grid, without the pass over all cells.
     pub fn rebuild_points(&mut self, points: &[Vec2]) {
         let cells = self.nx * self.ny;
-        self.starts.iter_mut().for_each(|s| *s = 0);
-        self.item_cell.clear();
-        for p in points {
+        let mut filed = std::mem::take(&mut self.item_cell);
+        let mut moved = !self.points_filed || filed.len() != points.len();
+        filed.resize(points.len(), 0);
+        for (c, p) in filed.iter_mut().zip(points) {
             let (cx, cy) = self.cell_of(*p);
-            let c = cy * self.nx + cx;
-            self.item_cell.push(c as u32);
-            self.starts[c] += 1;
+            let cell = (cy * self.nx + cx) as u32;
+            moved |= cell != *c;
+            *c = cell;
+        }
+        self.item_cell = filed;
+        self.points_filed = true;
+        if !moved {
+            for (q, &i) in self.item_pos.iter_mut().zip(&self.items) {
+                *q = points[i as usize];
+            }
+            return;
+        }
+        self.starts.iter_mut().for_each(|s| *s = 0);
+        for &c in &self.item_cell {
+            self.starts[c as usize] += 1;
         }
         // Each cell's end, then, filling from the back, each cell's start.
         let mut end = 0;
@@ -126,6 +146,7 @@ impl Grid {
         // then a stable counting sort by cell, so each cell lists its
         // segments in increasing order. No list per cell: a big tiled field
         // has millions of cells, most of them without a wall.
+        self.points_filed = false;
         let mut filed: Vec<(u32, u32)> = Vec::new();
         let eps = 1e-7 * self.cell;
         for (i, sg) in segments.iter().enumerate() {
@@ -184,6 +205,7 @@ impl Grid {
 
     /// The CSR arrays from one list of ids per cell.
     fn fill_from(&mut self, lists: &[Vec<u32>]) {
+        self.points_filed = false;
         self.starts[0] = 0;
         self.items.clear();
         for (c, list) in lists.iter().enumerate() {
@@ -404,6 +426,33 @@ mod tests {
                 let (cx, cy) = g.cell_of(sg.at(k as f64 / 200.0));
                 prop_assert_eq!(g.cell_items(cx, cy), &[0u32][..]);
             }
+        }
+
+        /// Filing points again after a small move, in place where no point
+        /// changed cell, gives the grid a fresh filing gives: the same
+        /// cells, items and positions. Also after a segment filing, whose
+        /// lists must not be taken for the points'.
+        #[test]
+        fn refiling_in_place_is_a_fresh_filing(
+            pts in prop::collection::vec((0.0f64..50.0, 0.0f64..30.0), 0..60),
+            moves in prop::collection::vec((-0.3f64..0.3, -0.3f64..0.3), 60),
+            cell in 0.5f64..20.0,
+            segments_first in any::<bool>(),
+        ) {
+            let pts: Vec<Vec2> = pts.into_iter().map(|(x, y)| Vec2::new(x, y)).collect();
+            let moved: Vec<Vec2> = pts.iter().zip(&moves).map(|(p, m)| *p + Vec2::new(m.0, m.1)).collect();
+            let mut again = Grid::new(50.0, 30.0, cell);
+            if segments_first {
+                again.rebuild_segments(&[Segment::new(Vec2::new(1.0, 1.0), Vec2::new(40.0, 20.0))]);
+            }
+            let mut fresh = again.clone();
+            again.rebuild_points(&pts);
+            again.rebuild_points(&moved);
+            fresh.rebuild_points(&moved);
+            prop_assert_eq!(&again.starts, &fresh.starts);
+            prop_assert_eq!(&again.items, &fresh.items);
+            prop_assert_eq!(&again.item_pos, &fresh.item_pos);
+            prop_assert_eq!(&again.item_cell, &fresh.item_cell);
         }
 
         #[test]

@@ -116,6 +116,7 @@ impl Grid {
             });
         self.starts[cells] = points.len() as u32;
         self.item_cell = filed;
+        self.points_filed = true;
     }
 }
 
