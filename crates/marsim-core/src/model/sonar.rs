@@ -269,13 +269,13 @@ pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out:
             (Echo::Nothing, range)
         } else if tag >= AGENT_TAG {
             let d = (hits.best[k] - body.radius).max(0.0);
-            (Echo::Agent((tag - AGENT_TAG) as u32), d)
+            (Echo::Agent(tag_id(tag)), d)
         } else {
             let d = (hits.best[k] - body.radius).max(0.0);
             let t = hits.t[k];
             (
                 Echo::Wall {
-                    segment: tag as u32,
+                    segment: tag_id(tag),
                     t,
                 },
                 d,
@@ -304,6 +304,17 @@ struct Hits {
 /// Added to an agent's id in [`Hits::tag`]: 2³², above every `u32` id, and
 /// every sum exact in an `f64`.
 const AGENT_TAG: f64 = 4_294_967_296.0;
+
+/// The id in a hit's tag (a wall's id, or an agent's id + [`AGENT_TAG`]):
+/// a whole number below 2³³, which 2⁵² added leaves exact, as the low bits
+/// of the sum's mantissa, whose low 32 are the id. Two instructions, where
+/// a saturating cast takes eight.
+#[inline]
+fn tag_id(tag: f64) -> u32 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    debug_assert!(tag >= 0.0 && tag.fract() == 0.0 && tag < 2.0 * AGENT_TAG);
+    (tag + TWO_52).to_bits() as u32
+}
 
 /// The rays of the `fan` turned to the targets' heading against the
 /// candidates, up to `reach` from the centre: AVX2's
@@ -428,6 +439,25 @@ mod tests {
     use super::*;
     use crate::model::geometry::ray_circle;
     use proptest::prelude::*;
+
+    /// A tag's id is read back exactly, for walls and agents, at the ends
+    /// of the `u32` range.
+    #[test]
+    fn a_tags_id_reads_back() {
+        for id in [
+            0u32,
+            1,
+            2,
+            12_345,
+            (1 << 31) - 1,
+            1 << 31,
+            u32::MAX - 1,
+            u32::MAX,
+        ] {
+            assert_eq!(tag_id(f64::from(id)), id);
+            assert_eq!(tag_id(f64::from(id) + AGENT_TAG), id);
+        }
+    }
 
     /// The scan written plainly: every ray against every candidate with
     /// [`Segment::ray_hit`] and [`ray_circle`], no culling.
