@@ -130,10 +130,7 @@ impl Food {
             debug_assert_eq!(Some(k.index), self.nearest_except(p, except));
             return Some(k.index);
         }
-        let (i, d1) = self.nearest_other(p, except, u32::MAX)?;
-        let d2 = self
-            .nearest_other(p, except, i)
-            .map_or(f64::INFINITY, |(_, d)| d);
+        let (i, d1, d2) = self.nearest_two(p, except)?;
         let id = self.point(i as usize)?.id;
         *kept = Lease::new(p, d1, d2).map(|lease| KeptFood {
             except,

@@ -9,6 +9,7 @@ use crate::index::wide::trunc_index;
 use crate::model::geometry::{Segment, Vec2};
 
 mod bands;
+mod nearest;
 
 /// Most cells a grid may have; larger fields get coarser cells.
 pub const MAX_CELLS: usize = 4_000_000;
@@ -260,73 +261,6 @@ impl Grid {
         for row in self.rows_near(p, r) {
             self.items[row].iter().for_each(|&i| f(i));
         }
-    }
-
-    /// The id minimising the distance `√dist2(id)` over ids for which
-    /// `dist2` is `Some`, and that distance, searched
-    /// ring by ring around `p` within the cell range `bounds` (inclusive
-    /// `(x0, y0, x1, y1)`, or the whole grid). Ties go to the lower id.
-    /// Cells for which `cell_ok(cy · columns + cx)` is false are skipped.
-    /// `dist2` must return a true squared distance from `p`, so that a ring
-    /// whose cells are all farther than the best so far ends the search. Only
-    /// a candidate within rounding of the best so far costs a square root.
-    pub fn nearest(
-        &self,
-        p: Vec2,
-        bounds: Option<(usize, usize, usize, usize)>,
-        cell_ok: impl Fn(usize) -> bool,
-        mut dist2: impl FnMut(u32) -> Option<f64>,
-    ) -> Option<(u32, f64)> {
-        let (bx0, by0, bx1, by1) = bounds.unwrap_or(self.all_cells());
-        let (cx, cy) = self.cell_of(p);
-        let (cx, cy) = (cx.clamp(bx0, bx1), cy.clamp(by0, by1));
-        let max_ring = (cx - bx0).max(bx1 - cx).max(cy - by0).max(by1 - cy);
-        let mut best: Option<(u32, f64)> = None;
-        // Squared distances beyond `limit` cannot beat or tie the best.
-        let mut limit = f64::INFINITY;
-        let mut consider = |i: u32, best: &mut Option<(u32, f64)>| {
-            let Some(d2) = dist2(i).filter(|&d2| d2 <= limit) else {
-                return;
-            };
-            let d = d2.sqrt();
-            let better = match *best {
-                None => true,
-                Some((bi, bd)) => d < bd || (d == bd && i < bi),
-            };
-            if better {
-                *best = Some((i, d));
-                limit = d2 * (1.0 + 1e-12);
-            }
-        };
-        // Rings 0 and 1 together, the 3 × 3 block, a row of cells at a time
-        // (consecutive in the CSR arrays; `cell_ok` only saves work, so it
-        // is not needed here).
-        let (x0, x1) = (cx.saturating_sub(1).max(bx0), (cx + 1).min(bx1));
-        for y in cy.saturating_sub(1).max(by0)..=(cy + 1).min(by1) {
-            let row =
-                self.starts[y * self.nx + x0] as usize..self.starts[y * self.nx + x1 + 1] as usize;
-            self.items[row].iter().for_each(|&i| consider(i, &mut best));
-        }
-        for ring in 2..=max_ring {
-            if let Some((_, bd)) = best {
-                // Every cell of this ring is at least (ring − 1) cells away.
-                if (ring as f64 - 1.0) * self.cell > bd {
-                    break;
-                }
-            }
-            self.ring_cells((cx, cy), ring, (bx0, by0, bx1, by1), |x, y| {
-                // A cell wholly farther than the best so far holds nothing
-                // better (this prunes most of a far range when `p` lies
-                // outside `bounds`).
-                let far = best.is_some_and(|(_, bd)| self.cell_distance(p, x, y) > bd);
-                if !far && cell_ok(y * self.nx + x) {
-                    self.cell_items(x, y)
-                        .iter()
-                        .for_each(|&i| consider(i, &mut best));
-                }
-            });
-        }
-        best
     }
 
     /// The distance from `p` to cell `(x, y)` (0 inside), less a hair, so

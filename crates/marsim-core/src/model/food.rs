@@ -59,6 +59,33 @@ fn scan_nearest(n: usize, dist2: impl Fn(u32) -> Option<f64>) -> Option<(u32, f6
     best
 }
 
+/// [`scan_nearest`], and the lowest distance of the other items (infinite
+/// if there is none).
+fn scan_nearest_two(n: usize, dist2: impl Fn(u32) -> Option<f64>) -> Option<(u32, f64, f64)> {
+    let mut best: Option<(u32, f64)> = None;
+    let mut second = f64::INFINITY;
+    for i in 0..n as u32 {
+        let Some(d) = dist2(i).map(f64::sqrt) else {
+            continue;
+        };
+        match best {
+            Some((_, bd)) if d >= bd => {
+                if d < second {
+                    second = d;
+                }
+            }
+            // The displaced nearest was no farther than any other.
+            _ => {
+                if let Some((_, bd)) = best {
+                    second = bd;
+                }
+                best = Some((i, d));
+            }
+        }
+    }
+    best.map(|(i, d)| (i, d, second))
+}
+
 /// Attempts at finding a free place before giving up.
 const PLACE_ATTEMPTS: usize = 10_000;
 
@@ -148,6 +175,21 @@ impl Food {
             scan_nearest(self.points.len(), candidate)
         } else {
             self.grid.nearest(p, None, |_| true, candidate)
+        }
+    }
+
+    /// [`Food::nearest_other`] with no point skipped, and the distance of
+    /// the nearest of the others (infinite if there is none): what
+    /// `nearest_other` skipping the nearest finds, in one search.
+    pub(crate) fn nearest_two(&self, p: Vec2, except: Option<FoodId>) -> Option<(u32, f64, f64)> {
+        let candidate = |i: u32| {
+            let f = &self.points[i as usize];
+            (Some(f.id) != except && f.energy > 0.0).then(|| (f.pos - p).length_squared())
+        };
+        if self.points.len() <= SCAN_UP_TO {
+            scan_nearest_two(self.points.len(), candidate)
+        } else {
+            self.grid.nearest_two(p, candidate)
         }
     }
 
@@ -255,6 +297,31 @@ mod tests {
                 (i != skip && pts[i as usize].2).then(|| (pos[i as usize] - p).length_squared())
             };
             prop_assert_eq!(scan_nearest(pos.len(), d2), grid.nearest(p, None, |_| true, d2));
+        }
+
+        /// The nearest and the next in one search, by the scan and by the
+        /// grid, are what two searches find: the nearest, then the nearest
+        /// with it skipped (ties and exclusions alike).
+        #[test]
+        fn one_search_finds_the_nearest_and_the_next(
+            pts in prop::collection::vec((0u8..40, 0u8..40, any::<bool>()), 1..60),
+            at in (0.0f64..40.0, 0.0f64..40.0),
+            cell in 1.0f64..30.0,
+        ) {
+            let pos: Vec<Vec2> = pts.iter().map(|&(x, y, _)| Vec2::new(x as f64, y as f64)).collect();
+            let mut grid = Grid::new(40.0, 40.0, cell);
+            grid.rebuild_points(&pos);
+            let p = Vec2::new(at.0, at.1);
+            let d2 = |skip: u32| {
+                let (pts, pos) = (&pts, &pos);
+                move |i: u32| (i != skip && pts[i as usize].2).then(|| (pos[i as usize] - p).length_squared())
+            };
+            let two = scan_nearest(pos.len(), d2(u32::MAX)).map(|(i, d)| {
+                let next = scan_nearest(pos.len(), d2(i)).map_or(f64::INFINITY, |(_, d)| d);
+                (i, d, next)
+            });
+            prop_assert_eq!(scan_nearest_two(pos.len(), d2(u32::MAX)), two);
+            prop_assert_eq!(grid.nearest_two(p, d2(u32::MAX)), two);
         }
     }
 
