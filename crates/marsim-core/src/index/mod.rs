@@ -5,7 +5,7 @@
 //!
 //! | structure | the plain rule it answers |
 //! |---|---|
-//! | [`spatial`] (and its bands) | every agent, wall, point or food within a distance: a scan of all |
+//! | [`spatial`] (its bands, its ring search) | every agent, wall, point or food within a distance, and the nearest (and the next): a scan of all |
 //! | [`best_areas`] | the areas with the highest non-search rate, and the nearest of them |
 //! | [`area_points`], [`wall_runs`], [`tree`] | the nearest unsearched point of an area |
 //! | [`kept`] | the nearest food point or search target, kept while it provably still holds |
