@@ -47,28 +47,44 @@ impl RuleBase {
     }
 
     /// ΔS_col for the nearest agent at `distance` (units of D_c) and
-    /// `bearing` (radians in (−π, π], positive to the left).
+    /// `bearing` (radians in (−π, π], positive to the left), with the rules
+    /// that fired.
     pub fn infer(&self, distance: f64, bearing: f64) -> Inference {
+        let mut out = Inference::default();
+        // At most 2 × 2 rules fire: one slot each, in the order they fire.
+        let mut slots = out.fired.iter_mut();
+        out.angle = self.reason(distance, bearing, |di, ki, w| {
+            if let Some(slot) = slots.next() {
+                *slot = (di as u8, ki as u8, w);
+            }
+        });
+        out
+    }
+
+    /// [`RuleBase::infer`]'s angle alone (what the agent steers by; the
+    /// rules that fired are for the inspector), to the bit.
+    pub fn angle(&self, distance: f64, bearing: f64) -> f64 {
+        self.reason(distance, bearing, |_, _, _| {})
+    }
+
+    /// The inference: each rule that fires (distance term, direction term,
+    /// strength) is passed to `fired` in turn; returns ΔS_col.
+    #[inline]
+    fn reason(&self, distance: f64, bearing: f64, mut fired: impl FnMut(usize, usize, f64)) -> f64 {
         let d = linear_memberships(&self.distance_peaks, distance);
         let k = circular_memberships(&self.direction_peaks, bearing);
         let cols = self.direction_peaks.len();
-        let mut out = Inference::default();
         let (mut num, mut den) = (0.0, 0.0);
-        // At most 2 × 2 rules fire: one slot each, in the order they fire.
-        let mut slots = out.fired.iter_mut();
         for &(di, dm) in d.iter().filter(|x| x.1 > 0.0) {
             let row = &self.rules[di * cols..(di + 1) * cols];
             for &(ki, km) in k.iter().filter(|x| x.1 > 0.0) {
                 let w = dm * km;
                 num += w * row[ki];
                 den += w;
-                if let Some(slot) = slots.next() {
-                    *slot = (di as u8, ki as u8, w);
-                }
+                fired(di, ki, w);
             }
         }
-        out.angle = if den > 0.0 { num / den } else { 0.0 };
-        out
+        if den > 0.0 { num / den } else { 0.0 }
     }
 }
 
@@ -149,5 +165,22 @@ mod tests {
         // On the right: turn left. Far away: no turn.
         assert!(rb.infer(0.5, deg(-60.0)).angle > 0.0);
         assert_eq!(rb.infer(2.5, deg(10.0)).angle, 0.0);
+    }
+
+    /// The angle alone is the inference's angle, to the bit, on and
+    /// between every peak and through the back.
+    #[test]
+    fn the_angle_alone_is_the_inferences() {
+        let rb = RuleBase::new(&crate::config::pre_calibration().collision);
+        for i in 0..=60 {
+            for j in -90..=90 {
+                let (d, b) = (i as f64 * 0.05, deg(j as f64 * 2.0));
+                assert_eq!(
+                    rb.angle(d, b).to_bits(),
+                    rb.infer(d, b).angle.to_bits(),
+                    "{d} {b}"
+                );
+            }
+        }
     }
 }

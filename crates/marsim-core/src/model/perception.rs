@@ -277,7 +277,7 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
         distance: d2.sqrt(),
         bearing: turn_from(heading, a),
     });
-    let fuzzy = fuzzy(s.rules, cfg, nearest);
+    let col = fuzzy_angle(s.rules, cfg, nearest);
     let wall = match cfg.steering.wall_sense {
         WallSense::Walls => sc.nearest(|e| matches!(e, Echo::Wall { .. })),
         WallSense::Objects => sc.nearest(|e| !matches!(e, Echo::Nothing)),
@@ -285,12 +285,7 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
     .map_or(0.0, |(el, d)| {
         wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
     });
-    let angles = Angles {
-        fp,
-        col: fuzzy.angle,
-        wall,
-        sp,
-    };
+    let angles = Angles { fp, col, wall, sp };
     let gains = Gains {
         fp: s.g_fp[i],
         col: s.g_col[i],
@@ -315,6 +310,13 @@ pub(crate) fn fuzzy(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) 
     nearest
         .map(|n| rules.infer(n.distance / cfg.collision.danger_radius, n.bearing))
         .unwrap_or_default()
+}
+
+/// [`fuzzy`]'s angle ΔS_col alone, what the agent steers by.
+fn fuzzy_angle(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) -> f64 {
+    nearest.map_or(0.0, |n| {
+        rules.angle(n.distance / cfg.collision.danger_radius, n.bearing)
+    })
 }
 
 /// Appends to `marks` the unsearched points the scan's wall echoes within
