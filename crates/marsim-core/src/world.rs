@@ -224,7 +224,7 @@ impl World {
     /// Sense and decide (Figure 4's first boxes): the step-start snapshot
     /// that every agent reads, then each agent's perception and θ.
     fn sense_and_decide(&mut self) {
-        let best_areas = self.map.best_areas();
+        self.map.refresh_best_areas();
         let snap = Snapshot {
             cfg: &self.cfg,
             arena: &self.arena,
@@ -238,7 +238,7 @@ impl World {
             g_col: &self.agents.g_col,
             last_food: &self.agents.last_food,
             agent_grid: &self.agent_grid,
-            best_areas: &best_areas,
+            best_areas: self.map.kept_best_areas(),
             sonars: &self.sonars,
             close_reach: self.close_reach(),
         };

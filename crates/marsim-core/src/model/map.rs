@@ -36,6 +36,11 @@ pub struct SearchMap {
     cell_unsearched: Vec<u32>,
     /// Each area's unsearched points.
     area_points: AreaPoints,
+    /// [`SearchMap::best_areas`] as last worked out, and whether a mark
+    /// has made it stale since: a step without a new searched point (most,
+    /// once the walls near the agents are mapped) keeps it.
+    best: BestAreas,
+    best_stale: bool,
 }
 
 impl SearchMap {
@@ -104,6 +109,8 @@ impl SearchMap {
             searched_count: 0,
             grid,
             cell_unsearched,
+            best: BestAreas::default(),
+            best_stale: true,
         }
     }
 
@@ -167,6 +174,7 @@ impl SearchMap {
         }
         self.searched[i] = true;
         self.searched_count += 1;
+        self.best_stale = true;
         let a = self.area_of[i] as usize;
         self.area_unsearched[a] -= 1;
         self.area_points.remove(i as u32, a);
@@ -210,6 +218,25 @@ impl SearchMap {
         let n = self.area_total.len();
         let best = (0..n).map(|a| self.area_rate(a)).fold(0.0, f64::max);
         self.best_of((0..n).filter(|&a| best > 0.0 && self.area_rate(a) == best))
+    }
+
+    /// Works [`SearchMap::best_areas`] out again if a point was marked
+    /// since it last was, for [`SearchMap::kept_best_areas`].
+    pub(crate) fn refresh_best_areas(&mut self) {
+        if self.best_stale {
+            self.best = self.best_areas();
+            self.best_stale = false;
+        }
+    }
+
+    /// [`SearchMap::best_areas`] as of the last
+    /// [`SearchMap::refresh_best_areas`] (no mark may come between).
+    pub(crate) fn kept_best_areas(&self) -> &BestAreas {
+        debug_assert!(
+            !self.best_stale,
+            "a mark since the best areas were refreshed"
+        );
+        &self.best
     }
 
     /// The areas `list` as the best, indexed for [`SearchMap::nearest_area`].
@@ -306,6 +333,23 @@ mod tests {
     fn map() -> SearchMap {
         let cfg = crate::config::pre_calibration();
         SearchMap::new(&Arena::new(&cfg.field, 10.0), &cfg.map)
+    }
+
+    /// The kept best areas are the map's best areas after every mark,
+    /// whether it searched a point or found it searched already.
+    #[test]
+    fn the_kept_best_areas_follow_the_marks() {
+        let mut m = map();
+        let n = m.len() as u32;
+        for k in 0..3 * n {
+            // Every point, in a scattered order, some twice.
+            m.mark((k * 7919) % n);
+            m.refresh_best_areas();
+            let (kept, fresh) = (m.kept_best_areas(), m.best_areas());
+            assert_eq!(kept.list(), fresh.list(), "after {k} marks");
+            assert_eq!(kept.level().to_bits(), fresh.level().to_bits());
+        }
+        assert!(m.kept_best_areas().list().is_empty());
     }
 
     #[test]
