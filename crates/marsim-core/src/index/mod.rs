@@ -11,6 +11,7 @@
 //! | [`kept`] | the nearest food point or search target, kept while it provably still holds |
 //! | [`move_groups`] | the move in index order (Figure 4's "move"), in parallel where moves cannot meet |
 //! | [`atan`] | `atan2`, bit for bit libm's, several at once |
+//! | [`sincos`] | `sin` and `cos` of a heading, bit for bit libm's, several at once |
 //! | [`awake`] | when rayon's workers run (never what they compute) |
 //! | [`wide`] | which vector lanes the hot kernels run in (never what they compute) |
 
@@ -20,6 +21,7 @@ pub mod awake;
 pub(crate) mod best_areas;
 pub(crate) mod kept;
 pub(crate) mod move_groups;
+pub(crate) mod sincos;
 pub(crate) mod spatial;
 pub(crate) mod tree;
 pub(crate) mod wall_runs;

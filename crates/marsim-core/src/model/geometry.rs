@@ -34,6 +34,19 @@ pub fn unit(theta: f64) -> Vec2 {
     Vec2::new(c, s)
 }
 
+/// [`unit`] of each heading of `theta` (at most
+/// [`crate::index::sincos::LANES`]), into `out`, in vector lanes: the same
+/// bits.
+#[inline]
+pub fn units_into(theta: &[f64], out: &mut [Vec2]) {
+    use crate::index::sincos::{LANES, sincos_lanes};
+    let mut t = [0.0; LANES];
+    t[..theta.len()].copy_from_slice(theta);
+    for (u, (s, c)) in out.iter_mut().zip(sincos_lanes(t)) {
+        *u = Vec2::new(c, s);
+    }
+}
+
 /// The absolute direction of a vector, in radians in (−π, π].
 #[inline]
 pub fn angle_of(v: Vec2) -> f64 {

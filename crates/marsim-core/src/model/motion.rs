@@ -17,8 +17,9 @@ use rayon::prelude::*;
 
 use crate::config::OnBlock;
 use crate::index::move_groups::{MoveGroups, Near};
+use crate::index::sincos::LANES;
 use crate::model::arena::Arena;
-use crate::model::geometry::{Vec2, unit};
+use crate::model::geometry::{Vec2, units_into};
 
 pub(crate) mod order;
 pub use order::{Stride, move_order};
@@ -121,16 +122,17 @@ pub fn apply_moves(
     blocked
 }
 
-/// Turns every agent to `theta[i]` and `facing[i]` to its unit vector.
+/// Turns every agent to `theta[i]` and `facing[i]` to its unit vector,
+/// a few at once in vector lanes.
 fn turn(heading: &mut [f64], facing: &mut [Vec2], theta: &[f64]) {
     heading
-        .par_iter_mut()
-        .zip(facing.par_iter_mut())
-        .zip(theta)
-        .with_min_len(TURN_CHUNK)
-        .for_each(|((h, f), &t)| {
-            *h = t;
-            *f = unit(t);
+        .par_chunks_mut(LANES)
+        .zip(facing.par_chunks_mut(LANES))
+        .zip(theta.par_chunks(LANES))
+        .with_min_len(TURN_CHUNK / LANES)
+        .for_each(|((h, f), t)| {
+            h.copy_from_slice(t);
+            units_into(t, f);
         });
 }
 
