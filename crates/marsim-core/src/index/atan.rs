@@ -144,6 +144,10 @@ pub const LANES: usize = 4;
 /// `libm::atan2(y[k], x[k])` for every lane `k` (at most [`LANES`]), to
 /// the bit, the lanes' operations side by side in vector lanes
 /// ([`crate::index::wide`]); the rare arguments take musl's own code.
+/// A lane whose arguments pass plain comparisons in the lanes (normal
+/// magnitudes within 2^±200, a ratio within 2⁶³, not x = 1) is ordinary
+/// and turned to its quadrant there too; only the others are checked one
+/// by one.
 #[inline]
 pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
     const { assert!(N <= LANES) };
@@ -151,15 +155,26 @@ pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
     let (mut ys, mut xs) = ([1.0; LANES], [2.0; LANES]);
     ys[..N].copy_from_slice(&y);
     xs[..N].copy_from_slice(&x);
-    let [t, z] = crate::index::wide::arch().dispatch(AtanLanes { y: ys, x: xs });
+    let [t, z, placed, plain] = crate::index::wide::arch().dispatch(AtanLanes { y: ys, x: xs });
     std::array::from_fn(|k| {
-        if ordinary(y[k], x[k], t[k]) {
+        if plain[k] != 0.0 {
+            placed[k]
+        } else if ordinary(y[k], x[k], t[k]) {
             place(z[k], y[k], x[k])
         } else {
             libm::atan2(y[k], x[k])
         }
     })
 }
+
+/// Bounds of |x| and |y| within which a lane's [`ordinary`] follows from
+/// plain comparisons: normal and far from overflow, so that scaling by
+/// 2⁶³ is exact and adds 63 to the high word's exponent.
+const PLAIN_LOW: f64 = 1.0 / (1u128 << 100) as f64 / (1u128 << 100) as f64;
+const PLAIN_HIGH: f64 = 1.0 / PLAIN_LOW;
+/// 2⁶³: |y| ≤ 2⁶³·|x| gives `iy ≤ ix + (63 << 20)`, within [`ordinary`]'s
+/// `iy ≤ ix + (64 << 20)` (and the same with x and y swapped).
+const TWO_63: f64 = 9_223_372_036_854_775_808.0;
 
 /// The value of `row` for each lane's interval, from the nested masks
 /// `t ≥ edge` of the four edges (the lanes' `REDUCE`, `ATANHI` or `ATANLO`).
@@ -190,8 +205,11 @@ struct AtanLanes {
 }
 
 impl pulp::WithSimd for AtanLanes {
-    /// Each lane's `t = |y/x|` and `atan_core(t)`.
-    type Output = [[f64; LANES]; 2];
+    /// Each lane's `t = |y/x|` and `atan_core(t)`; then, where 1 follows
+    /// in the last, the lane is ordinary by plain comparisons (a stricter
+    /// test than [`ordinary`]'s, which decides where it does not), and the
+    /// third is the lane's [`place`]d result.
+    type Output = [[f64; LANES]; 4];
 
     /// [`atan_core`] in lanes: the interval's masks select the reduction's
     /// coefficients and atan's high and low parts in place of the table
@@ -200,15 +218,23 @@ impl pulp::WithSimd for AtanLanes {
     /// operation. A lane whose `t` is not ordinary computes nonsense that
     /// [`atan2_lanes`] throws away.
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, simd: S) -> [[f64; LANES]; 2] {
-        let mut out = [[0.0; LANES]; 2];
-        let [t_out, z_out] = &mut out;
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> [[f64; LANES]; 4] {
+        let mut out = [[0.0; LANES]; 4];
+        let [t_out, z_out, placed_out, plain_out] = &mut out;
         let ((ys, odd), (xs, _)) = (S::as_simd_f64s(&self.y), S::as_simd_f64s(&self.x));
         // Every lane width pulp offers divides four.
         debug_assert!(odd.is_empty());
         let (ts, _) = S::as_mut_simd_f64s(t_out);
         let (zs, _) = S::as_mut_simd_f64s(z_out);
-        for ((t_out, z_out), (&y, &x)) in ts.iter_mut().zip(zs.iter_mut()).zip(ys.iter().zip(xs)) {
+        let (ps, _) = S::as_mut_simd_f64s(placed_out);
+        let (ks, _) = S::as_mut_simd_f64s(plain_out);
+        let outs = ts
+            .iter_mut()
+            .zip(zs.iter_mut())
+            .zip(ps.iter_mut().zip(ks.iter_mut()));
+        for (((t_out, z_out), (placed_out, plain_out)), (&y, &x)) in outs.zip(ys.iter().zip(xs)) {
+            // (`x` names the reduced argument below, as in musl.)
+            let (y_in, x_in) = (y, x);
             let t = simd.abs_f64s(simd.div_f64s(y, x));
             let edge = |high: u64| simd.splat_f64s(f64::from_bits(high << 32));
             let m = [
@@ -236,8 +262,46 @@ impl pulp::WithSimd for AtanLanes {
                 ),
                 x,
             );
+            let z = simd.sub_f64s(pick(simd, m, ATANHI), tail);
             *t_out = t;
-            *z_out = simd.sub_f64s(pick(simd, m, ATANHI), tail);
+            *z_out = z;
+            // `place`: for x < 0, π − (z − π_lo); then y's sign (z > 0).
+            let zero = simd.splat_f64s(0.0);
+            let x_neg = simd.less_than_f64s(x_in, zero);
+            let far = simd.sub_f64s(
+                simd.splat_f64s(PI),
+                simd.sub_f64s(z, simd.splat_f64s(PI_LO)),
+            );
+            let r = simd.select_f64s(x_neg, far, z);
+            *placed_out = simd.select_f64s(simd.less_than_f64s(y_in, zero), simd.neg_f64s(r), r);
+            // `ordinary`, by comparisons that imply it.
+            let (ax, ay) = (simd.abs_f64s(x_in), simd.abs_f64s(y_in));
+            let within = |a| {
+                simd.and_m64s(
+                    simd.greater_than_or_equal_f64s(a, simd.splat_f64s(PLAIN_LOW)),
+                    simd.less_than_or_equal_f64s(a, simd.splat_f64s(PLAIN_HIGH)),
+                )
+            };
+            let scaled = |a| simd.mul_f64s(a, simd.splat_f64s(TWO_63));
+            let ratio = simd.and_m64s(
+                simd.less_than_or_equal_f64s(ay, scaled(ax)),
+                simd.or_m64s(
+                    simd.greater_than_f64s(x_in, zero),
+                    simd.less_than_or_equal_f64s(ax, scaled(ay)),
+                ),
+            );
+            let t_in = simd.and_m64s(
+                simd.greater_than_or_equal_f64s(t, edge(0x3e40_0000)),
+                simd.less_than_f64s(t, edge(0x4410_0000)),
+            );
+            let plain = simd.and_m64s(
+                simd.and_m64s(within(ax), within(ay)),
+                simd.and_m64s(ratio, t_in),
+            );
+            // x = 1 is musl's own case.
+            let one = simd.equal_f64s(x_in, simd.splat_f64s(1.0));
+            let flag = simd.select_f64s(plain, simd.splat_f64s(1.0), zero);
+            *plain_out = simd.select_f64s(one, zero, flag);
         }
         out
     }
@@ -330,8 +394,16 @@ mod tests {
         let rare = [0.0, -0.0, 1.0, f64::INFINITY, f64::NAN, 1e-300, 1e300];
         for _ in 0..200_000 {
             let mut arg = || {
-                if rng.random_bool(0.25) {
+                let u: f64 = rng.random();
+                if u < 0.25 {
                     (rare[rng.random_range(0..rare.len())], any(&mut rng, -3..9))
+                } else if u < 0.4 {
+                    // Extreme ratios and magnitudes: the edges of the
+                    // lanes' plain test (2⁶³, 2⁶⁶, 2⁻²⁷, 2^±200).
+                    (any(&mut rng, -1074..1024), any(&mut rng, -1074..1024))
+                } else if u < 0.55 {
+                    let x = any(&mut rng, -210..210);
+                    (x * any(&mut rng, -70..70), x)
                 } else {
                     (
                         rng.random_range(-300.0..300.0),
@@ -343,11 +415,16 @@ mod tests {
             // The widest lanes this CPU has, and the baseline's one.
             for arch in [pulp::Arch::new(), pulp::Arch::Scalar] {
                 let ys = args.map(|a| a.0);
-                let [t, z] = arch.dispatch(AtanLanes {
+                let [t, z, placed, plain] = arch.dispatch(AtanLanes {
                     y: ys,
                     x: args.map(|a| a.1),
                 });
                 for (k, &(y, x)) in args.iter().enumerate() {
+                    // A lane plain by comparisons is ordinary, and placed so.
+                    if plain[k] != 0.0 {
+                        assert!(ordinary(y, x, t[k]), "lane {k}: atan2({y:e}, {x:e})");
+                        assert_eq!(placed[k].to_bits(), place(z[k], y, x).to_bits());
+                    }
                     let got = if ordinary(y, x, t[k]) {
                         place(z[k], y, x)
                     } else {
