@@ -7,20 +7,24 @@
 //! same IEEE bits in any lane width. The tests run each kernel both ways
 //! and compare the bits.
 
+#[cfg(test)]
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Set by [`force_baseline`]: run the baseline kernels even on AVX2.
+/// Set by [`force_baseline`]: run the baseline kernels even on AVX2
+/// (the tests' switch; other builds have none to read).
+#[cfg(test)]
 static BASELINE: AtomicBool = AtomicBool::new(false);
 
 /// The lanes to dispatch a kernel to: the widest the CPU has (detected
-/// once, then cached loads), or the baseline under [`force_baseline`].
+/// once, then cached loads), or, in the tests, the baseline under
+/// [`force_baseline`].
 #[inline]
 pub(crate) fn arch() -> pulp::Arch {
+    #[cfg(test)]
     if BASELINE.load(Ordering::Relaxed) {
-        pulp::Arch::Scalar
-    } else {
-        pulp::Arch::new()
+        return pulp::Arch::Scalar;
     }
+    pulp::Arch::new()
 }
 
 /// Runs the baseline kernels from now on (`true`) or the widest the CPU
