@@ -261,25 +261,20 @@ pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out:
         out.echo = [Echo::Nothing; SONARS];
         return;
     }
-    let hits = cast(&sonars.fan, range + body.radius, targets);
+    let hits = cast(&sonars.fan, range, body.radius, targets);
     // Each ray's reading written once.
+    out.dist = hits.dist;
     for k in 0..SONARS {
         let tag = hits.tag[k];
-        (out.echo[k], out.dist[k]) = if tag < 0.0 {
-            (Echo::Nothing, range)
+        out.echo[k] = if tag < 0.0 {
+            Echo::Nothing
         } else if tag >= AGENT_TAG {
-            let d = (hits.best[k] - body.radius).max(0.0);
-            (Echo::Agent(tag_id(tag)), d)
+            Echo::Agent(tag_id(tag))
         } else {
-            let d = (hits.best[k] - body.radius).max(0.0);
-            let t = hits.t[k];
-            (
-                Echo::Wall {
-                    segment: tag_id(tag),
-                    t,
-                },
-                d,
-            )
+            Echo::Wall {
+                segment: tag_id(tag),
+                t: hits.t[k],
+            }
         };
     }
 }
@@ -294,11 +289,13 @@ pub(crate) struct Rays {
 /// What each ray met first: its distance from the centre, a tag (−1:
 /// nothing; a wall's id; an agent's id + [`AGENT_TAG`]) and, for a wall,
 /// where along it. All lanes are `f64`, so that one mask selects all three.
+/// Then the reading: the distance from the body's surface, or the range.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Hits {
     best: [f64; SONARS],
     tag: [f64; SONARS],
     t: [f64; SONARS],
+    dist: [f64; SONARS],
 }
 
 /// Added to an agent's id in [`Hits::tag`]: 2³², above every `u32` id, and
@@ -317,15 +314,16 @@ fn tag_id(tag: f64) -> u32 {
 }
 
 /// The rays of the `fan` turned to the targets' heading against the
-/// candidates, up to `reach` from the centre: AVX2's
+/// candidates, up to `range` beyond the surface of a body of `radius`: AVX2's
 /// four lanes where the CPU has them, else one ([`crate::index::wide`]).
 /// One body serves both, and its operations (no fused multiply–add) give
 /// the same IEEE bits in any lane width, and so the browser's build the
 /// native bits.
-fn cast(fan: &Rays, reach: f64, targets: &Targets) -> Hits {
+fn cast(fan: &Rays, range: f64, radius: f64, targets: &Targets) -> Hits {
     crate::index::wide::arch().dispatch(Cast {
         fan,
-        reach,
+        range,
+        radius,
         targets,
     })
 }
@@ -333,7 +331,10 @@ fn cast(fan: &Rays, reach: f64, targets: &Targets) -> Hits {
 /// The kernel's arguments, for [`pulp::Arch::dispatch`].
 struct Cast<'a> {
     fan: &'a Rays,
-    reach: f64,
+    /// The sonars' range beyond the surface, and the body's radius: a ray
+    /// reaches their sum from the centre.
+    range: f64,
+    radius: f64,
     targets: &'a Targets,
 }
 
@@ -345,10 +346,12 @@ impl pulp::WithSimd for Cast<'_> {
     /// as [`Segment::ray_hit`] and [`crate::model::geometry::ray_circle`].
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) -> Hits {
+        let reach = self.range + self.radius;
         let mut h = Hits {
-            best: [self.reach; SONARS],
+            best: [reach; SONARS],
             tag: [-1.0; SONARS],
             t: [0.0; SONARS],
+            dist: [self.range; SONARS],
         };
         // Each ray turned by the heading, as `rotate` turns it.
         let mut rays = Rays::default();
@@ -429,6 +432,14 @@ impl pulp::WithSimd for Cast<'_> {
                 best[c] = simd.select_f64s(hit, s, best[c]);
                 tag[c] = simd.select_f64s(hit, id, tag[c]);
             }
+        }
+        // The readings: from the surface, not below 0; the range where
+        // nothing was met.
+        let (dist, _) = S::as_mut_simd_f64s(&mut h.dist);
+        let (radius, range) = (simd.splat_f64s(self.radius), simd.splat_f64s(self.range));
+        for c in 0..dist.len() {
+            let d = simd.max_f64s(simd.sub_f64s(best[c], radius), zero);
+            dist[c] = simd.select_f64s(simd.less_than_f64s(tag[c], zero), range, d);
         }
         h
     }
@@ -542,7 +553,7 @@ mod tests {
             let sonars = Sonars::new(15.0, 10.0);
             let mut targets = Targets::default();
             prepare(body, &sonars, &segs, &ids, &others, 1.0, &mut targets);
-            let run = |arch: pulp::Arch| arch.dispatch(Cast { fan: &sonars.fan, reach: 11.0, targets: &targets });
+            let run = |arch: pulp::Arch| arch.dispatch(Cast { fan: &sonars.fan, range: 10.0, radius: 1.0, targets: &targets });
             let (plain, wide) = (run(pulp::Arch::Scalar), run(pulp::Arch::new()));
             prop_assert_eq!(plain.best.map(f64::to_bits), wide.best.map(f64::to_bits));
             prop_assert_eq!(plain.tag.map(f64::to_bits), wide.tag.map(f64::to_bits));
