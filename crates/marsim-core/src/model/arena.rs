@@ -205,17 +205,24 @@ impl Arena {
         let meets = |(lo, hi): (Vec2, Vec2), a: Vec2, b: Vec2| {
             lo.x <= b.x && hi.x >= a.x && lo.y <= b.y && hi.y >= a.y
         };
-        near.iter()
-            .filter(|&&i| {
-                let bx = self.segment_boxes[i as usize];
-                meets(bx, end_lo, end_hi) || (long && meets(bx, path_lo, path_hi))
-            })
-            .map(|&i| self.segments[i as usize])
-            .filter(|s| {
-                (to - s.closest_point(to)).length_squared() < clearance * clearance
-                    || (long && s.intersects(&path))
-            })
-            .min_by(|a, b| a.distance_to(from).total_cmp(&b.distance_to(from)))
+        // The nearest to `from` of those the move touches or crosses, the
+        // first of equals.
+        let mut nearest: Option<(Segment, f64)> = None;
+        for &i in near {
+            let bx = self.segment_boxes[i as usize];
+            if !(meets(bx, end_lo, end_hi) || (long && meets(bx, path_lo, path_hi))) {
+                continue;
+            }
+            let s = self.segments[i as usize];
+            let touches = (to - s.closest_point(to)).length_squared() < clearance * clearance;
+            if touches || (long && s.intersects(&path)) {
+                let d = s.distance_to(from);
+                if nearest.is_none_or(|(_, bd)| d.total_cmp(&bd).is_lt()) {
+                    nearest = Some((s, d));
+                }
+            }
+        }
+        nearest.map(|(s, _)| s)
     }
 
     /// A rectangle clipped to the field.
