@@ -119,6 +119,7 @@ pub struct Kept {
 impl Food {
     /// [`Food::nearest_except`], kept in `kept` from step to step while it
     /// provably holds (see [`crate::index::kept`]).
+    #[inline]
     pub fn nearest_kept(
         &self,
         p: Vec2,
@@ -168,6 +169,7 @@ impl SearchMap {
     /// step to step while it provably holds. With
     /// `sp_area = "weighted"` or `sp_target = "nearest_anywhere"` nothing is
     /// kept.
+    #[inline]
     pub fn search_target_kept(
         &self,
         p: Vec2,
