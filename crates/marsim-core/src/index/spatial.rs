@@ -11,6 +11,8 @@ use crate::model::geometry::{Segment, Vec2};
 mod bands;
 mod nearest;
 
+pub(crate) use nearest::{scan_nearest, scan_nearest_two};
+
 /// Most cells a grid may have; larger fields get coarser cells.
 pub const MAX_CELLS: usize = 4_000_000;
 

@@ -6,7 +6,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::config::FoodConfig;
-use crate::index::spatial::Grid;
+use crate::index::spatial::{Grid, scan_nearest, scan_nearest_two};
 use crate::model::arena::Arena;
 use crate::model::geometry::Vec2;
 
@@ -40,51 +40,6 @@ pub struct Food {
 /// them: the grid's ring search would visit more empty cells than points.
 /// Both give the same answer ([`scan_nearest`]).
 const SCAN_UP_TO: usize = 32;
-
-/// The nearest of items `0..n` by `dist2` (a squared distance, or `None`
-/// for no candidate): its index and distance, a tie going to the lower
-/// index, as [`Grid::nearest`] answers. Distances are compared after the
-/// square root, as there, so that equal roots of unequal squares tie alike.
-fn scan_nearest(n: usize, dist2: impl Fn(u32) -> Option<f64>) -> Option<(u32, f64)> {
-    let mut best: Option<(u32, f64)> = None;
-    for i in 0..n as u32 {
-        let Some(d) = dist2(i).map(f64::sqrt) else {
-            continue;
-        };
-        // In index order, a later item wins only when strictly nearer.
-        if best.is_none_or(|(_, bd)| d < bd) {
-            best = Some((i, d));
-        }
-    }
-    best
-}
-
-/// [`scan_nearest`], and the lowest distance of the other items (infinite
-/// if there is none).
-fn scan_nearest_two(n: usize, dist2: impl Fn(u32) -> Option<f64>) -> Option<(u32, f64, f64)> {
-    let mut best: Option<(u32, f64)> = None;
-    let mut second = f64::INFINITY;
-    for i in 0..n as u32 {
-        let Some(d) = dist2(i).map(f64::sqrt) else {
-            continue;
-        };
-        match best {
-            Some((_, bd)) if d >= bd => {
-                if d < second {
-                    second = d;
-                }
-            }
-            // The displaced nearest was no farther than any other.
-            _ => {
-                if let Some((_, bd)) = best {
-                    second = bd;
-                }
-                best = Some((i, d));
-            }
-        }
-    }
-    best.map(|(i, d)| (i, d, second))
-}
 
 /// Attempts at finding a free place before giving up.
 const PLACE_ATTEMPTS: usize = 10_000;

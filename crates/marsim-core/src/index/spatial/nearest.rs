@@ -7,7 +7,8 @@
 //! One search serves both: what it keeps ([`Keep`]) says how far it must
 //! still look. The nearest alone may stop at the best distance so far; the
 //! nearest with the next may stop only at the second best, so it visits
-//! every cell the first visits, and finds the same nearest.
+//! every cell the first visits, and finds the same nearest. A plain scan of
+//! a few items ([`scan_nearest`], [`scan_nearest_two`]) keeps the same way.
 
 use super::Grid;
 use crate::model::geometry::Vec2;
@@ -30,17 +31,26 @@ struct Nearest {
     limit: Option<f64>,
 }
 
-impl Keep for Nearest {
+impl Nearest {
+    /// Offers candidate `i` at squared distance `d2`, distance `d` (its
+    /// root); whether it is now the nearest.
     #[inline]
-    fn offer(&mut self, i: u32, d2: f64) {
-        let d = d2.sqrt();
-        if self
+    fn take(&mut self, i: u32, d2: f64, d: f64) -> bool {
+        let nearer = self
             .best
-            .is_none_or(|(bi, bd)| d < bd || (d == bd && i < bi))
-        {
+            .is_none_or(|(bi, bd)| d < bd || (d == bd && i < bi));
+        if nearer {
             self.best = Some((i, d));
             self.limit = Some(d2 * (1.0 + 1e-12));
         }
+        nearer
+    }
+}
+
+impl Keep for Nearest {
+    #[inline]
+    fn offer(&mut self, i: u32, d2: f64) {
+        self.take(i, d2, d2.sqrt());
     }
 
     #[inline]
@@ -62,26 +72,47 @@ struct NearestTwo {
     first2: f64,
     second: f64,
     second2: f64,
+    /// [`Keep::limit`]: above both the nearest's and the second's.
+    limit: f64,
+}
+
+impl NearestTwo {
+    fn new() -> Self {
+        Self {
+            first: Nearest::default(),
+            first2: f64::INFINITY,
+            second: f64::INFINITY,
+            second2: f64::INFINITY,
+            limit: f64::INFINITY,
+        }
+    }
+
+    /// The nearest, its distance and the next distance.
+    fn answer(&self) -> Option<(u32, f64, f64)> {
+        self.first.best.map(|(i, d)| (i, d, self.second))
+    }
 }
 
 impl Keep for NearestTwo {
     #[inline]
     fn offer(&mut self, i: u32, d2: f64) {
         let before = self.first.best;
-        self.first.offer(i, d2);
-        if self.first.best != before {
+        let d = d2.sqrt();
+        if self.first.take(i, d2, d) {
             // The displaced nearest (if any) is now the nearest of the
             // others: it was no farther than any of them.
-            if let Some((_, d)) = before {
-                (self.second, self.second2) = (d, self.first2);
+            if let Some((_, bd)) = before {
+                (self.second, self.second2) = (bd, self.first2);
             }
             self.first2 = d2;
+        } else if d < self.second {
+            (self.second, self.second2) = (d, d2);
         } else {
-            let d = d2.sqrt();
-            if d < self.second {
-                (self.second, self.second2) = (d, d2);
-            }
+            return;
         }
+        // Beyond it a candidate neither beats or ties the nearest nor
+        // comes nearer than the second.
+        self.limit = self.first.limit().max(self.second2 * (1.0 + 1e-12));
     }
 
     #[inline]
@@ -91,9 +122,7 @@ impl Keep for NearestTwo {
 
     #[inline]
     fn limit(&self) -> f64 {
-        // Above both: beyond it a candidate neither beats or ties the
-        // nearest nor comes nearer than the second.
-        self.first.limit().max(self.second2 * (1.0 + 1e-12))
+        self.limit
     }
 }
 
@@ -127,14 +156,9 @@ impl Grid {
         p: Vec2,
         dist2: impl FnMut(u32) -> Option<f64>,
     ) -> Option<(u32, f64, f64)> {
-        let mut keep = NearestTwo {
-            first: Nearest::default(),
-            first2: f64::INFINITY,
-            second: f64::INFINITY,
-            second2: f64::INFINITY,
-        };
+        let mut keep = NearestTwo::new();
         self.search(p, None, |_| true, dist2, &mut keep);
-        keep.first.best.map(|(i, d)| (i, d, keep.second))
+        keep.answer()
     }
 
     /// Offers `keep` every candidate that may change its answer, ring by
@@ -152,11 +176,7 @@ impl Grid {
         let (cx, cy) = self.cell_of(p);
         let (cx, cy) = (cx.clamp(bx0, bx1), cy.clamp(by0, by1));
         let max_ring = (cx - bx0).max(bx1 - cx).max(cy - by0).max(by1 - cy);
-        let mut consider = |i: u32, keep: &mut K| {
-            if let Some(d2) = dist2(i).filter(|&d2| d2 <= keep.limit()) {
-                keep.offer(i, d2);
-            }
-        };
+        let mut consider = |i: u32, keep: &mut K| consider(keep, i, dist2(i));
         // Rings 0 and 1 together, the 3 × 3 block, a row of cells at a time
         // (consecutive in the CSR arrays; `cell_ok` only saves work, so it
         // is not needed here).
@@ -186,6 +206,45 @@ impl Grid {
                         .for_each(|&i| consider(i, keep));
                 }
             });
+        }
+    }
+}
+
+/// Offers `keep` candidate `i` at squared distance `d2`, if it has one
+/// within the keep's limit.
+#[inline]
+fn consider(keep: &mut impl Keep, i: u32, d2: Option<f64>) {
+    if let Some(d2) = d2.filter(|&d2| d2 <= keep.limit()) {
+        keep.offer(i, d2);
+    }
+}
+
+/// [`Grid::nearest`]'s answer over ids `0..n` by a plain scan in id order
+/// (for a few items, where a grid would visit more empty cells than items).
+pub(crate) fn scan_nearest(n: usize, dist2: impl FnMut(u32) -> Option<f64>) -> Option<(u32, f64)> {
+    let mut keep = Nearest::default();
+    scan(n, dist2, &mut keep);
+    keep.best
+}
+
+/// [`Grid::nearest_two`]'s answer over ids `0..n` by a plain scan.
+pub(crate) fn scan_nearest_two(
+    n: usize,
+    dist2: impl FnMut(u32) -> Option<f64>,
+) -> Option<(u32, f64, f64)> {
+    let mut keep = NearestTwo::new();
+    scan(n, dist2, &mut keep);
+    keep.answer()
+}
+
+/// Offers `keep` every id of `0..n` that has a distance, in order: a few
+/// items, for which the limit's test would cost more than the roots it
+/// spares (the answer is the same either way).
+#[inline]
+fn scan(n: usize, mut dist2: impl FnMut(u32) -> Option<f64>, keep: &mut impl Keep) {
+    for i in 0..n as u32 {
+        if let Some(d2) = dist2(i) {
+            keep.offer(i, d2);
         }
     }
 }
