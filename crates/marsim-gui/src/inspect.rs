@@ -33,7 +33,7 @@ pub fn describe(s: &Session, i: usize) -> Vec<String> {
     };
     let sonars: Vec<String> = (0..p.scan.dist.len())
         .map(|k| {
-            let what = match p.scan.echo[k] {
+            let what = match p.scan.echo(k) {
                 Echo::Nothing => "-".to_string(),
                 Echo::Wall { .. } => "wall".to_string(),
                 Echo::Agent(j) => format!("agent {j}"),

@@ -15,7 +15,7 @@ use crate::model::food::{Food, FoodId};
 use crate::model::geometry::{Vec2, angles_of, turn_from};
 use crate::model::map::SearchMap;
 use crate::model::sighting::{Beams, sighted_points};
-use crate::model::sonar::{Body, Echo, Scan, Sonars, Targets, prepare, scan_prepared};
+use crate::model::sonar::{Body, Scan, Sonars, Targets, prepare, scan_prepared};
 use crate::model::steering::{
     Angles, Gains, map_search_sum, map_search_turn, steering_angle, wall_avoidance_angle,
 };
@@ -279,8 +279,8 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
     });
     let col = fuzzy_angle(s.rules, cfg, nearest);
     let wall = match cfg.steering.wall_sense {
-        WallSense::Walls => sc.nearest(|e| matches!(e, Echo::Wall { .. })),
-        WallSense::Objects => sc.nearest(|e| !matches!(e, Echo::Nothing)),
+        WallSense::Walls => sc.nearest_wall(),
+        WallSense::Objects => sc.nearest_object(),
     }
     .map_or(0.0, |(el, d)| {
         wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
@@ -324,11 +324,11 @@ fn fuzzy_angle(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) -> f6
 fn new_points(sc: &Scan, map: &SearchMap, limit: f64, marks: &mut Vec<u32>) {
     let before = marks.len();
     let searched = map.searched();
-    for (e, &d) in sc.echo.iter().zip(&sc.dist) {
+    for (k, &d) in sc.dist.iter().enumerate() {
         if d > limit {
             continue;
         }
-        if let Echo::Wall { segment, t } = *e {
+        if let Some((segment, t)) = sc.wall(k) {
             let k = map.point_at(segment, t);
             if !searched[k as usize] && !marks[before..].contains(&k) {
                 marks.push(k);

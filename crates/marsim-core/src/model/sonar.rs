@@ -10,47 +10,14 @@
 
 use crate::model::geometry::{Segment, Vec2, unit};
 
+mod cast;
+mod reading;
+use cast::{Rays, cast};
+use reading::NOTHING;
+pub use reading::{Echo, Scan};
+
 /// Number of sonars (the paper's eight; eq (1) is written for them).
 pub const SONARS: usize = 8;
-
-/// What a sonar's ray met first.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub enum Echo {
-    /// Nothing within range.
-    #[default]
-    Nothing,
-    /// Wall segment `segment`, at position `t ∈ [0, 1]` along it.
-    Wall {
-        /// The segment's index in the arena.
-        segment: u32,
-        /// Where along the segment.
-        t: f64,
-    },
-    /// Another agent.
-    Agent(u32),
-}
-
-/// One reading of all eight sonars.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Scan {
-    /// Distance from the body's surface to the echo, or the range if none.
-    pub dist: [f64; SONARS],
-    /// What each sonar met.
-    pub echo: [Echo; SONARS],
-}
-
-impl Scan {
-    /// The sonar with the nearest echo accepted by `keep`, and its distance
-    /// (El_min and Dist of eq (1)); the lowest number wins a tie.
-    pub fn nearest(&self, keep: impl Fn(&Echo) -> bool) -> Option<(usize, f64)> {
-        (0..SONARS)
-            .filter(|&i| keep(&self.echo[i]))
-            .fold(None, |best: Option<(usize, f64)>, i| match best {
-                Some((_, d)) if d <= self.dist[i] => best,
-                _ => Some((i, self.dist[i])),
-            })
-    }
-}
 
 /// One sonar's direction relative to the heading.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -258,191 +225,10 @@ pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out:
     // Most agents of a sparse swarm have nothing in range.
     if targets.walls.is_empty() && targets.agents.is_empty() {
         out.dist = [range; SONARS];
-        out.echo = [Echo::Nothing; SONARS];
+        out.tag = [NOTHING; SONARS];
         return;
     }
-    let hits = cast(&sonars.fan, range, body.radius, targets);
-    // Each ray's reading written once.
-    out.dist = hits.dist;
-    for k in 0..SONARS {
-        let tag = hits.tag[k];
-        out.echo[k] = if tag < 0.0 {
-            Echo::Nothing
-        } else if tag >= AGENT_TAG {
-            Echo::Agent(tag_id(tag))
-        } else {
-            Echo::Wall {
-                segment: tag_id(tag),
-                t: hits.t[k],
-            }
-        };
-    }
-}
-
-/// The eight rays' directions, lane by lane.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Rays {
-    dx: [f64; SONARS],
-    dy: [f64; SONARS],
-}
-
-/// What each ray met first: its distance from the centre, a tag (−1:
-/// nothing; a wall's id; an agent's id + [`AGENT_TAG`]) and, for a wall,
-/// where along it. All lanes are `f64`, so that one mask selects all three.
-/// Then the reading: the distance from the body's surface, or the range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Hits {
-    best: [f64; SONARS],
-    tag: [f64; SONARS],
-    t: [f64; SONARS],
-    dist: [f64; SONARS],
-}
-
-/// Added to an agent's id in [`Hits::tag`]: 2³², above every `u32` id, and
-/// every sum exact in an `f64`.
-const AGENT_TAG: f64 = 4_294_967_296.0;
-
-/// The id in a hit's tag (a wall's id, or an agent's id + [`AGENT_TAG`]):
-/// a whole number below 2³³, which 2⁵² added leaves exact, as the low bits
-/// of the sum's mantissa, whose low 32 are the id. Two instructions, where
-/// a saturating cast takes eight.
-#[inline]
-fn tag_id(tag: f64) -> u32 {
-    const TWO_52: f64 = 4_503_599_627_370_496.0;
-    debug_assert!(tag >= 0.0 && tag.fract() == 0.0 && tag < 2.0 * AGENT_TAG);
-    (tag + TWO_52).to_bits() as u32
-}
-
-/// The rays of the `fan` turned to the targets' heading against the
-/// candidates, up to `range` beyond the surface of a body of `radius`: AVX2's
-/// four lanes where the CPU has them, else one ([`crate::index::wide`]).
-/// One body serves both, and its operations (no fused multiply–add) give
-/// the same IEEE bits in any lane width, and so the browser's build the
-/// native bits.
-fn cast(fan: &Rays, range: f64, radius: f64, targets: &Targets) -> Hits {
-    crate::index::wide::arch().dispatch(Cast {
-        fan,
-        range,
-        radius,
-        targets,
-    })
-}
-
-/// The kernel's arguments, for [`pulp::Arch::dispatch`].
-struct Cast<'a> {
-    fan: &'a Rays,
-    /// The sonars' range beyond the surface, and the body's radius: a ray
-    /// reaches their sum from the centre.
-    range: f64,
-    radius: f64,
-    targets: &'a Targets,
-}
-
-impl pulp::WithSimd for Cast<'_> {
-    type Output = Hits;
-
-    /// Candidate by candidate, the eight rays in lanes, without branches:
-    /// the same ray–segment and ray–circle tests, operation for operation,
-    /// as [`Segment::ray_hit`] and [`crate::model::geometry::ray_circle`].
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, simd: S) -> Hits {
-        let reach = self.range + self.radius;
-        let mut h = Hits {
-            best: [reach; SONARS],
-            tag: [-1.0; SONARS],
-            t: [0.0; SONARS],
-            dist: [self.range; SONARS],
-        };
-        // Each ray turned by the heading, as `rotate` turns it.
-        let mut rays = Rays::default();
-        let ((cos, odd), (sin, _)) = (S::as_simd_f64s(&self.fan.dx), S::as_simd_f64s(&self.fan.dy));
-        // Every lane width pulp offers divides eight.
-        debug_assert!(odd.is_empty());
-        let (fx, fy) = (
-            simd.splat_f64s(self.targets.forward.x),
-            simd.splat_f64s(self.targets.forward.y),
-        );
-        {
-            let (dx, _) = S::as_mut_simd_f64s(&mut rays.dx);
-            for (d, (c, s)) in dx.iter_mut().zip(cos.iter().zip(sin)) {
-                *d = simd.sub_f64s(simd.mul_f64s(fx, *c), simd.mul_f64s(fy, *s));
-            }
-            let (dy, _) = S::as_mut_simd_f64s(&mut rays.dy);
-            for (d, (c, s)) in dy.iter_mut().zip(cos.iter().zip(sin)) {
-                *d = simd.add_f64s(simd.mul_f64s(fx, *s), simd.mul_f64s(fy, *c));
-            }
-        }
-        let ((dx, _), (dy, _)) = (S::as_simd_f64s(&rays.dx), S::as_simd_f64s(&rays.dy));
-        let (best, _) = S::as_mut_simd_f64s(&mut h.best);
-        let (tag, _) = S::as_mut_simd_f64s(&mut h.tag);
-        let (at_t, _) = S::as_mut_simd_f64s(&mut h.t);
-        let (zero, one) = (simd.splat_f64s(0.0), simd.splat_f64s(1.0));
-        for wt in &self.targets.walls {
-            let (ex, ey) = (simd.splat_f64s(wt.e.x), simd.splat_f64s(wt.e.y));
-            let (wx, wy) = (simd.splat_f64s(wt.w.x), simd.splat_f64s(wt.w.y));
-            let (wce, id) = (
-                simd.splat_f64s(wt.w_cross_e),
-                simd.splat_f64s(f64::from(wt.id)),
-            );
-            for c in 0..dx.len() {
-                // s = (w × e)/(dir × e), t = (w × dir)/(dir × e); a parallel
-                // ray divides by zero, and the comparisons reject ±∞ and NaN.
-                let denom = simd.sub_f64s(simd.mul_f64s(dx[c], ey), simd.mul_f64s(dy[c], ex));
-                let s = simd.div_f64s(wce, denom);
-                let cross = simd.sub_f64s(simd.mul_f64s(wx, dy[c]), simd.mul_f64s(wy, dx[c]));
-                let t = simd.div_f64s(cross, denom);
-                let ahead = simd.and_m64s(
-                    simd.greater_than_or_equal_f64s(s, zero),
-                    simd.less_than_f64s(s, best[c]),
-                );
-                let on = simd.and_m64s(
-                    simd.less_than_or_equal_f64s(zero, t),
-                    simd.less_than_or_equal_f64s(t, one),
-                );
-                let hit = simd.and_m64s(ahead, on);
-                best[c] = simd.select_f64s(hit, s, best[c]);
-                tag[c] = simd.select_f64s(hit, id, tag[c]);
-                at_t[c] = simd.select_f64s(hit, t, at_t[c]);
-            }
-        }
-        for a in &self.targets.agents {
-            let id = simd.splat_f64s(f64::from(a.id) + AGENT_TAG);
-            let (mx, my, cc) = (
-                simd.splat_f64s(a.m.x),
-                simd.splat_f64s(a.m.y),
-                simd.splat_f64s(a.c),
-            );
-            for c in 0..dx.len() {
-                let (s, hit) = if a.c <= 0.0 {
-                    // The ray starts inside the disc.
-                    (zero, simd.less_than_f64s(zero, best[c]))
-                } else {
-                    // `m` runs from the centre to the origin: b > 0 points away.
-                    let b = simd.add_f64s(simd.mul_f64s(mx, dx[c]), simd.mul_f64s(my, dy[c]));
-                    let disc = simd.sub_f64s(simd.mul_f64s(b, b), cc);
-                    let meets = simd.and_m64s(
-                        simd.less_than_or_equal_f64s(b, zero),
-                        simd.greater_than_or_equal_f64s(disc, zero),
-                    );
-                    // Where it misses, the root of max(disc, 0) is unused.
-                    let root = simd.sqrt_f64s(simd.max_f64s(disc, zero));
-                    let s = simd.sub_f64s(simd.neg_f64s(b), root);
-                    (s, simd.and_m64s(meets, simd.less_than_f64s(s, best[c])))
-                };
-                best[c] = simd.select_f64s(hit, s, best[c]);
-                tag[c] = simd.select_f64s(hit, id, tag[c]);
-            }
-        }
-        // The readings: from the surface, not below 0; the range where
-        // nothing was met.
-        let (dist, _) = S::as_mut_simd_f64s(&mut h.dist);
-        let (radius, range) = (simd.splat_f64s(self.radius), simd.splat_f64s(self.range));
-        for c in 0..dist.len() {
-            let d = simd.max_f64s(simd.sub_f64s(best[c], radius), zero);
-            dist[c] = simd.select_f64s(simd.less_than_f64s(tag[c], zero), range, d);
-        }
-        h
-    }
+    cast(&sonars.fan, range, body.radius, targets, out);
 }
 
 #[cfg(test)]
@@ -453,23 +239,6 @@ mod tests {
 
     /// A tag's id is read back exactly, for walls and agents, at the ends
     /// of the `u32` range.
-    #[test]
-    fn a_tags_id_reads_back() {
-        for id in [
-            0u32,
-            1,
-            2,
-            12_345,
-            (1 << 31) - 1,
-            1 << 31,
-            u32::MAX - 1,
-            u32::MAX,
-        ] {
-            assert_eq!(tag_id(f64::from(id)), id);
-            assert_eq!(tag_id(f64::from(id) + AGENT_TAG), id);
-        }
-    }
-
     /// The scan written plainly: every ray against every candidate with
     /// [`Segment::ray_hit`] and [`ray_circle`], no culling.
     fn naive_scan(
@@ -480,10 +249,8 @@ mod tests {
         r: f64,
     ) -> Scan {
         let forward = unit(body.heading);
-        let mut out = Scan {
-            dist: [sonars.range; SONARS],
-            echo: [Echo::Nothing; SONARS],
-        };
+        let mut dist = [sonars.range; SONARS];
+        let mut echoes = [Echo::Nothing; SONARS];
         for (k, off) in sonars.offsets.iter().enumerate() {
             let dir = rotate(forward, off.cos_sin);
             let mut best = sonars.range + body.radius;
@@ -509,11 +276,11 @@ mod tests {
                 }
             }
             if echo != Echo::Nothing {
-                out.dist[k] = (best - body.radius).max(0.0);
-                out.echo[k] = echo;
+                dist[k] = (best - body.radius).max(0.0);
+                echoes[k] = echo;
             }
         }
-        out
+        Scan::new(dist, echoes)
     }
 
     proptest! {
@@ -538,27 +305,6 @@ mod tests {
             let slow = naive_scan(body, &sonars, &segs, &others, 1.0);
             prop_assert_eq!(fast, slow);
         }
-
-        /// The widest kernel this CPU has gives the baseline's bits.
-        #[test]
-        fn wide_kernel_equals_baseline(
-            heading in -3.2f64..3.2,
-            walls in prop::collection::vec(((-12.0f64..12.0, -12.0f64..12.0), (-12.0f64..12.0, -12.0f64..12.0)), 0..8),
-            agents in prop::collection::vec((-11.0f64..11.0, -11.0f64..11.0), 0..8),
-        ) {
-            let segs: Vec<Segment> = walls.iter().map(|&((ax, ay), (bx, by))| Segment::new(Vec2::new(ax, ay), Vec2::new(bx, by))).collect();
-            let ids: Vec<u32> = (0..segs.len() as u32).collect();
-            let others: Vec<(u32, Vec2)> = agents.iter().enumerate().map(|(j, &(x, y))| (j as u32, Vec2::new(x, y))).collect();
-            let body = Body::new(Vec2::ZERO, heading, 1.0);
-            let sonars = Sonars::new(15.0, 10.0);
-            let mut targets = Targets::default();
-            prepare(body, &sonars, &segs, &ids, &others, 1.0, &mut targets);
-            let run = |arch: pulp::Arch| arch.dispatch(Cast { fan: &sonars.fan, range: 10.0, radius: 1.0, targets: &targets });
-            let (plain, wide) = (run(pulp::Arch::Scalar), run(pulp::Arch::new()));
-            prop_assert_eq!(plain.best.map(f64::to_bits), wide.best.map(f64::to_bits));
-            prop_assert_eq!(plain.tag.map(f64::to_bits), wide.tag.map(f64::to_bits));
-            prop_assert_eq!(plain.t.map(f64::to_bits), wide.t.map(f64::to_bits));
-        }
     }
 
     #[test]
@@ -568,7 +314,7 @@ mod tests {
         let body = Body::new(Vec2::ZERO, 0.0, 1.0);
         let c = 5.0 * unit(135f64.to_radians());
         let s = scan(body, &Sonars::new(40.0, 10.0), &[], &[], &[(3, c)], 1.0);
-        assert_eq!(s.echo[0], Echo::Agent(3));
+        assert_eq!(s.echo(0), Echo::Agent(3));
     }
 
     /// A wall across the field 6 units ahead of an agent at the origin
@@ -596,7 +342,7 @@ mod tests {
             Some((3, s.dist[3]))
         );
         // t along the wall: y = 6·tan(52.5°) on a wall from y = −20 to 20.
-        let Echo::Wall { t, .. } = s.echo[0] else {
+        let Echo::Wall { t, .. } = s.echo(0) else {
             panic!()
         };
         assert!((t - (20.0 + 6.0 * 52.5f64.to_radians().tan()) / 40.0).abs() < 1e-12);
@@ -608,10 +354,10 @@ mod tests {
         // An agent at bearing 45°, distance 5: sonar 0 (+52.5°) and 1 (+37.5°).
         let c = 5.0 * unit(45f64.to_radians());
         let s = scan(body, &Sonars::new(15.0, 10.0), &[], &[], &[(7, c)], 1.0);
-        assert_eq!(s.echo[0], Echo::Agent(7));
-        assert_eq!(s.echo[1], Echo::Agent(7));
+        assert_eq!(s.echo(0), Echo::Agent(7));
+        assert_eq!(s.echo(1), Echo::Agent(7));
         for k in 2..SONARS {
-            assert_eq!(s.echo[k], Echo::Nothing);
+            assert_eq!(s.echo(k), Echo::Nothing);
             assert_eq!(s.dist[k], 10.0);
         }
     }
@@ -622,6 +368,6 @@ mod tests {
         let body = Body::new(Vec2::ZERO, 0.0, 1.0);
         let s = scan(body, &Sonars::new(15.0, 10.0), &segs, &[0], &[], 1.0);
         // 12 / cos 7.5° − 1 > 10: nothing at all.
-        assert!(s.echo.iter().all(|e| *e == Echo::Nothing));
+        assert!(s.echoes().iter().all(|e| *e == Echo::Nothing));
     }
 }

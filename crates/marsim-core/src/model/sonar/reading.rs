@@ -1,0 +1,198 @@
+//! What the eight sonars read (section 3.2): each one's distance and what
+//! it met, a wall (and where along it) or another agent. The scan's kernel
+//! writes each echo as a tag in a vector lane; a reader decodes the echoes
+//! it needs, when it needs them.
+
+use super::SONARS;
+
+/// What a sonar's ray met first.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Echo {
+    /// Nothing within range.
+    #[default]
+    Nothing,
+    /// Wall segment `segment`, at position `t ∈ [0, 1]` along it.
+    Wall {
+        /// The segment's index in the arena.
+        segment: u32,
+        /// Where along the segment.
+        t: f64,
+    },
+    /// Another agent.
+    Agent(u32),
+}
+
+/// One reading of all eight sonars.
+///
+/// Each echo is kept as the scan's kernel found it, a tag (−1: nothing; a
+/// wall's id; an agent's id + 2³²) and where along a wall, and read as an
+/// [`Echo`] on demand ([`Scan::echo`]): most readers want one kind of echo
+/// of a few sonars, and building all eight `Echo`s cost every agent-step.
+#[derive(Clone, Copy, Debug)]
+pub struct Scan {
+    /// Distance from the body's surface to the echo, or the range if none.
+    pub dist: [f64; SONARS],
+    pub(super) tag: [f64; SONARS],
+    pub(super) t: [f64; SONARS],
+}
+
+impl Default for Scan {
+    /// No echo at all, at distance 0.
+    fn default() -> Self {
+        Self {
+            dist: [0.0; SONARS],
+            tag: [NOTHING; SONARS],
+            t: [0.0; SONARS],
+        }
+    }
+}
+
+impl PartialEq for Scan {
+    /// The same distances and the same echoes (a tag's unused `t` aside).
+    fn eq(&self, other: &Self) -> bool {
+        self.dist == other.dist && self.echoes() == other.echoes()
+    }
+}
+
+impl Scan {
+    /// A scan of these distances and echoes.
+    pub fn new(dist: [f64; SONARS], echo: [Echo; SONARS]) -> Self {
+        let mut out = Self {
+            dist,
+            ..Self::default()
+        };
+        for (k, e) in echo.into_iter().enumerate() {
+            (out.tag[k], out.t[k]) = match e {
+                Echo::Nothing => (NOTHING, 0.0),
+                Echo::Wall { segment, t } => (f64::from(segment), t),
+                Echo::Agent(j) => (f64::from(j) + AGENT_TAG, 0.0),
+            };
+        }
+        out
+    }
+
+    /// What sonar `k` met.
+    #[inline]
+    pub fn echo(&self, k: usize) -> Echo {
+        let tag = self.tag[k];
+        if tag < 0.0 {
+            Echo::Nothing
+        } else if tag >= AGENT_TAG {
+            Echo::Agent(tag_id(tag))
+        } else {
+            Echo::Wall {
+                segment: tag_id(tag),
+                t: self.t[k],
+            }
+        }
+    }
+
+    /// What each sonar met.
+    pub fn echoes(&self) -> [Echo; SONARS] {
+        std::array::from_fn(|k| self.echo(k))
+    }
+
+    /// The wall sonar `k` met, and where along it, if it met one.
+    #[inline]
+    pub fn wall(&self, k: usize) -> Option<(u32, f64)> {
+        let tag = self.tag[k];
+        (0.0..AGENT_TAG).contains(&tag).then(|| (tag_id(tag), self.t[k]))
+    }
+
+    /// The sonar with the nearest echo accepted by `keep`, and its distance
+    /// (El_min and Dist of eq (1)); the lowest number wins a tie.
+    pub fn nearest(&self, keep: impl Fn(&Echo) -> bool) -> Option<(usize, f64)> {
+        self.nearest_where(|k| keep(&self.echo(k)))
+    }
+
+    /// [`Scan::nearest`] of the walls alone.
+    pub fn nearest_wall(&self) -> Option<(usize, f64)> {
+        self.nearest_where(|k| self.wall(k).is_some())
+    }
+
+    /// [`Scan::nearest`] of any echo, wall or agent.
+    pub fn nearest_object(&self) -> Option<(usize, f64)> {
+        self.nearest_where(|k| self.tag[k] >= 0.0)
+    }
+
+    #[inline]
+    fn nearest_where(&self, keep: impl Fn(usize) -> bool) -> Option<(usize, f64)> {
+        (0..SONARS)
+            .filter(|&i| keep(i))
+            .fold(None, |best: Option<(usize, f64)>, i| match best {
+                Some((_, d)) if d <= self.dist[i] => best,
+                _ => Some((i, self.dist[i])),
+            })
+    }
+}
+
+/// The tag of no echo (see [`Scan`]).
+pub(super) const NOTHING: f64 = -1.0;
+
+/// Added to an agent's id in a [`Scan`]'s tag: 2³², above every `u32` id, and
+/// every sum exact in an `f64`.
+pub(super) const AGENT_TAG: f64 = 4_294_967_296.0;
+
+/// The id in a hit's tag (a wall's id, or an agent's id + [`AGENT_TAG`]):
+/// a whole number below 2³³, which 2⁵² added leaves exact, as the low bits
+/// of the sum's mantissa, whose low 32 are the id. Two instructions, where
+/// a saturating cast takes eight.
+#[inline]
+fn tag_id(tag: f64) -> u32 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    debug_assert!(tag >= 0.0 && tag.fract() == 0.0 && tag < 2.0 * AGENT_TAG);
+    (tag + TWO_52).to_bits() as u32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn a_tags_id_reads_back() {
+        for id in [
+            0u32,
+            1,
+            2,
+            12_345,
+            (1 << 31) - 1,
+            1 << 31,
+            u32::MAX - 1,
+            u32::MAX,
+        ] {
+            assert_eq!(tag_id(f64::from(id)), id);
+            assert_eq!(tag_id(f64::from(id) + AGENT_TAG), id);
+        }
+    }
+
+    fn an_echo() -> impl Strategy<Value = Echo> {
+        prop_oneof![
+            Just(Echo::Nothing),
+            (any::<u32>(), 0.0f64..=1.0).prop_map(|(segment, t)| Echo::Wall { segment, t }),
+            any::<u32>().prop_map(Echo::Agent),
+        ]
+    }
+
+    proptest! {
+        /// Echoes read back as they were written, and the nearest of one
+        /// kind is the plain nearest of that kind.
+        #[test]
+        fn echoes_read_back(
+            dist in prop::array::uniform8(prop_oneof![Just(1.0f64), 0.0f64..10.0]),
+            echo in prop::array::uniform8(an_echo()),
+        ) {
+            let s = Scan::new(dist, echo);
+            prop_assert_eq!(s.echoes(), echo);
+            for (k, e) in echo.iter().enumerate() {
+                let wall = match *e {
+                    Echo::Wall { segment, t } => Some((segment, t)),
+                    _ => None,
+                };
+                prop_assert_eq!(s.wall(k), wall);
+            }
+            prop_assert_eq!(s.nearest_wall(), s.nearest(|e| matches!(e, Echo::Wall { .. })));
+            prop_assert_eq!(s.nearest_object(), s.nearest(|e| *e != Echo::Nothing));
+        }
+    }
+}
