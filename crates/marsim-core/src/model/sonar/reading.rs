@@ -96,7 +96,9 @@ impl Scan {
     #[inline]
     pub fn wall(&self, k: usize) -> Option<(u32, f64)> {
         let tag = self.tag[k];
-        (0.0..AGENT_TAG).contains(&tag).then(|| (tag_id(tag), self.t[k]))
+        (0.0..AGENT_TAG)
+            .contains(&tag)
+            .then(|| (tag_id(tag), self.t[k]))
     }
 
     /// The sonar with the nearest echo accepted by `keep`, and its distance
