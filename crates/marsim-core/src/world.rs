@@ -49,7 +49,8 @@ fn layout(cfg: &Config) -> (Tiling, Arena) {
     let arena = Arena::new(
         &tiling.field(&cfg.field),
         cfg.sonar.range + cfg.agents.radius,
-    );
+    )
+    .with_move_reach(cfg.agents.speed + cfg.agents.radius);
     (tiling, arena)
 }
 

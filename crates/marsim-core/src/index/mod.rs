@@ -9,6 +9,7 @@
 //! | [`best_areas`] | the areas with the highest non-search rate, and the nearest of them |
 //! | [`area_points`], [`wall_runs`], [`tree`] | the nearest unsearched point of an area |
 //! | [`kept`] | the nearest food point or search target, kept while it provably still holds |
+//! | [`wall_blocks`] | every wall within a distance of a point: a scan of all |
 //! | [`move_groups`] | the move in index order (Figure 4's "move"), in parallel where moves cannot meet |
 //! | [`atan`] | `atan2`, bit for bit libm's, several at once |
 //! | [`sincos`] | `sin` and `cos` of a heading, bit for bit libm's, several at once |
@@ -24,5 +25,6 @@ pub(crate) mod move_groups;
 pub(crate) mod sincos;
 pub(crate) mod spatial;
 pub(crate) mod tree;
+pub(crate) mod wall_blocks;
 pub(crate) mod wall_runs;
 pub(crate) mod wide;

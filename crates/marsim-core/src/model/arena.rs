@@ -7,6 +7,7 @@
 
 use crate::config::{FieldConfig, Rect};
 use crate::index::spatial::Grid;
+use crate::index::wall_blocks::WallBlocks;
 use crate::model::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
 
 /// Which boundary a wall segment belongs to.
@@ -35,15 +36,22 @@ pub struct Arena {
     /// Each segment's bounding box (low and high corners).
     segment_boxes: Vec<(Vec2, Vec2)>,
     owners: Vec<Boundary>,
-    index: Grid,
-    /// Per cell, the segments filed in it and its eight neighbours, each
-    /// once (CSR: `block_starts`, `block_items`).
-    block_starts: Vec<u32>,
-    block_items: Vec<u32>,
-    /// A bit per cell: whether its 3 × 3 neighbourhood holds any segment
-    /// (small enough to stay in cache, unlike `block_starts` on a big field).
-    block_any: Vec<u64>,
+    /// The segments by cell, and each cell's neighbourhood, in cells of
+    /// the size `new` was given (the sonars' reach).
+    blocks: WallBlocks,
+    /// The same in finer cells, for the nearness of a move (see
+    /// [`Arena::with_move_reach`]).
+    move_blocks: Option<WallBlocks>,
 }
+
+/// The finest cells the move's wall lists are kept in, as a part of the
+/// coarse cells: 9 times as many cells at most.
+const MOVE_CELLS_PER_CELL: f64 = 3.0;
+
+/// Most cells the move's lists may have (4 MiB an array); a bigger field
+/// reads the coarse lists (at 100,000 agents, building 4 million finer
+/// cells cost more than the moves they would speed up in a short run).
+const MOVE_MAX_CELLS: f64 = 1_048_576.0;
 
 impl Arena {
     /// The field of `cfg`, its walls indexed in cells of about `cell` units.
@@ -71,15 +79,7 @@ impl Arena {
         let obstacle_boxes: Vec<_> = obstacles.iter().map(|p| bounding_box(p)).collect();
         let mut obstacle_index = Grid::new(w, h, cell);
         obstacle_index.rebuild_boxes(&obstacle_boxes);
-        let mut index = Grid::new(w, h, cell);
-        index.rebuild_segments(&segments);
-        let (block_starts, block_items) = neighbourhoods(&index);
-        let mut block_any = vec![0u64; block_starts.len().div_ceil(64)];
-        for (c, w) in block_starts.windows(2).enumerate() {
-            if w[1] > w[0] {
-                block_any[c / 64] |= 1 << (c % 64);
-            }
-        }
+        let blocks = WallBlocks::new(w, h, cell, &segments);
         let segment_boxes = segments
             .iter()
             .map(|s| (s.a.min(s.b), s.a.max(s.b)))
@@ -93,11 +93,26 @@ impl Arena {
             segments,
             segment_boxes,
             owners,
-            index,
-            block_starts,
-            block_items,
-            block_any,
+            blocks,
+            move_blocks: None,
         }
+    }
+
+    /// This arena with its walls also listed in cells of a move's `reach`
+    /// (a move's length and the body's radius), or a third of the coarse
+    /// cells if that is more: there a move reads the few walls of its own
+    /// neighbourhood, not an obstacle's worth. Unchanged if such cells would
+    /// be no finer than half the coarse ones, or more than
+    /// [`MOVE_MAX_CELLS`].
+    pub fn with_move_reach(mut self, reach: f64) -> Self {
+        let coarse = self.blocks.cell_size();
+        let cell = reach.max(coarse / MOVE_CELLS_PER_CELL);
+        let cells = (self.width / cell).ceil() * (self.height / cell).ceil();
+        if cell <= coarse / 2.0 && cells <= MOVE_MAX_CELLS {
+            let blocks = WallBlocks::new(self.width, self.height, cell, &self.segments);
+            self.move_blocks = Some(blocks);
+        }
+        self
     }
 
     /// Width of the field.
@@ -129,26 +144,23 @@ impl Arena {
     /// `p`, each once, in increasing order.
     pub(crate) fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
-        self.index.for_each_near(p, r, |i| out.push(i));
+        self.blocks.index().for_each_near(p, r, |i| out.push(i));
         // Cells list a long segment several times; short lists are the rule.
         out.sort_unstable();
         out.dedup();
     }
 
-    /// The segments that may come within `r` of `p`, each once, without
-    /// copying: those of the 3 × 3 cells around `p`. `None` if `r` exceeds a
-    /// cell, when [`Arena::segments_near`] must be used.
+    /// The segments that may come within `r` of `p`, each once, in
+    /// increasing order, without copying: those of the 3 × 3 cells around
+    /// `p`, in the finest cells `r` fits. `None` if `r` exceeds a cell,
+    /// when [`Arena::segments_near`] must be used.
     #[inline]
     pub(crate) fn walls_around(&self, p: Vec2, r: f64) -> Option<&[u32]> {
-        if r > self.index.cell_size() {
-            return None;
+        match &self.move_blocks {
+            Some(fine) if r <= fine.cell_size() => Some(fine.around(p)),
+            _ if r <= self.blocks.cell_size() => Some(self.blocks.around(p)),
+            _ => None,
         }
-        let (cx, cy) = self.index.cell_of(p);
-        let c = cy * self.index.columns() + cx;
-        if self.block_any[c / 64] & (1 << (c % 64)) == 0 {
-            return Some(&[]);
-        }
-        Some(&self.block_items[self.block_starts[c] as usize..self.block_starts[c + 1] as usize])
     }
 
     /// Whether a body of radius `clearance` centred on `p` lies inside the
@@ -231,31 +243,6 @@ impl Arena {
         let hi = Vec2::new(r.max[0].min(self.width), r.max[1].min(self.height));
         (lo, hi)
     }
-}
-
-/// For every cell of `index`, the sorted, deduplicated ids of its 3 × 3
-/// neighbourhood, as CSR arrays.
-fn neighbourhoods(index: &Grid) -> (Vec<u32>, Vec<u32>) {
-    let (nx, ny) = (index.columns(), index.rows());
-    let mut starts = Vec::with_capacity(nx * ny + 1);
-    let mut items = Vec::new();
-    let mut block = Vec::new();
-    starts.push(0);
-    for cy in 0..ny {
-        for cx in 0..nx {
-            block.clear();
-            for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
-                for x in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
-                    block.extend_from_slice(index.cell_items(x, y));
-                }
-            }
-            block.sort_unstable();
-            block.dedup();
-            items.extend_from_slice(&block);
-            starts.push(items.len() as u32);
-        }
-    }
-    (starts, items)
 }
 
 /// The smallest axis-aligned box holding all `points`.
@@ -343,6 +330,28 @@ mod tests {
             empty += block.is_empty() as usize;
         }
         assert!(empty > 0, "some points are far from every wall");
+    }
+
+    /// A move's reach reads the finer lists: each holds every wall within
+    /// that reach, and they are shorter than the sonars' lists.
+    #[test]
+    fn a_move_reads_the_walls_of_its_finer_block() {
+        let cfg = crate::config::pre_calibration();
+        let arena = Arena::new(&cfg.field, 10.0).with_move_reach(2.0);
+        let (mut fine, mut coarse) = (0, 0);
+        for k in 0..10_000 {
+            let p = Vec2::new((k % 100) as f64 + 0.31, (k / 100) as f64 + 0.57);
+            let block = arena.walls_around(p, 2.0).expect("2 fits a cell");
+            for (i, s) in arena.segments().iter().enumerate() {
+                assert!(
+                    s.distance_to(p) > 2.0 || block.contains(&(i as u32)),
+                    "{p:?}"
+                );
+            }
+            fine += block.len();
+            coarse += arena.walls_around(p, 10.0).expect("10 fits").len();
+        }
+        assert!(2 * fine < coarse, "{fine} walls listed against {coarse}");
     }
 
     #[test]
