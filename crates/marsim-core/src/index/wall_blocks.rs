@@ -1,36 +1,43 @@
 //! The wall segments near a point without a search: the field cut into
-//! cells, and for each cell the segments of its 3 × 3 neighbourhood listed
-//! once, in increasing order. A body within one cell's width of a wall
-//! finds that wall in its own cell's list. The arena keeps two such lists,
-//! one at the sonars' reach (sensing, section 3.2) and a finer one at a
-//! move's (Figure 4's "move"), where the coarse lists hold whole obstacles.
-//! Not a mechanism of the paper: its plain rule is "every segment within
-//! r of p", and each list holds all of those (and others, that the tests
-//! which read the list reject).
+//! cells, and for each cell, listed once and in increasing order, the
+//! segments that come within a reach of some point of it. A body finds
+//! every wall within that reach in its own cell's list. The arena keeps two
+//! such lists, one at the sonars' reach (sensing, section 3.2) and one at a
+//! move's (Figure 4's "move"). Not a mechanism of the paper: its plain rule
+//! is "every segment within r of p", and each list holds all of those (and
+//! a few others, that the tests which read the list reject).
 
 use crate::index::spatial::Grid;
 use crate::model::geometry::{Segment, Vec2};
 
-/// The segments filed by cell, with each cell's neighbourhood listed.
+/// Each cell's near segments.
 #[derive(Clone, Debug)]
 pub(crate) struct WallBlocks {
-    index: Grid,
-    /// Per cell, the segments filed in it and its eight neighbours, each
-    /// once (CSR: `starts`, `items`).
+    /// The cells (nothing filed in them).
+    cells: Grid,
+    /// How near to a cell a listed segment comes, at most.
+    reach: f64,
+    /// Per cell, the segments that come within `reach` of it, each once
+    /// (CSR: `starts`, `items`).
     starts: Vec<u32>,
     items: Vec<u32>,
-    /// A bit per cell: whether its 3 × 3 neighbourhood holds any segment
-    /// (small enough to stay in cache, unlike `starts` on a big field).
+    /// A bit per cell: whether its list holds any segment (small enough to
+    /// stay in cache, unlike `starts` on a big field).
     any: Vec<u64>,
 }
 
+/// How much nearer than `reach` a segment is taken to come, for rounding:
+/// a relative and an absolute hair (a list may hold a wall too many, never
+/// one too few).
+const SLACK: f64 = 1e-9;
+
 impl WallBlocks {
     /// The `segments` of a `width × height` field in cells of at least
-    /// `cell` units (see [`Grid::new`]).
-    pub fn new(width: f64, height: f64, cell: f64, segments: &[Segment]) -> Self {
-        let mut index = Grid::new(width, height, cell);
-        index.rebuild_segments(segments);
-        let (starts, items) = neighbourhoods(&index);
+    /// `cell` units (see [`Grid::new`]), each cell listing those within
+    /// `reach` of it.
+    pub fn new(width: f64, height: f64, cell: f64, reach: f64, segments: &[Segment]) -> Self {
+        let cells = Grid::new(width, height, cell);
+        let (starts, items) = neighbourhoods(&cells, reach, segments);
         let mut any = vec![0u64; starts.len().div_ceil(64)];
         for (c, w) in starts.windows(2).enumerate() {
             if w[1] > w[0] {
@@ -38,29 +45,25 @@ impl WallBlocks {
             }
         }
         Self {
-            index,
+            cells,
+            reach,
             starts,
             items,
             any,
         }
     }
 
-    /// The segments filed cell by cell (each in every cell it passes).
-    pub fn index(&self) -> &Grid {
-        &self.index
+    /// The distance within which [`WallBlocks::around`] lists every wall.
+    pub fn reach(&self) -> f64 {
+        self.reach
     }
 
-    /// The width of a cell: the farthest a listed neighbourhood reaches.
-    pub fn cell_size(&self) -> f64 {
-        self.index.cell_size()
-    }
-
-    /// The segments of the 3 × 3 cells around `p`, each once, increasing:
-    /// every segment that comes within a cell's width of `p` among them.
+    /// The segments that come within the reach of `p`'s cell, each once,
+    /// increasing: every segment within the reach of `p` among them.
     #[inline]
     pub fn around(&self, p: Vec2) -> &[u32] {
-        let (cx, cy) = self.index.cell_of(p);
-        let c = cy * self.index.columns() + cx;
+        let (cx, cy) = self.cells.cell_of(p);
+        let c = cy * self.cells.columns() + cx;
         if self.any[c / 64] & (1 << (c % 64)) == 0 {
             return &[];
         }
@@ -68,73 +71,48 @@ impl WallBlocks {
     }
 }
 
-/// For every cell of `index`, the sorted, deduplicated ids of its 3 × 3
-/// neighbourhood, as CSR arrays. Each occupied cell hands its ids to its
-/// neighbours (a counting sort by cell), and each list is then sorted: a
-/// big tiled field has millions of cells, most of them without a wall
-/// near, and those cost a count and a copy.
-fn neighbourhoods(index: &Grid) -> (Vec<u32>, Vec<u32>) {
-    let (nx, ny) = (index.columns(), index.rows());
+/// For every cell of `grid`, in increasing order, the ids of the
+/// `segments` that come within `reach` of some point of it, and a few
+/// more: those within `reach` and half the cell's diagonal of its centre
+/// (a disc about as tight as the cell grown by the reach). Each segment is
+/// offered to the cells its box grown so far meets, then a stable counting
+/// sort by cell puts them in CSR arrays. A big tiled field has millions of
+/// cells, most of them without a wall near: those cost a count.
+fn neighbourhoods(grid: &Grid, reach: f64, segments: &[Segment]) -> (Vec<u32>, Vec<u32>) {
+    let (nx, ny) = (grid.columns(), grid.rows());
+    let cell = grid.cell_size();
+    // A point filed in a cell lies within half its diagonal of the centre,
+    // a hair more for rounding.
+    let within = (reach + cell * std::f64::consts::FRAC_1_SQRT_2) * (1.0 + SLACK) + SLACK * cell;
+    let mut near: Vec<(u32, u32)> = Vec::new();
+    for (i, s) in segments.iter().enumerate() {
+        let margin = Vec2::splat(within);
+        let (x0, y0) = grid.cell_of(s.a.min(s.b) - margin);
+        let (x1, y1) = grid.cell_of(s.a.max(s.b) + margin);
+        for cy in y0..=y1 {
+            for cx in x0..=x1 {
+                let centre = (Vec2::new(cx as f64, cy as f64) + 0.5) * cell;
+                if s.distance_to(centre) <= within {
+                    near.push(((cy * nx + cx) as u32, i as u32));
+                }
+            }
+        }
+    }
     let cells = nx * ny;
-    // Room for every id each cell is handed, duplicates and all.
-    let mut room = vec![0u32; cells + 1];
-    for_each_filed(index, |block, ids| {
-        block(&mut |n| room[n + 1] += ids.len() as u32);
-    });
-    for c in 0..cells {
-        room[c + 1] += room[c];
+    let mut starts = vec![0u32; cells + 1];
+    for &(c, _) in &near {
+        starts[c as usize + 1] += 1;
     }
-    let mut items = vec![0u32; room[cells] as usize];
-    let mut next = room.clone();
-    for_each_filed(index, |block, ids| {
-        block(&mut |n| {
-            let at = next[n] as usize;
-            items[at..at + ids.len()].copy_from_slice(ids);
-            next[n] += ids.len() as u32;
-        });
-    });
-    // Each cell's ids sorted and kept once, moved down over the room of
-    // the duplicates.
-    let mut starts = Vec::with_capacity(cells + 1);
-    starts.push(0u32);
-    let mut kept = 0;
     for c in 0..cells {
-        let (a, b) = (room[c] as usize, room[c + 1] as usize);
-        if b > a {
-            items[a..b].sort_unstable();
-            for k in a..b {
-                if k == a || items[k] != items[k - 1] {
-                    items[kept] = items[k];
-                    kept += 1;
-                }
-            }
-        }
-        starts.push(kept as u32);
+        starts[c + 1] += starts[c];
     }
-    items.truncate(kept);
+    let mut next = starts.clone();
+    let mut items = vec![0u32; near.len()];
+    for &(c, i) in &near {
+        items[next[c as usize] as usize] = i;
+        next[c as usize] += 1;
+    }
     (starts, items)
-}
-
-/// Calls `f` for every cell of `index` that has ids filed, with a function
-/// that visits the cells of its 3 × 3 block and with its ids.
-fn for_each_filed(index: &Grid, mut f: impl FnMut(&dyn Fn(&mut dyn FnMut(usize)), &[u32])) {
-    let (nx, ny) = (index.columns(), index.rows());
-    for cy in 0..ny {
-        for cx in 0..nx {
-            let ids = index.cell_items(cx, cy);
-            if ids.is_empty() {
-                continue;
-            }
-            let block = |g: &mut dyn FnMut(usize)| {
-                for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
-                    for x in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
-                        g(y * nx + x);
-                    }
-                }
-            };
-            f(&block, ids);
-        }
-    }
 }
 
 #[cfg(test)]
@@ -143,18 +121,18 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
-        /// Every segment within a cell's width of a point is in its list,
-        /// and the list is increasing, for cells of any size.
+        /// Every segment within the reach of a point is in its list, and
+        /// the list is increasing, for cells and reaches of any size.
         #[test]
-        fn a_block_holds_every_wall_within_a_cell(
+        fn a_block_holds_every_wall_within_its_reach(
             cell in 0.5f64..15.0,
+            reach in 0.1f64..20.0,
             points in prop::collection::vec((0.0f64..100.0, 0.0f64..100.0), 50),
         ) {
             let cfg = crate::config::pre_calibration();
             let arena = crate::model::arena::Arena::new(&cfg.field, 10.0);
             let segments = arena.segments();
-            let blocks = WallBlocks::new(cfg.field.width, cfg.field.height, cell, segments);
-            let reach = blocks.cell_size();
+            let blocks = WallBlocks::new(cfg.field.width, cfg.field.height, cell, reach, segments);
             for (x, y) in points {
                 let p = Vec2::new(x, y);
                 let block = blocks.around(p);

@@ -36,25 +36,36 @@ pub struct Arena {
     /// Each segment's bounding box (low and high corners).
     segment_boxes: Vec<(Vec2, Vec2)>,
     owners: Vec<Boundary>,
-    /// The segments by cell, and each cell's neighbourhood, in cells of
-    /// the size `new` was given (the sonars' reach).
+    /// The segments filed in every cell they pass.
+    index: Grid,
+    /// Each cell's list of the segments within the reach `new` was given
+    /// (the sonars').
     blocks: WallBlocks,
-    /// The same in finer cells, for the nearness of a move (see
-    /// [`Arena::with_move_reach`]).
+    /// The same within a move's reach (see [`Arena::with_move_reach`]).
     move_blocks: Option<WallBlocks>,
 }
 
-/// The finest cells the move's wall lists are kept in, as a part of the
-/// coarse cells: 9 times as many cells at most.
-const MOVE_CELLS_PER_CELL: f64 = 3.0;
+/// The sonars' lists are kept in cells of half their reach (a list then
+/// covers a rounded square about 2.3 reaches wide, not 3).
+const CELLS_PER_REACH: f64 = 2.0;
 
-/// Most cells the move's lists may have (4 MiB an array); a bigger field
-/// reads the coarse lists (at 100,000 agents, building 4 million finer
-/// cells cost more than the moves they would speed up in a short run).
-const MOVE_MAX_CELLS: f64 = 1_048_576.0;
+/// The finest cells the move's wall lists are kept in, as a part of the
+/// sonars' reach: 9 times as many cells as at that reach, at most.
+const MOVE_CELLS_PER_REACH: f64 = 3.0;
+
+/// Most cells finer lists may have (4 MiB an array); a bigger field keeps
+/// coarser ones (at 100,000 agents, building 4 million finer cells cost
+/// more than the moves they would speed up in a short run).
+const MAX_FINE_CELLS: f64 = 1_048_576.0;
+
+/// The number of cells of `cell` units a `width × height` field takes.
+fn cells_of(width: f64, height: f64, cell: f64) -> f64 {
+    (width / cell).ceil() * (height / cell).ceil()
+}
 
 impl Arena {
-    /// The field of `cfg`, its walls indexed in cells of about `cell` units.
+    /// The field of `cfg`, its walls indexed in cells of about `cell` units,
+    /// and listed by the cells they come within `cell` of.
     pub fn new(cfg: &FieldConfig, cell: f64) -> Self {
         let (w, h) = (cfg.width, cfg.height);
         let corners = [
@@ -79,7 +90,15 @@ impl Arena {
         let obstacle_boxes: Vec<_> = obstacles.iter().map(|p| bounding_box(p)).collect();
         let mut obstacle_index = Grid::new(w, h, cell);
         obstacle_index.rebuild_boxes(&obstacle_boxes);
-        let blocks = WallBlocks::new(w, h, cell, &segments);
+        let mut index = Grid::new(w, h, cell);
+        index.rebuild_segments(&segments);
+        let fine = cell / CELLS_PER_REACH;
+        let size = if cells_of(w, h, fine) <= MAX_FINE_CELLS {
+            fine
+        } else {
+            cell
+        };
+        let blocks = WallBlocks::new(w, h, size, cell, &segments);
         let segment_boxes = segments
             .iter()
             .map(|s| (s.a.min(s.b), s.a.max(s.b)))
@@ -93,23 +112,23 @@ impl Arena {
             segments,
             segment_boxes,
             owners,
+            index,
             blocks,
             move_blocks: None,
         }
     }
 
-    /// This arena with its walls also listed in cells of a move's `reach`
-    /// (a move's length and the body's radius), or a third of the coarse
-    /// cells if that is more: there a move reads the few walls of its own
-    /// neighbourhood, not an obstacle's worth. Unchanged if such cells would
-    /// be no finer than half the coarse ones, or more than
-    /// [`MOVE_MAX_CELLS`].
+    /// This arena with its walls also listed by the cells they come within
+    /// a move's `reach` of (a move's length and the body's radius), in cells
+    /// of that reach or a third of the sonars' if that is more: there a move
+    /// reads the few walls of its own neighbourhood, not an obstacle's
+    /// worth. Unchanged if that reach is more than half the sonars', or
+    /// such cells more than [`MAX_FINE_CELLS`].
     pub fn with_move_reach(mut self, reach: f64) -> Self {
-        let coarse = self.blocks.cell_size();
-        let cell = reach.max(coarse / MOVE_CELLS_PER_CELL);
-        let cells = (self.width / cell).ceil() * (self.height / cell).ceil();
-        if cell <= coarse / 2.0 && cells <= MOVE_MAX_CELLS {
-            let blocks = WallBlocks::new(self.width, self.height, cell, &self.segments);
+        let coarse = self.blocks.reach();
+        let cell = reach.max(coarse / MOVE_CELLS_PER_REACH);
+        if reach <= coarse / 2.0 && cells_of(self.width, self.height, cell) <= MAX_FINE_CELLS {
+            let blocks = WallBlocks::new(self.width, self.height, cell, reach, &self.segments);
             self.move_blocks = Some(blocks);
         }
         self
@@ -144,21 +163,21 @@ impl Arena {
     /// `p`, each once, in increasing order.
     pub(crate) fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
-        self.blocks.index().for_each_near(p, r, |i| out.push(i));
+        self.index.for_each_near(p, r, |i| out.push(i));
         // Cells list a long segment several times; short lists are the rule.
         out.sort_unstable();
         out.dedup();
     }
 
     /// The segments that may come within `r` of `p`, each once, in
-    /// increasing order, without copying: those of the 3 × 3 cells around
-    /// `p`, in the finest cells `r` fits. `None` if `r` exceeds a cell,
+    /// increasing order, without copying: the list of `p`'s cell, of the
+    /// shortest reach `r` fits in. `None` if `r` exceeds the sonars' reach,
     /// when [`Arena::segments_near`] must be used.
     #[inline]
     pub(crate) fn walls_around(&self, p: Vec2, r: f64) -> Option<&[u32]> {
         match &self.move_blocks {
-            Some(fine) if r <= fine.cell_size() => Some(fine.around(p)),
-            _ if r <= self.blocks.cell_size() => Some(self.blocks.around(p)),
+            Some(fine) if r <= fine.reach() => Some(fine.around(p)),
+            _ if r <= self.blocks.reach() => Some(self.blocks.around(p)),
             _ => None,
         }
     }
@@ -324,12 +343,15 @@ mod tests {
         let (mut near, mut empty) = (Vec::new(), 0);
         for k in 0..10_000 {
             let p = Vec2::new((k % 100) as f64 + 0.31, (k / 100) as f64 + 0.57);
-            let block = arena.walls_around(p, 6.0).expect("6 fits a cell");
+            let block = arena.walls_around(p, 6.0).expect("6 is the reach");
             arena.segments_near(p, 6.0, &mut near);
+            near.retain(|&i| arena.segments()[i as usize].distance_to(p) <= 6.0);
             assert!(near.iter().all(|i| block.contains(i)), "{p:?}");
+            assert!(block.windows(2).all(|w| w[0] < w[1]), "{p:?}");
             empty += block.is_empty() as usize;
         }
         assert!(empty > 0, "some points are far from every wall");
+        assert!(arena.walls_around(Vec2::splat(50.0), 6.5).is_none());
     }
 
     /// A move's reach reads the finer lists: each holds every wall within
