@@ -53,10 +53,12 @@ const CELLS_PER_REACH: f64 = 2.0;
 /// sonars' reach: 9 times as many cells as at that reach, at most.
 const MOVE_CELLS_PER_REACH: f64 = 3.0;
 
-/// Most cells finer lists may have (4 MiB an array); a bigger field keeps
-/// coarser ones (at 100,000 agents, building 4 million finer cells cost
-/// more than the moves they would speed up in a short run).
-const MAX_FINE_CELLS: f64 = 1_048_576.0;
+/// Most cells finer lists may have (128 KiB of offsets), so that they stay
+/// in cache beside the agents; a bigger field keeps the coarser ones. The
+/// lists are read at each agent's place, in no order: on 10,000 agents'
+/// field (215,000 and 485,000 finer cells) the step read 5.5 % fewer
+/// instructions and took 15 % longer.
+const MAX_FINE_CELLS: f64 = 32_768.0;
 
 /// The number of cells of `cell` units a `width × height` field takes.
 fn cells_of(width: f64, height: f64, cell: f64) -> f64 {

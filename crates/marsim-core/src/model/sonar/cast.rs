@@ -48,9 +48,11 @@ impl pulp::WithSimd for Cast<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) {
         let reach = self.range + self.radius;
-        let mut best = [reach; SONARS];
-        let h = self.out;
-        h.tag = [NOTHING; SONARS];
+        // The running nearest hits kept here, in registers, and written
+        // out once (read and written through `out` they made each
+        // candidate wait on the last one's stores).
+        let (mut best, mut hit_tag, mut hit_t) =
+            ([reach; SONARS], [NOTHING; SONARS], [0.0; SONARS]);
         // Each ray turned by the heading, as `rotate` turns it.
         let mut rays = Rays::default();
         let ((cos, odd), (sin, _)) = (S::as_simd_f64s(&self.fan.dx), S::as_simd_f64s(&self.fan.dy));
@@ -72,8 +74,8 @@ impl pulp::WithSimd for Cast<'_> {
         }
         let ((dx, _), (dy, _)) = (S::as_simd_f64s(&rays.dx), S::as_simd_f64s(&rays.dy));
         let (best, _) = S::as_mut_simd_f64s(&mut best);
-        let (tag, _) = S::as_mut_simd_f64s(&mut h.tag);
-        let (at_t, _) = S::as_mut_simd_f64s(&mut h.t);
+        let (tag, _) = S::as_mut_simd_f64s(&mut hit_tag);
+        let (at_t, _) = S::as_mut_simd_f64s(&mut hit_t);
         let (zero, one) = (simd.splat_f64s(0.0), simd.splat_f64s(1.0));
         for wt in &self.targets.walls {
             let (ex, ey) = (simd.splat_f64s(wt.e.x), simd.splat_f64s(wt.e.y));
@@ -133,12 +135,14 @@ impl pulp::WithSimd for Cast<'_> {
         }
         // The readings: from the surface, not below 0; the range where
         // nothing was met.
+        let h = self.out;
         let (dist, _) = S::as_mut_simd_f64s(&mut h.dist);
         let (radius, range) = (simd.splat_f64s(self.radius), simd.splat_f64s(self.range));
         for c in 0..dist.len() {
             let d = simd.max_f64s(simd.sub_f64s(best[c], radius), zero);
             dist[c] = simd.select_f64s(simd.less_than_f64s(tag[c], zero), range, d);
         }
+        (h.tag, h.t) = (hit_tag, hit_t);
     }
 }
 
