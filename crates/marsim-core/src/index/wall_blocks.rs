@@ -37,7 +37,7 @@ impl WallBlocks {
     /// `reach` of it.
     pub fn new(width: f64, height: f64, cell: f64, reach: f64, segments: &[Segment]) -> Self {
         let cells = Grid::new(width, height, cell);
-        let (starts, items) = neighbourhoods(&cells, reach, segments);
+        let (starts, items) = near_lists(&cells, reach, segments);
         let mut any = vec![0u64; starts.len().div_ceil(64)];
         for (c, w) in starts.windows(2).enumerate() {
             if w[1] > w[0] {
@@ -79,7 +79,7 @@ impl WallBlocks {
 /// a counting sort by cell puts them in CSR arrays. A big tiled field has
 /// millions of cells, most of them without a wall near: those cost a
 /// count.
-fn neighbourhoods(grid: &Grid, reach: f64, segments: &[Segment]) -> (Vec<u32>, Vec<u32>) {
+fn near_lists(grid: &Grid, reach: f64, segments: &[Segment]) -> (Vec<u32>, Vec<u32>) {
     let (nx, ny) = (grid.columns(), grid.rows());
     let cell = grid.cell_size();
     // A point filed in a cell lies within half its diagonal of the centre,
