@@ -237,8 +237,6 @@ mod tests {
     use crate::model::geometry::ray_circle;
     use proptest::prelude::*;
 
-    /// A tag's id is read back exactly, for walls and agents, at the ends
-    /// of the `u32` range.
     /// The scan written plainly: every ray against every candidate with
     /// [`Segment::ray_hit`] and [`ray_circle`], no culling.
     fn naive_scan(

@@ -74,16 +74,10 @@ impl Scan {
     /// What sonar `k` met.
     #[inline]
     pub fn echo(&self, k: usize) -> Echo {
-        let tag = self.tag[k];
-        if tag < 0.0 {
-            Echo::Nothing
-        } else if tag >= AGENT_TAG {
-            Echo::Agent(tag_id(tag))
-        } else {
-            Echo::Wall {
-                segment: tag_id(tag),
-                t: self.t[k],
-            }
+        match self.wall(k) {
+            Some((segment, t)) => Echo::Wall { segment, t },
+            None if self.tag[k] >= AGENT_TAG => Echo::Agent(tag_id(self.tag[k])),
+            None => Echo::Nothing,
         }
     }
 
@@ -151,6 +145,8 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// A tag's id is read back exactly, for walls and agents, at the ends
+    /// of the `u32` range.
     #[test]
     fn a_tags_id_reads_back() {
         for id in [
