@@ -34,6 +34,10 @@ pub struct SearchMap {
     grid: Grid,
     /// Unsearched points per grid cell, so that searches skip finished cells.
     cell_unsearched: Vec<u32>,
+    /// Unsearched points per wall segment, so that an echo on a wall
+    /// mapped end to end (most echoes, once the walls near the agents are
+    /// mapped) finds nothing to mark without looking up its point.
+    segment_unsearched: Vec<u32>,
     /// Each area's unsearched points.
     area_points: AreaPoints,
     /// [`SearchMap::best_areas`] as last worked out, and whether a mark
@@ -75,6 +79,7 @@ impl SearchMap {
         let sparse = (w * h * 4.0 / points.len().max(1) as f64).sqrt();
         let mut grid = Grid::new(w, h, (8.0 * cfg.spacing).max(sparse));
         grid.rebuild_points(&points);
+        let segment_unsearched = offsets.windows(2).map(|w| w[1] - w[0]).collect();
         let mut cell_unsearched = vec![0u32; grid.columns() * grid.rows()];
         for p in &points {
             let (cx, cy) = grid.cell_of(*p);
@@ -109,6 +114,7 @@ impl SearchMap {
             searched_count: 0,
             grid,
             cell_unsearched,
+            segment_unsearched,
             best: BestAreas::default(),
             best_stale: true,
         }
@@ -180,7 +186,15 @@ impl SearchMap {
         self.area_points.remove(i as u32, a);
         let (cx, cy) = self.grid.cell_of(self.points[i]);
         self.cell_unsearched[cy * self.grid.columns() + cx] -= 1;
+        let s = self.segment_of(i as u32) as usize;
+        self.segment_unsearched[s] -= 1;
         true
+    }
+
+    /// Whether every point of wall segment `segment` has been searched.
+    #[inline]
+    pub(crate) fn segment_searched(&self, segment: u32) -> bool {
+        self.segment_unsearched[segment as usize] == 0
     }
 
     /// Map creation rate = searched points / all points, in [0, 1].
@@ -350,6 +364,22 @@ mod tests {
             assert_eq!(kept.level().to_bits(), fresh.level().to_bits());
         }
         assert!(m.kept_best_areas().list().is_empty());
+    }
+
+    /// A segment counts as searched exactly when all its points are, after
+    /// every mark, in a scattered order, some twice.
+    #[test]
+    fn a_segment_is_searched_when_all_its_points_are() {
+        let mut m = map();
+        let (n, segments) = (m.len() as u32, m.offsets.len() as u32 - 1);
+        for k in 0..2 * n {
+            m.mark((k * 7919) % n);
+            for s in 0..segments {
+                let all = m.segment_points(s).all(|q| m.searched()[q]);
+                assert_eq!(m.segment_searched(s), all, "segment {s} after {k} marks");
+            }
+        }
+        assert!((0..segments).all(|s| m.segment_searched(s)));
     }
 
     #[test]

@@ -328,7 +328,8 @@ fn new_points(sc: &Scan, map: &SearchMap, limit: f64, marks: &mut Vec<u32>) {
         if d > limit {
             continue;
         }
-        if let Some((segment, t)) = sc.wall(k) {
+        // A wall mapped end to end has nothing left to mark.
+        if let Some((segment, t)) = sc.wall(k).filter(|&(s, _)| !map.segment_searched(s)) {
             let k = map.point_at(segment, t);
             if !searched[k as usize] && !marks[before..].contains(&k) {
                 marks.push(k);
