@@ -87,9 +87,9 @@ fn near_lists(grid: &Grid, reach: f64, segments: &[Segment]) -> (Vec<u32>, Vec<u
     let within = (reach + cell * std::f64::consts::FRAC_1_SQRT_2) * (1.0 + SLACK) + SLACK * cell;
     // Every (cell, segment) near, segment after segment: counted first, then
     // placed (twice the distances, but no list of pairs to hold).
+    let margin = Vec2::splat(within);
     let for_each_near = |f: &mut dyn FnMut(usize, u32)| {
         for (i, s) in segments.iter().enumerate() {
-            let margin = Vec2::splat(within);
             let (x0, y0) = grid.cell_of(s.a.min(s.b) - margin);
             let (x1, y1) = grid.cell_of(s.a.max(s.b) + margin);
             for cy in y0..=y1 {

@@ -160,10 +160,10 @@ fn move_group(
             let s = (groups.slot[j] as usize).wrapping_sub(base);
             if s < cur.len() { cur[s] } else { before[j] }
         };
-        // The walls of the 3 × 3 cells around `from` when a move fits in a
-        // cell (the arena's finer cells where it has them): in increasing
-        // order, as `segments_near`'s, and the walls a move can meet are in
-        // both, so the nearest of them is the same.
+        // The walls listed within a move's reach of `from`'s cell (the
+        // arena's finer lists where it has them): in increasing order, as
+        // `segments_near`'s, and the walls a move can meet are in both, so
+        // the nearest of them is the same.
         let reach = stride.speed + stride.radius;
         let walls: &[u32] = match arena.walls_around(from, reach) {
             Some(w) => w,
