@@ -7,11 +7,17 @@
 //! - the food point to steer to;
 //! - the best area (the highest non-search rate).
 //!
-//! A [`Lease`] records where an answer was found (the anchor), how far it
-//! was (d₁), and how far the next candidate was (d₂). While the agent stays
-//! within ρ = (d₂ − d₁)/2 of the anchor, less a hair for rounding, every
-//! other candidate lies at least d₂ − ρ away and the answer at most d₁ + ρ.
-//! So the answer is strictly the nearest, and no tie rule is involved.
+//! A [`Lease`] records where an answer was found (the anchor) and how far
+//! the next candidate was (d₂). An agent at p with r = |p − anchor| finds
+//! every other candidate q at least |q − anchor| − r ≥ d₂ − r away (the
+//! triangle inequality). So while |p − answer| + r stays below d₂, less a
+//! hair for rounding, the answer is strictly the nearest, and no tie rule
+//! is involved. An agent walking straight to its answer keeps that sum at
+//! d₁, the answer's distance from the anchor, and so keeps the lease all
+//! the way; one walking past it, or away, spends it. (Until 2026-12-24 a
+//! lease held only within (d₂ − d₁)/2 of the anchor, a bound the sum
+//! implies: searched again in 43 % of the food questions and 22 % of the
+//! area questions at 10 000 agents.)
 //!
 //! Two things end a lease early:
 //! - the answer leaves the candidates (a food point emptied, an area no
@@ -40,12 +46,13 @@ use crate::model::map::SearchMap;
 /// (about 1e-16 relative) of the true one; this is far wider.
 const SLACK: f64 = 1e-9;
 
-/// Where an answer holds: within `reach` of `anchor`, while nothing new
-/// appears within `guard` of it.
+/// Where an answer holds: while the way from `anchor` to the agent and on
+/// to the answer stays within `limit`, and nothing new appears within
+/// `guard` of the anchor.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lease {
     anchor: Vec2,
-    reach2: f64,
+    limit: f64,
     guard: f64,
 }
 
@@ -57,21 +64,22 @@ impl Lease {
         if d2 == f64::INFINITY {
             return Some(Self {
                 anchor,
-                reach2: f64::INFINITY,
+                limit: f64::INFINITY,
                 guard: f64::INFINITY,
             });
         }
-        let reach = 0.5 * (d2 - d1) - SLACK * (1.0 + d2);
-        (reach > 0.0).then_some(Self {
+        let limit = d2 - SLACK * (1.0 + d2);
+        (d1 < limit).then_some(Self {
             anchor,
-            reach2: reach * reach,
+            limit,
             guard: d2 * (1.0 + SLACK) + SLACK,
         })
     }
 
-    /// Whether an agent at `p` is still within reach.
-    pub fn holds(&self, p: Vec2) -> bool {
-        (p - self.anchor).length_squared() <= self.reach2
+    /// Whether the answer at `answer` is still the nearest for an agent at
+    /// `p`: |p − anchor| + |p − answer| within the limit.
+    pub fn holds(&self, p: Vec2, answer: Vec2) -> bool {
+        (p - self.anchor).length() + (p - answer).length() <= self.limit
     }
 
     /// Whether a candidate appearing at `q` leaves the answer standing:
@@ -159,7 +167,7 @@ impl Food {
         k.except == except
             && f.id == k.id
             && f.energy > 0.0
-            && k.lease.holds(p)
+            && k.lease.holds(p, f.pos)
             && placed_since.iter().all(|&q| k.lease.survives(q))
     }
 }
@@ -195,9 +203,11 @@ impl SearchMap {
     /// points, so at the same level none can have joined the best.
     fn kept_area(&self, p: Vec2, best: &BestAreas, kept: &mut Option<KeptArea>) -> Option<usize> {
         let level = best.level();
-        if let Some(k) =
-            kept.filter(|k| k.level == level && self.area_rate(k.area) == level && k.lease.holds(p))
-        {
+        if let Some(k) = kept.filter(|k| {
+            k.level == level
+                && self.area_rate(k.area) == level
+                && k.lease.holds(p, self.area_centre(k.area))
+        }) {
             return Some(k.area);
         }
         let (area, d1, d2) = best.nearest_two(p)?;
@@ -216,11 +226,24 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     #[test]
-    fn a_lease_holds_within_half_the_gap() {
-        // Answer 3 away, the next 7: reach (7 − 3)/2 = 2, less a hair.
-        let l = Lease::new(Vec2::ZERO, 3.0, 7.0).unwrap();
-        assert!(l.holds(Vec2::new(1.999_999, 0.0)));
-        assert!(!l.holds(Vec2::new(2.0, 0.0)));
+    fn a_lease_holds_while_the_way_round_is_short() {
+        // Answer 3 away at (3, 0), the next 7: it holds while
+        // |p| + |p − (3, 0)| < 7, less a hair.
+        let (l, a) = (
+            Lease::new(Vec2::ZERO, 3.0, 7.0).unwrap(),
+            Vec2::new(3.0, 0.0),
+        );
+        // All the way to the answer, and a little past it: 3.999 + 0.999.
+        assert!(l.holds(Vec2::new(2.999, 0.0), a));
+        assert!(l.holds(Vec2::new(3.999, 0.0), a));
+        assert!(!l.holds(Vec2::new(5.0, 0.0), a));
+        // Away from it, half the gap: 1.999 + 4.999, and 2 + 5.
+        assert!(l.holds(Vec2::new(-1.999, 0.0), a));
+        assert!(!l.holds(Vec2::new(-2.0, 0.0), a));
+        // Sideways: at (1.5, 2), 2.5 + 2.5 = 5; at (1.5, 3), 3.35 + 3.35.
+        assert!(l.holds(Vec2::new(1.5, 2.0), a));
+        assert!(l.holds(Vec2::new(1.5, 3.0), a));
+        assert!(!l.holds(Vec2::new(1.5, 3.2), a));
         // A new candidate must lie beyond d₂ = 7 of the anchor.
         assert!(l.survives(Vec2::new(0.0, 7.001)));
         assert!(!l.survives(Vec2::new(0.0, 7.0)));
@@ -229,7 +252,7 @@ mod tests {
         assert_eq!(Lease::new(Vec2::ZERO, 3.0, 3.0 + 1e-12), None);
         // A lone candidate holds anywhere, until another appears.
         let lone = Lease::new(Vec2::ZERO, 3.0, f64::INFINITY).unwrap();
-        assert!(lone.holds(Vec2::splat(1e9)));
+        assert!(lone.holds(Vec2::splat(1e9), Vec2::splat(3.0)));
         assert!(!lone.survives(Vec2::splat(1e9)));
     }
 
