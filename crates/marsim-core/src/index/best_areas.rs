@@ -141,8 +141,10 @@ impl BestAreas {
         let step = sx.min(sy);
         for k in 0..nx.max(ny) {
             // Every centre on ring k lies at least (k − ½)·step from `p`,
-            // which is in area (ax, ay); (k − 1)·step leaves slack for rounding.
-            let bound = (k - 1).max(0) as f64 * step;
+            // which is in area (ax, ay) (or within rounding of its edge,
+            // the division `p / size` being rounded): a relative hair less
+            // leaves slack for that and for the distances' own rounding.
+            let bound = (k as f64 - 0.5).max(0.0) * step * (1.0 - 1e-9);
             if top.full_within(bound * bound) {
                 break;
             }
