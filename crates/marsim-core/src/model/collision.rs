@@ -71,18 +71,28 @@ impl RuleBase {
     /// strength) is passed to `fired` in turn; returns ΔS_col.
     #[inline]
     fn reason(&self, distance: f64, bearing: f64, mut fired: impl FnMut(usize, usize, f64)) -> f64 {
-        let d = linear_memberships(&self.distance_peaks, distance);
-        let k = circular_memberships(&self.direction_peaks, bearing);
+        let [d0, d1] = linear_memberships(&self.distance_peaks, distance);
+        let [k0, k1] = circular_memberships(&self.direction_peaks, bearing);
         let cols = self.direction_peaks.len();
         let (mut num, mut den) = (0.0, 0.0);
-        for &(di, dm) in d.iter().filter(|x| x.1 > 0.0) {
-            let row = &self.rules[di * cols..(di + 1) * cols];
-            for &(ki, km) in k.iter().filter(|x| x.1 > 0.0) {
+        // The (at most) four rules in the order of the table's rows and
+        // columns as the partitions name them, each only if it fires; spelt
+        // out, so that no loop runs over the pairs.
+        let mut rule = |(di, dm): (usize, f64), (ki, km): (usize, f64)| {
+            if km > 0.0 {
                 let w = dm * km;
-                num += w * row[ki];
+                num += w * self.rules[di * cols + ki];
                 den += w;
                 fired(di, ki, w);
             }
+        };
+        if d0.1 > 0.0 {
+            rule(d0, k0);
+            rule(d0, k1);
+        }
+        if d1.1 > 0.0 {
+            rule(d1, k0);
+            rule(d1, k1);
         }
         if den > 0.0 { num / den } else { 0.0 }
     }
