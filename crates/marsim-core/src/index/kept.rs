@@ -32,9 +32,10 @@
 //! answer is compared with a fresh search.
 //!
 //! The third question, the nearest unsearched point of the area, is asked
-//! anew each step. Kept too, it held in 0–50 % of the steps on preset 2
-//! tiled 20 × 25 with 10 000 agents (points are 3 apart along a wall, so
-//! d₂ − d₁ is small), and finding d₂ cost what the kept steps saved.
+//! anew each step. Kept too (under the half-gap lease of before), it held
+//! in 0–50 % of the steps on preset 2 tiled 20 × 25 with 10 000 agents
+//! (points are 3 apart along a wall, so d₂ − d₁ is small), and finding d₂
+//! cost what the kept steps saved.
 
 use crate::config::{MapConfig, SpArea, SpTarget};
 use crate::index::best_areas::BestAreas;
