@@ -414,7 +414,13 @@ impl VecWorld {
     /// −3 if it is not in the world (removed, with `remove`, this step or
     /// before: its reward is its last change of self-energy, then 0).
     /// A NaN or out-of-range action is refused, naming the world, agent and
-    /// entry, before any world moves.
+    /// entry, before any world moves. With `obs` [worlds, agents,
+    /// OBSERVATION], each world then writes its observations there as
+    /// `observe` would, while its state is still in cache (`observe` after
+    /// the step reads every world again, and 64 worlds of 20 agents do not
+    /// stay in a core's L2).
+    #[pyo3(signature = (actions, w_energy, w_map, rewards, restarted, obs=None))]
+    #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
         py: Python<'_>,
@@ -423,9 +429,13 @@ impl VecWorld {
         w_map: f64,
         mut rewards: PyReadwriteArray2<f32>,
         mut restarted: PyReadwriteArray2<i64>,
+        mut obs: Option<PyReadwriteArray3<f32>>,
     ) -> PyResult<()> {
         let (n, a, k) = (self.slots.len(), self.agents, self.mode.width());
         check_shape("actions", actions.shape(), [n, a, k])?;
+        if let Some(o) = &obs {
+            check_shape("obs", o.shape(), [n, a, OBSERVATION])?;
+        }
         let wide = [n, a];
         for (what, shape) in [
             ("rewards", rewards.shape()),
@@ -469,6 +479,15 @@ impl VecWorld {
         let restarted = restarted
             .as_slice_mut()
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let outs: Vec<Option<&mut [f32]>> = match obs.as_mut() {
+            Some(o) => o
+                .as_slice_mut()
+                .map_err(|e| PyValueError::new_err(e.to_string()))?
+                .chunks_mut(a * OBSERVATION)
+                .map(Some)
+                .collect(),
+            None => (0..n).map(|_| None).collect(),
+        };
         let (mode, copy, remove) = (self.mode, self.copy_gains, self.remove);
         py.allow_threads(|| {
             self.slots
@@ -476,7 +495,8 @@ impl VecWorld {
                 .zip(acts.par_chunks(a * k))
                 .zip(rewards.par_chunks_mut(a))
                 .zip(restarted.par_chunks_mut(a))
-                .map(|(((s, act), reward), parent)| {
+                .zip(outs)
+                .map(|((((s, act), reward), parent), out)| {
                     s.step(mode, copy, act, [w_energy, w_map], reward, parent)?;
                     if remove {
                         s.remove_dead()?;
@@ -484,6 +504,9 @@ impl VecWorld {
                         for &row in &s.ids {
                             parent[row] = -1;
                         }
+                    }
+                    if let Some(out) = out {
+                        s.observe(out);
                     }
                     Ok(())
                 })

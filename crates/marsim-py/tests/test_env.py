@@ -304,6 +304,27 @@ def test_removed_agents_pass_pettingzoo_tests_and_leave_the_world():
         env.GymVectorEnv(1, **REMOVE)
 
 
+def test_a_step_writing_the_observations_is_a_step_then_observe():
+    # VecEnv.step has each world write its observations as it finishes its
+    # step (core.step(..., obs)); the same as observe() after the step,
+    # with deaths and a removal among them.
+    a, b = (env.VecEnv(3, seed=5, max_steps=200, **REMOVE) for _ in range(2))
+    a.reset()
+    b.reset()
+    rng = np.random.default_rng(3)
+    wa, wb = a._w, b._w
+    for _ in range(150):
+        act = rng.uniform(a.action_low, a.action_high, wa.actions.shape)
+        wa.core.step(act, wa.w_energy, wa.w_map, wa.rewards, wa.parents, wa.obs)
+        wb.core.step(act, wb.w_energy, wb.w_map, wb.rewards, wb.parents)
+        wb.core.observe(wb.obs)
+        assert (wa.obs == wb.obs).all() and (wa.rewards == wb.rewards).all()
+        assert (wa.parents == wb.parents).all()
+    assert (wa.parents == -3).any(), "no agent was removed: the removal path went untested"
+    with pytest.raises(ValueError, match="obs"):
+        wa.core.step(act, wa.w_energy, wa.w_map, wa.rewards, wa.parents, wa.obs[:, :1])
+
+
 def test_a_vecenv_removes_as_separate_envs_and_pickles():
     import pickle
 

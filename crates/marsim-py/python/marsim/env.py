@@ -221,8 +221,8 @@ class MarsimParallelEnv(ParallelEnv):
         whole = n == len(self.possible_agents)
         rows = slice(None) if whole else [self._row[x] for x in agents]
         w.actions[0][rows] = a.reshape(n, k)
-        w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents)
-        w.core.observe(w.obs)
+        # The observations are written as each world finishes its step.
+        w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents, w.obs)
         obs = self._observations(agents, rows)
         rewards = dict(zip(agents, w.rewards[0][rows].tolist()))
         parents = w.parents[0][rows].tolist()
@@ -348,8 +348,9 @@ class VecEnv:
         a = np.ascontiguousarray(actions, dtype=np.float64)
         if a.shape != w.actions.shape:
             raise ValueError(f"invalid value for `actions`: shape {a.shape} (allowed: shape {w.actions.shape})")
-        w.core.step(a, w.w_energy, w.w_map, w.rewards, w.parents)
-        w.core.observe(w.obs)
+        # The observations are written as each world finishes its step,
+        # while it is in cache.
+        w.core.step(a, w.w_energy, w.w_map, w.rewards, w.parents, w.obs)
         infos: Dict[str, Any] = {"parent": w.parents}
         np.equal(w.parents, -3, out=self._term)
         ended = [
