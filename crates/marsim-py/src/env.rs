@@ -282,6 +282,12 @@ impl VecWorld {
         Ok(self.world(i)?.step_count())
     }
 
+    /// Every world's step count, in order (one call where a step asks
+    /// which worlds ended: 64 calls of `step_count` took 15 µs).
+    fn step_counts(&self) -> Vec<u64> {
+        self.slots.iter().map(|s| s.world.step_count()).collect()
+    }
+
     fn run_steps(&self, i: usize) -> PyResult<u64> {
         Ok(self.world(i)?.config().run.steps)
     }

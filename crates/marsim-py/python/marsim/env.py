@@ -353,10 +353,12 @@ class VecEnv:
         w.core.step(a, w.w_energy, w.w_map, w.rewards, w.parents, w.obs)
         infos: Dict[str, Any] = {"parent": w.parents}
         np.equal(w.parents, -3, out=self._term)
-        ended = [
-            k for k in range(self.num_envs)
-            if w.core.step_count(k) >= w.max_steps or (w.remove and self._term[k].all())
-        ]
+        # One call for every world's count (64 calls of step_count took
+        # 15 µs a step), compared in a plain list (numpy's asarray of 64
+        # ints costs 5 µs).
+        counts = w.core.step_counts()
+        gone = self._term.all(axis=1).tolist() if w.remove else [False] * len(counts)
+        ended = [k for k, (c, g) in enumerate(zip(counts, gone)) if c >= w.max_steps or g]
         self._trunc[:] = False
         if ended:
             infos["final_observation"] = {k: w.obs[k].copy() for k in ended}
