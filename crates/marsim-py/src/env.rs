@@ -282,12 +282,6 @@ impl VecWorld {
         Ok(self.world(i)?.step_count())
     }
 
-    /// Every world's step count, in order (one call where a step asks
-    /// which worlds ended: 64 calls of `step_count` took 15 µs).
-    fn step_counts(&self) -> Vec<u64> {
-        self.slots.iter().map(|s| s.world.step_count()).collect()
-    }
-
     fn run_steps(&self, i: usize) -> PyResult<u64> {
         Ok(self.world(i)?.config().run.steps)
     }
@@ -424,8 +418,13 @@ impl VecWorld {
     /// OBSERVATION], each world then writes its observations there as
     /// `observe` would, while its state is still in cache (`observe` after
     /// the step reads every world again, and 64 worlds of 20 agents do not
-    /// stay in a core's L2).
-    #[pyo3(signature = (actions, w_energy, w_map, rewards, restarted, obs=None))]
+    /// stay in a core's L2). With `removed` [worlds, agents], whether each
+    /// row of `restarted` is −3. Returns the worlds that ended with this
+    /// step: their step count reached their `run.steps` (the env's
+    /// `max_steps`), or, with `remove`, no agent is left (worked out here,
+    /// where each world is at hand: in Python, after the step, the same
+    /// took about 20 µs a step).
+    #[pyo3(signature = (actions, w_energy, w_map, rewards, restarted, obs=None, removed=None))]
     #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
@@ -436,16 +435,19 @@ impl VecWorld {
         mut rewards: PyReadwriteArray2<f32>,
         mut restarted: PyReadwriteArray2<i64>,
         mut obs: Option<PyReadwriteArray3<f32>>,
-    ) -> PyResult<()> {
+        mut removed: Option<PyReadwriteArray2<bool>>,
+    ) -> PyResult<Vec<usize>> {
         let (n, a, k) = (self.slots.len(), self.agents, self.mode.width());
         check_shape("actions", actions.shape(), [n, a, k])?;
         if let Some(o) = &obs {
             check_shape("obs", o.shape(), [n, a, OBSERVATION])?;
         }
         let wide = [n, a];
+        let removed_shape = removed.as_ref().map(|r| r.shape().to_vec());
         for (what, shape) in [
             ("rewards", rewards.shape()),
             ("restarted", restarted.shape()),
+            ("removed", removed_shape.as_deref().unwrap_or(&wide)),
         ] {
             if shape != wide {
                 return Err(PyValueError::new_err(format!(
@@ -494,31 +496,49 @@ impl VecWorld {
                 .collect(),
             None => (0..n).map(|_| None).collect(),
         };
+        let gone: Vec<Option<&mut [bool]>> = match removed.as_mut() {
+            Some(r) => r
+                .as_slice_mut()
+                .map_err(|e| PyValueError::new_err(e.to_string()))?
+                .chunks_mut(a)
+                .map(Some)
+                .collect(),
+            None => (0..n).map(|_| None).collect(),
+        };
         let (mode, copy, remove) = (self.mode, self.copy_gains, self.remove);
-        py.allow_threads(|| {
-            self.slots
-                .par_iter_mut()
-                .zip(acts.par_chunks(a * k))
-                .zip(rewards.par_chunks_mut(a))
-                .zip(restarted.par_chunks_mut(a))
-                .zip(outs)
-                .map(|((((s, act), reward), parent), out)| {
-                    s.step(mode, copy, act, [w_energy, w_map], reward, parent)?;
-                    if remove {
-                        s.remove_dead()?;
-                        parent.fill(-3);
-                        for &row in &s.ids {
-                            parent[row] = -1;
+        let ended = py
+            .allow_threads(|| {
+                self.slots
+                    .par_iter_mut()
+                    .zip(acts.par_chunks(a * k))
+                    .zip(rewards.par_chunks_mut(a))
+                    .zip(restarted.par_chunks_mut(a))
+                    .zip(outs)
+                    .zip(gone)
+                    .map(|(((((s, act), reward), parent), out), gone)| {
+                        s.step(mode, copy, act, [w_energy, w_map], reward, parent)?;
+                        if remove {
+                            s.remove_dead()?;
+                            parent.fill(-3);
+                            for &row in &s.ids {
+                                parent[row] = -1;
+                            }
                         }
-                    }
-                    if let Some(out) = out {
-                        s.observe(out);
-                    }
-                    Ok(())
-                })
-                .collect::<Result<(), CheckpointError>>()
-        })
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(())
+                        if let Some(out) = out {
+                            s.observe(out);
+                        }
+                        if let Some(gone) = gone {
+                            gone.iter_mut()
+                                .zip(&*parent)
+                                .for_each(|(g, &p)| *g = p == -3);
+                        }
+                        let w = &s.world;
+                        Ok(w.step_count() >= w.config().run.steps
+                            || (remove && parent.iter().all(|&p| p == -3)))
+                    })
+                    .collect::<Result<Vec<bool>, CheckpointError>>()
+            })
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok((0..n).filter(|&w| ended[w]).collect())
     }
 }

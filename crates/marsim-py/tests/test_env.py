@@ -305,24 +305,32 @@ def test_removed_agents_pass_pettingzoo_tests_and_leave_the_world():
 
 
 def test_a_step_writing_the_observations_is_a_step_then_observe():
-    # VecEnv.step has each world write its observations as it finishes its
-    # step (core.step(..., obs)); the same as observe() after the step,
-    # with deaths and a removal among them.
-    a, b = (env.VecEnv(3, seed=5, max_steps=200, **REMOVE) for _ in range(2))
+    # VecEnv.step has each world write its observations and removals as it
+    # finishes its step (core.step(..., obs, removed)) and name the worlds
+    # that ended; the same as observe() after the step and the rule worked
+    # out from the step counts, with deaths and removals among them.
+    a, b = (env.VecEnv(3, seed=5, max_steps=160, **REMOVE) for _ in range(2))
     a.reset()
     b.reset()
     rng = np.random.default_rng(3)
     wa, wb = a._w, b._w
-    for _ in range(150):
+    removed, seen = np.zeros(wa.parents.shape, bool), 0
+    for t in range(160):
         act = rng.uniform(a.action_low, a.action_high, wa.actions.shape)
-        wa.core.step(act, wa.w_energy, wa.w_map, wa.rewards, wa.parents, wa.obs)
-        wb.core.step(act, wb.w_energy, wb.w_map, wb.rewards, wb.parents)
+        ended = wa.core.step(act, wa.w_energy, wa.w_map, wa.rewards, wa.parents, wa.obs, removed)
+        assert wb.core.step(act, wb.w_energy, wb.w_map, wb.rewards, wb.parents) == ended
         wb.core.observe(wb.obs)
         assert (wa.obs == wb.obs).all() and (wa.rewards == wb.rewards).all()
-        assert (wa.parents == wb.parents).all()
-    assert (wa.parents == -3).any(), "no agent was removed: the removal path went untested"
+        assert (wa.parents == wb.parents).all() and (removed == (wb.parents == -3)).all()
+        rule = [k for k in range(3) if wb.core.step_count(k) >= 160 or (wb.parents[k] == -3).all()]
+        assert ended == rule
+        seen += int(removed.sum())
+    assert ended == [0, 1, 2], "the worlds did not end at max_steps"
+    assert seen > 0, "no agent was removed: the removal path went untested"
     with pytest.raises(ValueError, match="obs"):
         wa.core.step(act, wa.w_energy, wa.w_map, wa.rewards, wa.parents, wa.obs[:, :1])
+    with pytest.raises(ValueError, match="removed"):
+        wa.core.step(act, wa.w_energy, wa.w_map, wa.rewards, wa.parents, wa.obs, removed[:1])
 
 
 def test_a_vecenv_removes_as_separate_envs_and_pickles():

@@ -348,17 +348,11 @@ class VecEnv:
         a = np.ascontiguousarray(actions, dtype=np.float64)
         if a.shape != w.actions.shape:
             raise ValueError(f"invalid value for `actions`: shape {a.shape} (allowed: shape {w.actions.shape})")
-        # The observations are written as each world finishes its step,
-        # while it is in cache.
-        w.core.step(a, w.w_energy, w.w_map, w.rewards, w.parents, w.obs)
+        # Each world writes its observations and terminations as it
+        # finishes its step, while it is in cache, and says whether it
+        # ended (max_steps reached, or, removing, no agent left).
+        ended = w.core.step(a, w.w_energy, w.w_map, w.rewards, w.parents, w.obs, self._term)
         infos: Dict[str, Any] = {"parent": w.parents}
-        np.equal(w.parents, -3, out=self._term)
-        # One call for every world's count (64 calls of step_count took
-        # 15 µs a step), compared in a plain list (numpy's asarray of 64
-        # ints costs 5 µs).
-        counts = w.core.step_counts()
-        gone = self._term.all(axis=1).tolist() if w.remove else [False] * len(counts)
-        ended = [k for k, (c, g) in enumerate(zip(counts, gone)) if c >= w.max_steps or g]
         self._trunc[:] = False
         if ended:
             infos["final_observation"] = {k: w.obs[k].copy() for k in ended}
