@@ -24,15 +24,15 @@ fi
 # tiles, agents, steps: about half a second a run each.
 sizes=("1,1 20 30000" "5,10 1000 600" "20,25 10000 150" "50,50 50000 24")
 median() { farm-bench -n "$1" -- "${@:2}" 2>&1 | awk '/^A wall s/ {print $4}'; }
+per() { # a whole run's median less its start's, per agent-step: seconds, start, agents, steps
+  python3 -c "print(round(($1 - $2) / ($3 * ($4 - 1)) * 1e9))"
+}
 printf '%-8s %7s %6s  %-26s %10s %10s\n' tiles agents steps "A/B wall (min-max)" "A ns" "B ns"
 for s in "${sizes[@]}"; do
   read -r t n k <<<"$s"
   args=(run --preset 2 --threads 1 --quiet --set "field.tiles=[$t]" --agents "$n" --agents-every 0)
   ratio=$(farm-bench -n "$pairs" --timeout 900 --vs "$old ${args[*]} --steps $k" -- "$new" "${args[@]}" --steps "$k" 2>&1 |
     awk '/^A\/B wall/ {printf "%s (%s-%s)", $4, $3, $5}')
-  per() { # median of the whole run, less the median start, per agent-step
-    python3 -c "print(round(($1 - $2) / ($3 * ($4 - 1)) * 1e9))"
-  }
   a=$(per "$(median 5 "$new" "${args[@]}" --steps "$k")" "$(median 3 "$new" "${args[@]}" --steps 1)" "$n" "$k")
   b=$(per "$(median 5 "$old" "${args[@]}" --steps "$k")" "$(median 3 "$old" "${args[@]}" --steps 1)" "$n" "$k")
   printf '%-8s %7s %6s  %-26s %10s %10s\n' "[$t]" "$n" "$k" "$ratio" "$a" "$b"

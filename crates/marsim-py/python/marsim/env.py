@@ -221,13 +221,14 @@ class MarsimParallelEnv(ParallelEnv):
         whole = n == len(self.possible_agents)
         rows = slice(None) if whole else [self._row[x] for x in agents]
         w.actions[0][rows] = a.reshape(n, k)
-        # The observations are written as each world finishes its step.
-        w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents, w.obs)
+        # The observations are written as the world finishes its step, and
+        # it says whether it ended (max_steps reached, or no agent left).
+        ended = w.core.step(w.actions, w.w_energy, w.w_map, w.rewards, w.parents, w.obs)
         obs = self._observations(agents, rows)
         rewards = dict(zip(agents, w.rewards[0][rows].tolist()))
         parents = w.parents[0][rows].tolist()
         gone = [p == -3 for p in parents]
-        done = w.core.step_count(0) >= w.max_steps or all(gone)
+        done = bool(ended)
         terminations = dict(zip(agents, gone))
         truncations = {x: done and not g for x, g in zip(agents, gone)}
         infos = {
