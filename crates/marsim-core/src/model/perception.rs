@@ -15,7 +15,7 @@ use crate::model::food::{Food, FoodId};
 use crate::model::geometry::{Vec2, angles_of, turn_from};
 use crate::model::map::SearchMap;
 use crate::model::sighting::{Beams, sighted_points};
-use crate::model::sonar::{Body, Scan, Sonars, Targets, prepare, scan_prepared};
+use crate::model::sonar::{Body, Scan, Sonars, Targets, scan_prepared};
 use crate::model::steering::{
     Angles, Gains, map_search_sum, map_search_turn, steering_angle, wall_avoidance_angle,
 };
@@ -111,7 +111,6 @@ pub struct Snapshot<'a> {
 #[derive(Default)]
 pub(crate) struct Scratch {
     walls: Vec<u32>,
-    agents: Vec<(u32, Vec2)>,
     targets: Targets,
     sighted: Vec<u32>,
     close: Vec<u32>,
@@ -177,7 +176,14 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
         }
     };
     let reach = (range + 2.0 * r).max(cfg.collision.perception_range);
-    scratch.agents.clear();
+    let body = Body {
+        pos: p,
+        heading,
+        facing: s.facing[i],
+        radius: r,
+    };
+    let targets = &mut scratch.targets;
+    let fan = targets.begin(body, s.sonars);
     // The nearest within the perception range, found on the way: the lower
     // id on a tie.
     let range2 = cfg.collision.perception_range.powi(2);
@@ -191,7 +197,7 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
         let d2 = (q - p).length_squared();
         if j as usize != i && d2 <= reach * reach {
             if d2 <= seen2 {
-                scratch.agents.push((j, q));
+                targets.add_agent(body, fan, j, q, d2, r);
             }
             if d2 < close2 {
                 close.push(j);
@@ -201,15 +207,8 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
             }
         }
     });
-    let body = Body {
-        pos: p,
-        heading,
-        facing: s.facing[i],
-        radius: r,
-    };
-    let targets = &mut scratch.targets;
     let segments = s.arena.segments();
-    prepare(body, s.sonars, segments, walls, &scratch.agents, r, targets);
+    targets.add_walls(body, fan, segments, walls);
     scan_prepared(body, s.sonars, targets, &mut out.scan);
     scratch.sighted.clear();
     if cfg.sonar.marks == SonarMarks::Beam {

@@ -126,9 +126,82 @@ pub(crate) struct Targets {
     agents: Vec<AgentTarget>,
 }
 
-/// Prepares the candidate walls and agents (id, centre) for [`scan_prepared`],
-/// dropping those that lie wholly beyond an edge of the fan (the range is
-/// the scan's to test: a wall test in lanes costs less than a distance).
+/// The edges of one body's fan of rays, which culling tests candidates
+/// against: the rays span a fan from sonar 7 (right) to sonar 0 (left).
+/// When it is at most a half-turn wide it is convex, so a segment with both
+/// ends beyond one edge of the fan, or a disc wholly beyond an edge by more
+/// than its radius, cannot meet a ray.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Fan {
+    left: Vec2,
+    right: Vec2,
+    narrow: bool,
+}
+
+impl Targets {
+    /// Clears the candidates and starts a scan of `body`: the edges of its
+    /// fan, for [`Targets::add_walls`] and [`Targets::add_agent`].
+    pub(crate) fn begin(&mut self, body: Body, sonars: &Sonars) -> Fan {
+        let offsets = &sonars.offsets;
+        let forward = body.facing;
+        self.forward = forward;
+        self.walls.clear();
+        self.agents.clear();
+        Fan {
+            left: rotate(forward, offsets[0].cos_sin),
+            right: rotate(forward, offsets[SONARS - 1].cos_sin),
+            narrow: offsets[0].angle <= std::f64::consts::FRAC_PI_2,
+        }
+    }
+
+    /// Adds the walls `walls` (ids into `segments`) but those wholly beyond
+    /// an edge of `fan` (the range is the scan's to test: a wall test in
+    /// lanes costs less than a distance).
+    pub(crate) fn add_walls(&mut self, body: Body, fan: Fan, segments: &[Segment], walls: &[u32]) {
+        let Fan {
+            left,
+            right,
+            narrow,
+        } = fan;
+        let in_fan = |s: &Segment| {
+            let (a, b) = (s.a - body.pos, s.b - body.pos);
+            let beyond_left = left.perp_dot(a) > 0.0 && left.perp_dot(b) > 0.0;
+            let beyond_right = right.perp_dot(a) < 0.0 && right.perp_dot(b) < 0.0;
+            !narrow || !(beyond_left || beyond_right)
+        };
+        for &id in walls {
+            let s = &segments[id as usize];
+            if in_fan(s) {
+                let (w, e) = (s.a - body.pos, s.b - s.a);
+                self.walls.push(WallTarget {
+                    id,
+                    w,
+                    e,
+                    w_cross_e: w.perp_dot(e),
+                });
+            }
+        }
+    }
+
+    /// Adds agent `id` of radius `r` centred at `c`, `d2` the square of its
+    /// distance from `body`, unless it lies wholly beyond an edge of `fan`.
+    #[inline]
+    pub(crate) fn add_agent(&mut self, body: Body, fan: Fan, id: u32, c: Vec2, d2: f64, r: f64) {
+        let v = c - body.pos;
+        if !fan.narrow || (fan.left.perp_dot(v) <= r && fan.right.perp_dot(v) >= -r) {
+            // |m|² is |v|² to the bit.
+            self.agents.push(AgentTarget {
+                id,
+                m: body.pos - c,
+                c: d2 - r * r,
+            });
+        }
+    }
+}
+
+/// Prepares the candidate walls and agents (id, centre) for [`scan_prepared`]:
+/// [`Targets::begin`], [`Targets::add_walls`], then [`Targets::add_agent`]
+/// for each agent.
 pub(crate) fn prepare(
     body: Body,
     sonars: &Sonars,
@@ -138,56 +211,12 @@ pub(crate) fn prepare(
     agent_radius: f64,
     out: &mut Targets,
 ) {
-    let (wall_out, agent_out) = (&mut out.walls, &mut out.agents);
-    let offsets = &sonars.offsets;
-    // The rays span a fan from sonar 7 (right) to sonar 0 (left). When it is
-    // at most a half-turn wide it is convex, so a segment with both ends
-    // beyond one edge of the fan, or a disc wholly beyond an edge by more
-    // than its radius, cannot meet a ray.
-    let forward = body.facing;
-    out.forward = forward;
-    let (left, right) = (
-        rotate(forward, offsets[0].cos_sin),
-        rotate(forward, offsets[SONARS - 1].cos_sin),
-    );
-    let narrow = offsets[0].angle <= std::f64::consts::FRAC_PI_2;
-    let in_fan = |s: &Segment| {
-        let (a, b) = (s.a - body.pos, s.b - body.pos);
-        let beyond_left = left.perp_dot(a) > 0.0 && left.perp_dot(b) > 0.0;
-        let beyond_right = right.perp_dot(a) < 0.0 && right.perp_dot(b) < 0.0;
-        !narrow || !(beyond_left || beyond_right)
-    };
-    wall_out.clear();
-    for &id in walls {
-        let s = &segments[id as usize];
-        if in_fan(s) {
-            let (w, e) = (s.a - body.pos, s.b - s.a);
-            wall_out.push(WallTarget {
-                id,
-                w,
-                e,
-                w_cross_e: w.perp_dot(e),
-            });
-        }
+    let fan = out.begin(body, sonars);
+    out.add_walls(body, fan, segments, walls);
+    for &(id, c) in agents {
+        let d2 = (body.pos - c).length_squared();
+        out.add_agent(body, fan, id, c, d2, agent_radius);
     }
-    let r = agent_radius;
-    agent_out.clear();
-    agent_out.extend(
-        agents
-            .iter()
-            .filter(|(_, c)| {
-                let v = *c - body.pos;
-                !narrow || (left.perp_dot(v) <= r && right.perp_dot(v) >= -r)
-            })
-            .map(|&(id, c)| {
-                let m = body.pos - c;
-                AgentTarget {
-                    id,
-                    m,
-                    c: m.length_squared() - r * r,
-                }
-            }),
-    );
 }
 
 /// Casts the eight rays of `body` up to the range beyond its surface against
