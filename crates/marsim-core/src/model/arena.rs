@@ -214,14 +214,15 @@ impl Arena {
 
     /// The wall that stops the move from `from` to `to`, if any: of the
     /// segments the move would touch or cross, the one nearest to `from`,
-    /// which must itself be free (at least `clearance` from every wall).
+    /// which must itself be free (at least `clearance` from every wall),
+    /// with its closest point to `from` (which ranked it).
     pub(crate) fn blocking_wall(
         &self,
         from: Vec2,
         to: Vec2,
         clearance: f64,
         near: &[u32],
-    ) -> Option<Segment> {
+    ) -> Option<(Segment, Vec2)> {
         let path = Segment::new(from, to);
         // From a free start, a path shorter than 2·clearance whose end is
         // clear cannot have crossed a wall: only longer paths need the test.
@@ -240,7 +241,7 @@ impl Arena {
         };
         // The nearest to `from` of those the move touches or crosses, the
         // first of equals.
-        let mut nearest: Option<(Segment, f64)> = None;
+        let mut nearest: Option<(Segment, Vec2, f64)> = None;
         for &i in near {
             let bx = self.segment_boxes[i as usize];
             if !(meets(bx, end_lo, end_hi) || (long && meets(bx, path_lo, path_hi))) {
@@ -249,13 +250,15 @@ impl Arena {
             let s = self.segments[i as usize];
             let touches = (to - s.closest_point(to)).length_squared() < clearance * clearance;
             if touches || (long && s.intersects(&path)) {
-                let d = s.distance_to(from);
-                if nearest.is_none_or(|(_, bd)| d.total_cmp(&bd).is_lt()) {
-                    nearest = Some((s, d));
+                // `Segment::distance_to`, its closest point kept.
+                let c = s.closest_point(from);
+                let d = (from - c).length();
+                if nearest.is_none_or(|(_, _, bd)| d.total_cmp(&bd).is_lt()) {
+                    nearest = Some((s, c, d));
                 }
             }
         }
-        nearest.map(|(s, _)| s)
+        nearest.map(|(s, c, _)| (s, c))
     }
 
     /// A rectangle clipped to the field.
@@ -303,7 +306,8 @@ mod tests {
                 })
                 .min_by(|a, b| a.distance_to(from).total_cmp(&b.distance_to(from)));
             let got = arena.blocking_wall(from, to, clearance, &all);
-            prop_assert_eq!(got.map(|s| (s.a, s.b)), plain.map(|s| (s.a, s.b)));
+            prop_assert_eq!(got.map(|(s, _)| (s.a, s.b)), plain.map(|s| (s.a, s.b)));
+            prop_assert_eq!(got.map(|(_, c)| c), plain.map(|s| s.closest_point(from)));
         }
     }
 

@@ -217,10 +217,8 @@ fn check(
     walls: &[u32],
 ) -> Option<Block> {
     let to = from + step;
-    if let Some(wall) = arena.blocking_wall(from, to, stride.radius, walls) {
-        return Some(Block::Wall(
-            (from - wall.closest_point(from)).normalize_or_zero(),
-        ));
+    if let Some((_, closest)) = arena.blocking_wall(from, to, stride.radius, walls) {
+        return Some(Block::Wall((from - closest).normalize_or_zero()));
     }
     let min = 2.0 * stride.radius;
     let mut nearest: Option<(f64, usize)> = None;
