@@ -148,14 +148,34 @@ pub const LANES: usize = 4;
 /// magnitudes within 2^±200, a ratio within 2⁶³, not x = 1) is ordinary
 /// and turned to its quadrant there too; only the others are checked one
 /// by one.
-#[inline]
+#[inline(always)]
 pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
+    atan2_lanes_by(y, x, |lanes| crate::index::wide::arch().dispatch(lanes))
+}
+
+/// [`atan2_lanes`] in the lanes of `simd`, for a caller already dispatched.
+#[inline(always)]
+pub fn atan2_lanes_in<S: pulp::Simd, const N: usize>(
+    simd: S,
+    y: [f64; N],
+    x: [f64; N],
+) -> [f64; N] {
+    atan2_lanes_by(y, x, |lanes| pulp::WithSimd::with_simd(lanes, simd))
+}
+
+/// [`atan2_lanes`], its lanes run by `run`.
+#[inline(always)]
+fn atan2_lanes_by<const N: usize>(
+    y: [f64; N],
+    x: [f64; N],
+    run: impl FnOnce(AtanLanes) -> [[f64; LANES]; 4],
+) -> [f64; N] {
     const { assert!(N <= LANES) };
     // Unused lanes take an ordinary stand-in.
     let (mut ys, mut xs) = ([1.0; LANES], [2.0; LANES]);
     ys[..N].copy_from_slice(&y);
     xs[..N].copy_from_slice(&x);
-    let [t, z, placed, plain] = crate::index::wide::arch().dispatch(AtanLanes { y: ys, x: xs });
+    let [t, z, placed, plain] = run(AtanLanes { y: ys, x: xs });
     std::array::from_fn(|k| {
         if plain[k] != 0.0 {
             placed[k]

@@ -178,7 +178,7 @@ impl SearchMap {
     /// step to step while it provably holds. With
     /// `sp_area = "weighted"` or `sp_target = "nearest_anywhere"` nothing is
     /// kept.
-    #[inline]
+    #[inline(always)]
     pub fn search_target_kept(
         &self,
         p: Vec2,
@@ -202,7 +202,7 @@ impl SearchMap {
     /// The nearest best area. A kept one holds while the highest rate is
     /// the same and the area still has it: areas only lose unsearched
     /// points, so at the same level none can have joined the best.
-    #[inline]
+    #[inline(always)]
     fn kept_area(&self, p: Vec2, best: &BestAreas, kept: &mut Option<KeptArea>) -> Option<usize> {
         let level = best.level();
         if let Some(k) = kept.filter(|k| {

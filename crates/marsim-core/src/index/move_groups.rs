@@ -109,7 +109,7 @@ impl Near<'_> {
     /// of `around` at the step's start, given that `around` lies within
     /// `speed` of agent `i`'s start and `r + speed` is within [`reach`]: all
     /// such agents, and maybe others, and maybe `i` itself.
-    #[inline]
+    #[inline(always)]
     pub fn for_each(
         &self,
         i: usize,

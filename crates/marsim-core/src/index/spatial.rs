@@ -77,7 +77,7 @@ impl Grid {
     }
 
     /// The cell holding `p`, clamped to the grid.
-    #[inline]
+    #[inline(always)]
     pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
         // Clamped to 0..=max first (a NaN to 0), then truncated toward
         // zero (floor for x ≥ 0). A grid has fewer than 2³¹ cells a side, so
@@ -236,7 +236,7 @@ impl Grid {
     /// The ranges of `items` filed in the cells that meet the square of
     /// half-side `r` around `p`: one range per row of cells, since the cells
     /// of a row are consecutive in the CSR arrays.
-    #[inline]
+    #[inline(always)]
     fn rows_near(&self, p: Vec2, r: f64) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
         let (x0, y0) = self.cell_of(p - Vec2::splat(r));
         let (x1, y1) = self.cell_of(p + Vec2::splat(r));
@@ -247,7 +247,7 @@ impl Grid {
 
     /// Like [`Grid::for_each_near`] for a grid built by
     /// [`Grid::rebuild_points`], passing each point's position as filed.
-    #[inline]
+    #[inline(always)]
     pub fn for_each_point_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
         for row in self.rows_near(p, r) {
             for (&i, &q) in self.items[row.clone()].iter().zip(&self.item_pos[row]) {

@@ -60,7 +60,7 @@ impl WallBlocks {
 
     /// The segments that come within the reach of `p`'s cell, each once,
     /// increasing: every segment within the reach of `p` among them.
-    #[inline]
+    #[inline(always)]
     pub fn around(&self, p: Vec2) -> &[u32] {
         let (cx, cy) = self.cells.cell_of(p);
         let c = cy * self.cells.columns() + cx;

@@ -175,7 +175,7 @@ impl Arena {
     /// increasing order, without copying: the list of `p`'s cell, of the
     /// shortest reach `r` fits in. `None` if `r` exceeds the sonars' reach,
     /// when [`Arena::segments_near`] must be used.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn walls_around(&self, p: Vec2, r: f64) -> Option<&[u32]> {
         match &self.move_blocks {
             Some(fine) if r <= fine.reach() => Some(fine.around(p)),
@@ -216,6 +216,7 @@ impl Arena {
     /// segments the move would touch or cross, the one nearest to `from`,
     /// which must itself be free (at least `clearance` from every wall),
     /// with its closest point to `from` (which ranked it).
+    #[inline(always)]
     pub(crate) fn blocking_wall(
         &self,
         from: Vec2,

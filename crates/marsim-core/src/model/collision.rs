@@ -63,13 +63,14 @@ impl RuleBase {
 
     /// [`RuleBase::infer`]'s angle alone (what the agent steers by; the
     /// rules that fired are for the inspector), to the bit.
+    #[inline(always)]
     pub fn angle(&self, distance: f64, bearing: f64) -> f64 {
         self.reason(distance, bearing, |_, _, _| {})
     }
 
     /// The inference: each rule that fires (distance term, direction term,
     /// strength) is passed to `fired` in turn; returns ΔS_col.
-    #[inline]
+    #[inline(always)]
     fn reason(&self, distance: f64, bearing: f64, mut fired: impl FnMut(usize, usize, f64)) -> f64 {
         let [d0, d1] = linear_memberships(&self.distance_peaks, distance);
         let [k0, k1] = circular_memberships(&self.direction_peaks, bearing);
@@ -100,6 +101,7 @@ impl RuleBase {
 
 /// Memberships of `x` in triangles peaking at `peaks` (increasing), with
 /// shoulders below the first and above the last: at most two are non-zero.
+#[inline(always)]
 pub fn linear_memberships(peaks: &[f64], x: f64) -> [(usize, f64); 2] {
     let last = peaks.len() - 1;
     if x <= peaks[0] {
@@ -115,6 +117,7 @@ pub fn linear_memberships(peaks: &[f64], x: f64) -> [(usize, f64); 2] {
 
 /// Memberships of angle `a` in triangles on the circle peaking at `peaks`
 /// (radians, increasing, in (−π, π]); neighbours wrap around.
+#[inline(always)]
 pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
     let n = peaks.len();
     if n == 1 {

@@ -64,10 +64,17 @@ impl History {
             .zip(payoff.par_chunks(RECORD_CHUNK))
             .zip(fitness.par_chunks_mut(RECORD_CHUNK))
             .for_each(|(((((eb, pb), len), e), p), f)| {
-                let blocks = eb.chunks_exact_mut(w).zip(pb.chunks_exact_mut(w));
-                for (((((eb, pb), len), &e), &p), f) in blocks.zip(len).zip(e).zip(p).zip(f) {
-                    *f = push_and_fitness(eb, pb, len, e, p, weights);
-                }
+                let chunk = RecordChunk {
+                    window: w,
+                    energy_blocks: eb,
+                    payoff_blocks: pb,
+                    len,
+                    energy: e,
+                    payoff: p,
+                    fitness: f,
+                    weights,
+                };
+                crate::index::wide::arch().dispatch(chunk);
             });
     }
 
@@ -137,8 +144,42 @@ impl History {
     }
 }
 
+/// One work item of [`History::record_all`], for [`pulp::Arch::dispatch`]:
+/// compiled for the widest lanes the CPU has (the same operations, so the
+/// same bits).
+struct RecordChunk<'a> {
+    window: usize,
+    energy_blocks: &'a mut [f64],
+    payoff_blocks: &'a mut [f64],
+    len: &'a mut [u32],
+    energy: &'a [f64],
+    payoff: &'a [f64],
+    fitness: &'a mut [f64],
+    weights: FitnessWeights,
+}
+
+impl pulp::WithSimd for RecordChunk<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        let w = self.window;
+        let blocks =
+            (self.energy_blocks.chunks_exact_mut(w)).zip(self.payoff_blocks.chunks_exact_mut(w));
+        let each = blocks
+            .zip(self.len)
+            .zip(self.energy)
+            .zip(self.payoff)
+            .zip(self.fitness);
+        for (((((eb, pb), len), &e), &p), f) in each {
+            *f = push_and_fitness(eb, pb, len, e, p, self.weights);
+        }
+    }
+}
+
 /// Appends a record to one agent's window (`len` records held in the
 /// blocks `energy`, `payoff`), dropping the oldest when it is full.
+#[inline(always)]
 fn push_block(energy: &mut [f64], payoff: &mut [f64], len: &mut u32, e: f64, p: f64) {
     let w = energy.len();
     let at = if (*len as usize) < w {
@@ -155,7 +196,7 @@ fn push_block(energy: &mut [f64], payoff: &mut [f64], len: &mut u32, e: f64, p: 
 
 /// Moves every element of `v` one place to the front (the first is lost).
 /// The paper's window of 10 is shifted in registers; another, by `memmove`.
-#[inline]
+#[inline(always)]
 fn shift_left(v: &mut [f64]) {
     match <&mut [f64; 10]>::try_from(&mut *v) {
         Ok(ten) => ten.copy_within(1.., 0),
@@ -168,6 +209,7 @@ fn shift_left(v: &mut [f64]) {
 /// after the push would load what the push has just stored, and a load
 /// that spans two fresh stores waits for both (at 10 000 agents that made
 /// the phase 40 % slower).
+#[inline(always)]
 fn push_and_fitness(
     energy: &mut [f64],
     payoff: &mut [f64],
@@ -206,6 +248,7 @@ fn block_fitness(e: &[f64], p: &[f64], weights: FitnessWeights) -> f64 {
 
 /// The sum of the weights of `n` records. It is an integer below 2⁵³
 /// (`n(n + 1)/2` or `n`), so the closed form is exact, as the sum is.
+#[inline(always)]
 fn weight_sum(weights: FitnessWeights, n: usize) -> f64 {
     match weights {
         FitnessWeights::Linear => (n * (n + 1) / 2) as f64,
@@ -226,7 +269,7 @@ fn weighted_sums(e: &[f64], p: &[f64], weights: FitnessWeights) -> (f64, f64) {
 }
 
 /// The weight of the `k`-th oldest record (k = 0 is the oldest kept).
-#[inline]
+#[inline(always)]
 fn weight(weights: FitnessWeights, k: usize) -> f64 {
     match weights {
         FitnessWeights::Linear => (k + 1) as f64,
@@ -243,6 +286,7 @@ fn weight(weights: FitnessWeights, k: usize) -> f64 {
 /// with E_ave the weighted average of the self-energy over the last 10 steps
 /// and P_ave that of the rewards plus punishments (E_tr + E_ca + E_sp), both
 /// in energy units. The weights are `[evolution] fitness_weights`.
+#[inline(always)]
 pub fn fitness(e_ave: f64, p_ave: f64) -> f64 {
     e_ave + p_ave
 }

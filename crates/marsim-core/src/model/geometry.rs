@@ -19,11 +19,29 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 
 /// [`angle_of`] of each vector given, their operations side by side;
 /// `None` for none.
-#[inline]
+#[inline(always)]
 pub fn angles_of<const N: usize>(v: [Option<Vec2>; N]) -> [Option<f64>; N] {
+    angles_by(v, crate::index::atan::atan2_lanes)
+}
+
+/// [`angles_of`] in the lanes of `simd`, for a caller already dispatched.
+#[inline(always)]
+pub(crate) fn angles_of_in<S: pulp::Simd, const N: usize>(
+    simd: S,
+    v: [Option<Vec2>; N],
+) -> [Option<f64>; N] {
+    angles_by(v, |y, x| crate::index::atan::atan2_lanes_in(simd, y, x))
+}
+
+/// [`angles_of`], its `atan2`s taken by `atan2s`.
+#[inline(always)]
+fn angles_by<const N: usize>(
+    v: [Option<Vec2>; N],
+    atan2s: impl FnOnce([f64; N], [f64; N]) -> [f64; N],
+) -> [Option<f64>; N] {
     // Absent vectors take an ordinary stand-in, so that no lane branches.
     let u = v.map(|v| v.unwrap_or(Vec2::new(2.0, 1.0)));
-    let a = crate::index::atan::atan2_lanes(u.map(|u| u.y), u.map(|u| u.x));
+    let a = atan2s(u.map(|u| u.y), u.map(|u| u.x));
     std::array::from_fn(|k| v[k].map(|_| a[k]))
 }
 

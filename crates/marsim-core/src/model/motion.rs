@@ -108,9 +108,18 @@ pub fn apply_moves(
         .with_min_len(PAR_GROUPS)
         .map_init(Vec::new, |walls, (base, part)| {
             let members = &g.members[base..base + part.len()];
-            move_group(
-                members, base, part, g, before, facing, arena, near, stride, walls,
-            )
+            crate::index::wide::arch().dispatch(MoveGroup {
+                members,
+                base,
+                cur: part,
+                groups: g,
+                before,
+                facing,
+                arena,
+                near,
+                stride,
+                walls,
+            })
         })
         .reduce(Blocked::default, |a, b| Blocked {
             wall: a.wall + b.wall,
@@ -136,10 +145,40 @@ fn turn(heading: &mut [f64], facing: &mut [Vec2], theta: &[f64]) {
         });
 }
 
+/// [`move_group`]'s arguments, for [`pulp::Arch::dispatch`]: the moves
+/// compiled for the widest lanes the CPU has (the same operations, so the
+/// same bits), their tests inlined.
+struct MoveGroup<'a> {
+    members: &'a [u32],
+    base: usize,
+    cur: &'a mut [Vec2],
+    groups: &'a MoveGroups,
+    before: &'a [Vec2],
+    facing: &'a [Vec2],
+    arena: &'a Arena,
+    near: Near<'a>,
+    stride: Stride,
+    walls: &'a mut Vec<u32>,
+}
+
+impl pulp::WithSimd for MoveGroup<'_> {
+    type Output = Blocked;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Blocked {
+        let m = self;
+        move_group(
+            m.members, m.base, m.cur, m.groups, m.before, m.facing, m.arena, m.near, m.stride,
+            m.walls,
+        )
+    }
+}
+
 /// Moves one group's `members` (in move order, from `base` in the group
 /// order) whose positions `cur` are updated as they move; every other agent
 /// is read at its step-start position in `before` (none is ever near).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn move_group(
     members: &[u32],
     base: usize,
@@ -205,6 +244,7 @@ fn move_group(
 /// walls `walls`, or the agents near it (current positions `pos`, step-start
 /// positions `before`).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn check(
     i: usize,
     from: Vec2,

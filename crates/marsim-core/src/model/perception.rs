@@ -12,10 +12,10 @@ use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
 use crate::model::collision::{Inference, RuleBase};
 use crate::model::food::{Food, FoodId};
-use crate::model::geometry::{Vec2, angles_of, turn_from};
+use crate::model::geometry::{Vec2, angles_of_in, turn_from};
 use crate::model::map::SearchMap;
 use crate::model::sighting::{Beams, sighted_points};
-use crate::model::sonar::{Body, Scan, Sonars, Targets, scan_prepared};
+use crate::model::sonar::{Body, Scan, Sonars, Targets, scan_prepared_in};
 use crate::model::steering::{
     Angles, Gains, map_search_sum, map_search_turn, steering_angle, wall_avoidance_angle,
 };
@@ -133,7 +133,9 @@ impl Scratch {
 /// sonars mark are appended to `marks`, each once, and its close agents are
 /// left in [`Scratch::close`]. `kept` holds the agent's nearest answers of
 /// the step before (see [`crate::index::kept`]).
-pub(crate) fn perceive(
+#[inline(always)]
+pub(crate) fn perceive<S: pulp::Simd>(
+    simd: S,
     s: &Snapshot,
     i: usize,
     scratch: &mut Scratch,
@@ -141,8 +143,8 @@ pub(crate) fn perceive(
     out: &mut Perception,
     marks: &mut Vec<u32>,
 ) {
-    let closest = sense(s, i, scratch, out);
-    decide(s, i, closest, kept, out);
+    let closest = sense(simd, s, i, scratch, out);
+    decide(simd, s, i, closest, kept, out);
     match s.cfg.sonar.marks {
         // The unsearched points the echoes land on.
         SonarMarks::Echo => {
@@ -159,7 +161,14 @@ type Closest = Option<(u32, Vec2, f64)>;
 
 /// Sense, from the snapshot: the eight sonars into `out`, the close agents
 /// into `scratch.close`; the nearest other agent, returned.
-fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) -> Closest {
+#[inline(always)]
+fn sense<S: pulp::Simd>(
+    simd: S,
+    s: &Snapshot,
+    i: usize,
+    scratch: &mut Scratch,
+    out: &mut Perception,
+) -> Closest {
     let close = &mut scratch.close;
     close.clear();
     let cfg = s.cfg;
@@ -209,7 +218,7 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
     });
     let segments = s.arena.segments();
     targets.add_walls(body, fan, segments, walls);
-    scan_prepared(body, s.sonars, targets, &mut out.scan);
+    scan_prepared_in(simd, body, s.sonars, targets, &mut out.scan);
     scratch.sighted.clear();
     if cfg.sonar.marks == SonarMarks::Beam {
         let beams = Beams {
@@ -246,7 +255,15 @@ fn sense(s: &Snapshot, i: usize, scratch: &mut Scratch, out: &mut Perception) ->
 
 /// Decide, from what `out` sensed: the four steering angles, then θ by
 /// eq (2), into `out`.
-fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut Perception) {
+#[inline(always)]
+fn decide<S: pulp::Simd>(
+    simd: S,
+    s: &Snapshot,
+    i: usize,
+    closest: Closest,
+    kept: &mut Kept,
+    out: &mut Perception,
+) {
     let cfg = s.cfg;
     let (p, heading) = (s.pos[i], s.heading[i]);
     let range = cfg.sonar.range;
@@ -261,9 +278,9 @@ fn decide(s: &Snapshot, i: usize, closest: Closest, kept: &mut Kept, out: &mut P
         sp_target.and_then(|t| map_search_sum(p, s.facing[i], speed, t, cfg.steering.sp_angle));
     // Two lanes when no agent is near (about half the time).
     let [to_food, sp_sum, to_nearest] = match closest {
-        Some((_, q, _)) => angles_of([to_food, sp_sum, Some(q - p)]),
+        Some((_, q, _)) => angles_of_in(simd, [to_food, sp_sum, Some(q - p)]),
         None => {
-            let [f, s] = angles_of([to_food, sp_sum]);
+            let [f, s] = angles_of_in(simd, [to_food, sp_sum]);
             [f, s, None]
         }
     };
@@ -312,14 +329,18 @@ pub(crate) fn fuzzy(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) 
 }
 
 /// [`fuzzy`]'s angle ΔS_col alone, what the agent steers by.
+#[inline(always)]
 fn fuzzy_angle(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) -> f64 {
-    nearest.map_or(0.0, |n| {
-        rules.angle(n.distance / cfg.collision.danger_radius, n.bearing)
-    })
+    // A `match`, not `map_or`: the rules inline into the dispatched body.
+    match nearest {
+        Some(n) => rules.angle(n.distance / cfg.collision.danger_radius, n.bearing),
+        None => 0.0,
+    }
 }
 
 /// Appends to `marks` the unsearched points the scan's wall echoes within
 /// `limit` of the body land on, each once, in the sonars' order.
+#[inline(always)]
 fn new_points(sc: &Scan, map: &SearchMap, limit: f64, marks: &mut Vec<u32>) {
     let before = marks.len();
     let searched = map.searched();

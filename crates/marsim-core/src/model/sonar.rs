@@ -12,7 +12,7 @@ use crate::model::geometry::{Segment, Vec2, unit};
 
 mod cast;
 mod reading;
-use cast::{Rays, cast};
+use cast::{Rays, cast, cast_in};
 use reading::NOTHING;
 pub use reading::{Echo, Scan};
 
@@ -141,6 +141,7 @@ pub(crate) struct Fan {
 impl Targets {
     /// Clears the candidates and starts a scan of `body`: the edges of its
     /// fan, for [`Targets::add_walls`] and [`Targets::add_agent`].
+    #[inline(always)]
     pub(crate) fn begin(&mut self, body: Body, sonars: &Sonars) -> Fan {
         let offsets = &sonars.offsets;
         let forward = body.facing;
@@ -157,6 +158,7 @@ impl Targets {
     /// Adds the walls `walls` (ids into `segments`) but those wholly beyond
     /// an edge of `fan` (the range is the scan's to test: a wall test in
     /// lanes costs less than a distance).
+    #[inline(always)]
     pub(crate) fn add_walls(&mut self, body: Body, fan: Fan, segments: &[Segment], walls: &[u32]) {
         let Fan {
             left,
@@ -185,7 +187,7 @@ impl Targets {
 
     /// Adds agent `id` of radius `r` centred at `c`, `d2` the square of its
     /// distance from `body`, unless it lies wholly beyond an edge of `fan`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn add_agent(&mut self, body: Body, fan: Fan, id: u32, c: Vec2, d2: f64, r: f64) {
         let v = c - body.pos;
         if !fan.narrow || (fan.left.perp_dot(v) <= r && fan.right.perp_dot(v) >= -r) {
@@ -249,15 +251,38 @@ pub fn scan(
 /// tests as [`Segment::ray_hit`] and [`crate::model::geometry::ray_circle`], laid
 /// out candidate by candidate over the eight rays, without branches, so that
 /// the rays run in vector lanes (four where the CPU has AVX2, see [`cast`]).
+#[inline(always)]
 pub(crate) fn scan_prepared(body: Body, sonars: &Sonars, targets: &Targets, out: &mut Scan) {
-    let range = sonars.range;
-    // Most agents of a sparse swarm have nothing in range.
-    if targets.walls.is_empty() && targets.agents.is_empty() {
-        out.dist = [range; SONARS];
-        out.tag = [NOTHING; SONARS];
-        return;
+    if !nothing_in_range(sonars, targets, out) {
+        cast(&sonars.fan, sonars.range, body.radius, targets, out);
     }
-    cast(&sonars.fan, range, body.radius, targets, out);
+}
+
+/// [`scan_prepared`] in the lanes of `simd`, for a caller already
+/// dispatched.
+#[inline(always)]
+pub(crate) fn scan_prepared_in<S: pulp::Simd>(
+    simd: S,
+    body: Body,
+    sonars: &Sonars,
+    targets: &Targets,
+    out: &mut Scan,
+) {
+    if !nothing_in_range(sonars, targets, out) {
+        cast_in(simd, &sonars.fan, sonars.range, body.radius, targets, out);
+    }
+}
+
+/// Writes the reading of no echo and says so, when there is no candidate
+/// (most agents of a sparse swarm have nothing in range).
+#[inline(always)]
+fn nothing_in_range(sonars: &Sonars, targets: &Targets, out: &mut Scan) -> bool {
+    let none = targets.walls.is_empty() && targets.agents.is_empty();
+    if none {
+        out.dist = [sonars.range; SONARS];
+        out.tag = [NOTHING; SONARS];
+    }
+    none
 }
 
 #[cfg(test)]

@@ -136,16 +136,32 @@ impl WorkItem<'_> {
         self.close_pairs.clear();
         self.close_list.clear();
         self.marks.clear();
-        for (k, out) in self.perceptions.iter_mut().enumerate() {
-            let i = self.first + k;
-            let before = self.marks.len();
-            perceive(snap, i, self.scratch, &mut self.kept[k], out, self.marks);
-            self.new_points[k] = (self.marks.len() - before) as u32;
-            let close = self.scratch.close();
-            self.close_pairs.extend(lower_pairs(i, close));
-            self.close_list.push(close);
-            self.theta[k] = out.theta;
-            self.briefs[k] = Brief::of(out);
+        crate::index::wide::arch().dispatch(SenseAll { item: self, snap });
+    }
+}
+
+/// A work item's agents sensed in turn, for [`pulp::Arch::dispatch`].
+struct SenseAll<'s, 'a, 'b> {
+    item: WorkItem<'s>,
+    snap: &'b Snapshot<'a>,
+}
+
+impl pulp::WithSimd for SenseAll<'_, '_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let Self { item: w, snap } = self;
+        for (k, out) in w.perceptions.iter_mut().enumerate() {
+            let i = w.first + k;
+            let before = w.marks.len();
+            perceive(simd, snap, i, w.scratch, &mut w.kept[k], out, w.marks);
+            w.new_points[k] = (w.marks.len() - before) as u32;
+            let close = w.scratch.close();
+            w.close_pairs.extend(lower_pairs(i, close));
+            w.close_list.push(close);
+            w.theta[k] = out.theta;
+            w.briefs[k] = Brief::of(out);
         }
     }
 }

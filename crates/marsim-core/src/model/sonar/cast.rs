@@ -17,6 +17,7 @@ pub(crate) struct Rays {
 /// One body serves both, and its operations (no fused multiply–add) give
 /// the same IEEE bits in any lane width, and so the browser's build the
 /// native bits.
+#[inline(always)]
 pub(super) fn cast(fan: &Rays, range: f64, radius: f64, targets: &Targets, out: &mut Scan) {
     crate::index::wide::arch().dispatch(Cast {
         fan,
@@ -25,6 +26,28 @@ pub(super) fn cast(fan: &Rays, range: f64, radius: f64, targets: &Targets, out: 
         targets,
         out,
     })
+}
+
+/// [`cast`] in the lanes of `simd`, for a caller already dispatched.
+#[inline(always)]
+pub(super) fn cast_in<S: pulp::Simd>(
+    simd: S,
+    fan: &Rays,
+    range: f64,
+    radius: f64,
+    targets: &Targets,
+    out: &mut Scan,
+) {
+    pulp::WithSimd::with_simd(
+        Cast {
+            fan,
+            range,
+            radius,
+            targets,
+            out,
+        },
+        simd,
+    )
 }
 
 /// The kernel's arguments, for [`pulp::Arch::dispatch`].
