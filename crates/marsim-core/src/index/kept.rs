@@ -79,12 +79,14 @@ impl Lease {
 
     /// Whether the answer at `answer` is still the nearest for an agent at
     /// `p`: |p − anchor| + |p − answer| within the limit.
+    #[inline(always)]
     pub fn holds(&self, p: Vec2, answer: Vec2) -> bool {
         (p - self.anchor).length() + (p - answer).length() <= self.limit
     }
 
     /// Whether a candidate appearing at `q` leaves the answer standing:
     /// from anywhere within reach, it lies farther than the answer.
+    #[inline(always)]
     pub fn survives(&self, q: Vec2) -> bool {
         (q - self.anchor).length() > self.guard
     }
@@ -128,7 +130,7 @@ pub struct Kept {
 impl Food {
     /// [`Food::nearest_except`], kept in `kept` from step to step while it
     /// provably holds (see [`crate::index::kept`]).
-    #[inline]
+    #[inline(always)]
     pub fn nearest_kept(
         &self,
         p: Vec2,
@@ -155,6 +157,7 @@ impl Food {
     /// Whether `k` is still the answer for an agent at `p`: the same point
     /// excluded, the agent within the lease, the point still there with
     /// energy, and no point placed since within the lease's guard.
+    #[inline(always)]
     fn still_holds(&self, k: &KeptFood, p: Vec2, except: Option<FoodId>) -> bool {
         let (generation, appeared) = self.placements();
         let placed_since = match generation.wrapping_sub(k.generation) {

@@ -95,6 +95,14 @@ pub struct Sensed<'a> {
     pub pairs: &'a [Vec<(u32, u32)>],
 }
 
+impl Sensed<'_> {
+    /// Agent `i`'s others, as sensing listed them.
+    #[inline(always)]
+    pub fn close_to(&self, i: usize) -> &[u32] {
+        self.lists[i / LIST_CHUNK].list(i % LIST_CHUNK)
+    }
+}
+
 /// The pairs `(i, j)` of agent `i`'s list `close` with `j < i`: every pair
 /// within reach once, when each agent's list is given.
 pub fn lower_pairs(i: usize, close: &[u32]) -> impl Iterator<Item = (u32, u32)> + '_ {
@@ -102,30 +110,6 @@ pub fn lower_pairs(i: usize, close: &[u32]) -> impl Iterator<Item = (u32, u32)> 
         .iter()
         .filter(move |&&j| (j as usize) < i)
         .map(move |&j| (i as u32, j))
-}
-
-impl Near<'_> {
-    /// Calls `f(j, start[j])` for every agent `j` that may lie within `r`
-    /// of `around` at the step's start, given that `around` lies within
-    /// `speed` of agent `i`'s start and `r + speed` is within [`reach`]: all
-    /// such agents, and maybe others, and maybe `i` itself.
-    #[inline(always)]
-    pub fn for_each(
-        &self,
-        i: usize,
-        around: Vec2,
-        r: f64,
-        start: &[Vec2],
-        mut f: impl FnMut(u32, Vec2),
-    ) {
-        match self {
-            Near::Grid(g) => g.for_each_point_near(around, r, f),
-            Near::Sensed(s) => s.lists[i / LIST_CHUNK]
-                .list(i % LIST_CHUNK)
-                .iter()
-                .for_each(|&j| f(j, start[j as usize])),
-        }
-    }
 }
 
 /// The agents cut into groups whose moves cannot touch: members in move
@@ -332,16 +316,12 @@ mod tests {
             .collect();
         let chunks = Listed::chunks_of(&lists);
         assert_eq!(chunks.len(), 4);
-        let start: Vec<Vec2> = (0..n).map(|i| Vec2::splat(i as f64)).collect();
-        let near = Near::Sensed(Sensed {
+        let sensed = Sensed {
             lists: &chunks,
             pairs: &[],
-        });
+        };
         for (i, want) in lists.iter().enumerate() {
-            let mut got = Vec::new();
-            near.for_each(i, start[i], 1.0, &start, |j, q| got.push((j, q)));
-            let want: Vec<_> = want.iter().map(|&j| (j, start[j as usize])).collect();
-            assert_eq!(got, want, "agent {i}");
+            assert_eq!(sensed.close_to(i), &want[..], "agent {i}");
         }
     }
 

@@ -256,6 +256,16 @@ impl Grid {
         }
     }
 
+    /// [`Grid::for_each_point_near`]'s points as an iterator: (id, position
+    /// as filed).
+    #[inline(always)]
+    pub fn points_near(&self, p: Vec2, r: f64) -> impl Iterator<Item = (u32, Vec2)> + '_ {
+        self.rows_near(p, r).flat_map(move |row| {
+            let items = self.items[row.clone()].iter().copied();
+            items.zip(self.item_pos[row].iter().copied())
+        })
+    }
+
     /// Calls `f` with every id filed in a cell that meets the square of
     /// half-side `r` around `p`. An id filed in several cells comes several times.
     #[inline]

@@ -104,11 +104,13 @@ impl Food {
 
     /// How many respawns so far, and where the latest placed new points:
     /// what a kept answer ([`crate::index::kept`]) checks it against.
+    #[inline(always)]
     pub(crate) fn placements(&self) -> (u64, &[Vec2]) {
         (self.generation, &self.appeared)
     }
 
     /// The point at index `i`.
+    #[inline(always)]
     pub(crate) fn point(&self, i: usize) -> Option<&FoodPoint> {
         self.points.get(i)
     }

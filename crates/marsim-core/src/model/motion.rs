@@ -261,14 +261,42 @@ fn check(
         return Some(Block::Wall((from - closest).normalize_or_zero()));
     }
     let min = 2.0 * stride.radius;
-    let mut nearest: Option<(f64, usize)> = None;
     // Agents moved at most `speed` since the grid was built: one filed
     // farther than `min + speed` from `to` is not within `min` now (with a
     // hair of slack for the rounding of a step's length).
     let far = (min + stride.speed) * (1.0 + 1e-9);
-    agents.for_each(i, to, far, before, |j, filed| {
+    // The candidates: every agent that may lie within `far` of `to` at the
+    // step's start (`to` lies within `speed` of agent `i`'s start, and
+    // `far + speed` within the groups' reach), maybe others, maybe `i`.
+    // Each kind of neighbourhood is read in place, so that the test inlines
+    // into the loop that reads it (passed on as a closure, it stayed a call).
+    let nearest = match agents {
+        Near::Grid(g) => nearest_blocking(i, to, far, min, &pos, g.points_near(to, far)),
+        Near::Sensed(s) => {
+            let close = s.close_to(i).iter().map(|&j| (j, before[j as usize]));
+            nearest_blocking(i, to, far, min, &pos, close)
+        }
+    };
+    nearest.map(|(_, j)| Block::Agent((from - pos(j)).normalize_or_zero()))
+}
+
+/// Of the agents `near` (id, position as filed), the nearest other than `i`
+/// whose current position `pos` lies within `min` of `to` (the lower id on
+/// a tie), with its squared distance; one filed `far` or more from `to`
+/// is not looked at.
+#[inline(always)]
+fn nearest_blocking(
+    i: usize,
+    to: Vec2,
+    far: f64,
+    min: f64,
+    pos: &impl Fn(usize) -> Vec2,
+    near: impl Iterator<Item = (u32, Vec2)>,
+) -> Option<(f64, usize)> {
+    let mut nearest: Option<(f64, usize)> = None;
+    for (j, filed) in near {
         if (filed - to).length_squared() >= far * far {
-            return;
+            continue;
         }
         let j = j as usize;
         let d2 = (pos(j) - to).length_squared();
@@ -278,8 +306,8 @@ fn check(
         {
             nearest = Some((d2, j));
         }
-    });
-    nearest.map(|(_, j)| Block::Agent((from - pos(j)).normalize_or_zero()))
+    }
+    nearest
 }
 
 #[cfg(test)]
