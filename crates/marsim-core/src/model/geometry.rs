@@ -78,7 +78,10 @@ pub fn wrap_angle(a: f64) -> f64 {
     if a > -PI && a <= PI {
         return a;
     }
-    let r = a - TAU * libm::floor((a + PI) / TAU);
+    // `floor` is exact, so any implementation gives these bits: the
+    // processor's `roundsd` where the code is compiled for it (inline in
+    // the loops dispatched to AVX2), a library's elsewhere.
+    let r = a - TAU * ((a + PI) / TAU).floor();
     // r is in [−π, π); move −π to π so the interval is half-open at −π.
     if r <= -PI { r + TAU } else { r }
 }
