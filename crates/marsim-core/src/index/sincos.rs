@@ -75,11 +75,26 @@ pub const LANES: usize = 4;
 /// ([`crate::index::wide`]); the rare arguments take musl's own code.
 #[inline]
 pub fn sincos_lanes<const N: usize>(x: [f64; N]) -> [(f64, f64); N] {
+    sincos_lanes_by(x, |lanes| crate::index::wide::arch().dispatch(lanes))
+}
+
+/// [`sincos_lanes`] in the lanes of `simd`, for a caller already dispatched.
+#[inline(always)]
+pub fn sincos_lanes_in<S: pulp::Simd, const N: usize>(simd: S, x: [f64; N]) -> [(f64, f64); N] {
+    sincos_lanes_by(x, |lanes| pulp::WithSimd::with_simd(lanes, simd))
+}
+
+/// [`sincos_lanes`], its lanes run by `run`.
+#[inline(always)]
+fn sincos_lanes_by<const N: usize>(
+    x: [f64; N],
+    run: impl FnOnce(SinCosLanes) -> [[f64; LANES]; 2],
+) -> [(f64, f64); N] {
     const { assert!(N <= LANES) };
     // Unused lanes take an ordinary stand-in.
     let mut xs = [1.0; LANES];
     xs[..N].copy_from_slice(&x);
-    let [s, c] = crate::index::wide::arch().dispatch(SinCosLanes { x: xs });
+    let [s, c] = run(SinCosLanes { x: xs });
     std::array::from_fn(|k| {
         if ordinary(x[k]) {
             (s[k], c[k])

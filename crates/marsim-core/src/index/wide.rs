@@ -8,15 +8,19 @@
 //! and compare the bits.
 //!
 //! The loops around the kernels are dispatched too, once per work item:
-//! a work item's sensing (`world::sensing`), a group's moves
-//! (`model::motion`) and a chunk of eq (10)'s records (`model::evolution`).
+//! a work item's sensing (`world::sensing`), a group's moves and a task's
+//! turns (`model::motion`) and a chunk of eq (10)'s records
+//! (`model::evolution`).
 //! Code compiled for AVX2 runs three-operand instructions and no run-time
 //! check, and a kernel called with the loop's own `simd` token (`cast_in`,
 //! `atan2_lanes_in`) inlines into it, with no call between. So everything
 //! such a loop calls is `#[inline(always)]`: a function left out of line
-//! runs the baseline's code (issue 33: 194.6 M → 185.5 M instructions for
-//! the paper's run; a build for the host's CPU, 179.9 M). The baseline
-//! runs the same bodies with pulp's scalar token.
+//! runs the baseline's code (issue 33: 194.6 M → 180.6 M instructions for
+//! the paper's run, with the turns' `sincos` dispatched per task too). The
+//! baseline runs the same bodies with pulp's scalar token. Worse, a
+//! `*_in` body left out of line with the AVX2 token calls each lane
+//! operation (a closure passing the token on did that to the turns: 199.8 M);
+//! `benchmarks/instructions.sh` would catch it.
 
 #[cfg(test)]
 use std::sync::atomic::{AtomicBool, Ordering};

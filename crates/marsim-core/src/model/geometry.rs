@@ -57,10 +57,29 @@ pub fn unit(theta: f64) -> Vec2 {
 /// bits.
 #[inline]
 pub fn units_into(theta: &[f64], out: &mut [Vec2]) {
-    use crate::index::sincos::{LANES, sincos_lanes};
-    let mut t = [0.0; LANES];
+    let sc = crate::index::sincos::sincos_lanes(padded(theta));
+    write_units(out, sc);
+}
+
+/// [`units_into`] in the lanes of `simd`, for a caller already dispatched.
+#[inline(always)]
+pub(crate) fn units_into_in<S: pulp::Simd>(simd: S, theta: &[f64], out: &mut [Vec2]) {
+    let sc = crate::index::sincos::sincos_lanes_in(simd, padded(theta));
+    write_units(out, sc);
+}
+
+/// `theta` in a full set of lanes, the rest 0.
+#[inline(always)]
+fn padded(theta: &[f64]) -> [f64; crate::index::sincos::LANES] {
+    let mut t = [0.0; crate::index::sincos::LANES];
     t[..theta.len()].copy_from_slice(theta);
-    for (u, (s, c)) in out.iter_mut().zip(sincos_lanes(t)) {
+    t
+}
+
+/// Each `(sin, cos)` of `sc` as the unit vector `(cos, sin)`, into `out`.
+#[inline(always)]
+fn write_units(out: &mut [Vec2], sc: [(f64, f64); crate::index::sincos::LANES]) {
+    for (u, (s, c)) in out.iter_mut().zip(sc) {
         *u = Vec2::new(c, s);
     }
 }

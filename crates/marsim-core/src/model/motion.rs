@@ -19,7 +19,7 @@ use crate::config::OnBlock;
 use crate::index::move_groups::{MoveGroups, Near};
 use crate::index::sincos::LANES;
 use crate::model::arena::Arena;
-use crate::model::geometry::{Vec2, units_into};
+use crate::model::geometry::{Vec2, units_into_in};
 
 pub(crate) mod order;
 pub use order::{Stride, move_order};
@@ -135,14 +135,34 @@ pub fn apply_moves(
 /// a few at once in vector lanes.
 fn turn(heading: &mut [f64], facing: &mut [Vec2], theta: &[f64]) {
     heading
-        .par_chunks_mut(LANES)
-        .zip(facing.par_chunks_mut(LANES))
-        .zip(theta.par_chunks(LANES))
-        .with_min_len(TURN_CHUNK / LANES)
+        .par_chunks_mut(TURN_CHUNK)
+        .zip(facing.par_chunks_mut(TURN_CHUNK))
+        .zip(theta.par_chunks(TURN_CHUNK))
         .for_each(|((h, f), t)| {
             h.copy_from_slice(t);
-            units_into(t, f);
+            crate::index::wide::arch().dispatch(Turn {
+                theta: t,
+                facing: f,
+            });
         });
+}
+
+/// A task's new facings, for [`pulp::Arch::dispatch`]: `sincos` in lanes,
+/// compiled for the widest the CPU has.
+struct Turn<'a> {
+    theta: &'a [f64],
+    facing: &'a mut [Vec2],
+}
+
+impl pulp::WithSimd for Turn<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        for (t, f) in self.theta.chunks(LANES).zip(self.facing.chunks_mut(LANES)) {
+            units_into_in(simd, t, f);
+        }
+    }
 }
 
 /// [`move_group`]'s arguments, for [`pulp::Arch::dispatch`]: the moves
