@@ -37,6 +37,12 @@ def interrupted(code: str, after_s: float = 0.5):
     try:
         assert child.stdout.readline().strip() == "ready", child.stderr.read()
         time.sleep(after_s)
+        # A run with `out` syncs its checkpoint and rows to disk when it
+        # stops; the disk's backlog of other writes (a CI machine's fresh
+        # build) is flushed first, so that the time counted is marsim's.
+        # Once in CI the run took 1.11 s, against about 0.03 s on the same
+        # machine after, most likely a sync behind that backlog.
+        os.sync()
         child.send_signal(signal.SIGINT)
         sent = time.monotonic()
         line = child.stdout.readline()
