@@ -257,7 +257,8 @@ impl Grid {
     }
 
     /// [`Grid::for_each_point_near`]'s points as an iterator: (id, position
-    /// as filed).
+    /// as filed). Not the other's body: sensing's loop written through it
+    /// cost 10.7 M more instructions on the paper's run (issue 33).
     #[inline(always)]
     pub fn points_near(&self, p: Vec2, r: f64) -> impl Iterator<Item = (u32, Vec2)> + '_ {
         self.rows_near(p, r).flat_map(move |row| {
