@@ -54,17 +54,21 @@ t = time.perf_counter()
 for i in range(steps):
     v.step(v.paper_gains() if policy == "paper" else acts[i % 8])
 vec = worlds * v.agents * steps / (time.perf_counter() - t)
-one = marsim.World(preset="2", seed=1)
+# One world at a time, five of them (one alone is over in 30 ms, too short
+# to time on a noisy host).
+ones = [marsim.World(preset="2", seed=s) for s in range(1, 6)]
 t = time.perf_counter()
-one.step(steps)
-print(json.dumps({{"vec": vec, "one": 20 * steps / (time.perf_counter() - t)}}))
+for one in ones:
+    one.step(steps)
+print(json.dumps({{"vec": vec, "one": 5 * 20 * steps / (time.perf_counter() - t)}}))
 """
 
 
 def episode(threads: int, worlds: int, policy: str, steps: int = 3000) -> dict:
     """A whole episode of `worlds` worlds under `policy` ("random" or
     "paper": each agent's own learnt gains, so the dynamics are a plain
-    run's), and one world's `World.step(steps)` in the same process."""
+    run's), and one world's `World.step(steps)` (five worlds, one after
+    another) in the same process."""
     return child(EPISODE.format(worlds=worlds, policy=policy, steps=steps), threads)
 
 
@@ -136,9 +140,13 @@ def main() -> None:
                 runs = [episode(threads, a.worlds, policy) for _ in range(a.repeats)]
                 vec = statistics.median(r["vec"] for r in runs)
                 one = statistics.median(r["one"] for r in runs)
+                # Each run's ratio is taken within its process, so that the
+                # host's changes of pace between runs cancel.
+                ratios = sorted(r["one"] / r["vec"] for r in runs)
                 print(
                     f"{a.worlds} worlds, {policy:6s} policy, {threads} thread(s): VecEnv {vec / 1e6:.3f} M agent-steps/s "
-                    f"over 3000 steps; one World.step(3000) {one / 1e6:.3f} M; cost per agent-step {one / vec:.2f}x one world's"
+                    f"over 3000 steps; one World.step(3000) {one / 1e6:.3f} M; cost per agent-step "
+                    f"{statistics.median(ratios):.2f}x one world's ({ratios[0]:.2f}-{ratios[-1]:.2f})"
                 )
         return
     rows = []

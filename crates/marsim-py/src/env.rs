@@ -462,14 +462,24 @@ impl VecWorld {
             Mode::Gains => (vec![0.0; 4], self.action_max()),
             Mode::Steer => (vec![-std::f64::consts::PI], self.action_max()),
         };
-        // World by world, agent by agent, entry by entry; whether a bad
-        // entry is a removed agent's (ignored) is asked only of a bad one.
-        for (w, world) in acts.chunks_exact(a * k).enumerate() {
+        // Row by row without a branch per entry (about a fifth of the
+        // checks entry by entry); only where some row fails, world by
+        // world, agent by agent, entry by entry, whether a bad entry is a
+        // removed agent's (ignored) or the first to refuse.
+        let entry_ok = |(&v, (&l, &h)): (&f64, (&f64, &f64))| v.is_finite() & (l <= v) & (v <= h);
+        let row_ok = |row: &[f64]| {
+            row.iter()
+                .zip(lo.iter().zip(&hi))
+                .fold(true, |ok, e| ok & entry_ok(e))
+        };
+        let all_ok = acts.chunks_exact(k).all(row_ok);
+        for (w, world) in acts.chunks_exact(a * k).enumerate().filter(|_| !all_ok) {
             for (i, row) in world.chunks_exact(k).enumerate() {
-                for (e, &v) in row.iter().enumerate() {
-                    if v.is_finite() && lo[e] <= v && v <= hi[e] {
+                for (e, entry) in row.iter().zip(lo.iter().zip(&hi)).enumerate() {
+                    if entry_ok(entry) {
                         continue;
                     }
+                    let v = entry.0;
                     let ids = &self.slots[w].ids;
                     if ids.len() < a && ids.binary_search(&i).is_err() {
                         continue;

@@ -28,7 +28,8 @@ use numpy::IntoPyArray;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict};
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyBytes, PyDict, PyString};
 
 create_exception!(
     marsim,
@@ -205,10 +206,27 @@ struct World {
     outcome: Outcome,
 }
 
+/// A dict of [`STEP_COLUMNS`] and its keys, made once: each `World.step`
+/// call copies the dict and sets its values. A dict built afresh, its keys
+/// made and its table grown as they go in, cost about a fifth of a step of
+/// 20 agents (issue 33).
+static STEP_DICT: GILOnceCell<(Py<PyDict>, Vec<Py<PyString>>)> = GILOnceCell::new();
+
 fn stats_dict<'py>(py: Python<'py>, s: &StepStats) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (k, v) in STEP_COLUMNS.iter().zip(s.row()) {
-        d.set_item(k, v)?;
+    let (template, keys) = STEP_DICT.get_or_try_init(py, || -> PyResult<_> {
+        let keys: Vec<_> = STEP_COLUMNS
+            .iter()
+            .map(|k| PyString::intern(py, k))
+            .collect();
+        let d = PyDict::new(py);
+        for k in &keys {
+            d.set_item(k, 0.0)?;
+        }
+        Ok((d.unbind(), keys.into_iter().map(Bound::unbind).collect()))
+    })?;
+    let d = template.bind(py).copy()?;
+    for (k, v) in keys.iter().zip(s.row()) {
+        d.set_item(k.bind(py), v)?;
     }
     Ok(d)
 }

@@ -137,6 +137,20 @@ def test_run_tables_are_the_cli_files(tmp_path):
     assert r.timeseries.to_pandas().shape == (120, len(marsim.STEP_COLUMNS))
 
 
+def test_each_step_call_returns_its_own_dict_of_the_step_columns():
+    # World.step's dict is copied from one made once: each call's is new,
+    # in STEP_COLUMNS' order, and holds that step's row of the timeseries.
+    rows = marsim.run(preset="2", seed=3, steps=3).timeseries.rows(named=True)
+    w = marsim.World(preset="2", seed=3)
+    first = w.step(1)
+    first["step"] = -5.0
+    second, third = w.step(1), w.step(1)
+    assert second is not first and third is not second
+    for got, want in [(second, rows[1]), (third, rows[2])]:
+        assert list(got) == marsim.STEP_COLUMNS
+        assert got == {k: float(v) for k, v in want.items()}
+
+
 def test_empty_tables_have_their_real_column_types():
     # issue 35, friction 8: an empty `events` (no death in 5 steps) and
     # `agents` (none recorded before step 50) read as text columns.

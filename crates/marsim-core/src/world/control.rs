@@ -7,6 +7,7 @@
 //! would set ([`World::paper_gains`]) walks the paper's trajectory to the
 //! bit.
 
+use crate::model::agents::Agents;
 use crate::model::geometry::{Vec2, wrap_angle};
 use crate::model::sonar::SONARS;
 use crate::model::steering::{Gains, steering_angle};
@@ -114,18 +115,14 @@ impl World {
         let visits = self.update_energy();
         self.energy_spent.clear();
         self.energy_spent.extend_from_slice(&self.agents.energy);
-        let a = &self.agents;
-        let gains = |i: usize| [a.g_fp[i], a.g_col[i]];
         self.chosen.clear();
-        self.chosen.extend((0..a.len()).map(gains));
+        self.chosen.extend(both_gains(&self.agents));
         // The paper's learning and evolution, for paper_gains; a policy's
         // own gains are put back after.
         self.learn();
         self.evolve();
-        let a = &self.agents;
         self.paper.clear();
-        self.paper
-            .extend((0..a.len()).map(|i| [a.g_fp[i], a.g_col[i]]));
+        self.paper.extend(both_gains(&self.agents));
         if let Control::Gains(_) = control {
             let initial = [self.cfg.learning.g_fp, self.cfg.learning.g_col];
             for d in &self.deaths {
@@ -134,8 +131,9 @@ impl World {
                     _ => initial,
                 };
             }
-            for (i, &[fp, col]) in self.chosen.iter().enumerate() {
-                (self.agents.g_fp[i], self.agents.g_col[i]) = (fp, col);
+            let a = &mut self.agents;
+            for ((fp, col), &[f, c]) in a.g_fp.iter_mut().zip(&mut a.g_col).zip(&self.chosen) {
+                (*fp, *col) = (f, c);
             }
         }
         self.step += 1;
@@ -300,4 +298,9 @@ impl World {
             }
         }
     }
+}
+
+/// Each agent's [G_fp, G_col], in order.
+fn both_gains(a: &Agents) -> impl Iterator<Item = [f64; 2]> + '_ {
+    a.g_fp.iter().zip(&a.g_col).map(|(&fp, &col)| [fp, col])
 }
