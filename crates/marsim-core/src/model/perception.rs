@@ -344,16 +344,14 @@ fn fuzzy_angle(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) -> f6
 fn new_points(sc: &Scan, map: &SearchMap, limit: f64, marks: &mut Vec<u32>) {
     let before = marks.len();
     let searched = map.searched();
-    for (k, &d) in sc.dist.iter().enumerate() {
-        if d > limit {
-            continue;
-        }
-        // A wall mapped end to end has nothing left to mark.
-        if let Some((segment, t)) = sc.wall(k).filter(|&(s, _)| !map.segment_searched(s)) {
-            let k = map.point_at(segment, t);
-            if !searched[k as usize] && !marks[before..].contains(&k) {
-                marks.push(k);
-            }
+    // A wall mapped end to end has nothing left to mark.
+    let unmapped = sc
+        .walls_within(limit)
+        .filter(|&(s, _)| !map.segment_searched(s));
+    for (segment, t) in unmapped {
+        let k = map.point_at(segment, t);
+        if !searched[k as usize] && !marks[before..].contains(&k) {
+            marks.push(k);
         }
     }
 }

@@ -101,6 +101,27 @@ impl Scan {
         self.nearest_where(|k| keep(&self.echo(k)))
     }
 
+    /// [`Scan::wall`] of each sonar whose reading is not beyond `limit`, in
+    /// the sonars' order. The sonars are picked by one mask made without a
+    /// branch (compares in lanes), not by a test per sonar.
+    #[inline(always)]
+    pub(crate) fn walls_within(&self, limit: f64) -> impl Iterator<Item = (u32, f64)> + '_ {
+        let mut bits = 0u32;
+        for k in 0..SONARS {
+            let tag = self.tag[k];
+            // A reading is never NaN (the scan clamps it at 0 by `max`).
+            let wall = (self.dist[k] <= limit) & (0.0..AGENT_TAG).contains(&tag);
+            bits |= u32::from(wall) << k;
+        }
+        std::iter::from_fn(move || {
+            (bits != 0).then(|| {
+                let k = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                (tag_id(self.tag[k]), self.t[k])
+            })
+        })
+    }
+
     /// [`Scan::nearest`] of the walls alone.
     pub fn nearest_wall(&self) -> Option<(usize, f64)> {
         self.nearest_where(|k| self.wall(k).is_some())
@@ -191,6 +212,22 @@ mod tests {
             }
             prop_assert_eq!(s.nearest_wall(), s.nearest(|e| matches!(e, Echo::Wall { .. })));
             prop_assert_eq!(s.nearest_object(), s.nearest(|e| *e != Echo::Nothing));
+        }
+
+        /// The walls within a limit, picked by mask, are those a test of
+        /// each sonar in turn picks, in the same order.
+        #[test]
+        fn walls_within_are_each_sonars_test(
+            dist in prop::array::uniform8(prop_oneof![Just(1.0f64), 0.0f64..10.0]),
+            echo in prop::array::uniform8(an_echo()),
+            limit in prop_oneof![Just(1.0f64), 0.0f64..10.0],
+        ) {
+            let s = Scan::new(dist, echo);
+            let plain: Vec<_> = (0..SONARS)
+                .filter(|&k| s.dist[k] <= limit)
+                .filter_map(|k| s.wall(k))
+                .collect();
+            prop_assert_eq!(s.walls_within(limit).collect::<Vec<_>>(), plain);
         }
     }
 }
