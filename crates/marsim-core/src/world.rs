@@ -6,6 +6,8 @@
 //! their effects in documented orders, so a run is a pure function of its
 //! configuration and seed.
 
+use std::sync::Arc;
+
 use crate::config::{Config, ConfigError};
 use crate::index::move_groups::{Near, Sensed};
 use crate::index::spatial::Grid;
@@ -26,6 +28,7 @@ use crate::record::checkpoint::{
 use crate::record::outcome::Outcome;
 use crate::record::stats::StepStats;
 
+mod arenas;
 mod control;
 mod life;
 mod report;
@@ -44,13 +47,13 @@ fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
 }
 
 /// The field of `cfg`: its tiling and walls.
-fn layout(cfg: &Config) -> (Tiling, Arena) {
+fn layout(cfg: &Config) -> (Tiling, Arc<Arena>) {
     let tiling = Tiling::new(cfg);
-    let arena = Arena::new(
+    let arena = arenas::arena_of(
         &tiling.field(&cfg.field),
         cfg.sonar.range + cfg.agents.radius,
-    )
-    .with_move_reach(cfg.agents.speed + cfg.agents.radius);
+        cfg.agents.speed + cfg.agents.radius,
+    );
     (tiling, arena)
 }
 
@@ -61,7 +64,8 @@ const SIDE_BY_SIDE: usize = crate::index::awake::AGENTS_TO_SHARE;
 /// A running simulation.
 pub struct World {
     cfg: Config,
-    arena: Arena,
+    /// Shared by the worlds of one field ([`arenas`]).
+    arena: Arc<Arena>,
     tiling: Tiling,
     map: SearchMap,
     food: Food,
@@ -152,7 +156,13 @@ impl World {
     }
 
     /// The parts every world has, around its agents and RNG.
-    fn assemble(cfg: Config, tiling: Tiling, arena: Arena, agents: Agents, rng: ModelRng) -> Self {
+    fn assemble(
+        cfg: Config,
+        tiling: Tiling,
+        arena: Arc<Arena>,
+        agents: Agents,
+        rng: ModelRng,
+    ) -> Self {
         let map = SearchMap::new(&arena, &tiling.map(&cfg.map));
         let food = Food::new(&tiling.food(&cfg.food), arena.width(), arena.height());
         let n = agents.len();
