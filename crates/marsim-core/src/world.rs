@@ -46,7 +46,8 @@ fn agent_grid(cfg: &Config, arena: &Arena) -> Grid {
     Grid::new(arena.width(), arena.height(), cell)
 }
 
-/// The field of `cfg`: its tiling and walls.
+/// The field of `cfg`: its tiling and walls, the walls shared by every
+/// world of the same field ([`arenas`]).
 fn layout(cfg: &Config) -> (Tiling, Arc<Arena>) {
     let tiling = Tiling::new(cfg);
     let arena = arenas::arena_of(

@@ -208,8 +208,8 @@ struct World {
 
 /// A dict of [`STEP_COLUMNS`] and its keys, made once: each `World.step`
 /// call copies the dict and sets its values. A dict built afresh, its keys
-/// made and its table grown as they go in, cost about a fifth of a step of
-/// 20 agents (issue 33).
+/// made and its table grown as they went in, cost 9 k instructions a call
+/// more, a sixth of a 20-agent step (issue 33).
 static STEP_DICT: GILOnceCell<(Py<PyDict>, Vec<Py<PyString>>)> = GILOnceCell::new();
 
 fn stats_dict<'py>(py: Python<'py>, s: &StepStats) -> PyResult<Bound<'py, PyDict>> {
