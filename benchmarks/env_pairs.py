@@ -10,9 +10,11 @@ test. Run it with nothing else running.
 OLD_DIR and NEW_DIR each hold a `marsim` package directory (a copy of
 crates/marsim-py/python/marsim after `maturin develop --release` of
 each build); POLICY is "paper" (each agent's learnt gains: a plain run's
-dynamics; the default) or "random". Prints each build's median ns per
+dynamics; the default) or "random", or "one" for the five plain worlds
+alone (no VecEnv in the process). Prints each build's median ns per
 agent-step, its VecEnv-to-one-world ratio taken run by run, and the new
-build's VecEnv time over the old's, pair by pair (median and range).
+build's time over the old's, pair by pair (median and range): the
+VecEnv's, or with "one" the plain worlds'.
 """
 
 import json
@@ -27,14 +29,16 @@ import numpy as np
 import marsim
 from marsim import env
 policy = {policy!r}
-v = env.VecEnv(64, seed=1, max_steps=3000)
-v.reset()
-rng = np.random.default_rng(0)
-acts = [rng.uniform(v.action_low, v.action_high, (64, v.agents, 4)) for _ in range(8)]
-t = time.perf_counter()
-for i in range(3000):
-    v.step(v.paper_gains() if policy == "paper" else acts[i % 8])
-vec = (time.perf_counter() - t) / (64 * 20 * 3000)
+vec = float("nan")
+if policy != "one":
+    v = env.VecEnv(64, seed=1, max_steps=3000)
+    v.reset()
+    rng = np.random.default_rng(0)
+    acts = [rng.uniform(v.action_low, v.action_high, (64, v.agents, 4)) for _ in range(8)]
+    t = time.perf_counter()
+    for i in range(3000):
+        v.step(v.paper_gains() if policy == "paper" else acts[i % 8])
+    vec = (time.perf_counter() - t) / (64 * 20 * 3000)
 ws = [marsim.World(preset="2", seed=s) for s in range(1, 6)]
 t = time.perf_counter()
 for w in ws:
@@ -60,8 +64,8 @@ def main() -> None:
             refuse(f"invalid value for {name.upper()}_DIR: {d!r} (allowed: a directory holding a marsim package)")
     if not pairs.isdigit() or int(pairs) < 1:
         refuse(f"invalid value for PAIRS: {pairs!r} (allowed: a whole number, at least 1)")
-    if policy not in ("paper", "random"):
-        refuse(f"invalid value for POLICY: {policy!r} (allowed: paper, random)")
+    if policy not in ("paper", "random", "one"):
+        refuse(f"invalid value for POLICY: {policy!r} (allowed: paper, random, one)")
     pairs = int(pairs)
     runs = {"old": [], "new": []}
     for k in range(pairs):
@@ -73,15 +77,20 @@ def main() -> None:
             )
             runs[name].append(json.loads(out.stdout))
     for name, r in runs.items():
+        if policy == "one":
+            print(f"{name}: one world {statistics.median(o for _, o in r) * 1e9:.0f} ns an agent-step")
+            continue
         ratios = sorted(v / o for v, o in r)
         print(
             f"{name}: VecEnv {statistics.median(v for v, _ in r) * 1e9:.0f} ns an agent-step, "
             f"one world {statistics.median(o for _, o in r) * 1e9:.0f} ns; VecEnv / one world "
             f"{statistics.median(ratios):.3f} ({ratios[0]:.3f}-{ratios[-1]:.3f})"
         )
-    paired = sorted(n[0] / o[0] for n, o in zip(runs["new"], runs["old"]))
+    part = 1 if policy == "one" else 0
+    paired = sorted(n[part] / o[part] for n, o in zip(runs["new"], runs["old"]))
+    what = "one world's" if policy == "one" else "VecEnv"
     print(
-        f"new / old VecEnv time, {pairs} pairs, {policy} policy: "
+        f"new / old {what} time, {pairs} pairs, {policy} policy: "
         f"{statistics.median(paired):.3f} ({paired[0]:.3f}-{paired[-1]:.3f})"
     )
 
