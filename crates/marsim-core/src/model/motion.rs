@@ -165,9 +165,12 @@ impl pulp::WithSimd for Turn<'_> {
     }
 }
 
-/// [`move_group`]'s arguments, for [`pulp::Arch::dispatch`]: the moves
-/// compiled for the widest lanes the CPU has (the same operations, so the
-/// same bits), their tests inlined.
+/// One group's moves: its `members` (in move order, from `base` in the
+/// group order), whose positions `cur` are updated as they move; every
+/// other agent is read at its step-start position in `before` (none is
+/// ever near). Dispatched by [`pulp::Arch::dispatch`], so that the moves
+/// are compiled for the widest lanes the CPU has (the same operations, so
+/// the same bits), their tests inlined.
 struct MoveGroup<'a> {
     members: &'a [u32],
     base: usize,
@@ -186,78 +189,74 @@ impl pulp::WithSimd for MoveGroup<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Blocked {
-        let m = self;
-        move_group(
-            m.members, m.base, m.cur, m.groups, m.before, m.facing, m.arena, m.near, m.stride,
-            m.walls,
-        )
+        self.run()
     }
 }
 
-/// Moves one group's `members` (in move order, from `base` in the group
-/// order) whose positions `cur` are updated as they move; every other agent
-/// is read at its step-start position in `before` (none is ever near).
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn move_group(
-    members: &[u32],
-    base: usize,
-    cur: &mut [Vec2],
-    groups: &MoveGroups,
-    before: &[Vec2],
-    facing: &[Vec2],
-    arena: &Arena,
-    agents: Near,
-    stride: Stride,
-    walls: &mut Vec<u32>,
-) -> Blocked {
-    let mut blocked = Blocked::default();
-    for (m, &i) in members.iter().enumerate() {
-        let i = i as usize;
-        let from = cur[m];
-        let pos_of = |cur: &[Vec2], j: usize| {
-            let s = (groups.slot[j] as usize).wrapping_sub(base);
-            if s < cur.len() { cur[s] } else { before[j] }
-        };
-        // The walls listed within a move's reach of `from`'s cell (the
-        // arena's finer lists where it has them): in increasing order, as
-        // `segments_near`'s, and the walls a move can meet are in both, so
-        // the nearest of them is the same.
-        let reach = stride.speed + stride.radius;
-        let walls: &[u32] = match arena.walls_around(from, reach) {
-            Some(w) => w,
-            None => {
-                arena.segments_near(from, reach, walls);
-                walls
-            }
-        };
-        let pos = |j| pos_of(cur, j);
-        let step = facing[i] * stride.speed;
-        let normal = match check(i, from, step, pos, before, arena, agents, stride, walls) {
-            None => {
-                cur[m] = from + step;
-                continue;
-            }
-            Some(Block::Wall(n)) => {
-                blocked.wall += 1;
-                n
-            }
-            Some(Block::Agent(n)) => {
-                blocked.agent += 1;
-                n
-            }
-        };
-        if stride.on_block == OnBlock::Slide {
-            let slide = step - normal * step.dot(normal).min(0.0);
+impl MoveGroup<'_> {
+    /// Moves the members in turn; what blocked them.
+    #[inline(always)]
+    fn run(self) -> Blocked {
+        let MoveGroup {
+            members,
+            base,
+            cur,
+            groups,
+            before,
+            facing,
+            arena,
+            near: agents,
+            stride,
+            walls,
+        } = self;
+        let mut blocked = Blocked::default();
+        for (m, &i) in members.iter().enumerate() {
+            let i = i as usize;
+            let from = cur[m];
+            let pos_of = |cur: &[Vec2], j: usize| {
+                let s = (groups.slot[j] as usize).wrapping_sub(base);
+                if s < cur.len() { cur[s] } else { before[j] }
+            };
+            // The walls listed within a move's reach of `from`'s cell (the
+            // arena's finer lists where it has them): in increasing order, as
+            // `segments_near`'s, and the walls a move can meet are in both, so
+            // the nearest of them is the same.
+            let reach = stride.speed + stride.radius;
+            let walls: &[u32] = match arena.walls_around(from, reach) {
+                Some(w) => w,
+                None => {
+                    arena.segments_near(from, reach, walls);
+                    walls
+                }
+            };
             let pos = |j| pos_of(cur, j);
-            if slide.length_squared() > 1e-18
-                && check(i, from, slide, pos, before, arena, agents, stride, walls).is_none()
-            {
-                cur[m] = from + slide;
+            let step = facing[i] * stride.speed;
+            let normal = match check(i, from, step, pos, before, arena, agents, stride, walls) {
+                None => {
+                    cur[m] = from + step;
+                    continue;
+                }
+                Some(Block::Wall(n)) => {
+                    blocked.wall += 1;
+                    n
+                }
+                Some(Block::Agent(n)) => {
+                    blocked.agent += 1;
+                    n
+                }
+            };
+            if stride.on_block == OnBlock::Slide {
+                let slide = step - normal * step.dot(normal).min(0.0);
+                let pos = |j| pos_of(cur, j);
+                if slide.length_squared() > 1e-18
+                    && check(i, from, slide, pos, before, arena, agents, stride, walls).is_none()
+                {
+                    cur[m] = from + slide;
+                }
             }
         }
+        blocked
     }
-    blocked
 }
 
 /// What, if anything, blocks agent `i` moving by `step` from `from`: the
@@ -471,10 +470,19 @@ mod tests {
             let mut one = MoveGroups::default();
             one.one(first, n);
             let mut cur: Vec<Vec2> = one.members.iter().map(|&i| start[i as usize]).collect();
-            let want = move_group(
-                &one.members, 0, &mut cur, &one, &start, &facing, &arena, Near::Grid(&grid), s,
-                &mut Vec::new(),
-            );
+            let want = MoveGroup {
+                members: &one.members,
+                base: 0,
+                cur: &mut cur,
+                groups: &one,
+                before: &start,
+                facing: &facing,
+                arena: &arena,
+                near: Near::Grid(&grid),
+                stride: s,
+                walls: &mut Vec::new(),
+            }
+            .run();
             proptest::prop_assert_eq!(b, want);
             for (&i, &p) in one.members.iter().zip(&cur) {
                 proptest::prop_assert_eq!(pos[i as usize], p);
