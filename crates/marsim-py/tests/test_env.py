@@ -333,6 +333,32 @@ def test_a_step_writing_the_observations_is_a_step_then_observe():
         wa.core.step(act, wa.w_energy, wa.w_map, wa.rewards, wa.parents, wa.obs, removed[:1])
 
 
+def removed_rows_are_not_read(pickled):
+    # A removed agent's row is not read: NaN there steps as any value does,
+    # while NaN in a live row is refused, naming it.
+    import pickle
+
+    holed_env, clean_env = pickle.loads(pickled), pickle.loads(pickled)
+    n = holed_env.agents
+    live = [set(holed_env._w.core.rows(k)) for k in range(2)]
+    dead = [(k, i) for k in range(2) for i in range(n) if i not in live[k]]
+    assert dead, "some rows are removed"
+    clean = np.random.default_rng(4).uniform(holed_env.action_low, holed_env.action_high, (2, n, 4))
+    holed = clean.copy()
+    for k, i in dead:
+        holed[k, i] = np.nan
+    holed_env.step(holed)
+    clean_env.step(clean)
+    digests = [[e.digest(k, aligned=False) for k in range(2)] for e in (holed_env, clean_env)]
+    assert digests[0] == digests[1]
+    live = [set(holed_env._w.core.rows(k)) for k in range(2)]
+    k = next(k for k in range(2) if live[k])
+    i = min(live[k])
+    holed[k, i, 2] = np.nan
+    with pytest.raises(ValueError, match=f"agent_{i} \\(world {k}\\), entry 2"):
+        holed_env.step(holed)
+
+
 def test_a_vecenv_removes_as_separate_envs_and_pickles():
     import pickle
 
@@ -359,6 +385,7 @@ def test_a_vecenv_removes_as_separate_envs_and_pickles():
         if t == 150:
             assert len(v._w.core.rows(0)) < v.agents, "some were removed before the pickling"
             v2 = pickle.loads(pickle.dumps(v))
+            removed_rows_are_not_read(pickle.dumps(v))
     assert gone > 5
     assert [v.digest(k, aligned=False) for k in range(2)] == [e.digest(aligned=False) for e in single]
     for a in actions[151:]:
