@@ -45,9 +45,14 @@ pub struct Arena {
     move_blocks: Option<WallBlocks>,
 }
 
-/// The sonars' lists are kept in cells of half their reach (a list then
-/// covers a rounded square about 2.3 reaches wide, not 3).
-const CELLS_PER_REACH: f64 = 2.0;
+/// The sonars' lists are kept in cells of a quarter of their reach where
+/// the field allows it (a list then covers a rounded square about 1.6
+/// reaches wide, not 3), else of a half (2.3), else of the reach. Finer
+/// lists hold fewer walls that no ray can meet, each a cast of eight rays
+/// the fewer: the paper's run read 3.61 walls an agent-step at a half and
+/// took 178.44 M instructions, 177.07 M at a quarter (and 177.64 M at a
+/// third, 177.20 M at a sixth, 177.40 M at an eighth).
+const CELLS_PER_REACH: [f64; 2] = [4.0, 2.0];
 
 /// The finest cells the move's wall lists are kept in, as a part of the
 /// sonars' reach: 9 times as many cells as at that reach, at most.
@@ -94,12 +99,12 @@ impl Arena {
         obstacle_index.rebuild_boxes(&obstacle_boxes);
         let mut index = Grid::new(w, h, cell);
         index.rebuild_segments(&segments);
-        let fine = cell / CELLS_PER_REACH;
-        let size = if cells_of(w, h, fine) <= MAX_FINE_CELLS {
-            fine
-        } else {
-            cell
-        };
+        // The finest cells that fit.
+        let size = CELLS_PER_REACH
+            .iter()
+            .map(|k| cell / k)
+            .find(|&fine| cells_of(w, h, fine) <= MAX_FINE_CELLS)
+            .unwrap_or(cell);
         let blocks = WallBlocks::new(w, h, size, cell, &segments);
         let segment_boxes = segments
             .iter()
