@@ -294,13 +294,11 @@ fn decide<S: pulp::Simd>(
         bearing: turn_from(heading, a),
     });
     let col = fuzzy_angle(s.rules, cfg, nearest);
-    let wall = match cfg.steering.wall_sense {
-        WallSense::Walls => sc.nearest_wall(),
-        WallSense::Objects => sc.nearest_object(),
-    }
-    .map_or(0.0, |(el, d)| {
-        wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
-    });
+    let wall = sc
+        .nearest_in(simd, cfg.steering.wall_sense == WallSense::Walls)
+        .map_or(0.0, |(el, d)| {
+            wall_avoidance_angle(el, d, range, cfg.steering.wall_r)
+        });
     let angles = Angles { fp, col, wall, sp };
     let gains = Gains {
         fp: s.g_fp[i],

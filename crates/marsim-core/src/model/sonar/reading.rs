@@ -4,6 +4,7 @@
 //! it needs, when it needs them.
 
 use super::SONARS;
+use crate::index::wide::trunc_index;
 
 /// What a sonar's ray met first.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -132,6 +133,44 @@ impl Scan {
         self.nearest_where(|k| self.tag[k] >= 0.0)
     }
 
+    /// [`Scan::nearest_wall`] (`walls`) or [`Scan::nearest_object`] in the
+    /// lanes of `simd`, for a caller already dispatched: the least reading
+    /// of the echoes kept, by a minimum in lanes, then the first sonar that
+    /// reads it, by a minimum of the sonars' numbers (a reading is never
+    /// NaN). The same answer without a test per sonar.
+    #[inline(always)]
+    pub(crate) fn nearest_in<S: pulp::Simd>(&self, simd: S, walls: bool) -> Option<(usize, f64)> {
+        let ((dist, odd), (tag, _)) = (S::as_simd_f64s(&self.dist), S::as_simd_f64s(&self.tag));
+        let (number, _) = S::as_simd_f64s(&SONAR_NUMBERS);
+        // Every lane width pulp offers divides eight.
+        debug_assert!(odd.is_empty());
+        // A wall's tag is below an agent's; any echo's is finite.
+        let top = if walls { AGENT_TAG } else { f64::INFINITY };
+        let (zero, below, none) = (
+            simd.splat_f64s(0.0),
+            simd.splat_f64s(top),
+            simd.splat_f64s(f64::INFINITY),
+        );
+        let kept = |t| {
+            simd.and_m64s(
+                simd.greater_than_or_equal_f64s(t, zero),
+                simd.less_than_f64s(t, below),
+            )
+        };
+        let mut least = none;
+        for (&d, &t) in dist.iter().zip(tag) {
+            least = simd.min_f64s(least, simd.select_f64s(kept(t), d, none));
+        }
+        let least = simd.splat_f64s(simd.reduce_min_f64s(least));
+        let mut first = simd.splat_f64s(SONARS as f64);
+        for ((&d, &t), &n) in dist.iter().zip(tag).zip(number) {
+            let at = simd.and_m64s(kept(t), simd.equal_f64s(d, least));
+            first = simd.min_f64s(first, simd.select_f64s(at, n, first));
+        }
+        let k = trunc_index(simd.reduce_min_f64s(first));
+        (k < SONARS).then(|| (k, self.dist[k]))
+    }
+
     #[inline]
     fn nearest_where(&self, keep: impl Fn(usize) -> bool) -> Option<(usize, f64)> {
         (0..SONARS)
@@ -142,6 +181,9 @@ impl Scan {
             })
     }
 }
+
+/// Each sonar's number, as a reading's lane holds it.
+const SONAR_NUMBERS: [f64; SONARS] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
 
 /// The tag of no echo (see [`Scan`]).
 pub(super) const NOTHING: f64 = -1.0;
@@ -212,6 +254,28 @@ mod tests {
             }
             prop_assert_eq!(s.nearest_wall(), s.nearest(|e| matches!(e, Echo::Wall { .. })));
             prop_assert_eq!(s.nearest_object(), s.nearest(|e| *e != Echo::Nothing));
+        }
+
+        /// The nearest wall or echo found in lanes is the one the test and
+        /// fold per sonar find, in the widest lanes this CPU has and in one.
+        #[test]
+        fn nearest_in_lanes_is_the_folds(
+            dist in prop::array::uniform8(prop_oneof![Just(1.0f64), Just(0.0), Just(-0.0), 0.0f64..10.0]),
+            echo in prop::array::uniform8(an_echo()),
+        ) {
+            struct Both<'a>(&'a Scan);
+            impl pulp::WithSimd for Both<'_> {
+                type Output = [Option<(usize, f64)>; 2];
+                fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+                    [self.0.nearest_in(simd, true), self.0.nearest_in(simd, false)]
+                }
+            }
+            let s = Scan::new(dist, echo);
+            let plain = [s.nearest_wall(), s.nearest_object()];
+            for arch in [pulp::Arch::Scalar, pulp::Arch::new()] {
+                let lanes = arch.dispatch(Both(&s));
+                prop_assert_eq!(lanes.map(|n| n.map(|(k, d)| (k, d.to_bits()))), plain.map(|n| n.map(|(k, d)| (k, d.to_bits()))));
+            }
         }
 
         /// The walls within a limit, picked by mask, are those a test of
