@@ -149,7 +149,7 @@ pub(crate) fn perceive<S: pulp::Simd>(
         // The unsearched points the echoes land on.
         SonarMarks::Echo => {
             let limit = s.cfg.sonar.mark_fraction * s.cfg.sonar.range;
-            new_points(&out.scan, s.map, limit, marks);
+            new_points(simd, &out.scan, s.map, limit, marks);
         }
         // The unsearched points in the beams, in range and in sight.
         SonarMarks::Beam => marks.extend_from_slice(&scratch.sighted),
@@ -339,12 +339,18 @@ fn fuzzy_angle(rules: &RuleBase, cfg: &Config, nearest: Option<Neighbour>) -> f6
 /// Appends to `marks` the unsearched points the scan's wall echoes within
 /// `limit` of the body land on, each once, in the sonars' order.
 #[inline(always)]
-fn new_points(sc: &Scan, map: &SearchMap, limit: f64, marks: &mut Vec<u32>) {
+fn new_points<S: pulp::Simd>(
+    simd: S,
+    sc: &Scan,
+    map: &SearchMap,
+    limit: f64,
+    marks: &mut Vec<u32>,
+) {
     let before = marks.len();
     let searched = map.searched();
     // A wall mapped end to end has nothing left to mark.
     let unmapped = sc
-        .walls_within(limit)
+        .walls_within(simd, limit)
         .filter(|&(s, _)| !map.segment_searched(s));
     for (segment, t) in unmapped {
         let k = map.point_at(segment, t);

@@ -103,17 +103,35 @@ impl Scan {
     }
 
     /// [`Scan::wall`] of each sonar whose reading is not beyond `limit`, in
-    /// the sonars' order. The sonars are picked by one mask made without a
-    /// branch (compares in lanes), not by a test per sonar.
+    /// the sonars' order, in the lanes of `simd` for a caller already
+    /// dispatched. The sonars are picked by one mask made without a branch:
+    /// the tests in lanes, each sonar's bit summed where they pass (a sum
+    /// of distinct powers of two, exact in any order).
     #[inline(always)]
-    pub(crate) fn walls_within(&self, limit: f64) -> impl Iterator<Item = (u32, f64)> + '_ {
-        let mut bits = 0u32;
-        for k in 0..SONARS {
-            let tag = self.tag[k];
-            // A reading is never NaN (the scan clamps it at 0 by `max`).
-            let wall = (self.dist[k] <= limit) & (0.0..AGENT_TAG).contains(&tag);
-            bits |= u32::from(wall) << k;
+    pub(crate) fn walls_within<S: pulp::Simd>(
+        &self,
+        simd: S,
+        limit: f64,
+    ) -> impl Iterator<Item = (u32, f64)> + '_ {
+        let ((dist, odd), (tag, _)) = (S::as_simd_f64s(&self.dist), S::as_simd_f64s(&self.tag));
+        let (bit, _) = S::as_simd_f64s(&SONAR_BITS);
+        // Every lane width pulp offers divides eight.
+        debug_assert!(odd.is_empty());
+        let (zero, top, limit) = (
+            simd.splat_f64s(0.0),
+            simd.splat_f64s(AGENT_TAG),
+            simd.splat_f64s(limit),
+        );
+        let mut sum = zero;
+        for ((&d, &t), &b) in dist.iter().zip(tag).zip(bit) {
+            let wall = simd.and_m64s(
+                simd.greater_than_or_equal_f64s(t, zero),
+                simd.less_than_f64s(t, top),
+            );
+            let within = simd.and_m64s(simd.less_than_or_equal_f64s(d, limit), wall);
+            sum = simd.add_f64s(sum, simd.select_f64s(within, b, zero));
         }
+        let mut bits = trunc_index(simd.reduce_sum_f64s(sum)) as u32;
         std::iter::from_fn(move || {
             (bits != 0).then(|| {
                 let k = bits.trailing_zeros() as usize;
@@ -184,6 +202,9 @@ impl Scan {
 
 /// Each sonar's number, as a reading's lane holds it.
 const SONAR_NUMBERS: [f64; SONARS] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+
+/// Each sonar's bit of a mask, as a reading's lane holds it.
+const SONAR_BITS: [f64; SONARS] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0];
 
 /// The tag of no echo (see [`Scan`]).
 pub(super) const NOTHING: f64 = -1.0;
@@ -291,7 +312,16 @@ mod tests {
                 .filter(|&k| s.dist[k] <= limit)
                 .filter_map(|k| s.wall(k))
                 .collect();
-            prop_assert_eq!(s.walls_within(limit).collect::<Vec<_>>(), plain);
+            struct Within<'a>(&'a Scan, f64);
+            impl pulp::WithSimd for Within<'_> {
+                type Output = Vec<(u32, f64)>;
+                fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+                    self.0.walls_within(simd, self.1).collect()
+                }
+            }
+            for arch in [pulp::Arch::Scalar, pulp::Arch::new()] {
+                prop_assert_eq!(&arch.dispatch(Within(&s, limit)), &plain);
+            }
         }
     }
 }
