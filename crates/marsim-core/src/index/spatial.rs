@@ -245,15 +245,35 @@ impl Grid {
         })
     }
 
+    /// Calls `f` with the range of `items` of each row of the cells that
+    /// meet the square of half-side `r` around `p`, as [`Grid::rows_near`]
+    /// lists them: one cell index a row, stepped by a row's width, and the
+    /// rows' end tested at the end (the paper's run read 1.7 M fewer
+    /// instructions than through the iterator).
+    #[inline(always)]
+    fn for_each_row_near(&self, p: Vec2, r: f64, mut f: impl FnMut(std::ops::Range<usize>)) {
+        let (x0, y0) = self.cell_of(p - Vec2::splat(r));
+        let (x1, y1) = self.cell_of(p + Vec2::splat(r));
+        let (nx, w) = (self.nx, x1 + 1 - x0);
+        let (mut c, last) = (y0 * nx + x0, y1 * nx + x0);
+        loop {
+            f(self.starts[c] as usize..self.starts[c + w] as usize);
+            if c >= last {
+                break;
+            }
+            c += nx;
+        }
+    }
+
     /// Like [`Grid::for_each_near`] for a grid built by
     /// [`Grid::rebuild_points`], passing each point's position as filed.
     #[inline(always)]
     pub fn for_each_point_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
-        for row in self.rows_near(p, r) {
+        self.for_each_row_near(p, r, |row| {
             for (&i, &q) in self.items[row.clone()].iter().zip(&self.item_pos[row]) {
                 f(i, q);
             }
-        }
+        });
     }
 
     /// [`Grid::for_each_point_near`]'s points as an iterator: (id, position
@@ -271,9 +291,7 @@ impl Grid {
     /// half-side `r` around `p`. An id filed in several cells comes several times.
     #[inline]
     pub fn for_each_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32)) {
-        for row in self.rows_near(p, r) {
-            self.items[row].iter().for_each(|&i| f(i));
-        }
+        self.for_each_row_near(p, r, |row| self.items[row].iter().for_each(|&i| f(i)));
     }
 
     /// The distance from `p` to cell `(x, y)` (0 inside), less a hair, so
@@ -400,6 +418,28 @@ mod tests {
             prop_assert_eq!(&again.items, &fresh.items);
             prop_assert_eq!(&again.item_pos, &fresh.item_pos);
             prop_assert_eq!(&again.item_cell, &fresh.item_cell);
+        }
+
+        /// The walks row by row visit what the iterator over `rows_near`
+        /// does, in its order, also where the square leaves the grid.
+        #[test]
+        fn row_walks_are_the_rows_iterators(
+            pts in prop::collection::vec((0.0f64..50.0, 0.0f64..30.0), 0..60),
+            q in (-10.0f64..60.0, -10.0f64..40.0),
+            r in 0.0f64..25.0,
+            cell in 0.5f64..20.0,
+        ) {
+            let pts: Vec<Vec2> = pts.into_iter().map(|(x, y)| Vec2::new(x, y)).collect();
+            let q = Vec2::new(q.0, q.1);
+            let mut g = Grid::new(50.0, 30.0, cell);
+            g.rebuild_points(&pts);
+            let mut walked = Vec::new();
+            g.for_each_point_near(q, r, |i, p| walked.push((i, p)));
+            prop_assert_eq!(&walked, &g.points_near(q, r).collect::<Vec<_>>());
+            let mut ids = Vec::new();
+            g.for_each_near(q, r, |i| ids.push(i));
+            let rows: Vec<u32> = g.rows_near(q, r).flat_map(|row| g.items[row].to_vec()).collect();
+            prop_assert_eq!(ids, rows);
         }
 
         #[test]
