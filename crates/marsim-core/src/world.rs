@@ -254,7 +254,9 @@ impl World {
             sonars: &self.sonars,
             close_reach: self.close_reach(),
         };
-        self.sensing.sense_and_decide(&snap, self.agents.len());
+        let n = self.agents.len();
+        self.sensing
+            .sense_and_decide(&snap, n, self.moves.wants_pairs(n));
     }
 
     fn first_mover(&self) -> usize {
@@ -290,6 +292,7 @@ impl World {
             Some(_) => Near::Sensed(Sensed {
                 lists: &self.sensing.close_lists,
                 pairs: &self.sensing.close_pairs,
+                paired: self.sensing.paired,
             }),
             None => Near::Grid(&self.agent_grid),
         };

@@ -138,6 +138,37 @@ fn thread_count_does_not_change_the_readings() {
     thread_count_does_not_change(cfg);
 }
 
+/// Sensing lists the pairs of agents the move's grouping reads only where
+/// the move groups (a swarm of 256 or more, on more than one thread). A
+/// world sensed in one pool (as `World::sense` does for an observation)
+/// and stepped in another gives the same bits either way round: a move
+/// that finds no pairs listed moves as one group.
+#[test]
+fn sensing_in_one_pool_and_moving_in_another_changes_no_bit() {
+    let mut cfg = preset_run("2", 5, 20);
+    cfg.set("field.tiles", "[5, 5]").unwrap();
+    cfg.agents.count = 400;
+    let pool = |k| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(k)
+            .build()
+            .expect("a thread pool")
+    };
+    let (one, two) = (pool(1), pool(2));
+    let (want, want_stats) = two.install(|| run(&cfg, 20));
+    for (sense_in, step_in) in [(&one, &two), (&two, &one)] {
+        let mut world = World::new(cfg.clone()).expect("a valid configuration");
+        let stats: Vec<StepStats> = (0..20)
+            .map(|_| {
+                sense_in.install(|| world.sense());
+                step_in.install(|| world.step())
+            })
+            .collect();
+        assert_eq!(world.digest(), want);
+        assert_eq!(bits(&stats), bits(&want_stats));
+    }
+}
+
 fn thread_count_does_not_change(cfg: Config) {
     thread_count_does_not_change_in(cfg, 30);
 }

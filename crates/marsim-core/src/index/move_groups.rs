@@ -91,8 +91,22 @@ pub struct Sensed<'a> {
     /// chunks of [`LIST_CHUNK`] agents.
     pub lists: &'a [Listed],
     /// The pairs of those lists, each once as [`lower_pairs`] gives them, in
-    /// runs of any order.
+    /// runs of any order, if `paired`.
     pub pairs: &'a [Vec<(u32, u32)>],
+    /// Whether sensing listed the pairs (see
+    /// [`crate::model::motion::MoveScratch::wants_pairs`]).
+    pub paired: bool,
+}
+
+impl Near<'_> {
+    /// Whether the pairs the grouping reads are at hand: always in the
+    /// grid, in what sensing found only if it listed them.
+    pub fn paired(&self) -> bool {
+        match self {
+            Near::Grid(_) => true,
+            Near::Sensed(s) => s.paired,
+        }
+    }
 }
 
 impl Sensed<'_> {
@@ -319,6 +333,7 @@ mod tests {
         let sensed = Sensed {
             lists: &chunks,
             pairs: &[],
+            paired: false,
         };
         for (i, want) in lists.iter().enumerate() {
             assert_eq!(sensed.close_to(i), &want[..], "agent {i}");
@@ -358,6 +373,7 @@ mod tests {
         let near = Near::Sensed(Sensed {
             lists: &chunks,
             pairs: &pairs,
+            paired: true,
         });
         listed.build(2, &pos, near, stride);
         assert_eq!((&listed.starts, &listed.members), (&g.starts, &g.members));

@@ -59,6 +59,24 @@ const PAR_GROUPS: usize = 64;
 /// than moving side by side saves (the result is the same either way).
 const SMALL_SWARM: usize = 256;
 
+/// Whether the move phase of `n` agents splits them into groups, and so
+/// reads the pairs that sensing lists ([`MoveScratch::wants_pairs`]). One
+/// worker gains nothing from groups, nor does a small swarm; one group
+/// gives the same result.
+fn groups_wanted(n: usize, always_group: bool) -> bool {
+    always_group || (n >= SMALL_SWARM && rayon::current_num_threads() > 1)
+}
+
+impl MoveScratch {
+    /// Whether the next move phase of `n` agents, in the thread pool of
+    /// the caller, would read sensing's pairs. Where it would not, sensing
+    /// need not list them (a small swarm's agent-step: 25 instructions);
+    /// a move that finds none listed moves as one group, with the same bits.
+    pub fn wants_pairs(&self, n: usize) -> bool {
+        groups_wanted(n, self.always_group)
+    }
+}
+
 /// Turns every agent to `theta[i]` (and `facing[i]` to its unit vector)
 /// and moves it if it can, one agent at a time in [`move_order`]. `near`
 /// finds the agents near each one from the positions as they were before
@@ -81,9 +99,7 @@ pub fn apply_moves(
         cur,
         always_group,
     } = scratch;
-    // One worker gains nothing from groups (the result is the same).
-    let one_worker = rayon::current_num_threads() == 1;
-    if (pos.len() < SMALL_SWARM || one_worker) && !*always_group {
+    if !(groups_wanted(pos.len(), *always_group) && near.paired()) {
         turn(heading, facing, theta);
         groups.one(first, pos.len());
     } else {
@@ -508,7 +524,7 @@ mod tests {
             let mut listed = start.clone();
             let b = apply_moves(
                 first, &mut listed, &mut heading, &mut facing, &theta, &arena,
-                Near::Sensed(Sensed { lists: &chunks, pairs: &[pairs] }), s,
+                Near::Sensed(Sensed { lists: &chunks, pairs: &[pairs], paired: true }), s,
                 &mut MoveScratch { always_group: true, ..MoveScratch::default() },
             );
             proptest::prop_assert_eq!(b, want);

@@ -32,6 +32,9 @@ pub(super) struct Sensing {
     /// the pairs of agents within the move's reach, each agent's close
     /// ones, and the points the agents' echoes mark (in agent order).
     pub close_pairs: Vec<Vec<(u32, u32)>>,
+    /// Whether the last sensing listed `close_pairs` (only for a move
+    /// that groups the agents).
+    pub paired: bool,
     pub close_lists: Vec<Listed>,
     pub marks: Vec<Vec<u32>>,
     /// Per work item, the sonar's and searches' scratch space.
@@ -49,6 +52,8 @@ struct WorkItem<'a> {
     new_points: &'a mut [u32],
     scratch: &'a mut Scratch,
     close_pairs: &'a mut Vec<(u32, u32)>,
+    /// Whether to list the pairs.
+    paired: bool,
     close_list: &'a mut Listed,
     marks: &'a mut Vec<u32>,
 }
@@ -72,8 +77,10 @@ impl Sensing {
     /// within the move's reach, the close lists and the marks are gathered
     /// here, where the perceptions are fresh in cache; so are θ, the brief
     /// the later phases read, and the count of new points. Each item keeps
-    /// its buffers from step to step.
-    pub fn sense_and_decide(&mut self, snap: &Snapshot, n: usize) {
+    /// its buffers from step to step. The pairs are listed only if `paired`
+    /// (the move groups the agents).
+    pub fn sense_and_decide(&mut self, snap: &Snapshot, n: usize, paired: bool) {
+        self.paired = paired;
         self.perceptions.resize_with(n, Perception::default);
         self.kept.resize(n, Kept::default());
         self.theta.resize(n, 0.0);
@@ -120,6 +127,7 @@ impl Sensing {
                 new_points,
                 scratch,
                 close_pairs,
+                paired: self.paired,
                 close_list,
                 marks,
             });
@@ -158,7 +166,9 @@ impl pulp::WithSimd for SenseAll<'_, '_, '_> {
             perceive(simd, snap, i, w.scratch, &mut w.kept[k], out, w.marks);
             w.new_points[k] = (w.marks.len() - before) as u32;
             let close = w.scratch.close();
-            w.close_pairs.extend(lower_pairs(i, close));
+            if w.paired {
+                w.close_pairs.extend(lower_pairs(i, close));
+            }
             w.close_list.push(close);
             w.theta[k] = out.theta;
             w.briefs[k] = Brief::of(out);
