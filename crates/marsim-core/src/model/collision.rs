@@ -123,8 +123,16 @@ pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
     if n == 1 {
         return [(0, 1.0), (0, 0.0)];
     }
-    // The peak at or before `a`, going round the circle.
-    let i = peaks.iter().rposition(|&p| p <= a).unwrap_or(n - 1);
+    // The peak at or before `a`, going round the circle: the last of
+    // those at or below `a`, which, the peaks increasing, are the first
+    // so many (counted without a branch; none: the last peak).
+    let count = |peaks: &[f64]| peaks.iter().map(|&p| usize::from(p <= a)).sum::<usize>();
+    // The default four, unrolled.
+    let below = match <&[f64; 4]>::try_from(peaks) {
+        Ok(four) => count(four),
+        Err(_) => count(peaks),
+    };
+    let i = below.checked_sub(1).unwrap_or(n - 1);
     let j = if i + 1 == n { 0 } else { i + 1 };
     let lo = peaks[i];
     let mut hi = peaks[j];
@@ -178,6 +186,22 @@ mod tests {
         // On the right: turn left. Far away: no turn.
         assert!(rb.infer(0.5, deg(-60.0)).angle > 0.0);
         assert_eq!(rb.infer(2.5, deg(10.0)).angle, 0.0);
+    }
+
+    proptest::proptest! {
+        /// The peak found by counting is the last at or below the angle
+        /// (`rposition`), or the last peak, for any increasing peaks.
+        #[test]
+        fn the_counted_peak_is_the_last_at_or_below(
+            steps in proptest::collection::vec(0.01f64..2.0, 1..8),
+            a in proptest::prop_oneof![-3.2f64..3.2, proptest::strategy::Just(f64::NAN)],
+        ) {
+            let peaks: Vec<f64> = steps.iter().scan(-3.1, |p, s| { *p += s; Some(*p) }).collect();
+            let n = peaks.len();
+            let want = peaks.iter().rposition(|&p| p <= a).unwrap_or(n - 1);
+            let [(i, _), _] = circular_memberships(&peaks, a);
+            proptest::prop_assert_eq!(i, want);
+        }
     }
 
     /// The angle alone is the inference's angle, to the bit, on and
