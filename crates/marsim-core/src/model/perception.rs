@@ -143,8 +143,15 @@ pub(crate) fn perceive<S: pulp::Simd>(
     out: &mut Perception,
     marks: &mut Vec<u32>,
 ) {
-    let closest = sense(simd, s, i, scratch, out);
-    decide(simd, s, i, closest, kept, out);
+    // The agent's own place, read once for both.
+    let body = Body {
+        pos: s.pos[i],
+        heading: s.heading[i],
+        facing: s.facing[i],
+        radius: s.cfg.agents.radius,
+    };
+    let closest = sense(simd, s, i, body, scratch, out);
+    decide(simd, s, i, body, closest, kept, out);
     match s.cfg.sonar.marks {
         // The unsearched points the echoes land on.
         SonarMarks::Echo => {
@@ -159,21 +166,22 @@ pub(crate) fn perceive<S: pulp::Simd>(
 /// The nearest other agent as sensed: its id, centre and squared distance.
 type Closest = Option<(u32, Vec2, f64)>;
 
-/// Sense, from the snapshot: the eight sonars into `out`, the close agents
-/// into `scratch.close`; the nearest other agent, returned.
+/// Sense, from the snapshot, for agent `i` at `body` (its place, which
+/// [`perceive`] reads once for both halves): the eight sonars into `out`,
+/// the close agents into `scratch.close`; the nearest other agent, returned.
 #[inline(always)]
 fn sense<S: pulp::Simd>(
     simd: S,
     s: &Snapshot,
     i: usize,
+    body: Body,
     scratch: &mut Scratch,
     out: &mut Perception,
 ) -> Closest {
     let close = &mut scratch.close;
     close.clear();
     let cfg = s.cfg;
-    let (p, heading) = (s.pos[i], s.heading[i]);
-    let r = cfg.agents.radius;
+    let (p, r) = (body.pos, body.radius);
     let range = cfg.sonar.range;
 
     // Walls and agents near enough to matter, then the sonars.
@@ -185,12 +193,6 @@ fn sense<S: pulp::Simd>(
         }
     };
     let reach = (range + 2.0 * r).max(cfg.collision.perception_range);
-    let body = Body {
-        pos: p,
-        heading,
-        facing: s.facing[i],
-        radius: r,
-    };
     let targets = &mut scratch.targets;
     let fan = targets.begin(body, s.sonars);
     // The nearest within the perception range, found on the way: the lower
@@ -229,7 +231,7 @@ fn sense<S: pulp::Simd>(
         sighted_points(
             &beams,
             p,
-            s.facing[i],
+            body.facing,
             s.map,
             segments,
             walls,
@@ -253,19 +255,20 @@ fn sense<S: pulp::Simd>(
     closest
 }
 
-/// Decide, from what `out` sensed: the four steering angles, then θ by
-/// eq (2), into `out`.
+/// Decide, for agent `i` at `body`, from what `out` sensed: the four
+/// steering angles, then θ by eq (2), into `out`.
 #[inline(always)]
 fn decide<S: pulp::Simd>(
     simd: S,
     s: &Snapshot,
     i: usize,
+    body: Body,
     closest: Closest,
     kept: &mut Kept,
     out: &mut Perception,
 ) {
     let cfg = s.cfg;
-    let (p, heading) = (s.pos[i], s.heading[i]);
+    let (p, heading) = (body.pos, body.heading);
     let range = cfg.sonar.range;
     let sc = &out.scan;
     let food_target = s.food.nearest_kept(p, s.last_food[i], &mut kept.food);
@@ -275,7 +278,7 @@ fn decide<S: pulp::Simd>(
     let to_food = food_target.map(|k| s.food.points()[k].pos - p);
     let speed = cfg.agents.speed;
     let sp_sum =
-        sp_target.and_then(|t| map_search_sum(p, s.facing[i], speed, t, cfg.steering.sp_angle));
+        sp_target.and_then(|t| map_search_sum(p, body.facing, speed, t, cfg.steering.sp_angle));
     // Two lanes when no agent is near (about half the time).
     let [to_food, sp_sum, to_nearest] = match closest {
         Some((_, q, _)) => angles_of_in(simd, [to_food, sp_sum, Some(q - p)]),
