@@ -24,7 +24,14 @@ pub(crate) struct WallBlocks {
     /// A bit per cell: whether its list holds any segment (small enough to
     /// stay in cache, unlike `starts` on a big field).
     any: Vec<u64>,
+    /// Whether the cells are at most [`FEW_CELLS`]: their offsets then
+    /// stay in cache, and the bits are not read (the paper's run: 0.3 M
+    /// fewer instructions).
+    few: bool,
 }
+
+/// Cells whose offsets (128 KiB) stay in cache beside the agents.
+const FEW_CELLS: usize = 32_768;
 
 /// How much nearer than `reach` a segment is taken to come, for rounding:
 /// a relative and an absolute hair (a list may hold a wall too many, never
@@ -45,6 +52,7 @@ impl WallBlocks {
             }
         }
         Self {
+            few: starts.len() <= FEW_CELLS + 1,
             cells,
             reach,
             starts,
@@ -64,7 +72,7 @@ impl WallBlocks {
     pub fn around(&self, p: Vec2) -> &[u32] {
         let (cx, cy) = self.cells.cell_of(p);
         let c = cy * self.cells.columns() + cx;
-        if self.any[c / 64] & (1 << (c % 64)) == 0 {
+        if !self.few && self.any[c / 64] & (1 << (c % 64)) == 0 {
             return &[];
         }
         &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
@@ -135,9 +143,12 @@ mod tests {
             let arena = crate::model::arena::Arena::new(&cfg.field, 10.0);
             let segments = arena.segments();
             let blocks = WallBlocks::new(cfg.field.width, cfg.field.height, cell, reach, segments);
+            // The bits read or not, the same lists.
+            let flipped = WallBlocks { few: !blocks.few, ..blocks.clone() };
             for (x, y) in points {
                 let p = Vec2::new(x, y);
                 let block = blocks.around(p);
+                prop_assert_eq!(block, flipped.around(p));
                 prop_assert!(block.windows(2).all(|w| w[0] < w[1]));
                 for (i, s) in segments.iter().enumerate() {
                     if s.distance_to(p) <= reach {
