@@ -136,6 +136,10 @@ pub(crate) struct Fan {
     left: Vec2,
     right: Vec2,
     narrow: bool,
+    /// The edges' x and y, the right one negated, lane by lane: a disc's
+    /// two tests at once ([`Targets::add_agent`]).
+    edges_x: Vec2,
+    edges_y: Vec2,
 }
 
 impl Targets {
@@ -148,10 +152,14 @@ impl Targets {
         self.forward = forward;
         self.walls.clear();
         self.agents.clear();
+        let left = rotate(forward, offsets[0].cos_sin);
+        let right = rotate(forward, offsets[SONARS - 1].cos_sin);
         Fan {
-            left: rotate(forward, offsets[0].cos_sin),
-            right: rotate(forward, offsets[SONARS - 1].cos_sin),
+            left,
+            right,
             narrow: offsets[0].angle <= std::f64::consts::FRAC_PI_2,
+            edges_x: Vec2::new(left.x, -right.x),
+            edges_y: Vec2::new(left.y, -right.y),
         }
     }
 
@@ -164,6 +172,7 @@ impl Targets {
             left,
             right,
             narrow,
+            ..
         } = fan;
         let in_fan = |s: &Segment| {
             let (a, b) = (s.a - body.pos, s.b - body.pos);
@@ -190,7 +199,11 @@ impl Targets {
     #[inline(always)]
     pub(crate) fn add_agent(&mut self, body: Body, fan: Fan, id: u32, c: Vec2, d2: f64, r: f64) {
         let v = c - body.pos;
-        if !fan.narrow || (fan.left.perp_dot(v) <= r && fan.right.perp_dot(v) >= -r) {
+        // `left.perp_dot(v)` and `−right.perp_dot(v)`, each to the bit (a
+        // negation is exact, and so the rounding's symmetry), side by side:
+        // within `r` of both edges' inner sides.
+        let beyond = fan.edges_x * v.y - fan.edges_y * v.x;
+        if !fan.narrow || (beyond.x <= r && beyond.y <= r) {
             // |m|² is |v|² to the bit.
             self.agents.push(AgentTarget {
                 id,
