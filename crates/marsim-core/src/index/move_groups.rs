@@ -42,24 +42,36 @@ pub const LIST_CHUNK: usize = 256;
 /// The close lists ([`crate::model::perception::Scratch::close`]) of a chunk of
 /// [`LIST_CHUNK`] agents, one after another, as sensing copies them for the
 /// move to read in sequence (a big swarm's perceptions do not stay in cache).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Listed {
-    /// Where each agent's list ends in `items`.
-    ends: Vec<u32>,
+    /// Where each agent's list starts in `items`, and after them where the
+    /// last one ends (CSR offsets: agent `k`'s list is
+    /// `offsets[k]..offsets[k + 1]`, with no test for the first).
+    offsets: Vec<u32>,
     items: Vec<u32>,
+}
+
+impl Default for Listed {
+    /// No list.
+    fn default() -> Self {
+        Self {
+            offsets: vec![0],
+            items: Vec::new(),
+        }
+    }
 }
 
 impl Listed {
     /// Empties it, keeping its allocations.
     pub fn clear(&mut self) {
-        self.ends.clear();
+        self.offsets.truncate(1);
         self.items.clear();
     }
 
     /// Appends the next agent's list.
     pub fn push(&mut self, close: &[u32]) {
         self.items.extend_from_slice(close);
-        self.ends.push(self.items.len() as u32);
+        self.offsets.push(self.items.len() as u32);
     }
 
     /// The chunks of `lists` (agent 0 first), for the tests.
@@ -78,8 +90,7 @@ impl Listed {
     /// The `k`-th agent's list.
     #[inline]
     fn list(&self, k: usize) -> &[u32] {
-        let lo = k.checked_sub(1).map_or(0, |b| self.ends[b]);
-        &self.items[lo as usize..self.ends[k] as usize]
+        &self.items[self.offsets[k] as usize..self.offsets[k + 1] as usize]
     }
 }
 
