@@ -241,16 +241,18 @@ impl Arena {
         let grow = Vec2::splat(clearance + BOX_MARGIN);
         let (end_lo, end_hi) = (to - grow, to + grow);
         let m = Vec2::splat(BOX_MARGIN);
-        let (path_lo, path_hi) = (from.min(to) - m, from.max(to) + m);
+        // The path's box only for a long path (a step is seldom one).
+        let path_box = long.then(|| (from.min(to) - m, from.max(to) + m));
         let meets = |(lo, hi): (Vec2, Vec2), a: Vec2, b: Vec2| {
             lo.x <= b.x && hi.x >= a.x && lo.y <= b.y && hi.y >= a.y
         };
         // The nearest to `from` of those the move touches or crosses, the
         // first of equals.
-        let mut nearest: Option<(Segment, Vec2, f64)> = None;
+        let mut nearest: Option<(u32, Vec2, f64)> = None;
         for &i in near {
             let bx = self.segment_boxes[i as usize];
-            if !(meets(bx, end_lo, end_hi) || (long && meets(bx, path_lo, path_hi))) {
+            let crossed = |(lo, hi)| meets(bx, lo, hi);
+            if !(meets(bx, end_lo, end_hi) || path_box.is_some_and(crossed)) {
                 continue;
             }
             let s = self.segments[i as usize];
@@ -260,11 +262,11 @@ impl Arena {
                 let c = s.closest_point(from);
                 let d = (from - c).length();
                 if nearest.is_none_or(|(_, _, bd)| d.total_cmp(&bd).is_lt()) {
-                    nearest = Some((s, c, d));
+                    nearest = Some((i, c, d));
                 }
             }
         }
-        nearest.map(|(s, c, _)| (s, c))
+        nearest.map(|(i, c, _)| (self.segments[i as usize], c))
     }
 
     /// A rectangle clipped to the field.
