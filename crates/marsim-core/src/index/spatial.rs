@@ -249,9 +249,11 @@ impl Grid {
     /// meet the square of half-side `r` around `p`, as [`Grid::rows_near`]
     /// lists them: one cell index a row, stepped by a row's width, and the
     /// rows' end tested at the end (the paper's run read 1.7 M fewer
-    /// instructions than through the iterator).
+    /// instructions than through the iterator). `r` is not negative (every
+    /// caller's is a reach).
     #[inline(always)]
     fn for_each_row_near(&self, p: Vec2, r: f64, mut f: impl FnMut(std::ops::Range<usize>)) {
+        debug_assert!(r >= 0.0 || r.is_nan(), "a negative reach {r}");
         let (x0, y0) = self.cell_of(p - Vec2::splat(r));
         let (x1, y1) = self.cell_of(p + Vec2::splat(r));
         let (nx, w) = (self.nx, x1 + 1 - x0);

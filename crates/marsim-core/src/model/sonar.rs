@@ -199,9 +199,9 @@ impl Targets {
     #[inline(always)]
     pub(crate) fn add_agent(&mut self, body: Body, fan: Fan, id: u32, c: Vec2, d2: f64, r: f64) {
         let v = c - body.pos;
-        // `left.perp_dot(v)` and `−right.perp_dot(v)`, each to the bit (a
-        // negation is exact, and so the rounding's symmetry), side by side:
-        // within `r` of both edges' inner sides.
+        // `left.perp_dot(v)` and `−right.perp_dot(v)` side by side, each to
+        // the bit (a negation is exact, and rounding is symmetric): within
+        // `r` of both edges' inner sides.
         let beyond = fan.edges_x * v.y - fan.edges_y * v.x;
         if !fan.narrow || (beyond.x <= r && beyond.y <= r) {
             // |m|² is |v|² to the bit.
