@@ -39,9 +39,10 @@ pub enum Near<'a> {
 /// Agents per [`Listed`] chunk: sensing's work item.
 pub const LIST_CHUNK: usize = 256;
 
-/// The close lists ([`crate::model::perception::Scratch::close`]) of a chunk of
-/// [`LIST_CHUNK`] agents, one after another, as sensing copies them for the
-/// move to read in sequence (a big swarm's perceptions do not stay in cache).
+/// The close lists (see [`crate::model::perception::perceive`]) of a chunk
+/// of [`LIST_CHUNK`] agents, one after another, as sensing writes them for
+/// the move to read in sequence (a big swarm's perceptions do not stay in
+/// cache).
 #[derive(Clone, Debug)]
 pub struct Listed {
     /// Where each agent's list starts in `items`, and after them where the
@@ -68,10 +69,25 @@ impl Listed {
         self.items.clear();
     }
 
-    /// Appends the next agent's list.
+    /// Appends the next agent's list, as sensing does ([`Listed::open`],
+    /// then [`Listed::seal`]), for the tests.
+    #[cfg(test)]
     pub fn push(&mut self, close: &[u32]) {
-        self.items.extend_from_slice(close);
+        self.open().extend_from_slice(close);
+        assert_eq!(self.seal(), close);
+    }
+
+    /// Where the next agent's list goes: appended to this, then
+    /// [`Listed::seal`]ed (sensing writes it in place, not copied).
+    pub fn open(&mut self) -> &mut Vec<u32> {
+        &mut self.items
+    }
+
+    /// Ends the next agent's list, appended since the last; returns it.
+    pub fn seal(&mut self) -> &[u32] {
+        let start = self.offsets[self.offsets.len() - 1] as usize;
         self.offsets.push(self.items.len() as u32);
+        &self.items[start..]
     }
 
     /// The chunks of `lists` (agent 0 first), for the tests.
@@ -98,7 +114,7 @@ impl Listed {
 /// step's start.
 #[derive(Clone, Copy, Debug)]
 pub struct Sensed<'a> {
-    /// Each agent's others ([`crate::model::perception::Scratch::close`]), in
+    /// Each agent's others (see [`crate::model::perception::perceive`]), in
     /// chunks of [`LIST_CHUNK`] agents.
     pub lists: &'a [Listed],
     /// The pairs of those lists, each once as [`lower_pairs`] gives them, in

@@ -102,8 +102,8 @@ pub struct Snapshot<'a> {
     pub best_areas: &'a BestAreas,
     /// Sonar angles from the heading.
     pub sonars: &'a Sonars,
-    /// The radius of [`Scratch::close`], if sensing's neighbourhood
-    /// covers it (`None`: the lists stay empty).
+    /// The radius of each agent's close list (see [`perceive`]), if
+    /// sensing's neighbourhood covers it (`None`: the lists stay empty).
     pub close_reach: Option<f64>,
 }
 
@@ -113,32 +113,28 @@ pub(crate) struct Scratch {
     walls: Vec<u32>,
     targets: Targets,
     sighted: Vec<u32>,
-    close: Vec<u32>,
-}
-
-impl Scratch {
-    /// The other agents whose centres lay within
-    /// [`crate::index::move_groups::reach`] of the agent last perceived
-    /// (those its move may meet), in a fixed order, when sensing reaches
-    /// that far (see [`Snapshot::close_reach`]); empty otherwise.
-    pub fn close(&self) -> &[u32] {
-        &self.close
-    }
 }
 
 /// Sense, then decide, for agent `i` (Figure 4's first two boxes), into
 /// `out` (written in place); what the phases after read at once goes
 /// beside it, not into it (a perception is rewritten every step, and at
 /// many worlds or agents its writes miss the cache): the search points its
-/// sonars mark are appended to `marks`, each once, and its close agents are
-/// left in [`Scratch::close`]. `kept` holds the agent's nearest answers of
-/// the step before (see [`crate::index::kept`]).
+/// sonars mark are appended to `marks`, each once, and its close agents to
+/// `close`: the others whose centres lie within
+/// [`crate::index::move_groups::reach`] of it (those its move may meet), in
+/// a fixed order, when sensing reaches that far (see
+/// [`Snapshot::close_reach`]); none otherwise. `close` is the work item's
+/// [`crate::index::move_groups::Listed`], open for this agent's list, which
+/// sensing writes in place. `kept` holds the agent's nearest answers of the
+/// step before (see [`crate::index::kept`]).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn perceive<S: pulp::Simd>(
     simd: S,
     s: &Snapshot,
     i: usize,
     scratch: &mut Scratch,
+    close: &mut Vec<u32>,
     kept: &mut Kept,
     out: &mut Perception,
     marks: &mut Vec<u32>,
@@ -150,7 +146,7 @@ pub(crate) fn perceive<S: pulp::Simd>(
         facing: s.facing[i],
         radius: s.cfg.agents.radius,
     };
-    let closest = sense(simd, s, i, body, scratch, out);
+    let closest = sense(simd, s, i, body, scratch, close, out);
     decide(simd, s, i, body, closest, kept, out);
     match s.cfg.sonar.marks {
         // The unsearched points the echoes land on.
@@ -168,7 +164,7 @@ type Closest = Option<(u32, Vec2, f64)>;
 
 /// Sense, from the snapshot, for agent `i` at `body` (its place, which
 /// [`perceive`] reads once for both halves): the eight sonars into `out`,
-/// the close agents into `scratch.close`; the nearest other agent, returned.
+/// the close agents appended to `close`; the nearest other agent, returned.
 #[inline(always)]
 fn sense<S: pulp::Simd>(
     simd: S,
@@ -176,10 +172,9 @@ fn sense<S: pulp::Simd>(
     i: usize,
     body: Body,
     scratch: &mut Scratch,
+    close: &mut Vec<u32>,
     out: &mut Perception,
 ) -> Closest {
-    let close = &mut scratch.close;
-    close.clear();
     let cfg = s.cfg;
     let (p, r) = (body.pos, body.radius);
     let range = cfg.sonar.range;

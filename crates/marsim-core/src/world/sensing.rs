@@ -163,13 +163,22 @@ impl pulp::WithSimd for SenseAll<'_, '_, '_> {
         for (k, out) in w.perceptions.iter_mut().enumerate() {
             let i = w.first + k;
             let before = w.marks.len();
-            perceive(simd, snap, i, w.scratch, &mut w.kept[k], out, w.marks);
+            let close = w.close_list.open();
+            perceive(
+                simd,
+                snap,
+                i,
+                w.scratch,
+                close,
+                &mut w.kept[k],
+                out,
+                w.marks,
+            );
             w.new_points[k] = (w.marks.len() - before) as u32;
-            let close = w.scratch.close();
+            let close = w.close_list.seal();
             if w.paired {
                 w.close_pairs.extend(lower_pairs(i, close));
             }
-            w.close_list.push(close);
             w.theta[k] = out.theta;
             w.briefs[k] = Brief::of(out);
         }
