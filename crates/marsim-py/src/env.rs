@@ -472,22 +472,20 @@ impl VecWorld {
                 .zip(lo.iter().zip(&hi))
                 .fold(true, |ok, e| ok & entry_ok(e))
         };
-        let all_ok = acts.chunks_exact(k).all(row_ok);
-        for (w, world) in acts.chunks_exact(a * k).enumerate().filter(|_| !all_ok) {
-            for (i, row) in world.chunks_exact(k).enumerate() {
-                for (e, entry) in row.iter().zip(lo.iter().zip(&hi)).enumerate() {
-                    if entry_ok(entry) {
-                        continue;
+        if !acts.chunks_exact(k).all(row_ok) {
+            for (w, world) in acts.chunks_exact(a * k).enumerate() {
+                for (i, row) in world.chunks_exact(k).enumerate() {
+                    for (e, entry) in row.iter().zip(lo.iter().zip(&hi)).enumerate() {
+                        let ids = &self.slots[w].ids;
+                        let removed = ids.len() < a && ids.binary_search(&i).is_err();
+                        if entry_ok(entry) || removed {
+                            continue;
+                        }
+                        return Err(PyValueError::new_err(format!(
+                            "invalid action for agent_{i} (world {w}), entry {e}: {} (allowed: a finite number from {} to {})",
+                            entry.0, lo[e], hi[e]
+                        )));
                     }
-                    let v = entry.0;
-                    let ids = &self.slots[w].ids;
-                    if ids.len() < a && ids.binary_search(&i).is_err() {
-                        continue;
-                    }
-                    return Err(PyValueError::new_err(format!(
-                        "invalid action for agent_{i} (world {w}), entry {e}: {v} (allowed: a finite number from {} to {})",
-                        lo[e], hi[e]
-                    )));
                 }
             }
         }
