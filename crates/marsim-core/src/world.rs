@@ -31,6 +31,7 @@ use crate::record::stats::StepStats;
 mod arenas;
 mod control;
 mod life;
+mod observation;
 mod report;
 mod sensing;
 

@@ -1,14 +1,14 @@
 //! The step under outside control, for reinforcement learning
 //! (`marsim.env`): a policy's four gains in place of the paper's learning,
-//! eqs (8)–(9), or its turn in place of eq (2); and what each agent
-//! observes. Not the paper's model, which is [`World::step`]: everything
+//! eqs (8)–(9), or its turn in place of eq (2) (what each agent observes
+//! is `world::observation`'s). Not the paper's model, which is [`World::step`]: everything
 //! else here (sensing, the fuzzy rules, moves, energy, fitness, restarts)
 //! is that step's own code, so a policy that returns what eqs (8)–(9)
 //! would set ([`World::paper_gains`]) walks the paper's trajectory to the
 //! bit.
 
 use crate::model::agents::Agents;
-use crate::model::geometry::{Vec2, wrap_angle};
+use crate::model::geometry::wrap_angle;
 use crate::model::sonar::SONARS;
 use crate::model::steering::{Gains, steering_angle};
 use crate::record::checkpoint::CheckpointError;
@@ -233,70 +233,6 @@ impl World {
             (self.agents.g_fp[i], self.agents.g_col[i]) = (g[0], g[1]);
         }
         self.sensed = false;
-    }
-
-    /// Writes each agent's observation ([`OBSERVATION_NAMES`]) into `out`,
-    /// agent after agent, from sensing now ([`World::sense`]):
-    /// - the eight sonar distances / the sonar range (1: no echo);
-    /// - the bearing from the heading (sin, cos) and the distance of the
-    ///   food point steered to, of the map-search target, and of the
-    ///   nearest agent in the perception range: distances over the field's
-    ///   diagonal, over it, and over the perception range; (0, 0, 1) where
-    ///   there is none;
-    /// - the self-energy / E_max;
-    /// - the gains it steers with / [`World::gain_max`].
-    pub fn observe(&mut self, out: &mut [f32]) {
-        self.sense();
-        let n = self.agents.len();
-        let range = self.cfg.sonar.range;
-        let diagonal = self.arena.width().hypot(self.arena.height());
-        let near = self.cfg.collision.perception_range;
-        let max = self.gain_max();
-        let e_max = self.cfg.energy.e_max;
-        let sp_wall = |i: usize| {
-            self.steer_gains
-                .get(i)
-                .copied()
-                .unwrap_or([self.cfg.steering.g_sp, self.cfg.steering.g_wall])
-        };
-        for (i, o) in out.chunks_exact_mut(OBSERVATION).take(n).enumerate() {
-            let p = &self.sensing.perceptions[i];
-            let (pos, facing) = (self.agents.pos[i], self.agents.facing[i]);
-            for (o, d) in o.iter_mut().zip(&p.scan.dist) {
-                *o = (d / range).clamp(0.0, 1.0) as f32;
-            }
-            // The bearing's sine and cosine from the kept facing (cos θ,
-            // sin θ): facing × d and facing · d over |d|, with no angle in
-            // between (at d = 0, the bearing of atan2(0, 0) − θ = −θ).
-            let towards = |q: Vec2, scale: f64| {
-                let d = q - pos;
-                let len = d.length();
-                let (sin, cos) = if len > 0.0 {
-                    (facing.perp_dot(d) / len, facing.dot(d) / len)
-                } else {
-                    (-facing.y, facing.x)
-                };
-                [sin as f32, cos as f32, (len / scale).min(1.0) as f32]
-            };
-            let none = [0.0, 0.0, 1.0];
-            let food = p
-                .food_target
-                .map_or(none, |k| towards(self.food.points()[k].pos, diagonal));
-            let target = p.sp_target.map_or(none, |q| towards(q, diagonal));
-            let agent = p.nearest.as_ref().map_or(none, |nb| {
-                let [sin, cos, _] = towards(self.agents.pos[nb.id as usize], near);
-                [sin, cos, (nb.distance / near).min(1.0) as f32]
-            });
-            o[SONARS..SONARS + 3].copy_from_slice(&food);
-            o[SONARS + 3..SONARS + 6].copy_from_slice(&target);
-            o[SONARS + 6..SONARS + 9].copy_from_slice(&agent);
-            o[SONARS + 9] = (self.agents.energy[i] / e_max) as f32;
-            let [sp, wall] = sp_wall(i);
-            let g = [self.agents.g_fp[i], self.agents.g_col[i], sp, wall];
-            for ((o, g), max) in o[SONARS + 10..].iter_mut().zip(g).zip(max) {
-                *o = (g / max) as f32;
-            }
-        }
     }
 }
 
