@@ -10,6 +10,7 @@ use crate::model::geometry::{Segment, Vec2};
 
 mod bands;
 mod nearest;
+mod refile;
 
 pub(crate) use nearest::{scan_nearest, scan_nearest_two};
 
@@ -36,6 +37,10 @@ pub struct Grid {
     /// Whether the grid holds points (not segments or boxes), filed in the
     /// cells `item_cell` lists.
     points_filed: bool,
+    /// With [`Grid::rebuild_points`], the points that changed cell since
+    /// the last filing (id, old cell, new cell), up to a few more than
+    /// [`refile::FEW`] (a reused buffer).
+    moves: Vec<(u32, u32, u32)>,
 }
 
 impl Grid {
@@ -58,6 +63,7 @@ impl Grid {
             item_pos: Vec::new(),
             item_cell: Vec::new(),
             points_filed: false,
+            moves: Vec::new(),
         }
     }
 
@@ -100,20 +106,32 @@ impl Grid {
     /// it was filed in before (most steps of a small swarm: an agent crosses
     /// a cell in tens of steps), the cells' lists stand and only the
     /// positions are copied: the same grid, without the pass over all cells.
+    /// When a few changed cell, their lists are mended in place
+    /// ([`refile`]), again the same grid.
     pub fn rebuild_points(&mut self, points: &[Vec2]) {
         let cells = self.nx * self.ny;
         let mut filed = std::mem::take(&mut self.item_cell);
-        let mut moved = !self.points_filed || filed.len() != points.len();
+        let refiled = self.points_filed && filed.len() == points.len();
         filed.resize(points.len(), 0);
-        for (c, p) in filed.iter_mut().zip(points) {
-            let (cx, cy) = self.cell_of(*p);
-            let cell = (cy * self.nx + cx) as u32;
-            moved |= cell != *c;
+        // The moves go to a buffer apart, and the grid is read through a
+        // shared borrow, so that its fields stay in registers.
+        let mut moves = std::mem::take(&mut self.moves);
+        moves.clear();
+        let grid = &*self;
+        for (i, (c, p)) in filed.iter_mut().zip(points).enumerate() {
+            let (cx, cy) = grid.cell_of(*p);
+            let cell = (cy * grid.nx + cx) as u32;
+            if cell != *c && moves.len() <= refile::FEW {
+                moves.push((i as u32, *c, cell));
+            }
             *c = cell;
         }
+        self.moves = moves;
         self.item_cell = filed;
         self.points_filed = true;
-        if !moved {
+        // A few points moved to other cells: their lists are mended in
+        // place (the same lists as the sort's), else sorted afresh.
+        if refiled && (self.moves.is_empty() || self.refile_few()) {
             for (q, &i) in self.item_pos.iter_mut().zip(&self.items) {
                 *q = points[i as usize];
             }
