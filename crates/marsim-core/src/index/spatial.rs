@@ -38,7 +38,7 @@ pub struct Grid {
     /// cells `item_cell` lists.
     points_filed: bool,
     /// With [`Grid::rebuild_points`], the points that changed cell since
-    /// the last filing (id, old cell, new cell), up to a few more than
+    /// the last filing (id, old cell, new cell), up to one more than
     /// [`refile::FEW`] (a reused buffer).
     moves: Vec<(u32, u32, u32)>,
 }

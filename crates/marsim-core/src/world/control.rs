@@ -1,11 +1,11 @@
 //! The step under outside control, for reinforcement learning
 //! (`marsim.env`): a policy's four gains in place of the paper's learning,
-//! eqs (8)–(9), or its turn in place of eq (2) (what each agent observes
-//! is `world::observation`'s). Not the paper's model, which is [`World::step`]: everything
-//! else here (sensing, the fuzzy rules, moves, energy, fitness, restarts)
-//! is that step's own code, so a policy that returns what eqs (8)–(9)
-//! would set ([`World::paper_gains`]) walks the paper's trajectory to the
-//! bit.
+//! eqs (8)–(9), or its turn in place of eq (2); what each agent observes
+//! is `world::observation`'s. Not the paper's model, which is
+//! [`World::step`]: everything else here (sensing, the fuzzy rules,
+//! moves, energy, fitness, restarts) is that step's own code, so a policy
+//! that returns what eqs (8)–(9) would set ([`World::paper_gains`]) walks
+//! the paper's trajectory to the bit.
 
 use crate::model::agents::Agents;
 use crate::model::geometry::wrap_angle;

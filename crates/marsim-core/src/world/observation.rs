@@ -1,7 +1,7 @@
 //! What each agent observes under outside control, for reinforcement
 //! learning (`marsim.env`): its sensing of the step, scaled to [0, 1] or
-//! [−1, 1]. Not the paper's model; the step it reads is
-//! (`world::control`).
+//! [−1, 1]. Not the paper's model: it reads the sensing that the step
+//! under control (`world::control`) goes on from.
 //!
 //! The entries are computed in vector lanes ([`crate::index::wide`]): the
 //! eight sonars four at a time, and the three bearings side by side. The

@@ -212,7 +212,7 @@ impl Serialize for History {
 
 impl<'de> Deserialize<'de> for History {
     /// A file whose sizes do not fit is read as a history of window 0,
-    /// which [`History::is_consistent`] refuses.
+    /// which the checkpoint's check of a history refuses.
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let f = HistoryFile::deserialize(d)?;
         let (w, n) = (f.window, f.len.len());
