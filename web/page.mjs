@@ -14,13 +14,15 @@ export const FLAGS = [
 /** A fresh headless browser. */
 export const launch = () => chromium.launch({ executablePath: "/usr/bin/chromium", args: FLAGS });
 
-/** The page's #marsim-status data (step, state, digest, timings, error). */
+/** The page's #marsim-status data (step, state, digest, timings, error);
+ * empty where the page has no such element. */
 export const status = (page) =>
-  page.evaluate(() => ({ ...document.getElementById("marsim-status").dataset }));
+  page.evaluate(() => ({ ...document.getElementById("marsim-status")?.dataset }));
 
-/** Waits until the page has stopped (or failed, with `failed`). */
-export const stopped = (page, failed = false) =>
+/** Waits until the page has stopped (or failed, with `failed`), at most
+ * `timeout` ms; past it, Playwright's TimeoutError. */
+export const stopped = (page, failed = false, timeout = 600000) =>
   page.waitForFunction((failed) => {
     const s = document.getElementById("marsim-status")?.dataset;
     return s?.state === "stopped" || (failed && s?.error);
-  }, failed, { timeout: 600000, polling: 200 });
+  }, failed, { timeout, polling: 200 });

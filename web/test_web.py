@@ -1,5 +1,7 @@
 """The browser build in a real browser: headless Chromium (Debian's
-package) loads web/dist/ from a local server on 127.0.0.1, runs preset 2
+package, driven by playwright-core through web/look.mjs, which waits on the
+page's own status in real time) loads web/dist/ from a local server on
+127.0.0.1, runs preset 2
 with seed 1 to step 500, and the digest the page writes into its document
 must be the one `marsim run --preset 2 --seed 1 --steps 500` prints. A
 screenshot of that step must show pink (unmapped) and black (mapped) walls
@@ -9,8 +11,8 @@ files, clicked as a user would (web/files_test.mjs, playwright-core):
 the time series and summary it downloads are `marsim run`'s, and Load
 state goes on from `marsim run`'s checkpoint.
 
-Needs web/dist/ (bash web/build.sh), chromium, and the marsim binary
-(MARSIM_BIN, or target/debug/marsim). Without them every test here skips
+Needs web/dist/ (bash web/build.sh), chromium, node with playwright-core
+on NODE_PATH, and the marsim binary (MARSIM_BIN, or target/debug/marsim). Without them every test here skips
 and says why, unless MARSIM_WEB_REQUIRED=1 (as in .ci/run), when it fails.
 """
 
@@ -19,7 +21,6 @@ import functools
 import http.server
 import json
 import os
-import re
 import shutil
 import socketserver
 import subprocess
@@ -35,12 +36,8 @@ DIST = ROOT / "web" / "dist"
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 MARSIM = os.environ.get("MARSIM_BIN") or str(ROOT / "target" / "debug" / "marsim")
 RUN = "preset=2&seed=1&run_to=500&fastest=1"
-# The flags the closed network needs (no updates, sync or QUIC probes).
-FLAGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--window-size=1400,900",
-]
+# A page that is not to stop is looked at after this much real time.
+NEVER_MS = 5000
 
 
 def need(ok: bool, why: str) -> None:
@@ -65,24 +62,17 @@ class Handler(http.server.SimpleHTTPRequestHandler):
         pass
 
 
-def chromium(url: str, *mode: str, budget_ms: int = 30000) -> subprocess.CompletedProcess:
-    """Chromium on `url`, with virtual time: it runs the page until it is
-    idle or `budget_ms` of page time have passed, then dumps or shoots."""
-    with tempfile.TemporaryDirectory() as profile:
-        return subprocess.run(
-            [CHROMIUM, *FLAGS, f"--user-data-dir={profile}", f"--virtual-time-budget={budget_ms}", *mode, url],
-            capture_output=True, text=True, timeout=120,
-        )
-
-
-def page_status(url: str) -> dict:
-    """The page's #marsim-status attributes and title, from its DOM."""
-    dom = chromium(url, "--dump-dom").stdout
-    m = re.search(r'<div id="marsim-status"([^>]*)>', dom)
-    attrs = dict(re.findall(r'data-([a-z]+)="([^"]*)"', m.group(1))) if m else {}
-    t = re.search(r"<title>(.*?)</title>", dom)
-    attrs["title"] = t.group(1) if t else ""
-    return attrs
+def look(url: str, wait_ms: int = 120000, png: Path | None = None) -> dict:
+    """The page at `url` once it has stopped or failed, or after `wait_ms`
+    of real time (web/look.mjs): its #marsim-status attributes and title,
+    and with `png` a screenshot."""
+    p = subprocess.run(
+        ["node", str(ROOT / "web" / "look.mjs"), url, str(wait_ms), *([str(png)] if png else [])],
+        capture_output=True, text=True, timeout=wait_ms / 1000 + 120,
+        env={**os.environ, "NODE_PATH": playwright_path()},
+    )
+    assert p.returncode == 0, p.stderr[-2000:]
+    return json.loads(p.stdout.splitlines()[-1])
 
 
 def native_digest(preset: str, seed: int, steps: int, world: str = "default") -> str:
@@ -124,17 +114,17 @@ def check_picture(png: Path) -> dict:
 
 
 def test_the_page_at_step_500_shows_the_native_digest(server):
-    check_status(page_status(f"{server}/index.html?{RUN}"), native_digest("2", 1, 500))
+    check_status(look(f"{server}/index.html?{RUN}"), native_digest("2", 1, 500))
 
 
 def test_the_printed_world_in_the_query_is_the_native_printed_world(server):
     query = "preset=1&world=printed&seed=1&run_to=500&fastest=1"
-    check_status(page_status(f"{server}/index.html?{query}"), native_digest("1", 1, 500, "printed"))
+    check_status(look(f"{server}/index.html?{query}"), native_digest("1", 1, 500, "printed"))
 
 
 def test_the_screenshot_shows_walls_of_both_colours_and_agents(server, tmp_path):
     png = tmp_path / "web-500.png"
-    chromium(f"{server}/index.html?{RUN}", f"--screenshot={png}")
+    check_status(look(f"{server}/index.html?{RUN}", png=png), native_digest("2", 1, 500))
     assert png.is_file(), "chromium wrote no screenshot"
     shutil.copy(png, ROOT / "web" / "dist" / "test-step-500.png")  # kept for a look
     check_picture(png)
@@ -144,12 +134,12 @@ def test_the_checks_fail_on_a_wrong_digest_a_stalled_page_and_a_blank_one(server
     digest = native_digest("2", 1, 500)
     # A wrong digest: another seed's page.
     with pytest.raises(AssertionError, match="digest"):
-        check_status(page_status(f"{server}/index.html?preset=2&seed=2&run_to=500&fastest=1"), digest)
+        check_status(look(f"{server}/index.html?preset=2&seed=2&run_to=500&fastest=1"), digest)
     # A page that never reaches step 500: no run_to, so it waits at step 0.
     with pytest.raises(AssertionError, match="not 500"):
-        check_status(page_status(f"{server}/index.html?preset=2&seed=1"), digest)
+        check_status(look(f"{server}/index.html?preset=2&seed=1", NEVER_MS), digest)
     # A bad query is an error in the page, named.
-    status = page_status(f"{server}/index.html?preset=9")
+    status = look(f"{server}/index.html?preset=9", NEVER_MS)
     assert "preset" in status.get("error", ""), status
     # A blank page: the page without its module.
     blank = tmp_path / "blank"
@@ -157,9 +147,9 @@ def test_the_checks_fail_on_a_wrong_digest_a_stalled_page_and_a_blank_one(server
     (blank / "index.html").write_text((DIST / "index.html").read_text().replace("marsim-web.js", "missing.js"))
     with served(blank) as url:
         with pytest.raises(AssertionError, match="not 500"):
-            check_status(page_status(f"{url}/index.html?{RUN}"), digest)
+            check_status(look(f"{url}/index.html?{RUN}", NEVER_MS), digest)
         png = tmp_path / "blank.png"
-        chromium(f"{url}/index.html?{RUN}", f"--screenshot={png}")
+        look(f"{url}/index.html?{RUN}", NEVER_MS, png)
         with pytest.raises(AssertionError):
             check_picture(png)
 
