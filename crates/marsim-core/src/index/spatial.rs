@@ -300,8 +300,9 @@ impl Grid {
         let (x1, y1) = self.cell_of(p + Vec2::splat(r));
         let (nx, w) = (self.nx, x1 + 1 - x0);
         let (mut c, last) = (y0 * nx + x0, y1 * nx + x0);
+        let starts = &self.starts[..];
         loop {
-            f(self.starts[c] as usize..self.starts[c + w] as usize);
+            f(starts[c] as usize..starts[c + w] as usize);
             if c >= last {
                 break;
             }
@@ -313,8 +314,12 @@ impl Grid {
     /// [`Grid::rebuild_points`], passing each point's position as filed.
     #[inline(always)]
     pub fn for_each_point_near(&self, p: Vec2, r: f64, mut f: impl FnMut(u32, Vec2)) {
+        // The two lists as slices of one length, taken once: a row's
+        // range is then checked against one length, kept in a register.
+        let items = &self.items[..];
+        let pos = &self.item_pos[..items.len()];
         self.for_each_row_near(p, r, |row| {
-            for (&i, &q) in self.items[row.clone()].iter().zip(&self.item_pos[row]) {
+            for (&i, &q) in items[row.clone()].iter().zip(&pos[row]) {
                 f(i, q);
             }
         });
