@@ -47,6 +47,8 @@ pub struct MoveScratch {
     cur: Vec<Vec2>,
     /// Groups even below [`SMALL_SWARM`] (for the tests).
     always_group: bool,
+    /// The wall list of a move phase of one group (a small swarm's).
+    walls: Vec<u32>,
 }
 
 /// Agents turned by one task.
@@ -98,6 +100,7 @@ pub fn apply_moves(
         groups,
         cur,
         always_group,
+        walls,
     } = scratch;
     if !(groups_wanted(pos.len(), *always_group) && near.paired()) {
         turn(heading, facing, theta);
@@ -111,36 +114,43 @@ pub fn apply_moves(
     }
     cur.clear();
     cur.extend(groups.members.iter().map(|&i| pos[i as usize]));
-    let mut parts: Vec<(usize, &mut [Vec2])> = Vec::with_capacity(groups.len());
-    let mut rest = &mut cur[..];
-    for w in groups.starts.windows(2) {
-        let (part, tail) = rest.split_at_mut((w[1] - w[0]) as usize);
-        parts.push((w[0] as usize, part));
-        rest = tail;
-    }
     let (g, before, facing) = (&*groups, &*pos, &*facing);
-    let blocked = parts
-        .into_par_iter()
-        .with_min_len(PAR_GROUPS)
-        .map_init(Vec::new, |walls, (base, part)| {
-            let members = &g.members[base..base + part.len()];
-            crate::index::wide::arch().dispatch(MoveGroup {
-                members,
-                base,
-                cur: part,
-                groups: g,
-                before,
-                facing,
-                arena,
-                near,
-                stride,
-                walls,
-            })
+    let move_group = |walls: &mut Vec<u32>, (base, part): (usize, &mut [Vec2])| {
+        let members = &g.members[base..base + part.len()];
+        crate::index::wide::arch().dispatch(MoveGroup {
+            members,
+            base,
+            cur: part,
+            groups: g,
+            before,
+            facing,
+            arena,
+            near,
+            stride,
+            walls,
         })
-        .reduce(Blocked::default, |a, b| Blocked {
-            wall: a.wall + b.wall,
-            agent: a.agent + b.agent,
-        });
+    };
+    // One group (every step of a small swarm) moves here, with no list of
+    // parts, no pool and a wall list kept from the last step.
+    let blocked = if g.len() == 1 {
+        move_group(walls, (0, &mut cur[..]))
+    } else {
+        let mut parts: Vec<(usize, &mut [Vec2])> = Vec::with_capacity(g.len());
+        let mut rest = &mut cur[..];
+        for w in g.starts.windows(2) {
+            let (part, tail) = rest.split_at_mut((w[1] - w[0]) as usize);
+            parts.push((w[0] as usize, part));
+            rest = tail;
+        }
+        parts
+            .into_par_iter()
+            .with_min_len(PAR_GROUPS)
+            .map_init(Vec::new, move_group)
+            .reduce(Blocked::default, |a, b| Blocked {
+                wall: a.wall + b.wall,
+                agent: a.agent + b.agent,
+            })
+    };
     for (&i, &p) in groups.members.iter().zip(cur.iter()) {
         pos[i as usize] = p;
     }
