@@ -91,48 +91,48 @@ impl Sensing {
         self.close_pairs.resize_with(items, Vec::new);
         self.close_lists.resize_with(items, Listed::default);
         self.marks.resize_with(items, Vec::new);
-        self.work_items()
-            .into_par_iter()
-            .for_each(|item| item.sense_and_decide(snap));
+        // One item (a swarm of at most PAR_CHUNK agents) is sensed here:
+        // no list of items, no pool.
+        if items == 1 {
+            self.work_items()
+                .for_each(|item| item.sense_and_decide(snap));
+        } else {
+            let items: Vec<WorkItem> = self.work_items().collect();
+            items
+                .into_par_iter()
+                .for_each(|item| item.sense_and_decide(snap));
+        }
     }
 
     /// The agents and the buffers cut into work items, in agent order.
-    fn work_items(&mut self) -> Vec<WorkItem<'_>> {
+    fn work_items(&mut self) -> impl Iterator<Item = WorkItem<'_>> {
         let mut perceptions = self.perceptions.chunks_mut(PAR_CHUNK);
         let mut kept = self.kept.chunks_mut(PAR_CHUNK);
         let mut theta = self.theta.chunks_mut(PAR_CHUNK);
         let mut briefs = self.briefs.chunks_mut(PAR_CHUNK);
         let mut new_points = self.new_points.chunks_mut(PAR_CHUNK);
-        let mut items = Vec::with_capacity(self.scratch.len());
+        let paired = self.paired;
         let buffers = (self.scratch.iter_mut())
             .zip(&mut self.close_pairs)
             .zip(&mut self.close_lists)
             .zip(&mut self.marks);
-        for (c, (((scratch, close_pairs), close_list), marks)) in buffers.enumerate() {
-            let (Some(perceptions), Some(kept), Some(theta), Some(briefs), Some(new_points)) = (
-                perceptions.next(),
-                kept.next(),
-                theta.next(),
-                briefs.next(),
-                new_points.next(),
-            ) else {
-                break;
-            };
-            items.push(WorkItem {
-                first: c * PAR_CHUNK,
-                perceptions,
-                kept,
-                theta,
-                briefs,
-                new_points,
-                scratch,
-                close_pairs,
-                paired: self.paired,
-                close_list,
-                marks,
-            });
-        }
-        items
+        buffers
+            .enumerate()
+            .map_while(move |(c, (((scratch, close_pairs), close_list), marks))| {
+                Some(WorkItem {
+                    first: c * PAR_CHUNK,
+                    perceptions: perceptions.next()?,
+                    kept: kept.next()?,
+                    theta: theta.next()?,
+                    briefs: briefs.next()?,
+                    new_points: new_points.next()?,
+                    scratch,
+                    close_pairs,
+                    paired,
+                    close_list,
+                    marks,
+                })
+            })
     }
 }
 
