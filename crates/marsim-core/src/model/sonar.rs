@@ -37,6 +37,9 @@ pub struct Sonars {
     pub range: f64,
     /// The offsets' `(cos, sin)`, lane by lane: the rays of a body facing +x.
     pub(crate) fan: Rays,
+    /// Whether the fan is at most a half-turn wide ([`Fan`]), worked out
+    /// once, not per candidate.
+    narrow: bool,
 }
 
 impl Sonars {
@@ -50,6 +53,7 @@ impl Sonars {
                 dx: offsets.map(|o| o.cos_sin.x),
                 dy: offsets.map(|o| o.cos_sin.y),
             },
+            narrow: offsets[0].angle <= std::f64::consts::FRAC_PI_2,
         }
     }
 }
@@ -157,7 +161,7 @@ impl Targets {
         Fan {
             left,
             right,
-            narrow: offsets[0].angle <= std::f64::consts::FRAC_PI_2,
+            narrow: sonars.narrow,
             edges_x: Vec2::new(left.x, -right.x),
             edges_y: Vec2::new(left.y, -right.y),
         }
