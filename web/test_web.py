@@ -1,19 +1,20 @@
 """The browser build in a real browser: headless Chromium (Debian's
 package, driven by playwright-core through web/look.mjs, which waits on the
 page's own status in real time) loads web/dist/ from a local server on
-127.0.0.1, runs preset 2
-with seed 1 to step 500, and the digest the page writes into its document
-must be the one `marsim run --preset 2 --seed 1 --steps 500` prints. A
-screenshot of that step must show pink (unmapped) and black (mapped) walls
-and agents. The checks are tried on the faults they must catch: a blank
-page, a wrong digest, a page that never reaches step 500. And the page's
-files, clicked as a user would (web/files_test.mjs, playwright-core):
-the time series and summary it downloads are `marsim run`'s, and Load
-state goes on from `marsim run`'s checkpoint.
+127.0.0.1, runs preset 2 with seed 1 to step 500, and the digest the page
+writes into its document must be the one `marsim run --preset 2 --seed 1
+--steps 500` prints. A screenshot of that step must show pink (unmapped)
+and black (mapped) walls and agents. The checks are tried on the faults
+they must catch: a blank page, a wrong digest, a page that never reaches
+step 500. And the page's files, clicked as a user would
+(web/files_test.mjs, playwright-core): the time series and summary it
+downloads are `marsim run`'s, and Load state goes on from `marsim run`'s
+checkpoint.
 
 Needs web/dist/ (bash web/build.sh), chromium, node with playwright-core
-on NODE_PATH, and the marsim binary (MARSIM_BIN, or target/debug/marsim). Without them every test here skips
-and says why, unless MARSIM_WEB_REQUIRED=1 (as in .ci/run), when it fails.
+on NODE_PATH, and the marsim binary (MARSIM_BIN, or target/debug/marsim).
+Without them every test here skips and says why, unless
+MARSIM_WEB_REQUIRED=1 (as in .ci/run), when it fails.
 """
 
 import contextlib
