@@ -34,7 +34,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DIST = ROOT / "web" / "dist"
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+# The browser web/page.mjs launches (Debian's).
+CHROMIUM = "/usr/bin/chromium"
 MARSIM = os.environ.get("MARSIM_BIN") or str(ROOT / "target" / "debug" / "marsim")
 RUN = "preset=2&seed=1&run_to=500&fastest=1"
 # A page that is not to stop is looked at after this much real time.

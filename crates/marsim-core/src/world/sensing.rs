@@ -97,9 +97,8 @@ impl Sensing {
             self.work_items()
                 .for_each(|item| item.sense_and_decide(snap));
         } else {
-            let items: Vec<WorkItem> = self.work_items().collect();
-            items
-                .into_par_iter()
+            let list: Vec<WorkItem> = self.work_items().collect();
+            list.into_par_iter()
                 .for_each(|item| item.sense_and_decide(snap));
         }
     }
