@@ -160,14 +160,8 @@ impl RuleBase {
         if n == 1 {
             return [(0, 1.0), (0, 0.0)];
         }
-        let count = |peaks: &[f64]| peaks.iter().map(|&p| usize::from(p <= a)).sum::<usize>();
-        // The default four, unrolled.
-        let below = match <&[f64; 4]>::try_from(&peaks[..]) {
-            Ok(four) => count(four),
-            Err(_) => count(peaks),
-        };
         // None at or below: the last peak.
-        let i = below.wrapping_sub(1).min(n - 1);
+        let i = peaks_at_or_below(peaks, a).wrapping_sub(1).min(n - 1);
         let (j, hi, span) = self.direction_next[i];
         let lo = peaks[i];
         let x = if a < lo { a + TAU } else { a };
@@ -203,13 +197,7 @@ pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
     // The peak at or before `a`, going round the circle: the last of
     // those at or below `a`, which, the peaks increasing, are the first
     // so many (counted without a branch; none: the last peak).
-    let count = |peaks: &[f64]| peaks.iter().map(|&p| usize::from(p <= a)).sum::<usize>();
-    // The default four, unrolled.
-    let below = match <&[f64; 4]>::try_from(peaks) {
-        Ok(four) => count(four),
-        Err(_) => count(peaks),
-    };
-    let i = below.checked_sub(1).unwrap_or(n - 1);
+    let i = peaks_at_or_below(peaks, a).checked_sub(1).unwrap_or(n - 1);
     let j = if i + 1 == n { 0 } else { i + 1 };
     let lo = peaks[i];
     let mut hi = peaks[j];
@@ -222,6 +210,17 @@ pub fn circular_memberships(peaks: &[f64], a: f64) -> [(usize, f64); 2] {
     }
     let mu = ((hi - x) / (hi - lo)).clamp(0.0, 1.0);
     [(i, mu), (j, 1.0 - mu)]
+}
+
+/// How many of `peaks` lie at or below `a`: counted without a branch,
+/// the default four unrolled.
+#[inline(always)]
+fn peaks_at_or_below(peaks: &[f64], a: f64) -> usize {
+    let count = |peaks: &[f64]| peaks.iter().map(|&p| usize::from(p <= a)).sum::<usize>();
+    match <&[f64; 4]>::try_from(peaks) {
+        Ok(four) => count(four),
+        Err(_) => count(peaks),
+    }
 }
 
 #[cfg(test)]
