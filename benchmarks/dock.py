@@ -76,6 +76,27 @@ def verdicts(out: Path) -> dict:
     return {c["id"]: c["holds"] for c in json.loads((out / "summary.json").read_text())["claims"]}
 
 
+def compare(old: Path, new: Path) -> tuple:
+    """The rule on two reproductions' folders: the tests ((condition,
+    measure), p) from the least p up, the keys Holm's correction rejects,
+    and the claims whose verdict changed."""
+    x, y = runs(old), runs(new)
+    tests = sorted(
+        ((k, mann_whitney_p(x[k], y[k])) for k in x if k in y),
+        key=lambda kp: kp[1],
+    )
+    m = len(tests)
+    rejected = set()
+    for i, (k, p) in enumerate(tests):
+        if p <= ALPHA / (m - i):
+            rejected.add(k)
+        else:
+            break
+    v_old, v_new = verdicts(old), verdicts(new)
+    changed = sorted(c for c in v_old if v_old[c] != v_new.get(c))
+    return tests, rejected, changed, (x, y)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("old")
@@ -88,20 +109,8 @@ def main() -> int:
         old, new = Path(t) / "old", Path(t) / "new"
         reproduce(a.old, a.seeds, a.steps, old)
         reproduce(a.new, a.seeds, a.steps, new)
-        x, y = runs(old), runs(new)
-        v_old, v_new = verdicts(old), verdicts(new)
-    tests = sorted(
-        ((k, mann_whitney_p(x[k], y[k])) for k in x if k in y),
-        key=lambda kp: kp[1],
-    )
+        tests, rejected, changed, (x, y) = compare(old, new)
     m = len(tests)
-    rejected = set()
-    for i, (k, p) in enumerate(tests):
-        if p <= ALPHA / (m - i):
-            rejected.add(k)
-        else:
-            break
-    changed = sorted(c for c in v_old if v_old[c] != v_new.get(c))
     docks = not rejected and not changed
     lines = [
         f"Docking `{a.old}` against `{a.new}`: {a.seeds} seeds × presets 1–3 × {a.steps} steps,",

@@ -74,19 +74,10 @@ def reproduce(marsim: str, master: int, sets: list, out: Path, seeds: int, steps
 
 
 def refusals(old: Path, new: Path) -> tuple:
-    """(M refuses, V refuses, least p, the claims whose verdict changed)."""
-    x, y = dock.runs(old), dock.runs(new)
-    tests = sorted((dock.mann_whitney_p(x[k], y[k]) for k in x if k in y))
-    m = len(tests)
-    rejected = 0
-    for i, p in enumerate(tests):
-        if p <= dock.ALPHA / (m - i):
-            rejected += 1
-        else:
-            break
-    v_old, v_new = dock.verdicts(old), dock.verdicts(new)
-    changed = sorted(c for c in v_old if v_old[c] != v_new.get(c))
-    return rejected > 0, bool(changed), tests[0], changed, rejected, m
+    """(M refuses, V refuses, least p, the claims whose verdict changed,
+    tests rejected, tests)."""
+    tests, rejected, changed, _ = dock.compare(old, new)
+    return bool(rejected), bool(changed), tests[0][1], changed, len(rejected), len(tests)
 
 
 def main() -> int:
