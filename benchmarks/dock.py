@@ -23,6 +23,7 @@ import argparse
 import csv
 import json
 import math
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -38,11 +39,27 @@ ALPHA = 0.01
 NOT_MEASURES = {"condition", "seed", "digest"}
 
 
-def reproduce(marsim: str, seeds: int, steps: int, out: Path) -> None:
-    subprocess.run(
-        [marsim, "reproduce", "--seeds", str(seeds), "--steps", str(steps), "--quiet", "--out", str(out)],
-        check=True,
-    )
+def reproduce(marsim: str, seeds: int, steps: int, out: Path, master: int = 1, sets: tuple = ()) -> None:
+    """`marsim reproduce` of `seeds` seeds a condition into `out`, at
+    master seed `master`, with the `--set` overrides `sets`."""
+    args = [marsim, "reproduce", "--seeds", str(seeds), "--steps", str(steps),
+            "--master-seed", str(master), "--quiet", "--out", str(out)]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, check=True)
+
+
+def check_args(ap: argparse.ArgumentParser, marsims: list, seeds: int, steps: int) -> None:
+    """Refuses, by the parser's error (exit status 2), a binary that is not
+    an executable file, fewer than 2 seeds (a rank test needs two runs a
+    side) or no step."""
+    for m in marsims:
+        if shutil.which(m) is None:
+            ap.error(f"{m!r}: not an executable marsim binary")
+    if seeds < 2:
+        ap.error(f"--seeds {seeds}: at least 2 (a rank test needs two runs a side)")
+    if steps < 1:
+        ap.error(f"--steps {steps}: at least 1")
 
 
 def runs(out: Path) -> dict:
@@ -105,6 +122,7 @@ def main() -> int:
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--out", type=Path, help="write the table here (markdown)")
     a = ap.parse_args()
+    check_args(ap, [a.old, a.new], a.seeds, a.steps)
     with tempfile.TemporaryDirectory() as t:
         old, new = Path(t) / "old", Path(t) / "new"
         reproduce(a.old, a.seeds, a.steps, old)

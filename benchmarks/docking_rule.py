@@ -31,12 +31,11 @@ The protocol, committed before any of its results was read:
 
     python3 benchmarks/docking_rule.py MARSIM [--out docs/docking/rule.md]
 
-About 5 s a reproduction on two cores, 23 of them. Needs SciPy. Exit
-status 0.
+23 reproductions: 41 s in all at 30 seeds on two cores, 2 min at 100.
+Needs SciPy. Exit status 0; 2 for bad arguments.
 """
 
 import argparse
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -45,8 +44,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import dock  # noqa: E402  (the rule's own tests, not a copy of them)
 
 NULL_MASTERS = range(2, 12)
-# Today's value -> the other, as --set overrides; the ablation's readings
-# (its READINGS, today's defaults as `marsim explain` prints them).
+# The ablation's readings (its READINGS), each as the --set that switches
+# it away from today's default (as `marsim explain` prints it), and
+# whether its switch changed a primary claim on both of the ablation's
+# test sets (the decision's "matters").
 READINGS = [
     ("agents.initial_energy=100.0", True),
     ("steering.wall_sense=walls", False),
@@ -65,14 +66,6 @@ CONSTANTS = [
 ]
 
 
-def reproduce(marsim: str, master: int, sets: list, out: Path, seeds: int, steps: int) -> None:
-    args = [marsim, "reproduce", "--seeds", str(seeds), "--steps", str(steps),
-            "--master-seed", str(master), "--quiet", "--out", str(out)]
-    for s in sets:
-        args += ["--set", s]
-    subprocess.run(args, check=True)
-
-
 def refusals(old: Path, new: Path) -> tuple:
     """(M refuses, V refuses, least p, the claims whose verdict changed,
     tests rejected, tests)."""
@@ -87,18 +80,19 @@ def main() -> int:
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--out", type=Path, help="write the tables here (markdown)")
     a = ap.parse_args()
+    dock.check_args(ap, [a.marsim], a.seeds, a.steps)
     rows = []
     with tempfile.TemporaryDirectory() as t:
         base = Path(t) / "base"
-        reproduce(a.marsim, 1, [], base, a.seeds, a.steps)
+        dock.reproduce(a.marsim, a.seeds, a.steps, base)
         for ms in NULL_MASTERS:
             d = Path(t) / f"null{ms}"
-            reproduce(a.marsim, ms, [], d, a.seeds, a.steps)
+            dock.reproduce(a.marsim, a.seeds, a.steps, d, master=ms)
             rows.append(("null", f"master seed {ms}", None, refusals(base, d)))
             print(rows[-1], flush=True)
         for s, matters in READINGS + [(c, None) for c in CONSTANTS]:
             d = Path(t) / s.replace("=", "_")
-            reproduce(a.marsim, 2, [s], d, a.seeds, a.steps)
+            dock.reproduce(a.marsim, a.seeds, a.steps, d, master=2, sets=(s,))
             rows.append(("model", f"`{s}`", matters, refusals(base, d)))
             print(rows[-1], flush=True)
     lines = [
