@@ -114,6 +114,18 @@ def compare(old: Path, new: Path) -> tuple:
     return tests, rejected, changed, (x, y)
 
 
+def emit(lines: list, out) -> None:
+    """Prints the table's `lines` and, if `out` is a path, writes them
+    there whole: to a file beside it first, then renamed over it, so that
+    an interrupted run leaves no half-written table."""
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if out:
+        tmp = out.with_name(out.name + ".tmp")
+        tmp.write_text(text)
+        tmp.replace(out)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("old")
@@ -146,10 +158,7 @@ def main() -> int:
         f"Claims whose verdict changed: {', '.join(changed) if changed else 'none'}.",
         f"**{'Docks' if docks else 'Does not dock'}**: {len(rejected)} of {m} tests rejected after Holm.",
     ]
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if a.out:
-        a.out.write_text(text)
+    emit(lines, a.out)
     return 0 if docks else 1
 
 

@@ -122,10 +122,7 @@ def main() -> int:
         f"Readings that matter refused by M: {m_found} of {len(needed)}.",
         f"**M alone {'is' if usable else 'is not'} a usable docking rule** by the protocol's decision.",
     ]
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if a.out:
-        a.out.write_text(text)
+    dock.emit(lines, a.out)
     return 0
 
 
