@@ -33,7 +33,14 @@ digest() {
     echo "same_bits.sh: \`$1 run --quiet $2\` failed" >&2
     exit 2
   }
-  python3 -c "import json, sys; print(json.load(sys.stdin)['digest'])" <<<"$out"
+  # Output without a digest is no verdict either.
+  python3 -c '
+import json, sys
+try:
+    print(json.loads(sys.argv[2])["digest"])
+except (ValueError, KeyError, TypeError):
+    sys.exit(f"same_bits.sh: `{sys.argv[1]}` printed no JSON with a digest")
+' "$1 run --quiet $2" "$out" || exit 2
 }
 for a in "$@"; do
   got=$(digest "${bins[0]}" "$a")

@@ -19,15 +19,10 @@ fn same_bits(args: &[&str]) -> Output {
         .unwrap()
 }
 
-/// An executable that prints a run's JSON with digest `digest`, whatever
-/// it is asked.
-fn fake_marsim(dir: &Path, digest: &str) -> PathBuf {
+/// An executable that prints `output`, whatever it is asked.
+fn fake_marsim(dir: &Path, output: &str) -> PathBuf {
     let path = dir.join("fake-marsim");
-    std::fs::write(
-        &path,
-        format!("#!/bin/sh\necho '{{\"digest\": \"{digest}\"}}'\n"),
-    )
-    .unwrap();
+    std::fs::write(&path, format!("#!/bin/sh\necho '{output}'\n")).unwrap();
     std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
     path
 }
@@ -46,7 +41,7 @@ fn a_build_has_its_own_bits() {
 fn other_bits_are_refused_and_named() {
     let dir = tempfile::tempdir().unwrap();
     let bin = env!("CARGO_BIN_EXE_marsim");
-    let fake = fake_marsim(dir.path(), "0");
+    let fake = fake_marsim(dir.path(), r#"{"digest": "0"}"#);
     let fake = fake.to_str().unwrap();
     // Against the reference, and as the binary checked.
     for pair in [[bin, fake], [fake, bin]] {
@@ -71,5 +66,21 @@ fn a_failed_run_or_a_bad_line_is_no_verdict() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains("same_bits.sh:"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn output_without_a_digest_is_no_verdict() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_marsim");
+    for output in ["not json", r#"{"steps": 5}"#, "[1, 2]"] {
+        let fake = fake_marsim(dir.path(), output);
+        let o = same_bits(&[bin, fake.to_str().unwrap(), "--", RUNS[0]]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{output}: {err}");
+        assert!(
+            err.contains("printed no JSON with a digest"),
+            "{output}: {err}"
+        );
     }
 }
