@@ -1,0 +1,88 @@
+"""How long the agents' id order keeps walking the field tile by tile
+(issue 33). A tiled world's agents start tile-major (`Tiling::tile_of_agent`):
+ids 0-19 in the first tile, 20-39 in the next, and so on, so sensing and
+moving them in id order read the walls and cells of one tile at a time.
+As the agents walk, the order mixes. This runs one tiled world with
+`agents.csv` rows every few steps and prints, for each written step, the
+share of consecutive ids that stand in the same tile: 0.95 at the start
+(19 of each 20), and about 1 / (NX NY) if the order were random.
+
+    python3 benchmarks/tile_order.py MARSIM [--tiles 20,25] [--agents 10000] [--steps 450] [--every 50]
+
+A run of 450 steps of 10 000 agents takes about 10 s. Exit status 0, or 2
+for a bad argument or a failed run.
+"""
+
+import argparse
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import tomllib
+from collections import defaultdict
+
+
+def positive(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n} is not at least 1")
+    return n
+
+
+def tiles(text: str) -> tuple[int, int]:
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"{text!r} is not NX,NY (e.g. 20,25)")
+    nx, ny = (positive(p) for p in parts)
+    return nx, ny
+
+
+def run(cmd: list[str]) -> str:
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.stderr.write(done.stderr)
+        sys.exit(f"tile_order.py: {' '.join(cmd)} failed (exit {done.returncode})")
+    return done.stdout
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("marsim", help="the marsim binary")
+    ap.add_argument("--tiles", type=tiles, default=(20, 25), help="NX,NY (default 20,25)")
+    ap.add_argument("--agents", type=positive, default=10000)
+    ap.add_argument("--steps", type=positive, default=450)
+    ap.add_argument("--every", type=positive, default=50, help="agents.csv every N steps")
+    args = ap.parse_args()
+    if not (os.path.isfile(args.marsim) and os.access(args.marsim, os.X_OK)):
+        ap.error(f"marsim: {args.marsim!r} is not an executable file")
+
+    nx, ny = args.tiles
+    world = ["--preset", "2", "--set", f"field.tiles=[{nx},{ny}]"]
+    field = tomllib.loads(run([args.marsim, "config", *world]))["field"]
+    width, height = field["width"], field["height"]
+
+    at: dict[int, dict[int, tuple[int, int]]] = defaultdict(dict)
+    with tempfile.TemporaryDirectory() as out:
+        run([args.marsim, "run", *world, "--agents", str(args.agents),
+             "--steps", str(args.steps), "--agents-every", str(args.every),
+             "--threads", "1", "--quiet", "--out", out])
+        with open(os.path.join(out, "agents.csv"), newline="") as f:
+            for row in csv.DictReader(f):
+                tile = (int(float(row["x"]) // width), int(float(row["y"]) // height))
+                at[int(row["step"])][int(row["agent"])] = tile
+
+    print(f"{args.agents} agents on {nx} x {ny} tiles of {width:g} x {height:g} u")
+    print("step  consecutive ids in one tile")
+    for step in sorted(at):
+        ids = sorted(at[step])
+        same = sum(at[step][a] == at[step][b] for a, b in zip(ids, ids[1:]))
+        print(f"{step:>4}  {same / max(len(ids) - 1, 1):.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
