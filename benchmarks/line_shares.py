@@ -32,6 +32,7 @@ import argparse
 import collections
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -122,6 +123,9 @@ def main() -> int:
         ap.error(f"--runs {args.runs} and --top {args.top} must be at least 1")
     if not command:
         ap.error("no marsim arguments after --")
+    for tool in ("valgrind", "perf"):
+        if shutil.which(tool) is None:
+            fail(f"{tool} is not installed (Debian: valgrind, linux-perf)")
 
     with tempfile.TemporaryDirectory() as tmp:
         cg = os.path.join(tmp, "cg.out")

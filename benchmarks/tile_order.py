@@ -45,7 +45,8 @@ def run(cmd: list[str]) -> str:
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         sys.stderr.write(done.stderr)
-        sys.exit(f"tile_order.py: {' '.join(cmd)} failed (exit {done.returncode})")
+        print(f"tile_order.py: {' '.join(cmd)} failed (exit {done.returncode})", file=sys.stderr)
+        sys.exit(2)
     return done.stdout
 
 
