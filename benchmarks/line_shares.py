@@ -104,6 +104,13 @@ def perf_lines(path: str) -> collections.Counter:
     return lines
 
 
+def file_line(text: str) -> str:
+    name, _, line = text.rpartition(":")
+    if not name or not line.isdigit():
+        raise argparse.ArgumentTypeError(f"{text!r} is not FILE:LINE (e.g. wall_blocks.rs:78)")
+    return text
+
+
 def main() -> int:
     argv = sys.argv[1:]
     if "--" not in argv:
@@ -113,7 +120,7 @@ def main() -> int:
     ap.add_argument("marsim")
     ap.add_argument("--runs", type=int, default=5, help="perf runs (default 5)")
     ap.add_argument("--top", type=int, default=15, help="lines printed (default 15)")
-    ap.add_argument("--line", action="append", default=[], metavar="FILE:LINE",
+    ap.add_argument("--line", action="append", default=[], metavar="FILE:LINE", type=file_line,
                     help="print this line's shares too (repeatable), e.g. wall_blocks.rs:78")
     args = ap.parse_args(argv[:cut])
     command = argv[cut + 1:]
@@ -150,7 +157,8 @@ def main() -> int:
         print(f"{t:7.2f} {i:7.2f}  {line}")
     for line in args.line:
         t, i = share.get(line, (0.0, 0.0))
-        print(f"{t:7.2f} {i:7.2f}  {line} (asked for)")
+        seen = "asked for" if line in share else "asked for; neither tool saw it"
+        print(f"{t:7.2f} {i:7.2f}  {line} ({seen})")
     unseen = sum(t for t, i in share.values() if i == 0)
     lead = [(t, i) for t, i in share.values() if t > 2 * i > 0 and t >= 0.2]
     print(f"lines at least twice as slow as their instructions (each >= 0.2 % of the time): "

@@ -1,6 +1,8 @@
 """How long the agents' id order keeps walking the field tile by tile,
-and how crowded the agents grow (issue 33). A tiled world's agents start tile-major (`Tiling::tile_of_agent`):
-ids 0-19 in the first tile, 20-39 in the next, and so on, so sensing and
+and how crowded the agents grow (issue 33).
+
+A tiled world's agents start tile-major (`Tiling::tile_of_agent`): ids
+0-19 in the first tile, 20-39 in the next, and so on, so sensing and
 moving them in id order read the walls and cells of one tile at a time.
 As the agents walk, the order mixes. This runs one tiled world with
 `agents.csv` rows every few steps and prints, for each written step, the

@@ -8,7 +8,8 @@
 #
 # Each ARGS is one run's arguments after `marsim run --quiet`, in one word.
 # Exit status 0 when every digest agrees; 1 naming the first run and
-# binary that differ; 2 on a bad command line or a run that fails.
+# binary that differ; 2 on a bad command line, a run that fails or output
+# without a digest.
 set -euo pipefail
 usage() {
   echo "same_bits.sh: $1; usage: bash scripts/same_bits.sh BIN REF [REF ...] -- \"ARGS\" [\"ARGS\" ...]" >&2
