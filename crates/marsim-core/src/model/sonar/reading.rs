@@ -134,7 +134,9 @@ impl Scan {
         let mut bits = trunc_index(simd.reduce_sum_f64s(sum)) as u32;
         std::iter::from_fn(move || {
             (bits != 0).then(|| {
-                let k = bits.trailing_zeros() as usize;
+                // `bits` holds at most the eight sonars' bits, so the
+                // modulo changes no index and spares two bounds checks.
+                let k = bits.trailing_zeros() as usize % SONARS;
                 bits &= bits - 1;
                 (tag_id(self.tag[k]), self.t[k])
             })
