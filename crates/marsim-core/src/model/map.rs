@@ -18,6 +18,14 @@ use crate::model::geometry::Vec2;
 
 mod target;
 
+/// An area's search points, all and unsearched, and its centre.
+#[derive(Clone, Copy, Debug)]
+struct Area {
+    total: u32,
+    unsearched: u32,
+    centre: Vec2,
+}
+
 /// The shared map of searched wall points.
 #[derive(Clone, Debug)]
 pub struct SearchMap {
@@ -26,10 +34,10 @@ pub struct SearchMap {
     offsets: Vec<u32>,
     searched: Vec<bool>,
     area_of: Vec<u32>,
-    area_total: Vec<u32>,
-    area_unsearched: Vec<u32>,
+    /// Each area's counts and centre, side by side: what a kept target
+    /// reads of an area is one record (one bound checked, one cache line).
+    areas: Vec<Area>,
     area_size: Vec2,
-    area_centres: Vec<Vec2>,
     areas_x: usize,
     areas_y: usize,
     searched_count: usize,
@@ -70,10 +78,24 @@ impl SearchMap {
             (ay * cfg.areas_x + ax) as u32
         };
         let area_of: Vec<u32> = points.iter().map(|p| area_index(*p)).collect();
-        let mut area_total = vec![0u32; n_areas];
+        let mut totals = vec![0u32; n_areas];
         for &a in &area_of {
-            area_total[a as usize] += 1;
+            totals[a as usize] += 1;
         }
+        let areas = (totals.iter().enumerate())
+            .map(|(a, &total)| {
+                let (ax, ay) = (a % cfg.areas_x, a / cfg.areas_x);
+                let centre = Vec2::new(
+                    (ax as f64 + 0.5) * area_size.x,
+                    (ay as f64 + 0.5) * area_size.y,
+                );
+                Area {
+                    total,
+                    unsearched: total,
+                    centre,
+                }
+            })
+            .collect();
         // Cells of eight pieces a side (measured best on the default field:
         // smaller cells leave nearest-point searches walking empty cells,
         // larger ones scanning searched points), but coarser where walls are
@@ -99,18 +121,8 @@ impl SearchMap {
             points,
             offsets,
             area_of,
-            area_unsearched: area_total.clone(),
-            area_total,
+            areas,
             area_size,
-            area_centres: (0..n_areas)
-                .map(|a| {
-                    let (ax, ay) = (a % cfg.areas_x, a / cfg.areas_x);
-                    Vec2::new(
-                        (ax as f64 + 0.5) * area_size.x,
-                        (ay as f64 + 0.5) * area_size.y,
-                    )
-                })
-                .collect(),
             areas_x: cfg.areas_x,
             areas_y: cfg.areas_y,
             searched_count: 0,
@@ -184,7 +196,7 @@ impl SearchMap {
         self.searched_count += 1;
         self.best_stale = true;
         let a = self.area_of[i] as usize;
-        self.area_unsearched[a] -= 1;
+        self.areas[a].unsearched -= 1;
         self.area_points.remove(i as u32, a);
         let (cx, cy) = self.grid.cell_of(self.points[i]);
         self.cell_unsearched[cy * self.grid.columns() + cx] -= 1;
@@ -218,15 +230,16 @@ impl SearchMap {
     /// an area without walls). The paper prints "non-search area / searched
     /// area"; both orders rank areas alike, see `MODEL.md`.
     pub fn area_rate(&self, a: usize) -> f64 {
-        match self.area_total[a] {
+        let area = &self.areas[a];
+        match area.total {
             0 => 0.0,
-            t => self.area_unsearched[a] as f64 / t as f64,
+            t => area.unsearched as f64 / t as f64,
         }
     }
 
     /// Centre of area `a`.
     pub fn area_centre(&self, a: usize) -> Vec2 {
-        self.area_centres[a]
+        self.areas[a].centre
     }
 }
 
@@ -296,7 +309,10 @@ mod tests {
         // Point 0 at (1, 0) is in area 0 (bottom left).
         assert!(m.area_rate(0) < 1.0);
         assert_eq!(m.area_rate(1), 1.0);
-        assert_eq!(m.area_unsearched.iter().sum::<u32>() as usize, n - 1);
+        assert_eq!(
+            m.areas.iter().map(|a| a.unsearched).sum::<u32>() as usize,
+            n - 1
+        );
         assert_eq!(m.cell_unsearched.iter().sum::<u32>() as usize, n - 1);
         let best = m.best_areas();
         assert!(!best.list().contains(&0) && best.list().len() == 8);

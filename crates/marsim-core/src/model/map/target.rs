@@ -10,7 +10,7 @@ use crate::model::geometry::Vec2;
 impl SearchMap {
     /// The areas sharing the highest non-search rate, if it is above zero.
     pub fn best_areas(&self) -> BestAreas {
-        let n = self.area_total.len();
+        let n = self.areas.len();
         let best = (0..n).map(|a| self.area_rate(a)).fold(0.0, f64::max);
         self.best_of((0..n).filter(|&a| best > 0.0 && self.area_rate(a) == best))
     }
@@ -37,7 +37,7 @@ impl SearchMap {
     /// The areas `list` as the best, indexed for [`SearchMap::nearest_area`].
     pub(crate) fn best_of(&self, list: impl IntoIterator<Item = usize>) -> BestAreas {
         let list: Vec<usize> = list.into_iter().collect();
-        let centres = list.iter().map(|&a| self.area_centres[a]).collect();
+        let centres = list.iter().map(|&a| self.areas[a].centre).collect();
         let level = list.first().map_or(0.0, |&a| self.area_rate(a));
         let lattice = (self.areas_x, self.areas_y);
         BestAreas::new(list, centres, level, lattice, self.area_size)
@@ -79,12 +79,12 @@ impl SearchMap {
         let side = 0.5 * (self.area_size.x + self.area_size.y);
         let half = self.area_size * 0.5;
         let mut best: Option<(usize, f64)> = None;
-        for a in 0..self.area_total.len() {
+        for a in 0..self.areas.len() {
             let rate = self.area_rate(a);
             if rate <= 0.0 {
                 continue;
             }
-            let d = ((p - self.area_centres[a]).abs() - half)
+            let d = ((p - self.areas[a].centre).abs() - half)
                 .max(Vec2::ZERO)
                 .length();
             let w = rate / (1.0 + d / (scale * side));
