@@ -53,7 +53,7 @@ pub fn food_point_gain(g_fp0: f64, e_all: f64, p: &FpLearning) -> f64 {
             FpRule::ThreeBand => g_fp0,
         }
     };
-    g.clamp(0.0, p.max)
+    clamp_gain(g, p.max)
 }
 
 /// Eq (9), the new collision avoidance gain, clamped to [0, G_colmax]:
@@ -83,7 +83,18 @@ pub fn collision_gain(g_col0: f64, d_c: f64, d_r: f64, l: &ColLearning) -> f64 {
     } else {
         g_col0
     };
-    g.clamp(0.0, l.max)
+    clamp_gain(g, l.max)
+}
+
+/// `g.clamp(0.0, max)` to the bit, a NaN and −0 kept as there, without
+/// its check that 0 ≤ max (a panic's compare and jump on every agent's
+/// learning), which the configuration's validation makes: G_fpmax and
+/// G_colmax are not negative.
+#[inline(always)]
+fn clamp_gain(g: f64, max: f64) -> f64 {
+    debug_assert!(max >= 0.0, "a negative gain bound {max}");
+    let g = if g < 0.0 { 0.0 } else { g };
+    if g > max { max } else { g }
 }
 
 #[cfg(test)]
@@ -149,5 +160,31 @@ mod tests {
         assert_eq!(collision_gain(5.0, 3.0, 1.5, &l), 5.25);
         assert!((collision_gain(5.0, 3.0, 4.5, &l) - 4.9).abs() < 1e-15);
         assert_eq!(collision_gain(5.0, 3.0, 7.0, &l), 5.0);
+    }
+
+    /// The same bits as `f64::clamp`: the edges, ±0, the infinities and a
+    /// NaN by hand, then random gains and bounds.
+    #[test]
+    fn clamp_gain_is_clamp_to_the_bit() {
+        let same = |g: f64, max: f64| {
+            let (a, b) = (clamp_gain(g, max), g.clamp(0.0, max));
+            assert_eq!(a.to_bits(), b.to_bits(), "g {g} max {max}: {a} against {b}");
+        };
+        for g in [
+            0.0,
+            -0.0,
+            1.0,
+            2.0,
+            -1.0,
+            3.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ] {
+            for max in [0.0, 2.0, f64::INFINITY] {
+                same(g, max);
+            }
+        }
+        proptest::proptest!(|(g in proptest::num::f64::ANY, max in 0.0f64..1e3)| same(g, max));
     }
 }
