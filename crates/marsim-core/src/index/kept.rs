@@ -192,32 +192,42 @@ impl SearchMap {
         if m.sp_area != SpArea::Highest || m.sp_target == SpTarget::NearestAnywhere {
             return self.search_target(p, best, m);
         }
-        let a = self.kept_area(p, best, &mut kept.area)?;
+        let (a, centre) = self.kept_area(p, best, &mut kept.area)?;
         let target = match m.sp_target {
-            SpTarget::CentreThenNearest if self.in_area(p, a) => self.nearest_unsearched(p, a),
+            SpTarget::CentreThenNearest if self.in_area_at(p, centre) => {
+                self.nearest_unsearched(p, a)
+            }
             SpTarget::Nearest => self.nearest_unsearched(p, a),
-            _ => Some(self.area_centre(a)),
+            _ => Some(centre),
         };
         debug_assert_eq!(target, self.search_target(p, best, m));
         target
     }
 
-    /// The nearest best area. A kept one holds while the highest rate is
-    /// the same and the area still has it: areas only lose unsearched
-    /// points, so at the same level none can have joined the best.
+    /// The nearest best area, and its centre (read once for the lease and
+    /// the target). A kept one holds while the highest rate is the same
+    /// and the area still has it: areas only lose unsearched points, so at
+    /// the same level none can have joined the best.
     #[inline(always)]
-    fn kept_area(&self, p: Vec2, best: &BestAreas, kept: &mut Option<KeptArea>) -> Option<usize> {
+    fn kept_area(
+        &self,
+        p: Vec2,
+        best: &BestAreas,
+        kept: &mut Option<KeptArea>,
+    ) -> Option<(usize, Vec2)> {
         let level = best.level();
-        if let Some(k) = kept.filter(|k| {
-            k.level == level
-                && self.area_rate(k.area) == level
-                && k.lease.holds(p, self.area_centre(k.area))
-        }) {
-            return Some(k.area);
+        if let Some(k) = *kept
+            && k.level == level
+            && self.area_rate(k.area) == level
+        {
+            let centre = self.area_centre(k.area);
+            if k.lease.holds(p, centre) {
+                return Some((k.area, centre));
+            }
         }
         let (area, d1, d2) = best.nearest_two(p)?;
         *kept = Lease::new(p, d1, d2).map(|lease| KeptArea { level, area, lease });
-        Some(area)
+        Some((area, self.area_centre(area)))
     }
 }
 

@@ -45,7 +45,12 @@ impl SearchMap {
 
     /// Whether `p` lies in area `a`.
     pub(crate) fn in_area(&self, p: Vec2, a: usize) -> bool {
-        let c = self.area_centre(a);
+        self.in_area_at(p, self.area_centre(a))
+    }
+
+    /// Whether `p` lies in the area centred on `c`.
+    #[inline]
+    pub(crate) fn in_area_at(&self, p: Vec2, c: Vec2) -> bool {
         let half = self.area_size * 0.5;
         (p.x - c.x).abs() <= half.x && (p.y - c.y).abs() <= half.y
     }
