@@ -29,6 +29,7 @@ import collections
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -194,4 +195,6 @@ def main() -> int:
 
 
 if __name__ == "__main__":
+    # A pipe into `head` closes early: end quietly, as a shell tool does.
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     sys.exit(main())
