@@ -219,8 +219,8 @@ impl Arena {
 
     /// The wall that stops the move from `from` to `to`, if any: of the
     /// segments the move would touch or cross, the one nearest to `from`,
-    /// which must itself be free (at least `clearance` from every wall),
-    /// with its closest point to `from` (which ranked it).
+    /// which must itself be free (at least `clearance` from every wall): its
+    /// id, and its closest point to `from` (which ranked it).
     #[inline(always)]
     pub(crate) fn blocking_wall(
         &self,
@@ -228,7 +228,7 @@ impl Arena {
         to: Vec2,
         clearance: f64,
         near: &[u32],
-    ) -> Option<(Segment, Vec2)> {
+    ) -> Option<(u32, Vec2)> {
         let path = Segment::new(from, to);
         // From a free start, a path shorter than 2·clearance whose end is
         // clear cannot have crossed a wall: only longer paths need the test.
@@ -266,7 +266,7 @@ impl Arena {
                 }
             }
         }
-        nearest.map(|(i, c, _)| (self.segments[i as usize], c))
+        nearest.map(|(i, c, _)| (i, c))
     }
 
     /// A rectangle clipped to the field.
@@ -314,7 +314,8 @@ mod tests {
                 })
                 .min_by(|a, b| a.distance_to(from).total_cmp(&b.distance_to(from)));
             let got = arena.blocking_wall(from, to, clearance, &all);
-            prop_assert_eq!(got.map(|(s, _)| (s.a, s.b)), plain.map(|s| (s.a, s.b)));
+            let got_wall = got.map(|(i, _)| arena.segments()[i as usize]);
+            prop_assert_eq!(got_wall.map(|s| (s.a, s.b)), plain.map(|s| (s.a, s.b)));
             prop_assert_eq!(got.map(|(_, c)| c), plain.map(|s| s.closest_point(from)));
         }
     }
