@@ -74,7 +74,8 @@ impl Listed {
     #[cfg(test)]
     pub fn push(&mut self, close: &[u32]) {
         self.open().extend_from_slice(close);
-        assert_eq!(self.seal(), close);
+        self.seal();
+        assert_eq!(self.last(), close);
     }
 
     /// Where the next agent's list goes: appended to this, then
@@ -83,11 +84,17 @@ impl Listed {
         &mut self.items
     }
 
-    /// Ends the next agent's list, appended since the last; returns it.
-    pub fn seal(&mut self) -> &[u32] {
-        let start = self.offsets[self.offsets.len() - 1] as usize;
+    /// Ends the next agent's list, appended since the last.
+    #[inline]
+    pub fn seal(&mut self) {
         self.offsets.push(self.items.len() as u32);
-        &self.items[start..]
+    }
+
+    /// The list sealed last (read only where wanted: a swarm whose move
+    /// does not group its agents spares its two checks an agent).
+    #[inline]
+    pub fn last(&self) -> &[u32] {
+        self.list(self.offsets.len() - 2)
     }
 
     /// The chunks of `lists` (agent 0 first), for the tests.

@@ -174,9 +174,9 @@ impl pulp::WithSimd for SenseAll<'_, '_, '_> {
                 w.marks,
             );
             w.new_points[k] = (w.marks.len() - before) as u32;
-            let close = w.close_list.seal();
+            w.close_list.seal();
             if w.paired {
-                w.close_pairs.extend(lower_pairs(i, close));
+                w.close_pairs.extend(lower_pairs(i, w.close_list.last()));
             }
             w.theta[k] = out.theta;
             w.briefs[k] = Brief::of(out);
