@@ -19,7 +19,7 @@ use crate::model::geometry::Vec2;
 mod target;
 
 /// An area's search points, all and unsearched, and its centre.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Area {
     total: u32,
     unsearched: u32,
@@ -35,7 +35,7 @@ pub struct SearchMap {
     searched: Vec<bool>,
     area_of: Vec<u32>,
     /// Each area's counts and centre, side by side: what a kept target
-    /// reads of an area is one record (one bound checked, one cache line).
+    /// reads of an area is one record, with one bound checked.
     areas: Vec<Area>,
     area_size: Vec2,
     areas_x: usize,
@@ -78,24 +78,18 @@ impl SearchMap {
             (ay * cfg.areas_x + ax) as u32
         };
         let area_of: Vec<u32> = points.iter().map(|p| area_index(*p)).collect();
-        let mut totals = vec![0u32; n_areas];
-        for &a in &area_of {
-            totals[a as usize] += 1;
+        let centre = |a: usize| {
+            let (ax, ay) = ((a % cfg.areas_x) as f64, (a / cfg.areas_x) as f64);
+            Vec2::new((ax + 0.5) * area_size.x, (ay + 0.5) * area_size.y)
+        };
+        let mut areas = vec![Area::default(); n_areas];
+        for (a, area) in areas.iter_mut().enumerate() {
+            area.centre = centre(a);
         }
-        let areas = (totals.iter().enumerate())
-            .map(|(a, &total)| {
-                let (ax, ay) = (a % cfg.areas_x, a / cfg.areas_x);
-                let centre = Vec2::new(
-                    (ax as f64 + 0.5) * area_size.x,
-                    (ay as f64 + 0.5) * area_size.y,
-                );
-                Area {
-                    total,
-                    unsearched: total,
-                    centre,
-                }
-            })
-            .collect();
+        for &a in &area_of {
+            areas[a as usize].total += 1;
+            areas[a as usize].unsearched += 1;
+        }
         // Cells of eight pieces a side (measured best on the default field:
         // smaller cells leave nearest-point searches walking empty cells,
         // larger ones scanning searched points), but coarser where walls are
