@@ -53,10 +53,17 @@ const fn above(high: u64) -> f64 {
 const QUARTER: f64 = above(0x3fe9_21fb);
 /// |x| ~<= 3π/4: n = ±1.
 const THREE_QUARTERS: f64 = above(0x4002_d97c);
-/// |x| ~<= 5π/4: n = ±2, the last the lanes take ([`ordinary`] tests the
-/// high word itself).
-#[cfg(test)]
+/// |x| ~<= 5π/4: n = ±2, the last the lanes take.
 const FIVE_QUARTERS: f64 = above(0x400f_6a7a);
+/// The least ordinary |x| (musl's `ix < 0x3e46a09e`, below 2⁻²⁷·√2, is not).
+const TINY: f64 = above(0x3e46_a09d);
+/// musl's two bands of careful reduction, around π/2 and around π: the
+/// |x| whose high word is 0x3ff921fb or 0x400921fb, from the first to
+/// the second of each pair.
+const BANDS: [(f64, f64); 2] = [
+    (above(0x3ff9_21fa), above(0x3ff9_21fb)),
+    (above(0x4009_21fa), above(0x4009_21fb)),
+];
 
 /// Whether `sincos(x)` is an ordinary case for the lanes: |x| within
 /// [2⁻²⁷·√2, 5π/4] and not within musl's band around π/2 or π, where it
@@ -88,13 +95,17 @@ pub fn sincos_lanes_in<S: pulp::Simd, const N: usize>(simd: S, x: [f64; N]) -> [
 #[inline(always)]
 fn sincos_lanes_by<const N: usize>(
     x: [f64; N],
-    run: impl FnOnce(SinCosLanes) -> [[f64; LANES]; 2],
+    run: impl FnOnce(SinCosLanes) -> ([[f64; LANES]; 2], f64),
 ) -> [(f64, f64); N] {
     const { assert!(N <= LANES) };
     // Unused lanes take an ordinary stand-in.
     let mut xs = [1.0; LANES];
     xs[..N].copy_from_slice(&x);
-    let [s, c] = run(SinCosLanes { x: xs });
+    let ([s, c], ordinary_lanes) = run(SinCosLanes { x: xs });
+    // Almost always every lane is ordinary, as the lanes themselves count.
+    if ordinary_lanes == LANES as f64 {
+        return std::array::from_fn(|k| (s[k], c[k]));
+    }
     std::array::from_fn(|k| {
         if ordinary(x[k]) {
             (s[k], c[k])
@@ -110,14 +121,15 @@ struct SinCosLanes {
 }
 
 impl pulp::WithSimd for SinCosLanes {
-    /// Each lane's sine and cosine.
-    type Output = [[f64; LANES]; 2];
+    /// Each lane's sine and cosine, and how many lanes are [`ordinary`].
+    type Output = ([[f64; LANES]; 2], f64);
 
     /// musl's `sincos` for |x| ≤ 5π/4 in lanes. A lane that is not
     /// ordinary computes nonsense that [`sincos_lanes`] throws away.
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, simd: S) -> [[f64; LANES]; 2] {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> ([[f64; LANES]; 2], f64) {
         let mut out = [[0.0; LANES]; 2];
+        let mut ordinary_lanes = simd.splat_f64s(0.0);
         let [s_out, c_out] = &mut out;
         let (xs, odd) = S::as_simd_f64s(&self.x);
         // Every lane width pulp offers divides four.
@@ -127,6 +139,18 @@ impl pulp::WithSimd for SinCosLanes {
         let k = |v: f64| simd.splat_f64s(v);
         for ((s_out, c_out), &x) in ss.iter_mut().zip(cs.iter_mut()).zip(xs) {
             let ax = simd.abs_f64s(x);
+            // [`ordinary`] on |x|'s value: musl's thresholds on the high
+            // word are thresholds on it (a NaN is in no range).
+            let within = |lo: f64, hi: f64| {
+                let at_least = simd.greater_than_or_equal_f64s(ax, k(lo));
+                simd.and_m64s(at_least, simd.less_than_f64s(ax, k(hi)))
+            };
+            let banded = simd.or_m64s(
+                within(BANDS[0].0, BANDS[0].1),
+                within(BANDS[1].0, BANDS[1].1),
+            );
+            let plain = simd.and_m64s(within(TINY, FIVE_QUARTERS), simd.not_m64s(banded));
+            ordinary_lanes = simd.add_f64s(ordinary_lanes, simd.select_f64s(plain, k(1.0), k(0.0)));
             let neg = simd.less_than_f64s(x, k(0.0));
             let one = simd.greater_than_or_equal_f64s(ax, k(QUARTER));
             let two = simd.greater_than_or_equal_f64s(ax, k(THREE_QUARTERS));
@@ -155,7 +179,7 @@ impl pulp::WithSimd for SinCosLanes {
             *s_out = pick(s_odd, ns, sin);
             *c_out = pick(c_odd, nc, cos);
         }
-        out
+        (out, simd.reduce_sum_f64s(ordinary_lanes))
     }
 }
 
@@ -222,7 +246,12 @@ mod tests {
     /// one, whatever path its neighbours take.
     fn check(xs: [f64; LANES]) {
         for arch in [pulp::Arch::new(), pulp::Arch::Scalar] {
-            let [s, c] = arch.dispatch(SinCosLanes { x: xs });
+            let ([s, c], counted) = arch.dispatch(SinCosLanes { x: xs });
+            let plain = xs.iter().filter(|&&x| ordinary(x)).count();
+            assert_eq!(
+                counted, plain as f64,
+                "the lanes' count of ordinary ones in {xs:?}"
+            );
             for (k, &x) in xs.iter().enumerate() {
                 let got = if ordinary(x) {
                     (s[k], c[k])
@@ -254,6 +283,12 @@ mod tests {
             pi / 2.0,
             pi,
             2f64.powi(-27),
+            // The lanes' own thresholds for `ordinary`.
+            TINY,
+            BANDS[0].0,
+            BANDS[0].1,
+            BANDS[1].0,
+            BANDS[1].1,
         ];
         for &e in &edges {
             for ulps in [
