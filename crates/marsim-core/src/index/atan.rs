@@ -176,6 +176,11 @@ fn atan2_lanes_by<const N: usize>(
     ys[..N].copy_from_slice(&y);
     xs[..N].copy_from_slice(&x);
     let [t, z, placed, plain] = run(AtanLanes { y: ys, x: xs });
+    // Almost always every lane is plain (each flag is 0 or 1, so the sum
+    // is exact): the placed results as they stand.
+    if plain.iter().sum::<f64>() == LANES as f64 {
+        return std::array::from_fn(|k| placed[k]);
+    }
     std::array::from_fn(|k| {
         if plain[k] != 0.0 {
             placed[k]
