@@ -168,17 +168,16 @@ pub fn atan2_lanes_in<S: pulp::Simd, const N: usize>(
 fn atan2_lanes_by<const N: usize>(
     y: [f64; N],
     x: [f64; N],
-    run: impl FnOnce(AtanLanes) -> [[f64; LANES]; 4],
+    run: impl FnOnce(AtanLanes) -> ([[f64; LANES]; 4], f64),
 ) -> [f64; N] {
     const { assert!(N <= LANES) };
     // Unused lanes take an ordinary stand-in.
     let (mut ys, mut xs) = ([1.0; LANES], [2.0; LANES]);
     ys[..N].copy_from_slice(&y);
     xs[..N].copy_from_slice(&x);
-    let [t, z, placed, plain] = run(AtanLanes { y: ys, x: xs });
-    // Almost always every lane is plain (each flag is 0 or 1, so the sum
-    // is exact): the placed results as they stand.
-    if plain.iter().sum::<f64>() == LANES as f64 {
+    let ([t, z, placed, plain], plain_lanes) = run(AtanLanes { y: ys, x: xs });
+    // Almost always every lane is plain: the placed results as they stand.
+    if plain_lanes == LANES as f64 {
         return std::array::from_fn(|k| placed[k]);
     }
     std::array::from_fn(|k| {
@@ -234,7 +233,7 @@ impl pulp::WithSimd for AtanLanes {
     /// in the last, the lane is ordinary by plain comparisons (a stricter
     /// test than [`ordinary`]'s, which decides where it does not), and the
     /// third is the lane's [`place`]d result.
-    type Output = [[f64; LANES]; 4];
+    type Output = ([[f64; LANES]; 4], f64);
 
     /// [`atan_core`] in lanes: the interval's masks select the reduction's
     /// coefficients and atan's high and low parts in place of the table
@@ -243,8 +242,10 @@ impl pulp::WithSimd for AtanLanes {
     /// operation. A lane whose `t` is not ordinary computes nonsense that
     /// [`atan2_lanes`] throws away.
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, simd: S) -> [[f64; LANES]; 4] {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> ([[f64; LANES]; 4], f64) {
         let mut out = [[0.0; LANES]; 4];
+        // The plain lanes' count (each flag 0 or 1, so the sum is exact).
+        let mut plain_lanes = simd.splat_f64s(0.0);
         let [t_out, z_out, placed_out, plain_out] = &mut out;
         let ((ys, odd), (xs, _)) = (S::as_simd_f64s(&self.y), S::as_simd_f64s(&self.x));
         // Every lane width pulp offers divides four.
@@ -327,8 +328,9 @@ impl pulp::WithSimd for AtanLanes {
             let one = simd.equal_f64s(x_in, simd.splat_f64s(1.0));
             let flag = simd.select_f64s(plain, simd.splat_f64s(1.0), zero);
             *plain_out = simd.select_f64s(one, zero, flag);
+            plain_lanes = simd.add_f64s(plain_lanes, *plain_out);
         }
-        out
+        (out, simd.reduce_sum_f64s(plain_lanes))
     }
 }
 
@@ -440,10 +442,15 @@ mod tests {
             // The widest lanes this CPU has, and the baseline's one.
             for arch in [pulp::Arch::new(), pulp::Arch::Scalar] {
                 let ys = args.map(|a| a.0);
-                let [t, z, placed, plain] = arch.dispatch(AtanLanes {
+                let ([t, z, placed, plain], plain_lanes) = arch.dispatch(AtanLanes {
                     y: ys,
                     x: args.map(|a| a.1),
                 });
+                assert_eq!(
+                    plain_lanes,
+                    plain.iter().sum::<f64>(),
+                    "the plain lanes' count"
+                );
                 for (k, &(y, x)) in args.iter().enumerate() {
                     // A lane plain by comparisons is ordinary, and placed so.
                     if plain[k] != 0.0 {
