@@ -17,8 +17,9 @@ for example the paper's run:
 
     python3 benchmarks/bounds_checks.py target/release/marsim -- run --preset 2 --threads 1 --quiet
 
-Needs valgrind and binutils, and a build with line tables (the release
-profile keeps them). About 10 s for the example. A count points at a site;
+Needs valgrind and binutils, an x86-64 build (it reads x86's jumps and a
+PIE's relocations; elsewhere it would find no checks), and line tables
+(the release profile keeps them). About 10 s for the example. A count points at a site;
 removing the check there may still cost more than it saves (an extra live
 value, a spill), so each change is counted whole (benchmarks/instructions.sh).
 Exit status 0, or 2 for a bad argument or a failed tool.
