@@ -35,6 +35,8 @@ import subprocess
 import sys
 import tempfile
 
+import callgrind_costs
+
 # core's panics that a failed check calls (v0 mangling, as rustc emits).
 PANICS = re.compile(
     r"panic_bounds_check|slice_index_fail|slice_\w*index\w*fail|unwrap_failed"
@@ -59,39 +61,11 @@ def run(cmd: list[str]) -> str:
 
 def instruction_counts(path: str, binary: str) -> collections.Counter:
     """Each instruction's count in `binary`'s object, from a callgrind file
-    with `positions: instr line`: a position is absolute (0x..), relative
-    (+n, -n) or the same (*); the cost line after `calls=` is the call's
-    inclusive cost, which belongs to the callee."""
-    names: dict[str, str] = {}
+    with `positions: instr line` (read by `callgrind_costs`)."""
     counts: collections.Counter = collections.Counter()
-    pos, ours, after_call = [0, 0], False, False
-
-    def at(token: str, k: int) -> int:
-        if token == "*":
-            return pos[k]
-        if token.startswith("0x"):
-            return int(token, 16)
-        if token[0] in "+-":
-            return pos[k] + int(token)
-        return int(token)
-
-    with open(path) as f:
-        for raw in f:
-            if raw.startswith(("ob=", "cob=")):
-                m = re.match(r"c?ob=\((\d+)\)(?: (.*))?$", raw.rstrip("\n"))
-                if m and m.group(2) is not None:
-                    names[m.group(1)] = m.group(2)
-                if raw.startswith("ob=") and m:
-                    ours = names.get(m.group(1), "").endswith(binary)
-            elif raw.startswith("calls="):
-                after_call = True
-            elif raw[:1].isdigit() or raw[:1] in "+-*":
-                parts = raw.split()
-                pos = [at(parts[0], 0), at(parts[1], 1)]
-                if after_call:
-                    after_call = False
-                elif ours and len(parts) > 2:
-                    counts[pos[0]] += int(parts[2])
+    for c in callgrind_costs.costs(path):
+        if c.obj.endswith(binary):
+            counts[c.instr] += c.cost
     return counts
 
 

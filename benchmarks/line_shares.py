@@ -31,14 +31,12 @@ argument or a failed tool.
 import argparse
 import collections
 import os
-import re
 import shutil
 import subprocess
 import sys
 import tempfile
 
-POSITION = re.compile(r"^([+-]?\d+|\*)\s+(\d+)")
-
+import callgrind_costs
 
 def fail(message: str) -> None:
     print(f"line_shares.py: {message}", file=sys.stderr)
@@ -55,40 +53,10 @@ def run(cmd: list[str]) -> subprocess.CompletedProcess:
 
 def callgrind_lines(path: str) -> collections.Counter:
     """Exclusive instructions by (file's base name:line) from a callgrind
-    output file in its default compressed form: `fl=`/`fi=`/`fe=` set the
-    file, a cost line's position is absolute, relative (+n, -n) or the same
-    (*), and the cost line after `calls=` is the call's inclusive cost,
-    which belongs to the callee."""
-    names: dict[str, str] = {}
+    output file (read by `callgrind_costs`)."""
     lines: collections.Counter = collections.Counter()
-    file, line, after_call = "?", 0, False
-
-    def named(text: str) -> str:
-        m = re.match(r"\((\d+)\)(?: (.*))?$", text)
-        if not m:
-            return text
-        if m.group(2) is not None:
-            names[m.group(1)] = m.group(2)
-        return names.get(m.group(1), "?")
-
-    with open(path) as f:
-        for raw in f:
-            if raw.startswith(("fl=", "fi=", "fe=")):
-                file = os.path.basename(named(raw[3:].rstrip("\n")))
-            elif raw.startswith(("cfi=", "cfl=")):
-                named(raw[4:].rstrip("\n"))
-            elif raw.startswith("calls="):
-                after_call = True
-            elif m := POSITION.match(raw):
-                pos = m.group(1)
-                if pos[0] in "+-":
-                    line += int(pos)
-                elif pos != "*":
-                    line = int(pos)
-                if after_call:
-                    after_call = False
-                else:
-                    lines[f"{file}:{line}"] += int(m.group(2))
+    for c in callgrind_costs.costs(path):
+        lines[f"{os.path.basename(c.file)}:{c.line}"] += c.cost
     return lines
 
 
