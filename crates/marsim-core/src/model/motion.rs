@@ -16,6 +16,7 @@
 use rayon::prelude::*;
 
 use crate::config::OnBlock;
+use crate::index::in_place;
 use crate::index::move_groups::{MoveGroups, Near};
 use crate::index::sincos::LANES;
 use crate::model::arena::Arena;
@@ -160,17 +161,16 @@ pub fn apply_moves(
 /// Turns every agent to `theta[i]` and `facing[i]` to its unit vector,
 /// a few at once in vector lanes.
 fn turn(heading: &mut [f64], facing: &mut [Vec2], theta: &[f64]) {
-    heading
-        .par_chunks_mut(TURN_CHUNK)
+    let chunks = (heading.par_chunks_mut(TURN_CHUNK))
         .zip(facing.par_chunks_mut(TURN_CHUNK))
-        .zip(theta.par_chunks(TURN_CHUNK))
-        .for_each(|((h, f), t)| {
-            h.copy_from_slice(t);
-            crate::index::wide::arch().dispatch(Turn {
-                theta: t,
-                facing: f,
-            });
+        .zip(theta.par_chunks(TURN_CHUNK));
+    in_place::for_each(chunks, 1, |((h, f), t)| {
+        h.copy_from_slice(t);
+        crate::index::wide::arch().dispatch(Turn {
+            theta: t,
+            facing: f,
         });
+    });
 }
 
 /// A task's new facings, for [`pulp::Arch::dispatch`]: `sincos` in lanes,

@@ -11,6 +11,7 @@ use rayon::prelude::*;
 
 use super::World;
 use crate::config::{Config, Restart, SpReward};
+use crate::index::in_place;
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
 use crate::model::energy::{
@@ -59,14 +60,15 @@ impl World {
             }
         }
         let a = &mut self.agents;
-        a.energy
-            .par_iter_mut()
+        let agents = (a.energy.par_iter_mut())
             .zip(&mut a.in_danger)
             .zip(&mut self.payoff)
             .zip(&self.sensing.briefs)
-            .zip(&self.sensing.new_points)
-            .with_min_len(CHUNK)
-            .for_each(|((((energy, in_danger), payoff), p), &new)| {
+            .zip(&self.sensing.new_points);
+        in_place::for_each(
+            agents,
+            CHUNK,
+            |((((energy, in_danger), payoff), p), &new)| {
                 let (e_o, tr) = (*energy, *payoff);
                 let (ca, danger) = match p.nearest {
                     Some(d_r) => {
@@ -95,7 +97,8 @@ impl World {
                 // A band reward of eq (5) can exceed E_max: energy is capped there.
                 *energy = total_energy(e_o, loss, tr, ca, sp).min(e.e_max);
                 *payoff = tr + ca + sp;
-            });
+            },
+        );
         let (arena, tiling) = (&self.arena, &self.tiling);
         let region = |k: usize| {
             let tile = tiling.tile_of_food(k);
@@ -134,19 +137,19 @@ impl World {
             rule: l.col_rule,
         };
         let d_c = cfg.collision.danger_radius;
-        a.g_fp
-            .par_iter_mut()
+        let agents = (a.g_fp.par_iter_mut())
             .zip(&mut a.g_col)
             .zip(&a.energy)
-            .zip(&self.sensing.briefs)
-            .with_min_len(CHUNK)
-            .filter(|((_, energy), _)| **energy >= 0.0)
-            .for_each(|(((g_fp, g_col), &energy), p)| {
+            .zip(&self.sensing.briefs);
+        in_place::for_each(agents, CHUNK, |(((g_fp, g_col), &energy), p)| {
+            // The living only.
+            if energy >= 0.0 {
                 *g_fp = food_point_gain(*g_fp, energy, &fp);
                 if let Some(d_r) = p.nearest {
                     *g_col = collision_gain(*g_col, d_c, d_r, &col);
                 }
-            });
+            }
+        });
     }
 
     /// Fitness by eq (10) for all, then every agent with E_all < 0 takes the

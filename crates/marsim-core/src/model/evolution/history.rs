@@ -21,6 +21,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::fitness;
 use crate::config::FitnessWeights;
+use crate::index::in_place;
 
 /// Agents side by side in a group.
 const GROUP: usize = 4;
@@ -80,25 +81,25 @@ impl History {
     ) {
         let w = self.window;
         let block = RECORD_CHUNK * w;
-        (self.energy.par_chunks_mut(block))
+        let chunks = (self.energy.par_chunks_mut(block))
             .zip(self.payoff.par_chunks_mut(block))
             .zip(self.len.par_chunks_mut(RECORD_CHUNK))
             .zip(energy.par_chunks(RECORD_CHUNK))
             .zip(payoff.par_chunks(RECORD_CHUNK))
-            .zip(fitness.par_chunks_mut(RECORD_CHUNK))
-            .for_each(|(((((eb, pb), len), e), p), f)| {
-                let chunk = RecordChunk {
-                    window: w,
-                    energy_slots: eb,
-                    payoff_slots: pb,
-                    len,
-                    energy: e,
-                    payoff: p,
-                    fitness: f,
-                    weights,
-                };
-                crate::index::wide::arch().dispatch(chunk);
-            });
+            .zip(fitness.par_chunks_mut(RECORD_CHUNK));
+        in_place::for_each(chunks, 1, |(((((eb, pb), len), e), p), f)| {
+            let chunk = RecordChunk {
+                window: w,
+                energy_slots: eb,
+                payoff_slots: pb,
+                len,
+                energy: e,
+                payoff: p,
+                fitness: f,
+                weights,
+            };
+            crate::index::wide::arch().dispatch(chunk);
+        });
     }
 
     /// The window length, steps.
