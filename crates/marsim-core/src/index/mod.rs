@@ -14,16 +14,16 @@
 //! | [`atan`] | `atan2`, bit for bit libm's, several at once |
 //! | [`sincos`] | `sin` and `cos` of a heading, bit for bit libm's, several at once |
 //! | [`awake`] | when rayon's workers run (never what they compute) |
-//! | [`in_place`] | whether a parallel loop goes through rayon at all (never what it computes) |
+//! | [`par_loop`] | whether a parallel loop goes through rayon at all (never what it computes) |
 //! | [`wide`] | which vector lanes the hot kernels run in (never what they compute) |
 
 pub(crate) mod area_points;
 pub(crate) mod atan;
 pub mod awake;
 pub(crate) mod best_areas;
-pub(crate) mod in_place;
 pub(crate) mod kept;
 pub(crate) mod move_groups;
+pub(crate) mod par_loop;
 pub(crate) mod sincos;
 pub(crate) mod spatial;
 pub(crate) mod tree;

@@ -16,8 +16,8 @@
 use rayon::prelude::*;
 
 use crate::config::OnBlock;
-use crate::index::in_place;
 use crate::index::move_groups::{MoveGroups, Near};
+use crate::index::par_loop;
 use crate::index::sincos::LANES;
 use crate::model::arena::Arena;
 use crate::model::geometry::{Vec2, units_into_in};
@@ -164,7 +164,7 @@ fn turn(heading: &mut [f64], facing: &mut [Vec2], theta: &[f64]) {
     let chunks = (heading.par_chunks_mut(TURN_CHUNK))
         .zip(facing.par_chunks_mut(TURN_CHUNK))
         .zip(theta.par_chunks(TURN_CHUNK));
-    in_place::for_each(chunks, 1, |((h, f), t)| {
+    par_loop::for_each(chunks, 1, |((h, f), t)| {
         h.copy_from_slice(t);
         crate::index::wide::arch().dispatch(Turn {
             theta: t,

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use super::World;
 use crate::config::{Config, Restart, SpReward};
-use crate::index::in_place;
+use crate::index::par_loop;
 use crate::index::spatial::Grid;
 use crate::model::arena::Arena;
 use crate::model::energy::{
@@ -65,7 +65,7 @@ impl World {
             .zip(&mut self.payoff)
             .zip(&self.sensing.briefs)
             .zip(&self.sensing.new_points);
-        in_place::for_each(
+        par_loop::for_each(
             agents,
             CHUNK,
             |((((energy, in_danger), payoff), p), &new)| {
@@ -141,7 +141,7 @@ impl World {
             .zip(&mut a.g_col)
             .zip(&a.energy)
             .zip(&self.sensing.briefs);
-        in_place::for_each(agents, CHUNK, |(((g_fp, g_col), &energy), p)| {
+        par_loop::for_each(agents, CHUNK, |(((g_fp, g_col), &energy), p)| {
             // The living only.
             if energy >= 0.0 {
                 *g_fp = food_point_gain(*g_fp, energy, &fp);

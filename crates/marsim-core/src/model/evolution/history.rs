@@ -21,7 +21,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::fitness;
 use crate::config::FitnessWeights;
-use crate::index::in_place;
+use crate::index::par_loop;
 
 /// Agents side by side in a group.
 const GROUP: usize = 4;
@@ -87,7 +87,7 @@ impl History {
             .zip(energy.par_chunks(RECORD_CHUNK))
             .zip(payoff.par_chunks(RECORD_CHUNK))
             .zip(fitness.par_chunks_mut(RECORD_CHUNK));
-        in_place::for_each(chunks, 1, |(((((eb, pb), len), e), p), f)| {
+        par_loop::for_each(chunks, 1, |(((((eb, pb), len), e), p), f)| {
             let chunk = RecordChunk {
                 window: w,
                 energy_slots: eb,
