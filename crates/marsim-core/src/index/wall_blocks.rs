@@ -84,44 +84,47 @@ impl WallBlocks {
 /// more: those within `reach` and half the cell's diagonal of its centre
 /// (a disc about as tight as the cell grown by the reach). Each segment is
 /// offered to the cells its box grown so far meets, in segment order, and
-/// a counting sort by cell puts them in CSR arrays. A big tiled field has
-/// millions of cells, most of them without a wall near: those cost a
-/// count.
+/// a counting sort by cell puts the (cell, segment) pairs found in CSR
+/// arrays, each cell's in segment order. A big tiled field has millions of
+/// cells, most of them without a wall near: those cost a count.
 fn near_lists(grid: &Grid, reach: f64, segments: &[Segment]) -> (Vec<u32>, Vec<u32>) {
     let (nx, ny) = (grid.columns(), grid.rows());
     let cell = grid.cell_size();
     // A point filed in a cell lies within half its diagonal of the centre,
     // a hair more for rounding.
     let within = (reach + cell * std::f64::consts::FRAC_1_SQRT_2) * (1.0 + SLACK) + SLACK * cell;
-    // Every (cell, segment) near, segment after segment: counted first, then
-    // placed (twice the distances, but no list of pairs to hold).
+    // Every (cell, segment) near, segment after segment: each distance
+    // worked out once (the pairs take twice the lists' bytes while the
+    // lists are built).
     let margin = Vec2::splat(within);
-    let for_each_near = |f: &mut dyn FnMut(usize, u32)| {
-        for (i, s) in segments.iter().enumerate() {
-            let (x0, y0) = grid.cell_of(s.a.min(s.b) - margin);
-            let (x1, y1) = grid.cell_of(s.a.max(s.b) + margin);
-            for cy in y0..=y1 {
-                for cx in x0..=x1 {
-                    let centre = (Vec2::new(cx as f64, cy as f64) + 0.5) * cell;
-                    if s.distance_to(centre) <= within {
-                        f(cy * nx + cx, i as u32);
-                    }
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    for (i, s) in segments.iter().enumerate() {
+        let (x0, y0) = grid.cell_of(s.a.min(s.b) - margin);
+        let (x1, y1) = grid.cell_of(s.a.max(s.b) + margin);
+        for cy in y0..=y1 {
+            for cx in x0..=x1 {
+                let centre = (Vec2::new(cx as f64, cy as f64) + 0.5) * cell;
+                if s.distance_to(centre) <= within {
+                    pairs.push(((cy * nx + cx) as u32, i as u32));
                 }
             }
         }
-    };
+    }
     let cells = nx * ny;
     let mut starts = vec![0u32; cells + 1];
-    for_each_near(&mut |c, _| starts[c + 1] += 1);
+    for &(c, _) in &pairs {
+        starts[c as usize + 1] += 1;
+    }
     for c in 0..cells {
         starts[c + 1] += starts[c];
     }
     let mut next = starts.clone();
-    let mut items = vec![0u32; starts[cells] as usize];
-    for_each_near(&mut |c, i| {
-        items[next[c] as usize] = i;
-        next[c] += 1;
-    });
+    let mut items = vec![0u32; pairs.len()];
+    for &(c, i) in &pairs {
+        let n = &mut next[c as usize];
+        items[*n as usize] = i;
+        *n += 1;
+    }
     (starts, items)
 }
 
