@@ -12,18 +12,21 @@
 use rayon::iter::plumbing::{Producer, ProducerCallback};
 use rayon::prelude::*;
 
-/// `iter.with_min_len(min_len).for_each(f)`: in place when `iter` is too
-/// short for rayon to split (fewer than twice `min_len` items, at least
-/// one), else through rayon. The same calls of `f`, in the same order on
-/// one thread, either way.
+/// `iter.with_min_len(min_len).for_each(f)` for an `iter` of `len` items:
+/// in place when it is too short for rayon to split (fewer than twice
+/// `min_len` items, at least one), else through rayon. The same calls of
+/// `f`, in the same order on one thread, either way. The caller says the
+/// length (checked in debug builds): rayon's count of a zip of five is a
+/// call of its own, about 23 instructions a loop.
 #[inline]
-pub(crate) fn for_each<I, F>(iter: I, min_len: usize, f: F)
+pub(crate) fn for_each<I, F>(len: usize, iter: I, min_len: usize, f: F)
 where
     I: IndexedParallelIterator,
     F: Fn(I::Item) + Sync + Send,
 {
+    debug_assert_eq!(len, iter.len());
     let min_len = min_len.max(1);
-    if iter.len() / 2 < min_len {
+    if len / 2 < min_len {
         iter.with_producer(InPlace(f));
     } else {
         iter.with_min_len(min_len).for_each(f);
@@ -65,7 +68,11 @@ mod tests {
             (1000, 600),
         ] {
             let mut v: Vec<usize> = vec![0; n];
-            pool.install(|| for_each(v.par_iter_mut().enumerate(), min_len, |(i, x)| *x += i + 1));
+            pool.install(|| {
+                for_each(n, v.par_iter_mut().enumerate(), min_len, |(i, x)| {
+                    *x += i + 1
+                })
+            });
             assert!(
                 v.iter().enumerate().all(|(i, &x)| x == i + 1),
                 "n {n}, min {min_len}"
@@ -73,7 +80,7 @@ mod tests {
             let seen = Mutex::new(Vec::new());
             let in_place = n / 2 < min_len;
             pool.install(|| {
-                for_each((0..n).into_par_iter(), min_len, |i| {
+                for_each(n, (0..n).into_par_iter(), min_len, |i| {
                     seen.lock()
                         .unwrap()
                         .push((i, rayon::current_thread_index()));

@@ -161,10 +161,11 @@ pub fn apply_moves(
 /// Turns every agent to `theta[i]` and `facing[i]` to its unit vector,
 /// a few at once in vector lanes.
 fn turn(heading: &mut [f64], facing: &mut [Vec2], theta: &[f64]) {
+    let n = heading.len().div_ceil(TURN_CHUNK);
     let chunks = (heading.par_chunks_mut(TURN_CHUNK))
         .zip(facing.par_chunks_mut(TURN_CHUNK))
         .zip(theta.par_chunks(TURN_CHUNK));
-    par_loop::for_each(chunks, 1, |((h, f), t)| {
+    par_loop::for_each(n, chunks, 1, |((h, f), t)| {
         h.copy_from_slice(t);
         crate::index::wide::arch().dispatch(Turn {
             theta: t,

@@ -60,12 +60,14 @@ impl World {
             }
         }
         let a = &mut self.agents;
+        let n = a.energy.len();
         let agents = (a.energy.par_iter_mut())
             .zip(&mut a.in_danger)
             .zip(&mut self.payoff)
             .zip(&self.sensing.briefs)
             .zip(&self.sensing.new_points);
         par_loop::for_each(
+            n,
             agents,
             CHUNK,
             |((((energy, in_danger), payoff), p), &new)| {
@@ -137,11 +139,12 @@ impl World {
             rule: l.col_rule,
         };
         let d_c = cfg.collision.danger_radius;
+        let n = a.g_fp.len();
         let agents = (a.g_fp.par_iter_mut())
             .zip(&mut a.g_col)
             .zip(&a.energy)
             .zip(&self.sensing.briefs);
-        par_loop::for_each(agents, CHUNK, |(((g_fp, g_col), &energy), p)| {
+        par_loop::for_each(n, agents, CHUNK, |(((g_fp, g_col), &energy), p)| {
             // The living only.
             if energy >= 0.0 {
                 *g_fp = food_point_gain(*g_fp, energy, &fp);

@@ -81,13 +81,14 @@ impl History {
     ) {
         let w = self.window;
         let block = RECORD_CHUNK * w;
+        let n = energy.len().div_ceil(RECORD_CHUNK);
         let chunks = (self.energy.par_chunks_mut(block))
             .zip(self.payoff.par_chunks_mut(block))
             .zip(self.len.par_chunks_mut(RECORD_CHUNK))
             .zip(energy.par_chunks(RECORD_CHUNK))
             .zip(payoff.par_chunks(RECORD_CHUNK))
             .zip(fitness.par_chunks_mut(RECORD_CHUNK));
-        par_loop::for_each(chunks, 1, |(((((eb, pb), len), e), p), f)| {
+        par_loop::for_each(n, chunks, 1, |(((((eb, pb), len), e), p), f)| {
             let chunk = RecordChunk {
                 window: w,
                 energy_slots: eb,
