@@ -7,7 +7,8 @@
 //! asking for the pool's size, building a splitter and a consumer, and
 //! calling itself once. [`for_each`] runs such a loop through the
 //! producer's own sequential iterator, as the bridge ends up doing, without
-//! the rest: about 50 instructions a loop, four loops a step.
+//! the rest: about 80 instructions a loop (the bridge's and rayon's count
+//! of a zip's length), four loops a step.
 
 use rayon::iter::plumbing::{Producer, ProducerCallback};
 use rayon::prelude::*;
@@ -16,8 +17,9 @@ use rayon::prelude::*;
 /// in place when it is too short for rayon to split (fewer than twice
 /// `min_len` items, at least one), else through rayon. The same calls of
 /// `f`, in the same order on one thread, either way. The caller says the
-/// length (checked in debug builds): rayon's count of a zip of five is a
-/// call of its own, about 23 instructions a loop.
+/// length (checked in debug builds; a wrong one would change only where
+/// the loop runs, never which items it visits): rayon's count of a zip of
+/// several is a call of its own, about 23 instructions a loop.
 #[inline]
 pub(crate) fn for_each<I, F>(len: usize, iter: I, min_len: usize, f: F)
 where
