@@ -54,18 +54,28 @@ pub fn run_one(
     })
 }
 
-/// Sets the number of worker threads (all cores when `None`).
+/// Sets the number of worker threads (all cores when `None`). The calling
+/// thread is the first of them: a command's work then starts on it, with
+/// no wake of another thread and no hand-back at the end, and `--threads
+/// 1` starts no worker at all: the paper's run starts in 2.0 ms, not 2.5
+/// (docs/performance.md, 2026-12-25, later).
 pub fn threads(n: Option<usize>) -> Result<()> {
-    let Some(n) = n else { return Ok(()) };
-    if !(1..=MAX_THREADS).contains(&n) {
+    if let Some(n) = n
+        && !(1..=MAX_THREADS).contains(&n)
+    {
         return Err(input(format!(
             "invalid value for `--threads`: {n} (allowed: 1 to {MAX_THREADS})"
         )));
     }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build_global()
-        .context("starting worker threads")
+    let built = rayon::ThreadPoolBuilder::new()
+        .num_threads(n.unwrap_or(0))
+        .use_current_thread()
+        .build_global();
+    match (n, built) {
+        (Some(_), Err(e)) => Err(e).context("starting worker threads"),
+        // Without `--threads`, a pool already started serves as well.
+        _ => Ok(()),
+    }
 }
 
 /// A bar counting runs, drawn only on a terminal.
