@@ -5,6 +5,7 @@
 //! whole before any world moves. One world is `parallel_env`; N is
 //! `VecEnv`: the same code, so N worlds give the bits of N envs.
 
+use marsim_core::index::par_loop;
 use marsim_core::record::checkpoint::{CheckpointError, decode};
 use marsim_core::record::outcome::Outcome;
 use marsim_core::{Config, Control, OBSERVATION, OBSERVATION_NAMES, World};
@@ -15,6 +16,20 @@ use pyo3::types::PyBytes;
 use rayon::prelude::*;
 
 use crate::{ConfigError, config_err};
+
+/// Worlds per piece of a loop over a `VecEnv`'s worlds: all of them when
+/// rayon's pool has one worker, so that they run on the calling thread
+/// (Python's, outside the pool) rather than on a worker that must first
+/// wake up. On the project's 2-core VMs such a wake took 60-90 µs after
+/// 50-500 µs idle, about a sixth of a 64-world step (docs/performance.md,
+/// 2026-12-25, later). With more workers, a world at a time.
+fn piece(worlds: usize) -> usize {
+    if rayon::current_num_threads() == 1 {
+        worlds
+    } else {
+        1
+    }
+}
 
 /// What an action sets: four gains, or a turn.
 #[derive(Clone, Copy, PartialEq)]
@@ -514,38 +529,43 @@ impl VecWorld {
             None => (0..n).map(|_| None).collect(),
         };
         let (mode, copy, remove) = (self.mode, self.copy_gains, self.remove);
-        let ended = py
-            .allow_threads(|| {
-                self.slots
-                    .par_iter_mut()
-                    .zip(acts.par_chunks(a * k))
-                    .zip(rewards.par_chunks_mut(a))
-                    .zip(restarted.par_chunks_mut(a))
-                    .zip(outs)
-                    .zip(gone)
-                    .map(|(((((s, act), reward), parent), out), gone)| {
-                        s.step(mode, copy, act, [w_energy, w_map], reward, parent)?;
-                        if remove {
-                            s.remove_dead()?;
-                            parent.fill(-3);
-                            for &row in &s.ids {
-                                parent[row] = -1;
-                            }
+        // Each world's end, or what failed it: the first failure in world
+        // order is reported, whichever thread ran it.
+        let mut ended: Vec<Result<bool, CheckpointError>> = (0..n).map(|_| Ok(false)).collect();
+        py.allow_threads(|| {
+            let worlds = (self.slots.par_iter_mut())
+                .zip(acts.par_chunks(a * k))
+                .zip(rewards.par_chunks_mut(a))
+                .zip(restarted.par_chunks_mut(a))
+                .zip(outs)
+                .zip(gone)
+                .zip(ended.par_iter_mut());
+            par_loop::for_each(n, worlds, piece(n), |(world, end)| {
+                let (((((s, act), reward), parent), out), gone) = world;
+                *end = (|| {
+                    s.step(mode, copy, act, [w_energy, w_map], reward, parent)?;
+                    if remove {
+                        s.remove_dead()?;
+                        parent.fill(-3);
+                        for &row in &s.ids {
+                            parent[row] = -1;
                         }
-                        if let Some(out) = out {
-                            s.observe(out);
-                        }
-                        if let Some(gone) = gone {
-                            gone.iter_mut()
-                                .zip(&*parent)
-                                .for_each(|(g, &p)| *g = p == -3);
-                        }
-                        let w = &s.world;
-                        Ok(w.step_count() >= w.config().run.steps
-                            || (remove && parent.iter().all(|&p| p == -3)))
-                    })
-                    .collect::<Result<Vec<bool>, CheckpointError>>()
-            })
+                    }
+                    if let Some(out) = out {
+                        s.observe(out);
+                    }
+                    if let Some(gone) = gone {
+                        gone.iter_mut()
+                            .zip(&*parent)
+                            .for_each(|(g, &p)| *g = p == -3);
+                    }
+                    let w = &s.world;
+                    Ok(w.step_count() >= w.config().run.steps
+                        || (remove && parent.iter().all(|&p| p == -3)))
+                })();
+            });
+        });
+        let ended = (ended.into_iter().collect::<Result<Vec<bool>, _>>())
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok((0..n).filter(|&w| ended[w]).collect())
     }

@@ -23,7 +23,7 @@ pub mod awake;
 pub(crate) mod best_areas;
 pub(crate) mod kept;
 pub(crate) mod move_groups;
-pub(crate) mod par_loop;
+pub mod par_loop;
 pub(crate) mod sincos;
 pub(crate) mod spatial;
 pub(crate) mod tree;

@@ -9,6 +9,11 @@
 //! producer's own sequential iterator, as the bridge ends up doing, without
 //! the rest: about 80 instructions a loop (the bridge's and rayon's count
 //! of a zip's length), four loops a step.
+//!
+//! A front end's loop over many worlds uses it too, from a thread outside
+//! rayon's pool (Python's): with a pool of one worker, [`for_each`] with a
+//! piece of all the items runs them on the calling thread rather than
+//! handing them to a worker that must first wake up.
 
 use rayon::iter::plumbing::{Producer, ProducerCallback};
 use rayon::prelude::*;
@@ -21,7 +26,7 @@ use rayon::prelude::*;
 /// the loop runs, never which items it visits): rayon's count of a zip of
 /// several is a call of its own, about 23 instructions a loop.
 #[inline]
-pub(crate) fn for_each<I, F>(len: usize, iter: I, min_len: usize, f: F)
+pub fn for_each<I, F>(len: usize, iter: I, min_len: usize, f: F)
 where
     I: IndexedParallelIterator,
     F: Fn(I::Item) + Sync + Send,
