@@ -45,9 +45,9 @@ if [ -z "$profdata" ]; then
 fi
 
 # Linked statically where the host's C library allows it (glibc's
-# `libc.a`, Debian's libc6-dev): a process then starts about 1 ms sooner,
-# with no dynamic loader and no shared libraries to map (the paper's run's
-# start, 2.8 ms -> 1.8 ms). The window needs the dynamic loader for its
+# `libc.a`, Debian's libc6-dev): a process then starts about 0.5 ms
+# sooner, with no dynamic loader and no shared libraries to map (the
+# paper's run's start, 2.0 ms -> 1.5 ms). The window needs the dynamic loader for its
 # graphics libraries, but this build is headless. The host's triple is
 # given as `--target`, so that the flag reaches the binary's crates and not
 # the proc-macros, which a static C library cannot load. MARSIM_DYNAMIC=1

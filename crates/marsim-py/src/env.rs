@@ -20,9 +20,10 @@ use crate::{ConfigError, config_err};
 /// Worlds per piece of a loop over a `VecEnv`'s worlds: all of them when
 /// rayon's pool has one worker, so that they run on the calling thread
 /// (Python's, outside the pool) rather than on a worker that must first
-/// wake up. On the project's 2-core VMs such a wake took 60-90 µs after
-/// 50-500 µs idle, about a sixth of a 64-world step (docs/performance.md,
-/// 2026-12-25, later). With more workers, a world at a time.
+/// wake up. On the project's 2-core VMs such a wake took 56-66 µs after
+/// 50-500 µs idle (`cargo bench -p marsim-core --bench pool_wake`), about
+/// an eighth of a 64-world step (docs/performance.md, 2026-12-25, later).
+/// With more workers, a world at a time.
 fn piece(worlds: usize) -> usize {
     if rayon::current_num_threads() == 1 {
         worlds
