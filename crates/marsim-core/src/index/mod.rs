@@ -26,6 +26,7 @@ pub(crate) mod move_groups;
 pub mod par_loop;
 pub(crate) mod sincos;
 pub(crate) mod spatial;
+pub(crate) mod tile_walls;
 pub(crate) mod tree;
 pub(crate) mod wall_blocks;
 pub(crate) mod wall_runs;

@@ -85,43 +85,8 @@ impl Grid {
     /// The cell holding `p`, clamped to the grid.
     #[inline(always)]
     pub fn cell_of(&self, p: Vec2) -> (usize, usize) {
-        // On x86-64 both coordinates go in SSE2's two lanes: `maxpd` and
-        // `minpd` are `cell_of_plain`'s two compares (each returns its
-        // second operand unless the first compares true, so a NaN gives 0),
-        // and `cvttpd2dq` truncates as `trunc_index` does (the paper's run:
-        // 1.4 M fewer instructions than one coordinate at a time).
-        #[cfg(target_arch = "x86_64")]
-        if let Some(sse2) = pulp::core_arch::x86::Sse2::try_new() {
-            let v = sse2._mm_mul_pd(sse2._mm_set_pd(p.y, p.x), sse2._mm_set1_pd(self.inv_cell));
-            let v = sse2._mm_max_pd(v, sse2._mm_setzero_pd());
-            let v = sse2._mm_min_pd(v, sse2._mm_set_pd(self.max_y, self.max_x));
-            let c = sse2._mm_cvttpd_epi32(v);
-            let y = sse2._mm_shuffle_epi32::<1>(c);
-            return (
-                sse2._mm_cvtsi128_si32(c) as u32 as usize,
-                sse2._mm_cvtsi128_si32(y) as u32 as usize,
-            );
-        }
-        self.cell_of_plain(p)
-    }
-
-    /// [`Grid::cell_of`] one coordinate at a time, as the browser's wasm
-    /// build runs it (and the tests' reference for the lanes).
-    #[inline(always)]
-    fn cell_of_plain(&self, p: Vec2) -> (usize, usize) {
-        // Clamped to 0..=max first (a NaN to 0), then truncated toward
-        // zero (floor for x ≥ 0). A grid has fewer than 2³¹ cells a side, so
-        // the clamped value needs no saturating cast. The clamp is written
-        // as two compares, which compile to one `maxsd` and one `minsd`,
-        // where `f64::max` and `min` also order NaNs (the same results here).
-        let clamp = |v: f64, max: f64| {
-            let v = if v > 0.0 { v } else { 0.0 };
-            trunc_index(if v < max { v } else { max })
-        };
-        (
-            clamp(p.x * self.inv_cell, self.max_x),
-            clamp(p.y * self.inv_cell, self.max_y),
-        )
+        let max = Vec2::new(self.max_x, self.max_y);
+        clamped_cell(p, Vec2::splat(self.inv_cell), max)
     }
 
     /// Files point `i` in the cell of `points[i]` (counting sort, O(n + cells)),
@@ -393,6 +358,46 @@ impl Grid {
     }
 }
 
+/// The cell `(⌊p.x·per.x⌋, ⌊p.y·per.y⌋)` of `p`, each coordinate clamped to
+/// `0..=max` first (a NaN to 0): a grid's cell, for cells of any shape.
+#[inline(always)]
+pub(crate) fn clamped_cell(p: Vec2, per: Vec2, max: Vec2) -> (usize, usize) {
+    // On x86-64 both coordinates go in SSE2's two lanes: `maxpd` and
+    // `minpd` are the plain form's two compares (each returns its second
+    // operand unless the first compares true, so a NaN gives 0), and
+    // `cvttpd2dq` truncates as `trunc_index` does (the paper's run: 1.4 M
+    // fewer instructions than one coordinate at a time).
+    #[cfg(target_arch = "x86_64")]
+    if let Some(sse2) = pulp::core_arch::x86::Sse2::try_new() {
+        let v = sse2._mm_mul_pd(sse2._mm_set_pd(p.y, p.x), sse2._mm_set_pd(per.y, per.x));
+        let v = sse2._mm_max_pd(v, sse2._mm_setzero_pd());
+        let v = sse2._mm_min_pd(v, sse2._mm_set_pd(max.y, max.x));
+        let c = sse2._mm_cvttpd_epi32(v);
+        let y = sse2._mm_shuffle_epi32::<1>(c);
+        return (
+            sse2._mm_cvtsi128_si32(c) as u32 as usize,
+            sse2._mm_cvtsi128_si32(y) as u32 as usize,
+        );
+    }
+    clamped_cell_plain(p, per, max)
+}
+
+/// [`clamped_cell`] one coordinate at a time, as the browser's wasm build
+/// runs it (and the tests' reference for the lanes).
+#[inline(always)]
+fn clamped_cell_plain(p: Vec2, per: Vec2, max: Vec2) -> (usize, usize) {
+    // Clamped to 0..=max first (a NaN to 0), then truncated toward zero
+    // (floor for x ≥ 0). A grid has fewer than 2³¹ cells a side, so the
+    // clamped value needs no saturating cast. The clamp is written as two
+    // compares, which compile to one `maxsd` and one `minsd`, where
+    // `f64::max` and `min` also order NaNs (the same results here).
+    let clamp = |v: f64, max: f64| {
+        let v = if v > 0.0 { v } else { 0.0 };
+        trunc_index(if v < max { v } else { max })
+    };
+    (clamp(p.x * per.x, max.x), clamp(p.y * per.y, max.y))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -503,7 +508,8 @@ mod tests {
             let g = Grid::new(w, h, cell);
             let p = Vec2::new(x, y);
             let (cx, cy) = g.cell_of(p);
-            prop_assert_eq!((cx, cy), g.cell_of_plain(p));
+            let (per, max) = (Vec2::splat(g.inv_cell), Vec2::new(g.max_x, g.max_y));
+            prop_assert_eq!((cx, cy), clamped_cell_plain(p, per, max));
             prop_assert!(cx < g.columns() && cy < g.rows());
         }
 

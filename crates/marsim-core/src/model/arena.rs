@@ -7,6 +7,7 @@
 
 use crate::config::{FieldConfig, Rect};
 use crate::index::spatial::Grid;
+use crate::index::tile_walls::TileWalls;
 use crate::index::wall_blocks::WallBlocks;
 use crate::model::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
 
@@ -43,6 +44,9 @@ pub struct Arena {
     blocks: WallBlocks,
     /// The same within a move's reach (see [`Arena::with_move_reach`]).
     move_blocks: Option<WallBlocks>,
+    /// A tiled field's lists, once per kind of tile, at a move's reach and
+    /// the sonars' (see [`Arena::with_tiles`]), shortest reach first.
+    tile_walls: Vec<TileWalls>,
 }
 
 /// The sonars' lists are kept in cells of a quarter of their reach where
@@ -122,6 +126,7 @@ impl Arena {
             index,
             blocks,
             move_blocks: None,
+            tile_walls: Vec::new(),
         }
     }
 
@@ -137,6 +142,41 @@ impl Arena {
         if reach <= coarse / 2.0 && cells_of(self.width, self.height, cell) <= MAX_FINE_CELLS {
             let blocks = WallBlocks::new(self.width, self.height, cell, reach, &self.segments);
             self.move_blocks = Some(blocks);
+        }
+        self
+    }
+
+    /// This arena, for a field of `tiles` tiles, with its wall lists kept
+    /// once per kind of tile ([`TileWalls`]) where the finer lists of the
+    /// whole field would not stay in cache: at the sonars' reach and at a
+    /// move's `move_reach`, in the cells the field's lists would use. The
+    /// sonars' and the moves' look-ups then read them through
+    /// [`Arena::segments_near`], and the field's own lists are dropped.
+    /// On 10 000 agents' field, finer lists held for the whole field read
+    /// 6.6 % fewer instructions in the step but took 1.26 × the time; held
+    /// per kind of tile they take 0.945 of the time for 2 % more
+    /// instructions, the look-up's copy (docs/performance.md, 2026-12-25,
+    /// later). Unchanged if the field's own finer lists fit, or if the
+    /// tiles' walls do not repeat.
+    pub fn with_tiles(mut self, tiles: [usize; 2], move_reach: f64) -> Self {
+        let coarse = self.blocks.reach();
+        // Where the field's own finer lists fit (at a quarter of the reach
+        // or a half), they are read in place, which costs less.
+        let coarsest = CELLS_PER_REACH[CELLS_PER_REACH.len() - 1];
+        let fits = cells_of(self.width, self.height, coarse / coarsest) <= MAX_FINE_CELLS;
+        if fits || self.move_blocks.is_some() || move_reach > coarse / 2.0 {
+            return self;
+        }
+        let size = Vec2::new(self.width, self.height);
+        let fine = coarse / CELLS_PER_REACH[0];
+        let move_cell = move_reach.max(coarse / MOVE_CELLS_PER_REACH);
+        let lists = [(move_cell, move_reach), (fine, coarse)]
+            .map(|(cell, reach)| TileWalls::new(size, tiles, cell, reach, &self.segments));
+        if let [Some(moves), Some(sonars)] = lists {
+            self.tile_walls = vec![moves, sonars];
+            // A list of no cell and no reach: `walls_around` answers `None`.
+            let whole = self.width.max(self.height);
+            self.blocks = WallBlocks::new(self.width, self.height, whole, f64::NEG_INFINITY, &[]);
         }
         self
     }
@@ -168,7 +208,19 @@ impl Arena {
 
     /// Fills `out` with the ids of the segments that may come within `r` of
     /// `p`, each once, in increasing order.
+    #[inline(never)]
     pub(crate) fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
+        match self.tile_walls.iter().find(|t| r <= t.reach()) {
+            Some(lists) => lists.around(p, out),
+            None => self.segments_near_in_grid(p, r, out),
+        }
+    }
+
+    /// [`Arena::segments_near`] from the grid of the cells the segments
+    /// pass (kept apart, so that a tile list's look-up saves no registers
+    /// for it).
+    #[inline(never)]
+    fn segments_near_in_grid(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
         self.index.for_each_near(p, r, |i| out.push(i));
         // Cells list a long segment several times; short lists are the rule.

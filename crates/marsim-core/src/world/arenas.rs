@@ -32,10 +32,17 @@ fn key(field: &FieldConfig, reach: f64, move_reach: f64) -> Key {
 /// every world has dropped is removed at the next look-up.
 static SHARED: Mutex<Vec<(Key, Weak<Arena>)>> = Mutex::new(Vec::new());
 
-/// The arena of `field` with the sonars' `reach` and the move's
-/// `move_reach`: one already alive for the same, or a new one.
-pub(super) fn arena_of(field: &FieldConfig, reach: f64, move_reach: f64) -> Arc<Arena> {
-    let key = key(field, reach, move_reach);
+/// The arena of `field`, made of `tiles` tiles, with the sonars' `reach`
+/// and the move's `move_reach`: one already alive for the same, or a new
+/// one.
+pub(super) fn arena_of(
+    field: &FieldConfig,
+    tiles: [usize; 2],
+    reach: f64,
+    move_reach: f64,
+) -> Arc<Arena> {
+    let mut key = key(field, reach, move_reach);
+    key.extend(tiles.map(|t| t as u64));
     // A panic elsewhere while the list was held leaves it whole: every
     // entry is pushed complete.
     let mut shared = SHARED.lock().unwrap_or_else(PoisonError::into_inner);
@@ -44,7 +51,11 @@ pub(super) fn arena_of(field: &FieldConfig, reach: f64, move_reach: f64) -> Arc<
     if let Some(arena) = alive.and_then(|(_, arena)| arena.upgrade()) {
         return arena;
     }
-    let arena = Arc::new(Arena::new(field, reach).with_move_reach(move_reach));
+    let arena = Arc::new(
+        Arena::new(field, reach)
+            .with_move_reach(move_reach)
+            .with_tiles(tiles, move_reach),
+    );
     shared.push((key, Arc::downgrade(&arena)));
     arena
 }
@@ -53,6 +64,10 @@ pub(super) fn arena_of(field: &FieldConfig, reach: f64, move_reach: f64) -> Arc<
 mod tests {
     use super::*;
     use crate::config::Obstacle;
+
+    fn arena_of_tile(field: &FieldConfig, reach: f64, move_reach: f64) -> Arc<Arena> {
+        arena_of(field, [1, 1], reach, move_reach)
+    }
 
     fn field(x: f64) -> FieldConfig {
         let mut f = crate::config::Config::default().field;
@@ -67,25 +82,25 @@ mod tests {
     /// built again.
     #[test]
     fn one_arena_per_field_and_reaches() {
-        let a = arena_of(&field(20.0), 10.0, 2.0);
-        let b = arena_of(&field(20.0), 10.0, 2.0);
+        let a = arena_of_tile(&field(20.0), 10.0, 2.0);
+        let b = arena_of_tile(&field(20.0), 10.0, 2.0);
         assert!(Arc::ptr_eq(&a, &b));
         for other in [
-            arena_of(&field(21.0), 10.0, 2.0),
-            arena_of(&field(20.0), 11.0, 2.0),
-            arena_of(&field(20.0), 10.0, 3.0),
+            arena_of_tile(&field(21.0), 10.0, 2.0),
+            arena_of_tile(&field(20.0), 11.0, 2.0),
+            arena_of_tile(&field(20.0), 10.0, 3.0),
         ] {
             assert!(!Arc::ptr_eq(&a, &other));
         }
         let (zero, minus_zero) = (
-            arena_of(&field(0.0), 10.0, 2.0),
-            arena_of(&field(-0.0), 10.0, 2.0),
+            arena_of_tile(&field(0.0), 10.0, 2.0),
+            arena_of_tile(&field(-0.0), 10.0, 2.0),
         );
         assert!(!Arc::ptr_eq(&zero, &minus_zero));
         let weak = Arc::downgrade(&a);
         drop((a, b));
         assert_eq!(weak.strong_count(), 0);
-        let again = arena_of(&field(20.0), 10.0, 2.0);
+        let again = arena_of_tile(&field(20.0), 10.0, 2.0);
         assert_eq!(
             again.segments().len(),
             Arena::new(&field(20.0), 10.0).segments().len()

@@ -1,0 +1,287 @@
+//! The wall lists of a big tiled field (`field.tiles`), kept once per kind
+//! of tile rather than once per cell of the field. Not a mechanism of the
+//! paper: [`crate::index::wall_blocks`]' lists, for a field too big for
+//! those to stay in cache.
+//!
+//! A tiled field repeats one tile's obstacles, so a cell's list is its
+//! twin's in any tile of the same kind (interior, one of four edges, one
+//! of four corners, or a row or column of one tile), with each obstacle
+//! segment's id shifted by the segments of the tiles between them. The
+//! outer walls (ids `0..4`, the lowest) are the same in every tile and
+//! are not shifted. A list here holds every segment within the reach of
+//! any point of its cell in each tile of its kind, increasing, and a few
+//! more, which the tests that read it reject: so it serves as
+//! [`crate::index::wall_blocks::WallBlocks::around`]'s does, with the
+//! same walls met in the same order.
+
+use crate::index::spatial::clamped_cell;
+use crate::model::geometry::{Segment, Vec2};
+
+/// The field's outer walls, the first segments.
+const OUTER: u32 = 4;
+
+/// How much farther than the reach a listed segment may come, over the
+/// field's size: above the rounding of a tile's offset (a few ulps of the
+/// field's size), so that a segment listed for one tile is listed for all.
+const MARGIN: f64 = 1e-9;
+
+/// The lists of every kind of tile, at one reach.
+#[derive(Clone, Debug)]
+pub(crate) struct TileWalls {
+    reach: f64,
+    /// One tile's size.
+    tile: Vec2,
+    /// Tiles across and cells across one tile (x; y follows).
+    tiles: usize,
+    cells: usize,
+    /// One over a tile's and a cell's size (a point's cell may come out
+    /// one off by rounding; every list reaches a hair beyond its cell).
+    per_unit: [Vec2; 2],
+    /// The last tile's and the last cell's coordinates.
+    max: [Vec2; 2],
+    /// Per kind of tile ([`kind`]), its cells' lists (CSR), the ids as in
+    /// the first tile of that kind.
+    kinds: Vec<Kind>,
+    /// Per tile, its kind and the shift of its segments' ids from those of
+    /// its kind's first tile (wrapping).
+    of_tile: Vec<(u32, u32)>,
+}
+
+#[derive(Clone, Debug, Default)]
+struct Kind {
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+/// A tile's kind: which of the field's edges it lies on.
+fn kind(t: [usize; 2], tiles: [usize; 2]) -> usize {
+    usize::from(t[0] == 0)
+        | usize::from(t[0] + 1 == tiles[0]) << 1
+        | usize::from(t[1] == 0) << 2
+        | usize::from(t[1] + 1 == tiles[1]) << 3
+}
+
+impl TileWalls {
+    /// The lists within `reach`, in cells of at most `cell` units that
+    /// divide a tile, of `segments`: the four outer walls, then
+    /// `tiles[0] × tiles[1]` tiles' segments, tile after tile (row after
+    /// row), each tile's the first's moved by its offset. `None` if the
+    /// segments are not so laid out, if there is one tile, or if the reach
+    /// is not short of a tile (a list would then see tiles beyond the next).
+    pub fn new(
+        size: Vec2,
+        tiles: [usize; 2],
+        cell: f64,
+        reach: f64,
+        segments: &[Segment],
+    ) -> Option<Self> {
+        let count = tiles[0] * tiles[1];
+        let tile = Vec2::new(size.x / tiles[0] as f64, size.y / tiles[1] as f64);
+        let others = segments.len().checked_sub(OUTER as usize)?;
+        if count < 2 || others % count != 0 || cell.is_nan() || cell <= 0.0 {
+            return None;
+        }
+        let per_tile = others / count;
+        let origin = |t: usize| {
+            Vec2::new(
+                (t % tiles[0]) as f64 * tile.x,
+                (t / tiles[0]) as f64 * tile.y,
+            )
+        };
+        let margin = MARGIN * size.x.max(size.y);
+        // Every tile's segments are its first tile's, moved (within rounding).
+        let first = &segments[OUTER as usize..][..per_tile];
+        let same = |a: Vec2, b: Vec2| (a - b).abs().max_element() <= margin;
+        let repeated = (0..count).all(|t| {
+            let o = origin(t);
+            let these = &segments[OUTER as usize + t * per_tile..][..per_tile];
+            (these.iter().zip(first)).all(|(s, f)| same(s.a, f.a + o) && same(s.b, f.b + o))
+        });
+        let cells = [tile.x, tile.y].map(|t| ((t / cell).ceil() as usize).max(1));
+        let cell = Vec2::new(tile.x / cells[0] as f64, tile.y / cells[1] as f64);
+        // A point filed in a cell lies within half its diagonal of the
+        // centre (a hair more for rounding), as in `wall_blocks`.
+        let within =
+            (reach + cell.length() / 2.0) * (1.0 + 1e-9) + 1e-9 * cell.max_element() + margin;
+        if !repeated || within >= tile.min_element() {
+            return None;
+        }
+        let mut kinds: Vec<Option<(usize, Kind)>> = vec![None; 16];
+        for t in 0..count {
+            let at = [t % tiles[0], t / tiles[0]];
+            let k = kind(at, tiles);
+            if kinds[k].is_none() {
+                kinds[k] = Some((
+                    t,
+                    lists(
+                        segments,
+                        tiles,
+                        per_tile,
+                        at,
+                        origin(t),
+                        cells,
+                        cell,
+                        within,
+                    ),
+                ));
+            }
+        }
+        let of_tile = (0..count)
+            .map(|t| {
+                let k = kind([t % tiles[0], t / tiles[0]], tiles);
+                let made_in = kinds[k].as_ref().map_or(t, |(first, _)| *first);
+                let shift = (t as u32).wrapping_sub(made_in as u32);
+                (k as u32, shift.wrapping_mul(per_tile as u32))
+            })
+            .collect();
+        Some(Self {
+            reach,
+            tile,
+            tiles: tiles[0],
+            cells: cells[0],
+            per_unit: [tile.recip(), cell.recip()],
+            max: [tiles, cells].map(|[x, y]| Vec2::new((x - 1) as f64, (y - 1) as f64)),
+            kinds: kinds
+                .into_iter()
+                .map(|k| k.map(|(_, k)| k).unwrap_or_default())
+                .collect(),
+            of_tile,
+        })
+    }
+
+    /// The distance within which [`TileWalls::around`] lists every wall.
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+
+    /// Fills `out` with the segments that come within the reach of `p`'s
+    /// cell, each once, increasing: every segment within the reach of `p`
+    /// among them.
+    pub fn around(&self, p: Vec2, out: &mut Vec<u32>) {
+        let (tx, ty) = clamped_cell(p, self.per_unit[0], self.max[0]);
+        let o = Vec2::new(tx as f64, ty as f64) * self.tile;
+        let (cx, cy) = clamped_cell(p - o, self.per_unit[1], self.max[1]);
+        let (k, shift) = self.of_tile[ty * self.tiles + tx];
+        let k = &self.kinds[k as usize];
+        let c = cy * self.cells + cx;
+        let list = &k.items[k.starts[c] as usize..k.starts[c + 1] as usize];
+        out.clear();
+        out.extend(
+            list.iter()
+                .map(|&i| if i < OUTER { i } else { i.wrapping_add(shift) }),
+        );
+    }
+}
+
+/// The lists of the cells of the tile at `at` (origin `o`): in each, the
+/// outer walls and the segments of this tile and its neighbours that come
+/// within `within` of the cell's centre, in increasing order.
+#[allow(clippy::too_many_arguments)]
+fn lists(
+    segments: &[Segment],
+    tiles: [usize; 2],
+    per_tile: usize,
+    at: [usize; 2],
+    o: Vec2,
+    cells: [usize; 2],
+    cell: Vec2,
+    within: f64,
+) -> Kind {
+    let mut near: Vec<u32> = (0..OUTER).collect();
+    for ny in at[1].saturating_sub(1)..=(at[1] + 1).min(tiles[1] - 1) {
+        for nx in at[0].saturating_sub(1)..=(at[0] + 1).min(tiles[0] - 1) {
+            let base = OUTER as usize + (ny * tiles[0] + nx) * per_tile;
+            near.extend((base..base + per_tile).map(|i| i as u32));
+        }
+    }
+    near.sort_unstable();
+    // Each candidate's box grown by `within`: a centre outside it is
+    // farther than that.
+    let grow = Vec2::splat(within);
+    let boxes: Vec<(Vec2, Vec2)> = (near.iter())
+        .map(|&i| {
+            let s = &segments[i as usize];
+            (s.a.min(s.b) - grow, s.a.max(s.b) + grow)
+        })
+        .collect();
+    let mut kind = Kind {
+        starts: vec![0],
+        items: Vec::new(),
+    };
+    for cy in 0..cells[1] {
+        for cx in 0..cells[0] {
+            let centre = o + (Vec2::new(cx as f64, cy as f64) + 0.5) * cell;
+            let inside =
+                |(lo, hi): &(Vec2, Vec2)| centre.cmpge(*lo).all() && centre.cmple(*hi).all();
+            kind.items.extend(
+                (near.iter().zip(&boxes))
+                    .filter(|&(&i, b)| {
+                        inside(b) && segments[i as usize].distance_to(centre) <= within
+                    })
+                    .map(|(&i, _)| i),
+            );
+            kind.starts.push(kind.items.len() as u32);
+        }
+    }
+    kind
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::arena::Arena;
+    use crate::model::tiling::Tiling;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// On tiled fields of the paper's layout, every segment within the
+        /// reach of a point is in its list, and the list is increasing.
+        #[test]
+        fn a_tile_list_holds_every_wall_within_its_reach(
+            tiles in (1usize..6, 1usize..6),
+            cell in 0.8f64..6.0,
+            reach in 0.5f64..12.0,
+            points in prop::collection::vec((-0.01f64..1.01, -0.01f64..1.01), 60),
+        ) {
+            let mut cfg = crate::config::preset("2").unwrap();
+            cfg.field.tiles = [tiles.0, tiles.1];
+            let field = Tiling::new(&cfg).field(&cfg.field);
+            let arena = Arena::new(&field, 10.0);
+            let segments = arena.segments();
+            let size = Vec2::new(field.width, field.height);
+            let lists = TileWalls::new(size, [tiles.0, tiles.1], cell, reach, segments);
+            prop_assert_eq!(lists.is_some(), tiles.0 * tiles.1 > 1);
+            let Some(lists) = lists else { return Ok(()) };
+            let mut out = Vec::new();
+            for (x, y) in points {
+                let p = Vec2::new(x * size.x, y * size.y);
+                lists.around(p, &mut out);
+                prop_assert!(out.windows(2).all(|w| w[0] < w[1]), "{:?}", out);
+                prop_assert!(out.iter().all(|&i| (i as usize) < segments.len()));
+                for (i, s) in segments.iter().enumerate() {
+                    if s.distance_to(p) <= reach {
+                        prop_assert!(out.contains(&(i as u32)), "{i} near {p:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// A field whose tiles differ, or a tiling it was not built with, gets
+    /// no lists.
+    #[test]
+    fn tiles_that_differ_have_no_lists() {
+        let mut cfg = crate::config::preset("2").unwrap();
+        cfg.field.tiles = [3, 2];
+        let mut field = Tiling::new(&cfg).field(&cfg.field);
+        let size = Vec2::new(field.width, field.height);
+        let good = Arena::new(&field, 10.0);
+        assert!(TileWalls::new(size, [3, 2], 2.5, 10.0, good.segments()).is_some());
+        assert!(TileWalls::new(size, [2, 3], 2.5, 10.0, good.segments()).is_none());
+        let last = field.obstacles.len() - 1;
+        field.obstacles[last].vertices[0][0] += 0.5;
+        let moved = Arena::new(&field, 10.0);
+        assert!(TileWalls::new(size, [3, 2], 2.5, 10.0, moved.segments()).is_none());
+    }
+}
