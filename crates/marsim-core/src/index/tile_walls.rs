@@ -106,30 +106,26 @@ impl TileWalls {
         if !repeated || within >= tile.min_element() {
             return None;
         }
-        let mut kinds: Vec<Option<(usize, Kind)>> = vec![None; 16];
-        for t in 0..count {
-            let at = [t % tiles[0], t / tiles[0]];
-            let k = kind(at, tiles);
-            if kinds[k].is_none() {
-                kinds[k] = Some((
-                    t,
-                    lists(
-                        segments,
-                        tiles,
-                        per_tile,
-                        at,
-                        origin(t),
-                        cells,
-                        cell,
-                        within,
-                    ),
-                ));
-            }
-        }
+        let layout = Layout {
+            segments,
+            tiles,
+            per_tile,
+            cells,
+            cell,
+            within,
+        };
+        // Each kind's lists are made in its first tile, which comes before
+        // the others of its kind.
+        let mut first_of: [Option<usize>; 16] = [None; 16];
+        let mut kinds = vec![Kind::default(); 16];
         let of_tile = (0..count)
             .map(|t| {
-                let k = kind([t % tiles[0], t / tiles[0]], tiles);
-                let made_in = kinds[k].as_ref().map_or(t, |(first, _)| *first);
+                let at = [t % tiles[0], t / tiles[0]];
+                let k = kind(at, tiles);
+                let made_in = *first_of[k].get_or_insert_with(|| {
+                    kinds[k] = layout.lists(at, origin(t));
+                    t
+                });
                 let shift = (t as u32).wrapping_sub(made_in as u32);
                 (k as u32, shift.wrapping_mul(per_tile as u32))
             })
@@ -141,10 +137,7 @@ impl TileWalls {
             cells: cells[0],
             per_unit: [tile.recip(), cell.recip()],
             max: [tiles, cells].map(|[x, y]| Vec2::new((x - 1) as f64, (y - 1) as f64)),
-            kinds: kinds
-                .into_iter()
-                .map(|k| k.map(|(_, k)| k).unwrap_or_default())
-                .collect(),
+            kinds,
             of_tile,
         })
     }
@@ -173,57 +166,70 @@ impl TileWalls {
     }
 }
 
-/// The lists of the cells of the tile at `at` (origin `o`): in each, the
-/// outer walls and the segments of this tile and its neighbours that come
-/// within `within` of the cell's centre, in increasing order.
-#[allow(clippy::too_many_arguments)]
-fn lists(
-    segments: &[Segment],
+/// What a kind's lists are made from: the field's segments, its tiles and
+/// the segments in each, a tile's cells and their size, and the distance
+/// from a cell's centre within which a segment is listed.
+struct Layout<'a> {
+    segments: &'a [Segment],
     tiles: [usize; 2],
     per_tile: usize,
-    at: [usize; 2],
-    o: Vec2,
     cells: [usize; 2],
     cell: Vec2,
     within: f64,
-) -> Kind {
-    let mut near: Vec<u32> = (0..OUTER).collect();
-    for ny in at[1].saturating_sub(1)..=(at[1] + 1).min(tiles[1] - 1) {
-        for nx in at[0].saturating_sub(1)..=(at[0] + 1).min(tiles[0] - 1) {
-            let base = OUTER as usize + (ny * tiles[0] + nx) * per_tile;
-            near.extend((base..base + per_tile).map(|i| i as u32));
+}
+
+impl Layout<'_> {
+    /// The lists of the cells of the tile at `at` (origin `o`): in each,
+    /// the outer walls and the segments of this tile and its neighbours
+    /// that come within `within` of the cell's centre, in increasing order.
+    fn lists(&self, at: [usize; 2], o: Vec2) -> Kind {
+        let Self {
+            segments,
+            tiles,
+            per_tile,
+            cells,
+            cell,
+            within,
+        } = *self;
+        let mut near: Vec<u32> = (0..OUTER).collect();
+        for ny in at[1].saturating_sub(1)..=(at[1] + 1).min(tiles[1] - 1) {
+            for nx in at[0].saturating_sub(1)..=(at[0] + 1).min(tiles[0] - 1) {
+                let base = OUTER as usize + (ny * tiles[0] + nx) * per_tile;
+                near.extend((base..base + per_tile).map(|i| i as u32));
+            }
         }
-    }
-    near.sort_unstable();
-    // Each candidate's box grown by `within`: a centre outside it is
-    // farther than that.
-    let grow = Vec2::splat(within);
-    let boxes: Vec<(Vec2, Vec2)> = (near.iter())
-        .map(|&i| {
-            let s = &segments[i as usize];
-            (s.a.min(s.b) - grow, s.a.max(s.b) + grow)
-        })
-        .collect();
-    let mut kind = Kind {
-        starts: vec![0],
-        items: Vec::new(),
-    };
-    for cy in 0..cells[1] {
-        for cx in 0..cells[0] {
-            let centre = o + (Vec2::new(cx as f64, cy as f64) + 0.5) * cell;
-            let inside =
-                |(lo, hi): &(Vec2, Vec2)| centre.cmpge(*lo).all() && centre.cmple(*hi).all();
-            kind.items.extend(
-                (near.iter().zip(&boxes))
-                    .filter(|&(&i, b)| {
-                        inside(b) && segments[i as usize].distance_to(centre) <= within
-                    })
-                    .map(|(&i, _)| i),
-            );
-            kind.starts.push(kind.items.len() as u32);
+        // Row after row of tiles, each tile's ids after the last's: increasing.
+        debug_assert!(near.windows(2).all(|w| w[0] < w[1]));
+        // Each candidate's box grown by `within`: a centre outside it is
+        // farther than that.
+        let grow = Vec2::splat(within);
+        let boxes: Vec<(Vec2, Vec2)> = (near.iter())
+            .map(|&i| {
+                let s = &segments[i as usize];
+                (s.a.min(s.b) - grow, s.a.max(s.b) + grow)
+            })
+            .collect();
+        let mut kind = Kind {
+            starts: vec![0],
+            items: Vec::new(),
+        };
+        for cy in 0..cells[1] {
+            for cx in 0..cells[0] {
+                let centre = o + (Vec2::new(cx as f64, cy as f64) + 0.5) * cell;
+                let inside =
+                    |(lo, hi): &(Vec2, Vec2)| centre.cmpge(*lo).all() && centre.cmple(*hi).all();
+                kind.items.extend(
+                    (near.iter().zip(&boxes))
+                        .filter(|&(&i, b)| {
+                            inside(b) && segments[i as usize].distance_to(centre) <= within
+                        })
+                        .map(|(&i, _)| i),
+                );
+                kind.starts.push(kind.items.len() as u32);
+            }
         }
+        kind
     }
-    kind
 }
 
 #[cfg(test)]
