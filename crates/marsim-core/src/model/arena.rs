@@ -34,8 +34,6 @@ pub struct Arena {
     /// Per cell, the obstacles whose bounding box meets it.
     obstacle_index: Grid,
     segments: Vec<Segment>,
-    /// Each segment's bounding box (low and high corners).
-    segment_boxes: Vec<(Vec2, Vec2)>,
     owners: Vec<Boundary>,
     /// The segments filed in every cell they pass.
     index: Grid,
@@ -110,10 +108,6 @@ impl Arena {
             .find(|&fine| cells_of(w, h, fine) <= MAX_FINE_CELLS)
             .unwrap_or(cell);
         let blocks = WallBlocks::new(w, h, size, cell, &segments);
-        let segment_boxes = segments
-            .iter()
-            .map(|s| (s.a.min(s.b), s.a.max(s.b)))
-            .collect();
         Self {
             width: w,
             height: h,
@@ -121,7 +115,6 @@ impl Arena {
             obstacle_boxes,
             obstacle_index,
             segments,
-            segment_boxes,
             owners,
             index,
             blocks,
@@ -302,12 +295,15 @@ impl Arena {
         // first of equals.
         let mut nearest: Option<(u32, Vec2, f64)> = None;
         for &i in near {
-            let bx = self.segment_boxes[i as usize];
+            // The box from the segment itself, not from a table of boxes:
+            // the same numbers, and one cache line read where the sonars
+            // read the same segment this step (a big field's boxes missed).
+            let s = self.segments[i as usize];
+            let bx = (s.a.min(s.b), s.a.max(s.b));
             let crossed = |(lo, hi)| meets(bx, lo, hi);
             if !(meets(bx, end_lo, end_hi) || path_box.is_some_and(crossed)) {
                 continue;
             }
-            let s = self.segments[i as usize];
             let touches = (to - s.closest_point(to)).length_squared() < clearance * clearance;
             if touches || (long && s.intersects(&path)) {
                 // `Segment::distance_to`, its closest point kept.
