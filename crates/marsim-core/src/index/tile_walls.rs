@@ -39,18 +39,14 @@ pub(crate) struct TileWalls {
     per_unit: [Vec2; 2],
     /// The last tile's and the last cell's coordinates.
     max: [Vec2; 2],
-    /// Per kind of tile ([`kind`]), its cells' lists (CSR), the ids as in
-    /// the first tile of that kind.
-    kinds: Vec<Kind>,
-    /// Per tile, its kind and the shift of its segments' ids from those of
-    /// its kind's first tile (wrapping).
-    of_tile: Vec<(u32, u32)>,
-}
-
-#[derive(Clone, Debug, Default)]
-struct Kind {
+    /// Every kind's cells' lists, kind after kind, in one CSR (the ids as
+    /// in the first tile of that kind): per cell, where its list starts in
+    /// `items`, and one more cell's start at the end.
     starts: Vec<u32>,
     items: Vec<u32>,
+    /// Per tile, its kind's first cell in `starts` and the shift of its
+    /// segments' ids from those of its kind's first tile (wrapping).
+    of_tile: Vec<(u32, u32)>,
 }
 
 /// A tile's kind: which of the field's edges it lies on.
@@ -115,21 +111,22 @@ impl TileWalls {
             within,
         };
         // Each kind's lists are made in its first tile, which comes before
-        // the others of its kind.
-        let mut first_of: [Option<usize>; 16] = [None; 16];
-        let mut kinds = vec![Kind::default(); 16];
+        // the others of its kind: per kind, that tile and its first cell.
+        let mut first_of: [Option<(usize, u32)>; 16] = [None; 16];
+        let (mut starts, mut items) = (Vec::new(), Vec::new());
         let of_tile = (0..count)
             .map(|t| {
                 let at = [t % tiles[0], t / tiles[0]];
-                let k = kind(at, tiles);
-                let made_in = *first_of[k].get_or_insert_with(|| {
-                    kinds[k] = layout.lists(at, origin(t));
-                    t
+                let (made_in, first_cell) = *first_of[kind(at, tiles)].get_or_insert_with(|| {
+                    let first_cell = starts.len() as u32;
+                    layout.lists(at, origin(t), &mut starts, &mut items);
+                    (t, first_cell)
                 });
                 let shift = (t as u32).wrapping_sub(made_in as u32);
-                (k as u32, shift.wrapping_mul(per_tile as u32))
+                (first_cell, shift.wrapping_mul(per_tile as u32))
             })
             .collect();
+        starts.push(items.len() as u32);
         Some(Self {
             reach,
             tile,
@@ -137,7 +134,8 @@ impl TileWalls {
             cells: cells[0],
             per_unit: [tile.recip(), cell.recip()],
             max: [tiles, cells].map(|[x, y]| Vec2::new((x - 1) as f64, (y - 1) as f64)),
-            kinds,
+            starts,
+            items,
             of_tile,
         })
     }
@@ -154,10 +152,9 @@ impl TileWalls {
         let (tx, ty) = clamped_cell(p, self.per_unit[0], self.max[0]);
         let o = Vec2::new(tx as f64, ty as f64) * self.tile;
         let (cx, cy) = clamped_cell(p - o, self.per_unit[1], self.max[1]);
-        let (k, shift) = self.of_tile[ty * self.tiles + tx];
-        let k = &self.kinds[k as usize];
-        let c = cy * self.cells + cx;
-        let list = &k.items[k.starts[c] as usize..k.starts[c + 1] as usize];
+        let (first_cell, shift) = self.of_tile[ty * self.tiles + tx];
+        let c = first_cell as usize + cy * self.cells + cx;
+        let list = &self.items[self.starts[c] as usize..self.starts[c + 1] as usize];
         out.clear();
         out.extend(
             list.iter()
@@ -179,10 +176,11 @@ struct Layout<'a> {
 }
 
 impl Layout<'_> {
-    /// The lists of the cells of the tile at `at` (origin `o`): in each,
-    /// the outer walls and the segments of this tile and its neighbours
-    /// that come within `within` of the cell's centre, in increasing order.
-    fn lists(&self, at: [usize; 2], o: Vec2) -> Kind {
+    /// The lists of the cells of the tile at `at` (origin `o`), appended
+    /// to `starts` and `items`: in each, the outer walls and the segments
+    /// of this tile and its neighbours that come within `within` of the
+    /// cell's centre, in increasing order.
+    fn lists(&self, at: [usize; 2], o: Vec2, starts: &mut Vec<u32>, items: &mut Vec<u32>) {
         let Self {
             segments,
             tiles,
@@ -209,26 +207,21 @@ impl Layout<'_> {
                 (s.a.min(s.b) - grow, s.a.max(s.b) + grow)
             })
             .collect();
-        let mut kind = Kind {
-            starts: vec![0],
-            items: Vec::new(),
-        };
         for cy in 0..cells[1] {
             for cx in 0..cells[0] {
                 let centre = o + (Vec2::new(cx as f64, cy as f64) + 0.5) * cell;
                 let inside =
                     |(lo, hi): &(Vec2, Vec2)| centre.cmpge(*lo).all() && centre.cmple(*hi).all();
-                kind.items.extend(
+                starts.push(items.len() as u32);
+                items.extend(
                     (near.iter().zip(&boxes))
                         .filter(|&(&i, b)| {
                             inside(b) && segments[i as usize].distance_to(centre) <= within
                         })
                         .map(|(&i, _)| i),
                 );
-                kind.starts.push(kind.items.len() as u32);
             }
         }
-        kind
     }
 }
 
