@@ -10,6 +10,7 @@
 //! | [`area_points`], [`wall_runs`], [`tree`] | the nearest unsearched point of an area |
 //! | [`kept`] | the nearest food point or search target, kept while it provably still holds |
 //! | [`wall_blocks`] | every wall within a distance of a point: a scan of all |
+//! | [`wall_ids`] | which segments a wall list names (never which walls are met, nor in what order) |
 //! | [`move_groups`] | the move in index order (Figure 4's "move"), in parallel where moves cannot meet |
 //! | [`atan`] | `atan2`, bit for bit libm's, several at once |
 //! | [`sincos`] | `sin` and `cos` of a heading, bit for bit libm's, several at once |
@@ -29,5 +30,6 @@ pub(crate) mod spatial;
 pub(crate) mod tile_walls;
 pub(crate) mod tree;
 pub(crate) mod wall_blocks;
+pub(crate) mod wall_ids;
 pub(crate) mod wall_runs;
 pub(crate) mod wide;

@@ -17,8 +17,7 @@
 use crate::index::spatial::clamped_cell;
 use crate::model::geometry::{Segment, Vec2};
 
-/// The field's outer walls, the first segments.
-const OUTER: u32 = 4;
+use crate::index::wall_ids::OUTER;
 
 /// How much farther than the reach a listed segment may come, over the
 /// field's size: above the rounding of a tile's offset (a few ulps of the
@@ -145,16 +144,24 @@ impl TileWalls {
         self.reach
     }
 
-    /// Fills `out` with the segments that come within the reach of `p`'s
-    /// cell, each once, increasing: every segment within the reach of `p`
-    /// among them.
-    pub fn around(&self, p: Vec2, out: &mut Vec<u32>) {
+    /// The list of `p`'s cell in its tile kind's ids, and the shift of its
+    /// obstacles' ids to the tile's (see [`TileWalls::around`]).
+    #[inline(always)]
+    pub fn list(&self, p: Vec2) -> (&[u32], u32) {
         let (tx, ty) = clamped_cell(p, self.per_unit[0], self.max[0]);
         let o = Vec2::new(tx as f64, ty as f64) * self.tile;
         let (cx, cy) = clamped_cell(p - o, self.per_unit[1], self.max[1]);
         let (first_cell, shift) = self.of_tile[ty * self.tiles + tx];
         let c = first_cell as usize + cy * self.cells + cx;
         let list = &self.items[self.starts[c] as usize..self.starts[c + 1] as usize];
+        (list, shift)
+    }
+
+    /// Fills `out` with the segments that come within the reach of `p`'s
+    /// cell, each once, increasing: every segment within the reach of `p`
+    /// among them.
+    pub fn around(&self, p: Vec2, out: &mut Vec<u32>) {
+        let (list, shift) = self.list(p);
         out.clear();
         out.extend(
             list.iter()

@@ -9,6 +9,7 @@ use crate::config::{FieldConfig, Rect};
 use crate::index::spatial::Grid;
 use crate::index::tile_walls::TileWalls;
 use crate::index::wall_blocks::WallBlocks;
+use crate::index::wall_ids::{Shifted, WallIds};
 use crate::model::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
 
 /// Which boundary a wall segment belongs to.
@@ -143,8 +144,9 @@ impl Arena {
     /// once per kind of tile ([`TileWalls`]) where the finer lists of the
     /// whole field would not stay in cache: at the sonars' reach and at a
     /// move's `move_reach`, in the cells the field's lists would use. The
-    /// sonars' and the moves' look-ups then read them through
-    /// [`Arena::segments_near`], and the field's own lists are dropped.
+    /// sonars' look-ups then read them through [`Arena::segments_near`]
+    /// (a copy) and the moves' in place ([`Arena::tile_list`]), and the
+    /// field's own lists are dropped.
     /// On 10 000 agents' field, finer lists held for the whole field read
     /// 6.6 % fewer instructions in the step but took 1.26 × the time; held
     /// per kind of tile they take 0.945 of the time for 2 % more
@@ -209,6 +211,22 @@ impl Arena {
         }
     }
 
+    /// Whether the arena keeps tile lists ([`Arena::with_tiles`]), which
+    /// [`Arena::tile_list`] reads in place.
+    pub(crate) fn has_tile_lists(&self) -> bool {
+        !self.tile_walls.is_empty()
+    }
+
+    /// [`Arena::segments_near`]'s list at `p` and `r` in place, where a
+    /// tile list holds it: in its tile kind's ids, with their shift to
+    /// the field's ([`Shifted`]). `None` where none does.
+    #[inline(always)]
+    pub(crate) fn tile_list(&self, p: Vec2, r: f64) -> Option<(&[u32], Shifted)> {
+        let lists = self.tile_walls.iter().find(|t| r <= t.reach())?;
+        let (list, shift) = lists.list(p);
+        Some((list, Shifted::by(shift)))
+    }
+
     /// [`Arena::segments_near`] from the grid of the cells the segments
     /// pass (kept apart, so that a tile list's look-up saves no registers
     /// for it).
@@ -265,7 +283,8 @@ impl Arena {
     /// The wall that stops the move from `from` to `to`, if any: of the
     /// segments the move would touch or cross, the one nearest to `from`,
     /// which must itself be free (at least `clearance` from every wall): its
-    /// id, and its closest point to `from` (which ranked it).
+    /// id, and its closest point to `from` (which ranked it). The segments
+    /// are those of the list `near`, named through `ids`.
     #[inline(always)]
     pub(crate) fn blocking_wall(
         &self,
@@ -273,6 +292,7 @@ impl Arena {
         to: Vec2,
         clearance: f64,
         near: &[u32],
+        ids: impl WallIds,
     ) -> Option<(u32, Vec2)> {
         let path = Segment::new(from, to);
         // From a free start, a path shorter than 2·clearance whose end is
@@ -294,7 +314,8 @@ impl Arena {
         // The nearest to `from` of those the move touches or crosses, the
         // first of equals.
         let mut nearest: Option<(u32, Vec2, f64)> = None;
-        for &i in near {
+        for &listed in near {
+            let i = ids.id(listed);
             // The box from the segment itself, not from a table of boxes:
             // the same numbers, and one cache line read where the sonars
             // read the same segment this step (a big field's boxes missed).
@@ -336,6 +357,7 @@ pub(crate) fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::index::wall_ids::Own;
     use proptest::prelude::*;
 
     proptest! {
@@ -361,7 +383,7 @@ mod tests {
                         || (long && s.intersects(&path))
                 })
                 .min_by(|a, b| a.distance_to(from).total_cmp(&b.distance_to(from)));
-            let got = arena.blocking_wall(from, to, clearance, &all);
+            let got = arena.blocking_wall(from, to, clearance, &all, Own);
             let got_wall = got.map(|(i, _)| arena.segments()[i as usize]);
             prop_assert_eq!(got_wall.map(|s| (s.a, s.b)), plain.map(|s| (s.a, s.b)));
             prop_assert_eq!(got.map(|(_, c)| c), plain.map(|s| s.closest_point(from)));
@@ -447,10 +469,10 @@ mod tests {
         let from = Vec2::new(20.0, 66.0);
         let to = Vec2::new(24.0, 66.0);
         arena.segments_near(from, 5.0, &mut near);
-        assert!(arena.blocking_wall(from, to, 1.0, &near).is_some());
+        assert!(arena.blocking_wall(from, to, 1.0, &near, Own).is_some());
         assert!(
             arena
-                .blocking_wall(from, Vec2::new(20.0, 67.0), 1.0, &near)
+                .blocking_wall(from, Vec2::new(20.0, 67.0), 1.0, &near, Own)
                 .is_none()
         );
     }

@@ -13,12 +13,15 @@
 //! apart to touch move side by side, see [`crate::index::move_groups`], with the
 //! same result.)
 
+use std::marker::PhantomData;
+
 use rayon::prelude::*;
 
 use crate::config::OnBlock;
 use crate::index::move_groups::{MoveGroups, Near};
 use crate::index::par_loop;
 use crate::index::sincos::LANES;
+use crate::index::wall_ids::{Own, Shifted, WallIds};
 use crate::model::arena::Arena;
 use crate::model::geometry::{Vec2, units_into_in};
 
@@ -118,7 +121,7 @@ pub fn apply_moves(
     let (g, before, facing) = (&*groups, &*pos, &*facing);
     let move_group = |walls: &mut Vec<u32>, (base, part): (usize, &mut [Vec2])| {
         let members = &g.members[base..base + part.len()];
-        crate::index::wide::arch().dispatch(MoveGroup {
+        let group = MoveGroup {
             members,
             base,
             cur: part,
@@ -129,7 +132,15 @@ pub fn apply_moves(
             near,
             stride,
             walls,
-        })
+        };
+        // A big tiled field's wall lists are read in place, in its tile
+        // kinds' ids; any other field's are the field's own.
+        let arch = crate::index::wide::arch();
+        if arena.has_tile_lists() {
+            arch.dispatch(Named::<Shifted>(group, PhantomData))
+        } else {
+            arch.dispatch(Named::<Own>(group, PhantomData))
+        }
     };
     // One group (every step of a small swarm) moves here, with no list of
     // parts, no pool and a wall list kept from the last step.
@@ -211,19 +222,22 @@ struct MoveGroup<'a> {
     walls: &'a mut Vec<u32>,
 }
 
-impl pulp::WithSimd for MoveGroup<'_> {
+/// A group's moves with its wall lists' ids named as `W` names them.
+struct Named<'a, W>(MoveGroup<'a>, PhantomData<W>);
+
+impl<W: WallIds> pulp::WithSimd for Named<'_, W> {
     type Output = Blocked;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Blocked {
-        self.run()
+        self.0.run::<W>()
     }
 }
 
 impl MoveGroup<'_> {
     /// Moves the members in turn; what blocked them.
     #[inline(always)]
-    fn run(self) -> Blocked {
+    fn run<W: WallIds>(self) -> Blocked {
         let MoveGroup {
             members,
             base,
@@ -249,13 +263,7 @@ impl MoveGroup<'_> {
             // `segments_near`'s, and the walls a move can meet are in both, so
             // the nearest of them is the same.
             let reach = stride.speed + stride.radius;
-            let walls: &[u32] = match arena.walls_around(from, reach) {
-                Some(w) => w,
-                None => {
-                    arena.segments_near(from, reach, walls);
-                    walls
-                }
-            };
+            let walls = W::near(arena, from, reach, walls);
             let pos = |j| pos_of(cur, j);
             let step = facing[i] * stride.speed;
             let normal = match check(i, from, step, pos, before, arena, agents, stride, walls) {
@@ -287,7 +295,7 @@ impl MoveGroup<'_> {
 }
 
 /// What, if anything, blocks agent `i` moving by `step` from `from`: the
-/// walls `walls`, or the agents near it (current positions `pos`, step-start
+/// walls listed in `walls` (as its ids name them), or the agents near it (current positions `pos`, step-start
 /// positions `before`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
@@ -300,10 +308,10 @@ fn check(
     arena: &Arena,
     agents: Near,
     stride: Stride,
-    walls: &[u32],
+    (walls, ids): (&[u32], impl WallIds),
 ) -> Option<Block> {
     let to = from + step;
-    if let Some((_, closest)) = arena.blocking_wall(from, to, stride.radius, walls) {
+    if let Some((_, closest)) = arena.blocking_wall(from, to, stride.radius, walls, ids) {
         return Some(Block::Wall((from - closest).normalize_or_zero()));
     }
     let min = 2.0 * stride.radius;
@@ -509,7 +517,7 @@ mod tests {
                 stride: s,
                 walls: &mut Vec::new(),
             }
-            .run();
+            .run::<Own>();
             proptest::prop_assert_eq!(b, want);
             for (&i, &p) in one.members.iter().zip(&cur) {
                 proptest::prop_assert_eq!(pos[i as usize], p);
