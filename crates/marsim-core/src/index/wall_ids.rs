@@ -12,16 +12,15 @@
 //! LLVM's inlining of the closures its kernels share, and the paper's run
 //! took 260 M instructions in place of 149 M (docs/performance.md).
 
-use crate::model::arena::Arena;
-use crate::model::geometry::Vec2;
-
-/// How a wall list's ids name segments, and how a reader finds the list.
+/// How a wall list's ids name segments.
 pub(crate) trait WallIds: Copy {
-    /// The walls that may come within `r` of `p`, each once, in increasing
-    /// order of the segments they name: a list read in place where the
-    /// arena keeps one, else copied into `scratch`; and how its ids name
-    /// segments.
-    fn near<'a>(arena: &'a Arena, p: Vec2, r: f64, scratch: &'a mut Vec<u32>) -> (&'a [u32], Self);
+    /// Whether a reader of these ids reads a tile kind's list in place
+    /// ([`crate::model::arena::Arena::walls_listed`]).
+    const IN_PLACE: bool;
+
+    /// The ids of a list whose obstacles' ids are shifted by `shift` (0 for
+    /// the field's own).
+    fn shifted(shift: u32) -> Self;
 
     /// The segment that the listed id `listed` names.
     fn id(self, listed: u32) -> u32;
@@ -32,15 +31,11 @@ pub(crate) trait WallIds: Copy {
 pub(crate) struct Own;
 
 impl WallIds for Own {
+    const IN_PLACE: bool = false;
+
     #[inline(always)]
-    fn near<'a>(arena: &'a Arena, p: Vec2, r: f64, scratch: &'a mut Vec<u32>) -> (&'a [u32], Self) {
-        match arena.walls_around(p, r) {
-            Some(w) => (w, Own),
-            None => {
-                arena.segments_near(p, r, scratch);
-                (scratch, Own)
-            }
-        }
+    fn shifted(_: u32) -> Self {
+        Own
     }
 
     #[inline(always)]
@@ -57,20 +52,12 @@ pub(crate) struct Shifted(u32);
 /// The field's outer walls: the first segments, the same in every tile.
 pub(crate) const OUTER: u32 = 4;
 
-impl Shifted {
-    /// Ids shifted by `shift` (wrapping).
-    pub(crate) fn by(shift: u32) -> Self {
-        Self(shift)
-    }
-}
-
 impl WallIds for Shifted {
+    const IN_PLACE: bool = true;
+
     #[inline(always)]
-    fn near<'a>(arena: &'a Arena, p: Vec2, r: f64, scratch: &'a mut Vec<u32>) -> (&'a [u32], Self) {
-        match arena.tile_list(p, r) {
-            Some(listed) => listed,
-            None => (Own::near(arena, p, r, scratch).0, Self(0)),
-        }
+    fn shifted(shift: u32) -> Self {
+        Self(shift)
     }
 
     #[inline(always)]
@@ -86,6 +73,8 @@ impl WallIds for Shifted {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::arena::Arena;
+    use crate::model::geometry::Vec2;
     use crate::model::tiling::Tiling;
 
     /// On a big tiled field, a list read in place names, in order, the
@@ -110,7 +99,7 @@ mod tests {
             );
             for r in [reach, move_reach] {
                 arena.segments_near(p, r, &mut copied);
-                let (list, ids) = Shifted::near(&arena, p, r, &mut scratch);
+                let (list, ids) = arena.walls_listed::<Shifted>(p, r, &mut scratch);
                 in_place += usize::from(arena.tile_list(p, r).is_some());
                 let named: Vec<u32> = list.iter().map(|&l| ids.id(l)).collect();
                 assert_eq!(named, copied, "at {p:?}, reach {r}");

@@ -9,7 +9,7 @@ use crate::config::{FieldConfig, Rect};
 use crate::index::spatial::Grid;
 use crate::index::tile_walls::TileWalls;
 use crate::index::wall_blocks::WallBlocks;
-use crate::index::wall_ids::{Shifted, WallIds};
+use crate::index::wall_ids::WallIds;
 use crate::model::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
 
 /// Which boundary a wall segment belongs to.
@@ -218,13 +218,38 @@ impl Arena {
     }
 
     /// [`Arena::segments_near`]'s list at `p` and `r` in place, where a
-    /// tile list holds it: in its tile kind's ids, with their shift to
-    /// the field's ([`Shifted`]). `None` where none does.
+    /// tile list holds it: in its tile kind's ids, with the shift of its
+    /// obstacles' ids to the field's. `None` where none does.
     #[inline(always)]
-    pub(crate) fn tile_list(&self, p: Vec2, r: f64) -> Option<(&[u32], Shifted)> {
+    pub(crate) fn tile_list(&self, p: Vec2, r: f64) -> Option<(&[u32], u32)> {
         let lists = self.tile_walls.iter().find(|t| r <= t.reach())?;
-        let (list, shift) = lists.list(p);
-        Some((list, Shifted::by(shift)))
+        Some(lists.list(p))
+    }
+
+    /// The walls that may come within `r` of `p`, each once, in increasing
+    /// order of the segments they name, and how the list's ids name them:
+    /// for ids `W` that read in place ([`WallIds::IN_PLACE`]), a tile list
+    /// where one holds them; else the field's own list of `p`'s cell, or
+    /// [`Arena::segments_near`]'s copy in `scratch`.
+    #[inline(always)]
+    pub(crate) fn walls_listed<'a, W: WallIds>(
+        &'a self,
+        p: Vec2,
+        r: f64,
+        scratch: &'a mut Vec<u32>,
+    ) -> (&'a [u32], W) {
+        if W::IN_PLACE
+            && let Some((list, shift)) = self.tile_list(p, r)
+        {
+            return (list, W::shifted(shift));
+        }
+        match self.walls_around(p, r) {
+            Some(w) => (w, W::shifted(0)),
+            None => {
+                self.segments_near(p, r, scratch);
+                (scratch, W::shifted(0))
+            }
+        }
     }
 
     /// [`Arena::segments_near`] from the grid of the cells the segments

@@ -263,7 +263,7 @@ impl MoveGroup<'_> {
             // `segments_near`'s, and the walls a move can meet are in both, so
             // the nearest of them is the same.
             let reach = stride.speed + stride.radius;
-            let walls = W::near(arena, from, reach, walls);
+            let walls = arena.walls_listed::<W>(from, reach, walls);
             let pos = |j| pos_of(cur, j);
             let step = facing[i] * stride.speed;
             let normal = match check(i, from, step, pos, before, arena, agents, stride, walls) {
