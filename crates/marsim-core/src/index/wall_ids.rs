@@ -8,9 +8,9 @@
 //! A move's wall test is compiled once for each: a small field's code is
 //! the one it always was, and a big tiled field reads its tile lists in
 //! place instead of copying each (about 130 instructions a move). The
-//! sonars' preparation still reads a copy: sensing compiled twice lost
-//! LLVM's inlining of the closures its kernels share, and the paper's run
-//! took 260 M instructions in place of 149 M (docs/performance.md).
+//! sonars' preparation still reads a copy: sensing compiled twice took the
+//! paper's run over its 150 M instructions (docs/performance.md,
+//! 2026-12-25, morning).
 
 /// How a wall list's ids name segments.
 pub(crate) trait WallIds: Copy {
