@@ -17,7 +17,7 @@
 use crate::index::spatial::clamped_cell;
 use crate::model::geometry::{Segment, Vec2};
 
-use crate::index::wall_ids::OUTER;
+use crate::index::wall_ids::{OUTER, Shifted, WallIds};
 
 /// How much farther than the reach a listed segment may come, over the
 /// field's size: above the rounding of a tile's offset (a few ulps of the
@@ -162,11 +162,9 @@ impl TileWalls {
     /// among them.
     pub fn around(&self, p: Vec2, out: &mut Vec<u32>) {
         let (list, shift) = self.list(p);
+        let ids = Shifted::shifted(shift);
         out.clear();
-        out.extend(
-            list.iter()
-                .map(|&i| if i < OUTER { i } else { i.wrapping_add(shift) }),
-        );
+        out.extend(list.iter().map(|&i| ids.id(i)));
     }
 }
 
