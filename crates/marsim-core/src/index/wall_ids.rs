@@ -27,7 +27,7 @@ pub(crate) trait WallIds: Copy {
 }
 
 /// The field's own ids.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Own;
 
 impl WallIds for Own {
@@ -46,7 +46,7 @@ impl WallIds for Own {
 
 /// A tile kind's ids, each obstacle's shifted by this much to the tile's
 /// (the field's outer walls, the lowest ids, are not shifted).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Shifted(u32);
 
 /// The field's outer walls: the first segments, the same in every tile.
@@ -100,12 +100,15 @@ mod tests {
             for r in [reach, move_reach] {
                 arena.segments_near(p, r, &mut copied);
                 let (list, ids) = arena.walls_listed::<Shifted>(p, r, &mut scratch);
-                in_place += usize::from(arena.tile_list(p, r).is_some());
+                // Read in place: the tile list itself, no copy made.
+                let tile = arena.tile_list(p, r).map(|(l, _)| l.as_ptr());
+                in_place += usize::from(tile == Some(list.as_ptr()));
                 let named: Vec<u32> = list.iter().map(|&l| ids.id(l)).collect();
                 assert_eq!(named, copied, "at {p:?}, reach {r}");
             }
         }
-        // Every look-up of this field is in place.
+        // Every look-up of this field is in place, and none copies.
         assert_eq!(in_place, 8000);
+        assert!(scratch.is_empty());
     }
 }

@@ -205,7 +205,7 @@ impl Arena {
     /// `p`, each once, in increasing order.
     #[inline(never)]
     pub(crate) fn segments_near(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
-        match self.tile_walls.iter().find(|t| r <= t.reach()) {
+        match self.tile_walls_within(r) {
             Some(lists) => lists.around(p, out),
             None => self.segments_near_in_grid(p, r, out),
         }
@@ -222,8 +222,13 @@ impl Arena {
     /// obstacles' ids to the field's. `None` where none does.
     #[inline(always)]
     pub(crate) fn tile_list(&self, p: Vec2, r: f64) -> Option<(&[u32], u32)> {
-        let lists = self.tile_walls.iter().find(|t| r <= t.reach())?;
-        Some(lists.list(p))
+        Some(self.tile_walls_within(r)?.list(p))
+    }
+
+    /// The tile lists of the shortest reach at least `r`, if any.
+    #[inline(always)]
+    fn tile_walls_within(&self, r: f64) -> Option<&TileWalls> {
+        self.tile_walls.iter().find(|t| r <= t.reach())
     }
 
     /// The walls that may come within `r` of `p`, each once, in increasing
