@@ -1,7 +1,8 @@
 //! Named field layouts (section 4.1: "some polygonal obstacles are set up in
 //! a virtual field and agents and food points … are set up in the other
 //! place"), kept as data files in `crates/marsim-core/layouts/`, and the
-//! field's scale.
+//! field's scale. The files become constants at build time (`build.rs`),
+//! so no run parses them.
 //!
 //! A layout owns the field's size, obstacles and start region and the food's
 //! positions and respawn region. `--set field.layout=NAME` writes them into
@@ -9,11 +10,7 @@
 //! `field.scale` multiplies every length the layout owns, so a field can
 //! grow against fixed sonars, speeds and radii. The two commute.
 
-use std::sync::OnceLock;
-
-use serde::Deserialize;
-
-use super::{Config, ConfigError, FieldConfig, Obstacle, Rect, parse_toml};
+use super::{Config, ConfigError, FieldConfig, Obstacle, Rect};
 
 /// One named layout.
 #[derive(Clone, Copy, Debug)]
@@ -22,7 +19,24 @@ pub struct Layout {
     pub name: &'static str,
     /// What it is, in one line.
     pub summary: &'static str,
-    text: &'static str,
+    data: &'static Built,
+}
+
+/// A layout's data file as constants (`build.rs` writes them, from
+/// `layouts/NAME.toml`, into `built`).
+#[derive(Debug)]
+struct Built {
+    width: f64,
+    height: f64,
+    obstacles: &'static [&'static [[f64; 2]]],
+    start_region: Rect,
+    food_positions: &'static [[f64; 2]],
+    respawn_region: Option<Rect>,
+}
+
+mod built {
+    use super::{Built, Rect};
+    include!(concat!(env!("OUT_DIR"), "/layouts.rs"));
 }
 
 /// The layout of the default configuration, chosen by the calibration of
@@ -37,48 +51,24 @@ pub const LAYOUTS: [Layout; 4] = [
     Layout {
         name: "corner_food",
         summary: "five obstacles; start lower left, food upper right (issue 9's default, at scale 2.2)",
-        text: include_str!("../../layouts/corner_food.toml"),
+        data: &built::CORNER_FOOD,
     },
     Layout {
         name: "large_obstacles",
         summary: "the five obstacles grown, corridors narrowed",
-        text: include_str!("../../layouts/large_obstacles.toml"),
+        data: &built::LARGE_OBSTACLES,
     },
     Layout {
         name: "food_near_start",
         summary: "food beside the start region, reappearing only there",
-        text: include_str!("../../layouts/food_near_start.toml"),
+        data: &built::FOOD_NEAR_START,
     },
     Layout {
         name: "food_behind_walls",
         summary: "food in a walled pocket upper right, open by a corridor (the default, at scale 1.1)",
-        text: include_str!("../../layouts/food_behind_walls.toml"),
+        data: &built::FOOD_BEHIND_WALLS,
     },
 ];
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Data {
-    field: FieldData,
-    food: FoodData,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FieldData {
-    width: f64,
-    height: f64,
-    obstacles: Vec<Obstacle>,
-    start_region: Rect,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FoodData {
-    positions: Vec<[f64; 2]>,
-    #[serde(default)]
-    respawn_region: Option<Rect>,
-}
 
 /// Largest `field.scale`.
 pub const MAX_SCALE: f64 = 100.0;
@@ -108,34 +98,32 @@ fn geometry(name: &str, scale: f64) -> Result<Geometry, ConfigError> {
         .iter()
         .position(|l| l.name == name)
         .ok_or_else(|| ConfigError::invalid("field.layout", name, names()))?;
-    let mut g = PARSED[i].get_or_init(|| parse(&LAYOUTS[i])).clone()?;
+    let mut g = LAYOUTS[i].data.geometry();
     g.scale(scale, 1.0);
     g.field.scale = scale;
     Ok(g)
 }
 
-/// Each built-in layout's geometry at scale 1, parsed once a process: every
-/// `Config::default()` (which each `--set`, partial file and preset builds)
-/// takes the default layout's, and parsing its TOML again cost about 2 M
-/// instructions each time.
-static PARSED: [OnceLock<Result<Geometry, ConfigError>>; LAYOUTS.len()] =
-    [const { OnceLock::new() }; LAYOUTS.len()];
-
-/// Layout `layout`'s data file as geometry at scale 1.
-fn parse(layout: &Layout) -> Result<Geometry, ConfigError> {
-    let d: Data = parse_toml(layout.text)?;
-    Ok(Geometry {
-        field: FieldConfig {
-            width: d.field.width,
-            height: d.field.height,
-            scale: 1.0,
-            obstacles: d.field.obstacles,
-            start_region: d.field.start_region,
-            tiles: [1, 1],
-        },
-        food_positions: d.food.positions,
-        respawn_region: d.food.respawn_region,
-    })
+impl Built {
+    /// The layout's geometry at scale 1.
+    fn geometry(&self) -> Geometry {
+        Geometry {
+            field: FieldConfig {
+                width: self.width,
+                height: self.height,
+                scale: 1.0,
+                obstacles: (self.obstacles.iter())
+                    .map(|v| Obstacle {
+                        vertices: v.to_vec(),
+                    })
+                    .collect(),
+                start_region: self.start_region,
+                tiles: [1, 1],
+            },
+            food_positions: self.food_positions.to_vec(),
+            respawn_region: self.respawn_region,
+        }
+    }
 }
 
 impl Geometry {
@@ -165,8 +153,8 @@ impl Geometry {
 }
 
 /// The default field and food geometry: [`DEFAULT_LAYOUT`] at
-/// [`DEFAULT_SCALE`]. The built-in layouts parse (a test checks it); were
-/// one broken, the field would be empty rather than a panic.
+/// [`DEFAULT_SCALE`]. Were [`DEFAULT_LAYOUT`] not among [`LAYOUTS`] (a
+/// test checks it is), the field would be empty rather than a panic.
 pub(super) fn default_geometry() -> Geometry {
     geometry(DEFAULT_LAYOUT, DEFAULT_SCALE).unwrap_or_else(|_| Geometry {
         field: FieldConfig {
@@ -239,13 +227,59 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::layout_file::Data;
+
+    /// build.rs's constants are their files, bit for bit: each file read
+    /// back here gives its layout's geometry exactly; and every file is a
+    /// layout.
+    #[test]
+    fn each_built_layout_is_its_data_file() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("layouts");
+        let mut files: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        files.sort();
+        let mut names: Vec<String> = LAYOUTS.iter().map(|l| format!("{}.toml", l.name)).collect();
+        names.sort();
+        assert_eq!(files, names, "the files in layouts/ and the layouts");
+        for l in LAYOUTS {
+            let text = std::fs::read_to_string(dir.join(format!("{}.toml", l.name))).unwrap();
+            let d: Data = toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", l.name));
+            let g = l.data.geometry();
+            let f = &g.field;
+            assert_eq!(
+                (f.width, f.height),
+                (d.field.width, d.field.height),
+                "{}",
+                l.name
+            );
+            let vertices =
+                |o: &[Obstacle]| o.iter().map(|o| o.vertices.clone()).collect::<Vec<_>>();
+            let read: Vec<_> = d
+                .field
+                .obstacles
+                .iter()
+                .map(|o| o.vertices.clone())
+                .collect();
+            assert_eq!(vertices(&f.obstacles), read, "{}", l.name);
+            let rect = |r: &Rect| (r.min, r.max);
+            let read_rect = |r: &crate::config::layout_file::Rect| (r.min, r.max);
+            assert_eq!(
+                rect(&f.start_region),
+                read_rect(&d.field.start_region),
+                "{}",
+                l.name
+            );
+            assert_eq!(g.food_positions, d.food.positions, "{}", l.name);
+            let respawn = d.food.respawn_region.as_ref().map(read_rect);
+            assert_eq!(g.respawn_region.as_ref().map(rect), respawn, "{}", l.name);
+            assert!(g.field.obstacles.len() >= 3, "{} has obstacles", l.name);
+        }
+    }
 
     #[test]
     fn the_default_field_is_a_named_layout_at_the_default_scale() {
-        for l in LAYOUTS {
-            let parsed: Result<Data, _> = parse_toml(l.text);
-            assert!(parsed.is_ok(), "{}: {:?}", l.name, parsed.err());
-        }
         let c = Config::default();
         assert_eq!(c.layout_name(), Some(DEFAULT_LAYOUT));
         assert_eq!(c.field.scale, DEFAULT_SCALE);

@@ -7,6 +7,8 @@ mod error;
 mod explain;
 mod keys;
 mod layout;
+#[cfg(test)]
+mod layout_file;
 mod layouts;
 mod presets;
 mod schema;
