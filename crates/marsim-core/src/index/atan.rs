@@ -150,7 +150,7 @@ pub const LANES: usize = 4;
 /// by one.
 #[inline(always)]
 pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
-    atan2_lanes_by(y, x, |lanes| crate::index::wide::arch().dispatch(lanes))
+    atan2_lanes_by(y, x, Dispatched)
 }
 
 /// [`atan2_lanes`] in the lanes of `simd`, for a caller already dispatched.
@@ -160,22 +160,45 @@ pub fn atan2_lanes_in<S: pulp::Simd, const N: usize>(
     y: [f64; N],
     x: [f64; N],
 ) -> [f64; N] {
-    atan2_lanes_by(y, x, |lanes| pulp::WithSimd::with_simd(lanes, simd))
+    atan2_lanes_by(y, x, In(simd))
 }
 
-/// [`atan2_lanes`], its lanes run by `run`.
+/// How [`atan2_lanes_by`] runs its lanes: not a closure, since one shared
+/// by several instantiations of its caller is left out of line, and its
+/// intrinsics with it.
+trait RunLanes {
+    fn run(self, lanes: AtanLanes) -> ([[f64; LANES]; 4], f64);
+}
+
+/// Dispatched to the widest lanes the CPU has.
+struct Dispatched;
+
+impl RunLanes for Dispatched {
+    #[inline(always)]
+    fn run(self, lanes: AtanLanes) -> ([[f64; LANES]; 4], f64) {
+        crate::index::wide::arch().dispatch(lanes)
+    }
+}
+
+/// In the lanes of a caller already dispatched.
+struct In<S>(S);
+
+impl<S: pulp::Simd> RunLanes for In<S> {
+    #[inline(always)]
+    fn run(self, lanes: AtanLanes) -> ([[f64; LANES]; 4], f64) {
+        pulp::WithSimd::with_simd(lanes, self.0)
+    }
+}
+
+/// [`atan2_lanes`], its lanes run by `lanes`.
 #[inline(always)]
-fn atan2_lanes_by<const N: usize>(
-    y: [f64; N],
-    x: [f64; N],
-    run: impl FnOnce(AtanLanes) -> ([[f64; LANES]; 4], f64),
-) -> [f64; N] {
+fn atan2_lanes_by<const N: usize>(y: [f64; N], x: [f64; N], lanes: impl RunLanes) -> [f64; N] {
     const { assert!(N <= LANES) };
     // Unused lanes take an ordinary stand-in.
     let (mut ys, mut xs) = ([1.0; LANES], [2.0; LANES]);
     ys[..N].copy_from_slice(&y);
     xs[..N].copy_from_slice(&x);
-    let ([t, z, placed, plain], plain_lanes) = run(AtanLanes { y: ys, x: xs });
+    let ([t, z, placed, plain], plain_lanes) = lanes.run(AtanLanes { y: ys, x: xs });
     // Almost always every lane is plain: the placed results as they stand.
     if plain_lanes == LANES as f64 {
         return std::array::from_fn(|k| placed[k]);

@@ -5,6 +5,7 @@
 //! [`libm`], a pure-Rust port of musl's maths library, so a run gives the same
 //! bits on every platform; `sqrt` is exact in IEEE 754 and is taken from std.
 
+use crate::index::atan;
 use glam::DVec2;
 
 /// A point or vector in field units.
@@ -21,28 +22,28 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 /// `None` for none.
 #[inline(always)]
 pub fn angles_of<const N: usize>(v: [Option<Vec2>; N]) -> [Option<f64>; N] {
-    angles_by(v, crate::index::atan::atan2_lanes)
+    let u = stand_ins(v);
+    let a = atan::atan2_lanes(u.map(|u| u.y), u.map(|u| u.x));
+    std::array::from_fn(|k| v[k].map(|_| a[k]))
 }
 
 /// [`angles_of`] in the lanes of `simd`, for a caller already dispatched.
+/// Not through a closure: one shared by two instantiations of its caller
+/// is left out of line, and its intrinsics with it.
 #[inline(always)]
 pub(crate) fn angles_of_in<S: pulp::Simd, const N: usize>(
     simd: S,
     v: [Option<Vec2>; N],
 ) -> [Option<f64>; N] {
-    angles_by(v, |y, x| crate::index::atan::atan2_lanes_in(simd, y, x))
+    let u = stand_ins(v);
+    let a = atan::atan2_lanes_in(simd, u.map(|u| u.y), u.map(|u| u.x));
+    std::array::from_fn(|k| v[k].map(|_| a[k]))
 }
 
-/// [`angles_of`], its `atan2`s taken by `atan2s`.
+/// Absent vectors take an ordinary stand-in, so that no lane branches.
 #[inline(always)]
-fn angles_by<const N: usize>(
-    v: [Option<Vec2>; N],
-    atan2s: impl FnOnce([f64; N], [f64; N]) -> [f64; N],
-) -> [Option<f64>; N] {
-    // Absent vectors take an ordinary stand-in, so that no lane branches.
-    let u = v.map(|v| v.unwrap_or(Vec2::new(2.0, 1.0)));
-    let a = atan2s(u.map(|u| u.y), u.map(|u| u.x));
-    std::array::from_fn(|k| v[k].map(|_| a[k]))
+fn stand_ins<const N: usize>(v: [Option<Vec2>; N]) -> [Vec2; N] {
+    v.map(|v| v.unwrap_or(Vec2::new(2.0, 1.0)))
 }
 
 /// The unit vector `(cos θ, sin θ)` of a heading θ in radians, portable.

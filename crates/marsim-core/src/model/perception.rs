@@ -9,6 +9,7 @@ use crate::config::{Config, NearestAgent, SonarMarks, WallSense};
 use crate::index::best_areas::BestAreas;
 use crate::index::kept::Kept;
 use crate::index::spatial::Grid;
+use crate::index::wall_ids::WallIds;
 use crate::model::arena::Arena;
 use crate::model::collision::{Inference, RuleBase};
 use crate::model::food::{Food, FoodId};
@@ -129,7 +130,7 @@ pub(crate) struct Scratch {
 /// step before (see [`crate::index::kept`]).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn perceive<S: pulp::Simd>(
+pub(crate) fn perceive<S: pulp::Simd, W: WallIds>(
     simd: S,
     s: &Snapshot,
     i: usize,
@@ -146,7 +147,7 @@ pub(crate) fn perceive<S: pulp::Simd>(
         facing: s.facing[i],
         radius: s.cfg.agents.radius,
     };
-    let closest = sense(simd, s, i, body, scratch, close, out);
+    let closest = sense::<S, W>(simd, s, i, body, scratch, close, out);
     decide(simd, s, i, body, closest, kept, out);
     match s.cfg.sonar.marks {
         // The unsearched points the echoes land on.
@@ -166,7 +167,7 @@ type Closest = Option<(u32, Vec2, f64)>;
 /// [`perceive`] reads once for both halves): the eight sonars into `out`,
 /// the close agents appended to `close`; the nearest other agent, returned.
 #[inline(always)]
-fn sense<S: pulp::Simd>(
+fn sense<S: pulp::Simd, W: WallIds>(
     simd: S,
     s: &Snapshot,
     i: usize,
@@ -180,13 +181,7 @@ fn sense<S: pulp::Simd>(
     let range = cfg.sonar.range;
 
     // Walls and agents near enough to matter, then the sonars.
-    let walls: &[u32] = match s.arena.walls_around(p, range + r) {
-        Some(w) => w,
-        None => {
-            s.arena.segments_near(p, range + r, &mut scratch.walls);
-            &scratch.walls
-        }
-    };
+    let (walls, ids) = s.arena.walls_listed::<W>(p, range + r, &mut scratch.walls);
     let reach = (range + 2.0 * r).max(cfg.collision.perception_range);
     let targets = &mut scratch.targets;
     let fan = targets.begin(body, s.sonars);
@@ -214,7 +209,7 @@ fn sense<S: pulp::Simd>(
         }
     });
     let segments = s.arena.segments();
-    targets.add_walls(body, fan, segments, walls);
+    targets.add_walls_named(body, fan, segments, walls, ids);
     scan_prepared_in(simd, body, s.sonars, targets, &mut out.scan);
     scratch.sighted.clear();
     if cfg.sonar.marks == SonarMarks::Beam {
@@ -230,6 +225,7 @@ fn sense<S: pulp::Simd>(
             s.map,
             segments,
             walls,
+            ids,
             &mut scratch.sighted,
         );
     }

@@ -8,20 +8,30 @@
 //! is marked; half the sonar spacing (7.5°) tiles the whole ±60° fan. Only
 //! walls hide points; agents do not (the map holds only walls).
 
+use crate::index::wall_ids::WallIds;
 use crate::model::geometry::{Segment, Vec2};
 use crate::model::map::SearchMap;
 use crate::model::sonar::{SONARS, Sonars};
 
 /// Whether no wall but `own` (the one holding `to`) crosses the sight line
-/// from `from` to `to`; `walls` must hold every segment near the line.
-pub fn in_sight(segments: &[Segment], walls: &[u32], from: Vec2, to: Vec2, own: u32) -> bool {
+/// from `from` to `to`; `walls` (named through `ids`) must hold every
+/// segment near the line.
+pub fn in_sight(
+    segments: &[Segment],
+    walls: &[u32],
+    ids: impl WallIds,
+    from: Vec2,
+    to: Vec2,
+    own: u32,
+) -> bool {
     let d = to - from;
     let len = d.length();
     if len == 0.0 {
         return true;
     }
     let dir = d / len;
-    walls.iter().all(|&w| {
+    walls.iter().all(|&listed| {
+        let w = ids.id(listed);
         w == own
             || segments[w as usize]
                 .ray_hit(from, dir)
@@ -40,8 +50,9 @@ pub struct Beams<'a> {
 }
 
 /// The unsearched points inside the beams of an agent at `pos` facing
-/// `facing` (unit), in reach and in sight, each once, in the map's fixed
-/// order, appended to `out`.
+/// `facing` (unit), in reach and in sight of the walls `walls` (named
+/// through `ids`), each once, in the map's fixed order, appended to `out`.
+#[allow(clippy::too_many_arguments)]
 pub fn sighted_points(
     b: &Beams,
     pos: Vec2,
@@ -49,6 +60,7 @@ pub fn sighted_points(
     map: &SearchMap,
     segments: &[Segment],
     walls: &[u32],
+    ids: impl WallIds,
     out: &mut Vec<u32>,
 ) {
     let axes: [Vec2; SONARS] = std::array::from_fn(|k| {
@@ -66,7 +78,7 @@ pub fn sighted_points(
             return;
         }
         let seen = axes.iter().any(|u| d.dot(*u) >= len * cos_beam);
-        if seen && in_sight(segments, walls, pos, q, map.segment_of(k)) {
+        if seen && in_sight(segments, walls, ids, pos, q, map.segment_of(k)) {
             out.push(k);
         }
     });
@@ -75,6 +87,7 @@ pub fn sighted_points(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::index::wall_ids::Own;
     use crate::model::arena::Arena;
 
     #[test]
@@ -85,11 +98,11 @@ mod tests {
         ];
         let o = Vec2::ZERO;
         // The far wall's middle is behind the near wall.
-        assert!(!in_sight(&segs, &[0, 1], o, Vec2::new(8.0, 0.0), 1));
+        assert!(!in_sight(&segs, &[0, 1], Own, o, Vec2::new(8.0, 0.0), 1));
         // Its top end is not.
-        assert!(in_sight(&segs, &[0, 1], o, Vec2::new(8.0, 2.9), 1));
+        assert!(in_sight(&segs, &[0, 1], Own, o, Vec2::new(8.0, 2.9), 1));
         // The near wall's own point is seen.
-        assert!(in_sight(&segs, &[0, 1], o, Vec2::new(5.0, 0.0), 0));
+        assert!(in_sight(&segs, &[0, 1], Own, o, Vec2::new(5.0, 0.0), 0));
     }
 
     #[test]
@@ -114,6 +127,7 @@ mod tests {
             &map,
             arena.segments(),
             &all,
+            Own,
             &mut out,
         );
         assert!(!out.is_empty());
@@ -132,6 +146,7 @@ mod tests {
             &map,
             arena.segments(),
             &all,
+            Own,
             &mut out,
         );
         assert!(out.is_empty(), "{out:?}");

@@ -8,6 +8,7 @@
 //! Each sonar is a ray from the body's centre; its reading is the distance
 //! from the body's surface to the first wall or agent on the ray.
 
+use crate::index::wall_ids::{Own, WallIds};
 use crate::model::geometry::{Segment, Vec2, unit};
 
 mod cast;
@@ -172,6 +173,19 @@ impl Targets {
     /// lanes costs less than a distance).
     #[inline(always)]
     pub(crate) fn add_walls(&mut self, body: Body, fan: Fan, segments: &[Segment], walls: &[u32]) {
+        self.add_walls_named(body, fan, segments, walls, Own);
+    }
+
+    /// [`Targets::add_walls`] of the listed `walls` as `ids` names them.
+    #[inline(always)]
+    pub(crate) fn add_walls_named(
+        &mut self,
+        body: Body,
+        fan: Fan,
+        segments: &[Segment],
+        walls: &[u32],
+        ids: impl WallIds,
+    ) {
         let Fan {
             left,
             right,
@@ -184,7 +198,8 @@ impl Targets {
             let beyond_right = right.perp_dot(a) < 0.0 && right.perp_dot(b) < 0.0;
             !narrow || !(beyond_left || beyond_right)
         };
-        for &id in walls {
+        for &listed in walls {
+            let id = ids.id(listed);
             let s = &segments[id as usize];
             if in_fan(s) {
                 let (w, e) = (s.a - body.pos, s.b - s.a);

@@ -4,10 +4,13 @@
 //! buffers, so an agent's result depends on the snapshot and itself alone
 //! and the bits are the same on any number of threads.
 
+use std::marker::PhantomData;
+
 use rayon::prelude::*;
 
 use crate::index::kept::Kept;
 use crate::index::move_groups::{LIST_CHUNK, Listed, lower_pairs};
+use crate::index::wall_ids::{Own, Shifted, WallIds};
 use crate::model::perception::{Brief, Perception, Scratch, Snapshot, perceive};
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
@@ -143,27 +146,46 @@ impl WorkItem<'_> {
         self.close_pairs.clear();
         self.close_list.clear();
         self.marks.clear();
-        crate::index::wide::arch().dispatch(SenseAll { item: self, snap });
+        let arch = crate::index::wide::arch();
+        // A big tiled field's wall lists are read in place, in its tile
+        // kinds' ids; any other field's are the field's own.
+        if snap.arena.has_tile_lists() {
+            arch.dispatch(SenseAll::<Shifted>::new(self, snap));
+        } else {
+            arch.dispatch(SenseAll::<Own>::new(self, snap));
+        }
     }
 }
 
-/// A work item's agents sensed in turn, for [`pulp::Arch::dispatch`].
-struct SenseAll<'s, 'a, 'b> {
+/// A work item's agents sensed in turn, for [`pulp::Arch::dispatch`], with
+/// the wall lists' ids named as `W` names them.
+struct SenseAll<'s, 'a, 'b, W> {
     item: WorkItem<'s>,
     snap: &'b Snapshot<'a>,
+    ids: PhantomData<W>,
 }
 
-impl pulp::WithSimd for SenseAll<'_, '_, '_> {
+impl<'s, 'a, 'b, W> SenseAll<'s, 'a, 'b, W> {
+    fn new(item: WorkItem<'s>, snap: &'b Snapshot<'a>) -> Self {
+        Self {
+            item,
+            snap,
+            ids: PhantomData,
+        }
+    }
+}
+
+impl<W: WallIds> pulp::WithSimd for SenseAll<'_, '_, '_, W> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) {
-        let Self { item: w, snap } = self;
+        let Self { item: w, snap, .. } = self;
         for (k, out) in w.perceptions.iter_mut().enumerate() {
             let i = w.first + k;
             let before = w.marks.len();
             let close = w.close_list.open();
-            perceive(
+            perceive::<S, W>(
                 simd,
                 snap,
                 i,
