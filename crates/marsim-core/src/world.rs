@@ -238,6 +238,12 @@ impl World {
     /// Sense and decide (Figure 4's first boxes): the step-start snapshot
     /// that every agent reads, then each agent's perception and θ.
     fn sense_and_decide(&mut self) {
+        self.sense_and_decide_by(Sensing::sense_and_decide);
+    }
+
+    /// [`World::sense_and_decide`], the sensing itself done by `sense`
+    /// (the snapshot, the number of agents, whether the move groups them).
+    fn sense_and_decide_by(&mut self, sense: impl FnOnce(&mut Sensing, &Snapshot, usize, bool)) {
         self.map.refresh_best_areas();
         let snap = Snapshot {
             cfg: &self.cfg,
@@ -257,8 +263,7 @@ impl World {
             close_reach: self.close_reach(),
         };
         let n = self.agents.len();
-        self.sensing
-            .sense_and_decide(&snap, n, self.moves.wants_pairs(n));
+        sense(&mut self.sensing, &snap, n, self.moves.wants_pairs(n));
     }
 
     fn first_mover(&self) -> usize {

@@ -5,12 +5,11 @@
 //! meets the same segments in the same order as in a copied list of the
 //! field's ids ([`crate::model::arena::Arena::segments_near`]).
 //!
-//! A move's wall test is compiled once for each: a small field's code is
-//! the one it always was, and a big tiled field reads its tile lists in
-//! place instead of copying each (about 130 instructions a move). The
-//! sonars' preparation still reads a copy: sensing compiled twice took the
-//! paper's run over its 150 M instructions (docs/performance.md,
-//! 2026-12-25, morning).
+//! A move's wall test and sensing are each compiled once for each: a small
+//! field's code is the one it always was, and a big tiled field reads its
+//! tile lists in place instead of copying each (about 130 instructions a
+//! move; 10 000 agents 0.956 of the time for the sonars', docs/performance.md,
+//! 2026-12-25, later morning).
 
 /// How a wall list's ids name segments.
 pub(crate) trait WallIds: Copy {

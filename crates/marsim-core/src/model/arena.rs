@@ -144,9 +144,10 @@ impl Arena {
     /// once per kind of tile ([`TileWalls`]) where the finer lists of the
     /// whole field would not stay in cache: at the sonars' reach and at a
     /// move's `move_reach`, in the cells the field's lists would use. The
-    /// sonars' look-ups then read them through [`Arena::segments_near`]
-    /// (a copy) and the moves' in place ([`Arena::tile_list`]), and the
-    /// field's own lists are dropped.
+    /// sonars and the moves then read them in place
+    /// ([`Arena::walls_listed`]), other look-ups through
+    /// [`Arena::segments_near`] (a copy), and the field's own lists are
+    /// dropped.
     /// On 10 000 agents' field, finer lists held for the whole field read
     /// 6.6 % fewer instructions in the step but took 1.26 × the time; held
     /// per kind of tile they take 0.945 of the time for 2 % more

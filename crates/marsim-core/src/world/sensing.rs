@@ -81,8 +81,25 @@ impl Sensing {
     /// here, where the perceptions are fresh in cache; so are θ, the brief
     /// the later phases read, and the count of new points. Each item keeps
     /// its buffers from step to step. The pairs are listed only if `paired`
-    /// (the move groups the agents).
+    /// (the move groups the agents). A big tiled field's wall lists are
+    /// read in place, in its tile kinds' ids; any other field's are the
+    /// field's own.
     pub fn sense_and_decide(&mut self, snap: &Snapshot, n: usize, paired: bool) {
+        if snap.arena.has_tile_lists() {
+            self.sense_and_decide_as::<Shifted>(snap, n, paired);
+        } else {
+            self.sense_and_decide_as::<Own>(snap, n, paired);
+        }
+    }
+
+    /// [`Sensing::sense_and_decide`] with the wall lists read as `W` names
+    /// them (`Own`: the copies, on any field).
+    pub(super) fn sense_and_decide_as<W: WallIds>(
+        &mut self,
+        snap: &Snapshot,
+        n: usize,
+        paired: bool,
+    ) {
         self.paired = paired;
         self.perceptions.resize_with(n, Perception::default);
         self.kept.resize(n, Kept::default());
@@ -98,11 +115,11 @@ impl Sensing {
         // no list of items, no pool.
         if items == 1 {
             self.work_items()
-                .for_each(|item| item.sense_and_decide(snap));
+                .for_each(|item| item.sense_and_decide::<W>(snap));
         } else {
             let list: Vec<WorkItem> = self.work_items().collect();
             list.into_par_iter()
-                .for_each(|item| item.sense_and_decide(snap));
+                .for_each(|item| item.sense_and_decide::<W>(snap));
         }
     }
 
@@ -142,18 +159,11 @@ impl WorkItem<'_> {
     /// Each agent of the item perceives and decides, then hands on what the
     /// later phases read: its pairs and close list for the move, the points
     /// its echoes mark for the map, its θ and its brief.
-    fn sense_and_decide(self, snap: &Snapshot) {
+    fn sense_and_decide<W: WallIds>(self, snap: &Snapshot) {
         self.close_pairs.clear();
         self.close_list.clear();
         self.marks.clear();
-        let arch = crate::index::wide::arch();
-        // A big tiled field's wall lists are read in place, in its tile
-        // kinds' ids; any other field's are the field's own.
-        if snap.arena.has_tile_lists() {
-            arch.dispatch(SenseAll::<Shifted>::new(self, snap));
-        } else {
-            arch.dispatch(SenseAll::<Own>::new(self, snap));
-        }
+        crate::index::wide::arch().dispatch(SenseAll::<W>::new(self, snap));
     }
 }
 
@@ -202,6 +212,55 @@ impl<W: WallIds> pulp::WithSimd for SenseAll<'_, '_, '_, W> {
             }
             w.theta[k] = out.theta;
             w.briefs[k] = Brief::of(out);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::World;
+
+    /// On a big tiled field, sensing that reads the tile lists in place
+    /// perceives exactly what sensing from the copied lists does: the
+    /// sonars' readings (which wall each met), the targets, the angles and
+    /// θ, and the marks, the echoes' and the beams'.
+    #[test]
+    fn sensing_in_place_perceives_what_the_copies_do() {
+        for marks in ["echo", "beam"] {
+            let mut cfg = crate::config::preset("2").unwrap();
+            cfg.set("field.tiles", "[20, 25]").unwrap();
+            cfg.set("sonar.marks", marks).unwrap();
+            cfg.agents.count = 10_000;
+            let mut w = World::new(cfg).unwrap();
+            assert!(w.arena.has_tile_lists(), "the field keeps tile lists");
+            // Far enough for the agents to meet obstacles, which hide points.
+            for _ in 0..20 {
+                w.step();
+            }
+            let sensed = |w: &mut World, in_place: bool| {
+                w.sense_and_decide_by(|s, snap, n, paired| {
+                    if in_place {
+                        s.sense_and_decide_as::<Shifted>(snap, n, paired)
+                    } else {
+                        s.sense_and_decide_as::<Own>(snap, n, paired)
+                    }
+                });
+                let s = &w.sensing;
+                (
+                    s.perceptions.clone(),
+                    s.marks.concat(),
+                    s.new_points.clone(),
+                )
+            };
+            let copied = sensed(&mut w, false);
+            let in_place = sensed(&mut w, true);
+            assert!(
+                copied.0.iter().any(|p| p.scan.nearest_wall().is_some()),
+                "{marks}: walls met"
+            );
+            assert!(!copied.1.is_empty(), "{marks}: points marked");
+            assert!(copied == in_place, "{marks}: in place and copied differ");
         }
     }
 }
