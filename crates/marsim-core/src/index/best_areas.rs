@@ -187,6 +187,11 @@ impl BestAreas {
                 break;
             }
             g.ring_cells((cx, cy), ring, all, |x, y| {
+                // A cell wholly beyond the last one wanted holds none that
+                // could enter (this spares most cells of a far ring).
+                if top.full_beyond(g.cell_distance(p, x, y).max(0.0)) {
+                    return;
+                }
                 let (ids, pos) = g.cell_points(x, y);
                 for (&k, &c) in ids.iter().zip(pos) {
                     top.offer(((c - p).length_squared(), k as usize));
@@ -225,6 +230,13 @@ impl Top {
         } else if self.second.is_none_or(|s| closer(&c, &s).is_lt()) {
             self.second = Some(c);
         }
+    }
+
+    /// Whether all that are wanted are held, nearer than any candidate at
+    /// least `bound` away: such a candidate cannot enter.
+    #[inline]
+    fn full_beyond(&self, bound: f64) -> bool {
+        self.full_within(bound * bound)
     }
 
     /// Whether all that are wanted are held, nearer than `bound2` (no

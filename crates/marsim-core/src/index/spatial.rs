@@ -311,7 +311,7 @@ impl Grid {
     /// The distance from `p` to cell `(x, y)` (0 inside), less a hair, so
     /// that it never exceeds the distance to a point filed there.
     #[inline]
-    fn cell_distance(&self, p: Vec2, x: usize, y: usize) -> f64 {
+    pub(crate) fn cell_distance(&self, p: Vec2, x: usize, y: usize) -> f64 {
         let lo = Vec2::new(x as f64, y as f64) * self.cell;
         let d = (lo - p)
             .max(p - (lo + Vec2::splat(self.cell)))
