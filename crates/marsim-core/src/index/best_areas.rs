@@ -189,7 +189,8 @@ impl BestAreas {
             g.ring_cells((cx, cy), ring, all, |x, y| {
                 // A cell wholly beyond the last one wanted holds none that
                 // could enter (this spares most cells of a far ring).
-                if top.full_beyond(g.cell_distance(p, x, y).max(0.0)) {
+                let near = g.cell_distance(p, x, y).max(0.0);
+                if top.full_within(near * near) {
                     return;
                 }
                 let (ids, pos) = g.cell_points(x, y);
@@ -230,13 +231,6 @@ impl Top {
         } else if self.second.is_none_or(|s| closer(&c, &s).is_lt()) {
             self.second = Some(c);
         }
-    }
-
-    /// Whether all that are wanted are held, nearer than any candidate at
-    /// least `bound` away: such a candidate cannot enter.
-    #[inline]
-    fn full_beyond(&self, bound: f64) -> bool {
-        self.full_within(bound * bound)
     }
 
     /// Whether all that are wanted are held, nearer than `bound2` (no
