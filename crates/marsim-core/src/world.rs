@@ -53,7 +53,7 @@ fn layout(cfg: &Config) -> (Tiling, Arc<Arena>) {
     let tiling = Tiling::new(cfg);
     let arena = arenas::arena_of(
         &tiling.field(&cfg.field),
-        [tiling.nx, tiling.ny],
+        ([tiling.nx, tiling.ny], tiling.tile),
         cfg.sonar.range + cfg.agents.radius,
         cfg.agents.speed + cfg.agents.radius,
     );

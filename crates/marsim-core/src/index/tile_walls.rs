@@ -5,10 +5,11 @@
 //!
 //! A tiled field repeats one tile's obstacles, so a cell's list is its
 //! twin's in any tile of the same kind (interior, one of four edges, one
-//! of four corners, or a row or column of one tile), with each obstacle
-//! segment's id shifted by the segments of the tiles between them. The
-//! outer walls (ids `0..4`, the lowest) are the same in every tile and
-//! are not shifted. A list here holds every segment within the reach of
+//! of four corners, or a row or column of one tile), each obstacle
+//! segment named by its tile's place from the list's and its index in
+//! that tile ([`TileIds`]), which the reader turns into the field's id and
+//! segment. The outer walls (ids `0..4`, the lowest) are the same in every
+//! tile and are listed as they are. A list here holds every segment within the reach of
 //! any point of its cell in each tile of its kind, increasing, and a few
 //! more, which the tests that read it reject: so it serves as
 //! [`crate::index::wall_blocks::WallBlocks::around`]'s does, with the
@@ -17,7 +18,7 @@
 use crate::index::spatial::clamped_cell;
 use crate::model::geometry::{Segment, Vec2};
 
-use crate::index::wall_ids::{OUTER, Shifted, WallIds};
+use crate::index::wall_ids::{OUTER, TileIds, WallIds};
 
 /// How much farther than the reach a listed segment may come, over the
 /// field's size: above the rounding of a tile's offset (a few ulps of the
@@ -43,9 +44,10 @@ pub(crate) struct TileWalls {
     /// `items`, and one more cell's start at the end.
     starts: Vec<u32>,
     items: Vec<u32>,
-    /// Per tile, its kind's first cell in `starts` and the shift of its
-    /// segments' ids from those of its kind's first tile (wrapping).
-    of_tile: Vec<(u32, u32)>,
+    /// Per tile, its kind's first cell in `starts`.
+    of_tile: Vec<u32>,
+    /// Obstacle segments in one tile.
+    per_tile: u32,
 }
 
 /// A tile's kind: which of the field's edges it lies on.
@@ -60,37 +62,39 @@ impl TileWalls {
     /// The lists within `reach`, in cells of at most `cell` units that
     /// divide a tile, of `segments`: the four outer walls, then
     /// `tiles[0] × tiles[1]` tiles' segments, tile after tile (row after
-    /// row), each tile's the first's moved by its offset. `None` if the
-    /// segments are not so laid out, if there is one tile, or if the reach
-    /// is not short of a tile (a list would then see tiles beyond the next).
+    /// row), each tile's the first's moved by its origin (`tile` in size),
+    /// to the bit, as [`crate::model::tiling::Tiling::field`] makes them.
+    /// `None` if the segments are not so laid out, if there is one tile,
+    /// or if the reach is not short of a tile (a list would then see tiles
+    /// beyond the next).
     pub fn new(
-        size: Vec2,
+        tile: Vec2,
         tiles: [usize; 2],
         cell: f64,
         reach: f64,
         segments: &[Segment],
     ) -> Option<Self> {
         let count = tiles[0] * tiles[1];
-        let tile = Vec2::new(size.x / tiles[0] as f64, size.y / tiles[1] as f64);
+        let size = Vec2::new(tile.x * tiles[0] as f64, tile.y * tiles[1] as f64);
         let others = segments.len().checked_sub(OUTER as usize)?;
         if count < 2 || others % count != 0 || cell.is_nan() || cell <= 0.0 {
             return None;
         }
         let per_tile = others / count;
-        let origin = |t: usize| {
-            Vec2::new(
-                (t % tiles[0]) as f64 * tile.x,
-                (t / tiles[0]) as f64 * tile.y,
-            )
-        };
+        if per_tile >= 1 << 16 || count > u32::MAX as usize / per_tile.max(1) {
+            return None;
+        }
+        let at = |t: usize| [t % tiles[0], t / tiles[0]];
         let margin = MARGIN * size.x.max(size.y);
-        // Every tile's segments are its first tile's, moved (within rounding).
-        let first = &segments[OUTER as usize..][..per_tile];
-        let same = |a: Vec2, b: Vec2| (a - b).abs().max_element() <= margin;
+        // Every tile's segments are its first tile's, moved, to the bit:
+        // the ids read in place rebuild them so (`TileIds::segment`).
         let repeated = (0..count).all(|t| {
-            let o = origin(t);
+            let ids = TileIds::new(at(t), tiles[0], per_tile as u32, tile);
             let these = &segments[OUTER as usize + t * per_tile..][..per_tile];
-            (these.iter().zip(first)).all(|(s, f)| same(s.a, f.a + o) && same(s.b, f.b + o))
+            (these.iter().enumerate()).all(|(j, s)| {
+                let moved = ids.segment(segments, TileIds::listed(j as u32, [0, 0]));
+                [moved.a, moved.b] == [s.a, s.b]
+            })
         });
         let cells = [tile.x, tile.y].map(|t| ((t / cell).ceil() as usize).max(1));
         let cell = Vec2::new(tile.x / cells[0] as f64, tile.y / cells[1] as f64);
@@ -109,20 +113,21 @@ impl TileWalls {
             cell,
             within,
         };
+        let origin = |t: usize| {
+            let [x, y] = at(t);
+            Vec2::new(x as f64 * tile.x, y as f64 * tile.y)
+        };
         // Each kind's lists are made in its first tile, which comes before
         // the others of its kind: per kind, that tile and its first cell.
-        let mut first_of: [Option<(usize, u32)>; 16] = [None; 16];
+        let mut first_of: [Option<u32>; 16] = [None; 16];
         let (mut starts, mut items) = (Vec::new(), Vec::new());
         let of_tile = (0..count)
             .map(|t| {
-                let at = [t % tiles[0], t / tiles[0]];
-                let (made_in, first_cell) = *first_of[kind(at, tiles)].get_or_insert_with(|| {
+                *first_of[kind(at(t), tiles)].get_or_insert_with(|| {
                     let first_cell = starts.len() as u32;
-                    layout.lists(at, origin(t), &mut starts, &mut items);
-                    (t, first_cell)
-                });
-                let shift = (t as u32).wrapping_sub(made_in as u32);
-                (first_cell, shift.wrapping_mul(per_tile as u32))
+                    layout.lists(at(t), origin(t), &mut starts, &mut items);
+                    first_cell
+                })
             })
             .collect();
         starts.push(items.len() as u32);
@@ -136,6 +141,7 @@ impl TileWalls {
             starts,
             items,
             of_tile,
+            per_tile: per_tile as u32,
         })
     }
 
@@ -144,25 +150,28 @@ impl TileWalls {
         self.reach
     }
 
-    /// The list of `p`'s cell in its tile kind's ids, and the shift of its
-    /// obstacles' ids to the tile's (see [`TileWalls::around`]).
+    /// The list of `p`'s cell in its tile kind's ids, and how they name
+    /// the segments of `p`'s tile and those around it (see
+    /// [`TileWalls::around`]).
     #[inline(always)]
-    pub fn list(&self, p: Vec2) -> (&[u32], u32) {
+    pub fn list(&self, p: Vec2) -> (&[u32], TileIds) {
         let (tx, ty) = clamped_cell(p, self.per_unit[0], self.max[0]);
         let o = Vec2::new(tx as f64, ty as f64) * self.tile;
         let (cx, cy) = clamped_cell(p - o, self.per_unit[1], self.max[1]);
-        let (first_cell, shift) = self.of_tile[ty * self.tiles + tx];
+        let first_cell = self.of_tile[ty * self.tiles + tx];
         let c = first_cell as usize + cy * self.cells + cx;
         let list = &self.items[self.starts[c] as usize..self.starts[c + 1] as usize];
-        (list, shift)
+        (
+            list,
+            TileIds::new([tx, ty], self.tiles, self.per_tile, self.tile),
+        )
     }
 
     /// Fills `out` with the segments that come within the reach of `p`'s
     /// cell, each once, increasing: every segment within the reach of `p`
     /// among them.
     pub fn around(&self, p: Vec2, out: &mut Vec<u32>) {
-        let (list, shift) = self.list(p);
-        let ids = Shifted::shifted(shift);
+        let (list, ids) = self.list(p);
         out.clear();
         out.extend(list.iter().map(|&i| ids.id(i)));
     }
@@ -203,6 +212,19 @@ impl Layout<'_> {
         }
         // Row after row of tiles, each tile's ids after the last's: increasing.
         debug_assert!(near.windows(2).all(|w| w[0] < w[1]));
+        // An obstacle's id as listed: its tile's place from `at`, and its
+        // index in that tile (`TileIds::listed`).
+        let listed = |i: u32| {
+            if i < OUTER {
+                return i;
+            }
+            let (t, j) = (
+                (i - OUTER) as usize / per_tile,
+                (i - OUTER) as usize % per_tile,
+            );
+            let d = [t % tiles[0], t / tiles[0]].map(|c| c as i32);
+            TileIds::listed(j as u32, [d[0] - at[0] as i32, d[1] - at[1] as i32])
+        };
         // Each candidate's box grown by `within`: a centre outside it is
         // farther than that.
         let grow = Vec2::splat(within);
@@ -223,7 +245,7 @@ impl Layout<'_> {
                         .filter(|&(&i, b)| {
                             inside(b) && segments[i as usize].distance_to(centre) <= within
                         })
-                        .map(|(&i, _)| i),
+                        .map(|(&i, _)| listed(i)),
                 );
             }
         }
@@ -250,17 +272,25 @@ mod tests {
         ) {
             let mut cfg = crate::config::preset("2").unwrap();
             cfg.field.tiles = [tiles.0, tiles.1];
-            let field = Tiling::new(&cfg).field(&cfg.field);
+            let tiling = Tiling::new(&cfg);
+            let field = tiling.field(&cfg.field);
             let arena = Arena::new(&field, 10.0);
             let segments = arena.segments();
             let size = Vec2::new(field.width, field.height);
-            let lists = TileWalls::new(size, [tiles.0, tiles.1], cell, reach, segments);
+            let lists = TileWalls::new(tiling.tile, [tiles.0, tiles.1], cell, reach, segments);
             prop_assert_eq!(lists.is_some(), tiles.0 * tiles.1 > 1);
             let Some(lists) = lists else { return Ok(()) };
             let mut out = Vec::new();
             for (x, y) in points {
                 let p = Vec2::new(x * size.x, y * size.y);
                 lists.around(p, &mut out);
+                // Each listed segment rebuilt in place is the field's, to the bit.
+                let (list, ids) = lists.list(p);
+                for &l in list {
+                    let (s, f) = (ids.segment(segments, l), segments[ids.id(l) as usize]);
+                    prop_assert_eq!([s.a, s.b].map(|v| v.to_array().map(f64::to_bits)),
+                        [f.a, f.b].map(|v| v.to_array().map(f64::to_bits)));
+                }
                 prop_assert!(out.windows(2).all(|w| w[0] < w[1]), "{:?}", out);
                 prop_assert!(out.iter().all(|&i| (i as usize) < segments.len()));
                 for (i, s) in segments.iter().enumerate() {
@@ -272,20 +302,29 @@ mod tests {
         }
     }
 
-    /// A field whose tiles differ, or a tiling it was not built with, gets
-    /// no lists.
+    /// A field whose tiles differ, even by one ulp, or a tiling it was
+    /// not built with, gets no lists.
     #[test]
     fn tiles_that_differ_have_no_lists() {
         let mut cfg = crate::config::preset("2").unwrap();
         cfg.field.tiles = [3, 2];
-        let mut field = Tiling::new(&cfg).field(&cfg.field);
-        let size = Vec2::new(field.width, field.height);
+        let tiling = Tiling::new(&cfg);
+        let field = tiling.field(&cfg.field);
+        let tile = tiling.tile;
         let good = Arena::new(&field, 10.0);
-        assert!(TileWalls::new(size, [3, 2], 2.5, 10.0, good.segments()).is_some());
-        assert!(TileWalls::new(size, [2, 3], 2.5, 10.0, good.segments()).is_none());
+        assert!(TileWalls::new(tile, [3, 2], 2.5, 10.0, good.segments()).is_some());
+        assert!(TileWalls::new(tile, [2, 3], 2.5, 10.0, good.segments()).is_none());
+        let other = Vec2::new(tile.x, tile.y * 1.5);
+        assert!(TileWalls::new(other, [3, 2], 2.5, 10.0, good.segments()).is_none());
         let last = field.obstacles.len() - 1;
-        field.obstacles[last].vertices[0][0] += 0.5;
-        let moved = Arena::new(&field, 10.0);
-        assert!(TileWalls::new(size, [3, 2], 2.5, 10.0, moved.segments()).is_none());
+        // By half a unit, and by one ulp (which the lists' margin would
+        // hide, but not a segment rebuilt in place).
+        for moved in [|v: f64| v + 0.5, |v: f64| f64::from_bits(v.to_bits() + 1)] {
+            let mut field = field.clone();
+            let v = &mut field.obstacles[last].vertices[0][0];
+            *v = moved(*v);
+            let moved = Arena::new(&field, 10.0);
+            assert!(TileWalls::new(tile, [3, 2], 2.5, 10.0, moved.segments()).is_none());
+        }
     }
 }

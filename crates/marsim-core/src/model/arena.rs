@@ -9,7 +9,7 @@ use crate::config::{FieldConfig, Rect};
 use crate::index::spatial::Grid;
 use crate::index::tile_walls::TileWalls;
 use crate::index::wall_blocks::WallBlocks;
-use crate::index::wall_ids::WallIds;
+use crate::index::wall_ids::{TileIds, WallIds};
 use crate::model::geometry::{Segment, Vec2, point_in_polygon, polygon_edges};
 
 /// Which boundary a wall segment belongs to.
@@ -154,7 +154,7 @@ impl Arena {
     /// instructions, the look-up's copy (docs/performance.md, 2026-12-25,
     /// later). Unchanged if the field's own finer lists fit, or if the
     /// tiles' walls do not repeat.
-    pub fn with_tiles(mut self, tiles: [usize; 2], move_reach: f64) -> Self {
+    pub fn with_tiles(mut self, tiles: [usize; 2], tile: Vec2, move_reach: f64) -> Self {
         let coarse = self.blocks.reach();
         // Where the field's own finer lists fit (at a quarter of the reach
         // or a half), they are read in place, which costs less.
@@ -163,11 +163,10 @@ impl Arena {
         if fits || self.move_blocks.is_some() || move_reach > coarse / 2.0 {
             return self;
         }
-        let size = Vec2::new(self.width, self.height);
         let fine = coarse / CELLS_PER_REACH[0];
         let move_cell = move_reach.max(coarse / MOVE_CELLS_PER_REACH);
         let lists = [(move_cell, move_reach), (fine, coarse)]
-            .map(|(cell, reach)| TileWalls::new(size, tiles, cell, reach, &self.segments));
+            .map(|(cell, reach)| TileWalls::new(tile, tiles, cell, reach, &self.segments));
         if let [Some(moves), Some(sonars)] = lists {
             self.tile_walls = vec![moves, sonars];
             // A list of no cell and no reach: `walls_around` answers `None`.
@@ -219,10 +218,10 @@ impl Arena {
     }
 
     /// [`Arena::segments_near`]'s list at `p` and `r` in place, where a
-    /// tile list holds it: in its tile kind's ids, with the shift of its
-    /// obstacles' ids to the field's. `None` where none does.
+    /// tile list holds it: in its tile kind's ids, with how they name the
+    /// field's segments. `None` where none does.
     #[inline(always)]
-    pub(crate) fn tile_list(&self, p: Vec2, r: f64) -> Option<(&[u32], u32)> {
+    pub(crate) fn tile_list(&self, p: Vec2, r: f64) -> Option<(&[u32], TileIds)> {
         Some(self.tile_walls_within(r)?.list(p))
     }
 
@@ -245,15 +244,15 @@ impl Arena {
         scratch: &'a mut Vec<u32>,
     ) -> (&'a [u32], W) {
         if W::IN_PLACE
-            && let Some((list, shift)) = self.tile_list(p, r)
+            && let Some((list, ids)) = self.tile_list(p, r)
         {
-            return (list, W::shifted(shift));
+            return (list, W::of_tile(ids));
         }
         match self.walls_around(p, r) {
-            Some(w) => (w, W::shifted(0)),
+            Some(w) => (w, W::plain()),
             None => {
                 self.segments_near(p, r, scratch);
-                (scratch, W::shifted(0))
+                (scratch, W::plain())
             }
         }
     }
@@ -346,11 +345,10 @@ impl Arena {
         // first of equals.
         let mut nearest: Option<(u32, Vec2, f64)> = None;
         for &listed in near {
-            let i = ids.id(listed);
             // The box from the segment itself, not from a table of boxes:
             // the same numbers, and one cache line read where the sonars
             // read the same segment this step (a big field's boxes missed).
-            let s = self.segments[i as usize];
+            let s = ids.segment(&self.segments, listed);
             let bx = (s.a.min(s.b), s.a.max(s.b));
             let crossed = |(lo, hi)| meets(bx, lo, hi);
             if !(meets(bx, end_lo, end_hi) || path_box.is_some_and(crossed)) {
@@ -362,11 +360,11 @@ impl Arena {
                 let c = s.closest_point(from);
                 let d = (from - c).length();
                 if nearest.is_none_or(|(_, _, bd)| d.total_cmp(&bd).is_lt()) {
-                    nearest = Some((i, c, d));
+                    nearest = Some((listed, c, d));
                 }
             }
         }
-        nearest.map(|(i, c, _)| (i, c))
+        nearest.map(|(listed, c, _)| (ids.id(listed), c))
     }
 
     /// A rectangle clipped to the field.

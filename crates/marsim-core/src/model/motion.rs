@@ -21,7 +21,7 @@ use crate::config::OnBlock;
 use crate::index::move_groups::{MoveGroups, Near};
 use crate::index::par_loop;
 use crate::index::sincos::LANES;
-use crate::index::wall_ids::{Own, Shifted, WallIds};
+use crate::index::wall_ids::{Own, TileIds, WallIds};
 use crate::model::arena::Arena;
 use crate::model::geometry::{Vec2, units_into_in};
 
@@ -137,7 +137,7 @@ pub fn apply_moves(
         // kinds' ids; any other field's are the field's own.
         let arch = crate::index::wide::arch();
         if arena.has_tile_lists() {
-            arch.dispatch(Named::<Shifted>(group, PhantomData))
+            arch.dispatch(Named::<TileIds>(group, PhantomData))
         } else {
             arch.dispatch(Named::<Own>(group, PhantomData))
         }

@@ -31,9 +31,8 @@ pub fn in_sight(
     }
     let dir = d / len;
     walls.iter().all(|&listed| {
-        let w = ids.id(listed);
-        w == own
-            || segments[w as usize]
+        ids.id(listed) == own
+            || (ids.segment(segments, listed))
                 .ray_hit(from, dir)
                 .is_none_or(|(s, _)| s >= len)
     })

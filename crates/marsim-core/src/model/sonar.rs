@@ -199,12 +199,11 @@ impl Targets {
             !narrow || !(beyond_left || beyond_right)
         };
         for &listed in walls {
-            let id = ids.id(listed);
-            let s = &segments[id as usize];
-            if in_fan(s) {
+            let s = ids.segment(segments, listed);
+            if in_fan(&s) {
                 let (w, e) = (s.a - body.pos, s.b - s.a);
                 self.walls.push(WallTarget {
-                    id,
+                    id: ids.id(listed),
                     w,
                     e,
                     w_cross_e: w.perp_dot(e),

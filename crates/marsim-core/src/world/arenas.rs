@@ -10,6 +10,7 @@ use std::sync::{Arc, Mutex, PoisonError, Weak};
 
 use crate::config::FieldConfig;
 use crate::model::arena::Arena;
+use crate::model::geometry::Vec2;
 
 /// What an arena is built from, as bits (so that `0.0` and `-0.0`, which
 /// compare equal, are two keys): the field's size, the sonars' reach and the
@@ -32,17 +33,18 @@ fn key(field: &FieldConfig, reach: f64, move_reach: f64) -> Key {
 /// every world has dropped is removed at the next look-up.
 static SHARED: Mutex<Vec<(Key, Weak<Arena>)>> = Mutex::new(Vec::new());
 
-/// The arena of `field`, made of `tiles` tiles, with the sonars' `reach`
+/// The arena of `field`, made of `tiles` tiles of `tile` in size, with the sonars' `reach`
 /// and the move's `move_reach`: one already alive for the same, or a new
 /// one.
 pub(super) fn arena_of(
     field: &FieldConfig,
-    tiles: [usize; 2],
+    (tiles, tile): ([usize; 2], Vec2),
     reach: f64,
     move_reach: f64,
 ) -> Arc<Arena> {
     let mut key = key(field, reach, move_reach);
     key.extend(tiles.map(|t| t as u64));
+    key.extend([tile.x, tile.y].map(f64::to_bits));
     // A panic elsewhere while the list was held leaves it whole: every
     // entry is pushed complete.
     let mut shared = SHARED.lock().unwrap_or_else(PoisonError::into_inner);
@@ -54,7 +56,7 @@ pub(super) fn arena_of(
     let arena = Arc::new(
         Arena::new(field, reach)
             .with_move_reach(move_reach)
-            .with_tiles(tiles, move_reach),
+            .with_tiles(tiles, tile, move_reach),
     );
     shared.push((key, Arc::downgrade(&arena)));
     arena
@@ -66,7 +68,8 @@ mod tests {
     use crate::config::Obstacle;
 
     fn arena_of_tile(field: &FieldConfig, reach: f64, move_reach: f64) -> Arc<Arena> {
-        arena_of(field, [1, 1], reach, move_reach)
+        let tile = Vec2::new(field.width, field.height);
+        arena_of(field, ([1, 1], tile), reach, move_reach)
     }
 
     fn field(x: f64) -> FieldConfig {

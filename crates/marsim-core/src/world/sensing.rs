@@ -10,7 +10,7 @@ use rayon::prelude::*;
 
 use crate::index::kept::Kept;
 use crate::index::move_groups::{LIST_CHUNK, Listed, lower_pairs};
-use crate::index::wall_ids::{Own, Shifted, WallIds};
+use crate::index::wall_ids::{Own, TileIds, WallIds};
 use crate::model::perception::{Brief, Perception, Scratch, Snapshot, perceive};
 
 /// Agents per parallel work item: below this, sensing stays on one thread.
@@ -86,7 +86,7 @@ impl Sensing {
     /// field's own.
     pub fn sense_and_decide(&mut self, snap: &Snapshot, n: usize, paired: bool) {
         if snap.arena.has_tile_lists() {
-            self.sense_and_decide_as::<Shifted>(snap, n, paired);
+            self.sense_and_decide_as::<TileIds>(snap, n, paired);
         } else {
             self.sense_and_decide_as::<Own>(snap, n, paired);
         }
@@ -241,7 +241,7 @@ mod tests {
             let sensed = |w: &mut World, in_place: bool| {
                 w.sense_and_decide_by(|s, snap, n, paired| {
                     if in_place {
-                        s.sense_and_decide_as::<Shifted>(snap, n, paired)
+                        s.sense_and_decide_as::<TileIds>(snap, n, paired)
                     } else {
                         s.sense_and_decide_as::<Own>(snap, n, paired)
                     }
