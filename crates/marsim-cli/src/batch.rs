@@ -34,6 +34,8 @@ pub fn run_one(
 ) -> Result<RunResult> {
     let start = Instant::now();
     let mut world = World::new(cfg.clone())?;
+    // No row, picture or digest reads the perceptions.
+    world.keep_perceptions(false);
     let mut outcome = Outcome::default();
     for _ in 0..cfg.run.steps {
         if crate::interrupt::requested() {

@@ -364,7 +364,7 @@ impl World {
     }
 
     /// What each agent sensed and decided in the last step (empty before
-    /// the first).
+    /// the first, and when not kept: [`World::keep_perceptions`]).
     pub fn perceptions(&self) -> &[Perception] {
         &self.sensing.perceptions
     }
@@ -378,7 +378,7 @@ impl World {
     /// The fuzzy inference behind agent `i`'s ΔS_col in the last step
     /// (which of Figure 3's rules fired, and how strongly): the one sensing
     /// made, from the nearest agent it perceived. `None` before the first
-    /// step or past the last agent.
+    /// step, past the last agent, or when the perceptions are not kept.
     pub fn fuzzy(&self, i: usize) -> Option<Inference> {
         let p = self.sensing.perceptions.get(i)?;
         Some(fuzzy(&self.rules, &self.cfg, p.nearest))

@@ -237,7 +237,9 @@ impl World {
     #[new]
     fn new(toml_text: &str) -> PyResult<Self> {
         let cfg = Config::from_toml(toml_text).map_err(config_err)?;
-        let world = CoreWorld::new(cfg).map_err(config_err)?;
+        let mut world = CoreWorld::new(cfg).map_err(config_err)?;
+        // Python reads no perceptions (an observation keeps them again).
+        world.keep_perceptions(false);
         Ok(Self {
             world,
             last: None,
@@ -251,7 +253,8 @@ impl World {
     fn resume(bytes: &[u8]) -> PyResult<Self> {
         let bad = |e: CheckpointError| ConfigError::new_err(format!("invalid checkpoint: {e}"));
         let (cfg, body) = decode(bytes).map_err(bad)?;
-        let world = CoreWorld::resume(cfg, body.state).map_err(bad)?;
+        let mut world = CoreWorld::resume(cfg, body.state).map_err(bad)?;
+        world.keep_perceptions(false);
         Ok(Self {
             world,
             last: Some(body.outcome.final_metrics).filter(|_| body.step > 0),

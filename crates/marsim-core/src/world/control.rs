@@ -84,7 +84,7 @@ impl World {
     /// initial ones. The actions must be checked before: one per agent,
     /// finite and in range.
     pub fn step_under(&mut self, control: Control<'_>, copy_gains: bool) -> crate::StepStats {
-        self.sense();
+        self.sense_kept();
         let g_s = self.cfg.steering.g_s;
         match control {
             Control::Gains(g) => {

@@ -31,7 +31,7 @@ impl World {
     /// - the self-energy / E_max;
     /// - the gains it steers with / [`World::gain_max`].
     pub fn observe(&mut self, out: &mut [f32]) {
-        self.sense();
+        self.sense_kept();
         crate::index::wide::arch().dispatch(Observe { world: self, out });
     }
 }

@@ -20,8 +20,15 @@ pub(super) const PAR_CHUNK: usize = LIST_CHUNK;
 /// The step's sensing: per agent, and per work item.
 #[derive(Default)]
 pub(super) struct Sensing {
-    /// What each agent sensed and decided.
+    /// What each agent sensed and decided, if [`Sensing::keep`] (else
+    /// none: no phase of the step reads them, only front ends do).
     pub perceptions: Vec<Perception>,
+    /// Whether to keep the perceptions. Each is about 300 bytes, written
+    /// for every agent every step: 3 MB a step at 10 000 agents, which
+    /// pushes the field's indexes out of cache (a run that keeps none took
+    /// 0.966 of the time there: docs/performance.md, 2026-12-25, early
+    /// afternoon).
+    pub keep: bool,
     /// Each agent's nearest answers, kept while they hold (not state: a
     /// resumed run finds them again).
     pub kept: Vec<Kept>,
@@ -48,7 +55,8 @@ pub(super) struct Sensing {
 /// each of them, and the item's own buffers.
 struct WorkItem<'a> {
     first: usize,
-    perceptions: &'a mut [Perception],
+    /// Where the perceptions are kept, if they are.
+    perceptions: Option<&'a mut [Perception]>,
     kept: &'a mut [Kept],
     theta: &'a mut [f64],
     briefs: &'a mut [Brief],
@@ -67,6 +75,7 @@ impl Sensing {
     pub fn new(n: usize) -> Self {
         Self {
             perceptions: Vec::with_capacity(n),
+            keep: true,
             kept: Vec::with_capacity(n),
             theta: vec![0.0; n],
             briefs: Vec::with_capacity(n),
@@ -101,7 +110,8 @@ impl Sensing {
         paired: bool,
     ) {
         self.paired = paired;
-        self.perceptions.resize_with(n, Perception::default);
+        let kept = if self.keep { n } else { 0 };
+        self.perceptions.resize_with(kept, Perception::default);
         self.kept.resize(n, Kept::default());
         self.theta.resize(n, 0.0);
         self.briefs.resize(n, Brief::default());
@@ -125,6 +135,7 @@ impl Sensing {
 
     /// The agents and the buffers cut into work items, in agent order.
     fn work_items(&mut self) -> impl Iterator<Item = WorkItem<'_>> {
+        let keep = self.keep;
         let mut perceptions = self.perceptions.chunks_mut(PAR_CHUNK);
         let mut kept = self.kept.chunks_mut(PAR_CHUNK);
         let mut theta = self.theta.chunks_mut(PAR_CHUNK);
@@ -140,7 +151,11 @@ impl Sensing {
             .map_while(move |(c, (((scratch, close_pairs), close_list), marks))| {
                 Some(WorkItem {
                     first: c * PAR_CHUNK,
-                    perceptions: perceptions.next()?,
+                    perceptions: if keep {
+                        Some(perceptions.next()?)
+                    } else {
+                        None
+                    },
                     kept: kept.next()?,
                     theta: theta.next()?,
                     briefs: briefs.next()?,
@@ -152,6 +167,30 @@ impl Sensing {
                     marks,
                 })
             })
+    }
+}
+
+impl crate::World {
+    /// Whether sensing keeps each agent's [`Perception`] for
+    /// [`World::perceptions`](crate::World::perceptions) and
+    /// [`World::fuzzy`](crate::World::fuzzy): yes unless told otherwise.
+    /// No phase of the step reads them, so a run that never asks (`marsim
+    /// run`, `sweep`, `reproduce`) changes no bit without them and spares
+    /// writing about 300 bytes an agent a step; `perceptions` is then
+    /// empty. An observation or a step under outside control keeps them
+    /// again, since it reads them.
+    pub fn keep_perceptions(&mut self, keep: bool) {
+        self.sensing.keep = keep;
+    }
+
+    /// [`World::sense`](crate::World::sense), the perceptions kept (sensing
+    /// again if the last one kept none: the same results).
+    pub(super) fn sense_kept(&mut self) {
+        if !self.sensing.keep {
+            self.sensing.keep = true;
+            self.sensed = false;
+        }
+        self.sense();
     }
 }
 
@@ -190,8 +229,16 @@ impl<W: WallIds> pulp::WithSimd for SenseAll<'_, '_, '_, W> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) {
-        let Self { item: w, snap, .. } = self;
-        for (k, out) in w.perceptions.iter_mut().enumerate() {
+        let Self {
+            item: mut w, snap, ..
+        } = self;
+        // Where a perception not kept is made, agent after agent.
+        let mut spare = Perception::default();
+        for k in 0..w.theta.len() {
+            let out = match &mut w.perceptions {
+                Some(kept) => &mut kept[k],
+                None => &mut spare,
+            };
             let i = w.first + k;
             let before = w.marks.len();
             let close = w.close_list.open();
@@ -220,6 +267,34 @@ impl<W: WallIds> pulp::WithSimd for SenseAll<'_, '_, '_, W> {
 mod tests {
     use super::*;
     use crate::World;
+
+    /// A world that keeps no perceptions steps to the same bits as one
+    /// that keeps them, and shows none; an observation made of it is the
+    /// kept world's, and keeps them from then on.
+    #[test]
+    fn perceptions_not_kept_change_no_bit() {
+        let mut cfg = crate::config::preset("2").unwrap();
+        cfg.set("field.tiles", "[4, 5]").unwrap();
+        cfg.agents.count = 400;
+        let (mut kept, mut not) = (World::new(cfg.clone()).unwrap(), World::new(cfg).unwrap());
+        not.keep_perceptions(false);
+        for _ in 0..60 {
+            assert_eq!(kept.step(), not.step());
+            assert_eq!(kept.new_points(), not.new_points());
+        }
+        assert_eq!(kept.digest(), not.digest());
+        assert_eq!(kept.perceptions().len(), 400);
+        assert!(not.perceptions().is_empty() && not.fuzzy(0).is_none());
+        let size = 400 * crate::OBSERVATION;
+        let (mut a, mut b) = (vec![0.0; size], vec![0.0; size]);
+        kept.observe(&mut a);
+        not.observe(&mut b);
+        assert!(a == b, "the observations differ");
+        assert_eq!(kept.perceptions(), not.perceptions());
+        assert_eq!(kept.fuzzy(7), not.fuzzy(7));
+        assert_eq!(kept.step(), not.step());
+        assert_eq!(not.perceptions().len(), 400);
+    }
 
     /// On a big tiled field, sensing that reads the tile lists in place
     /// perceives exactly what sensing from the copied lists does: the

@@ -31,6 +31,8 @@ pub(super) fn simulate(
     } = run;
     let steps = cfg.run.steps;
     let from = world.step_count();
+    // No row, checkpoint, picture or digest reads the perceptions.
+    world.keep_perceptions(false);
     let bar = ProgressBar::new(steps - from).with_style(
         ProgressStyle::with_template(
             "{spinner} step {pos}/{len} [{bar:30}] {elapsed_precise} elapsed, ETA {eta}",
